@@ -1,0 +1,51 @@
+project('pendulum', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>=1.0.0',
+  default_options: ['c_std=gnu11', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+
+# Extra warnings only where the compiler knows them (dav1d style).
+add_project_arguments(cc.get_supported_arguments([
+  '-Wundef', '-Wshadow', '-Wmissing-prototypes', '-Wstrict-prototypes',
+  '-Wpointer-arith', '-Wvla', '-Wformat=2', '-Wno-format-nonliteral',
+  '-Werror=implicit-function-declaration', '-Werror=return-type',
+  '-fno-math-errno',
+]), language: 'c')
+
+m_dep       = cc.find_library('m')
+thread_dep  = dependency('threads')
+# Debian's SUNDIALS 6 ships no pkg-config files; the ida library bundles
+# nvecserial, the dense matrix and the dense linear solver.
+sundials_dep = declare_dependency(dependencies: [
+  cc.find_library('sundials_ida'),
+  cc.find_library('sundials_nvecserial'),
+  cc.find_library('sundials_sunmatrixdense'),
+  cc.find_library('sundials_sunlinsoldense'),
+  m_dep])
+inih_dep    = dependency('inih')
+jsonc_dep   = dependency('json-c')
+cairo_dep   = dependency('cairo')
+pango_dep   = dependency('pangocairo')
+fc_dep      = dependency('fontconfig')
+ft_dep      = dependency('freetype2')
+png_dep     = dependency('libpng')
+osmesa_dep  = dependency('osmesa')
+gl_dep      = dependency('gl', required: false)
+avcodec_dep  = dependency('libavcodec')
+avformat_dep = dependency('libavformat')
+avutil_dep   = dependency('libavutil')
+swscale_dep  = dependency('libswscale')
+xml_dep     = dependency('libxml-2.0', required: false)
+
+conf = configuration_data()
+conf.set_quoted('PD_VERSION', meson.project_version())
+conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
+configure_file(output: 'pd_config.h', configuration: conf)
+config_inc = include_directories('.')
+
+subdir('render')
+subdir('src')
+subdir('tests')
+subdir('bench')

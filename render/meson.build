@@ -1,0 +1,27 @@
+# render/: a drawing and media toolkit that knows nothing of pendulums.
+# It never includes a src/ header.
+
+pdr_sources = files('afile.c', 'pngio.c')
+pdr_deps = [png_dep, m_dep]
+
+# --- plots (plot.c) ---------------------------------------------------------
+pdr_plot_sources = []
+
+
+# --- off-screen GL, scene, overlay, frames, video encoder -------------------
+pdr_media_sources = []
+
+
+# --- image and video comparison ---------------------------------------------
+pdr_compare_sources = []
+
+
+pdr_lib = static_library('pdr',
+  pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources,
+  include_directories: config_inc,
+  dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+pdr_dep = declare_dependency(link_with: pdr_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep])

@@ -1,0 +1,30 @@
+/* pngio — RGBA8 PNG files through libpng.
+ *
+ * Images are 8-bit RGBA, straight (non-premultiplied) alpha, rows top-down,
+ * `stride` bytes apart.  Writing is atomic (afile.h) and deterministic: no
+ * time chunk, fixed filter and compression for a given `fast` flag.
+ * Functions return 0 or a negative code and put a message into err.
+ */
+#ifndef PDR_PNGIO_H
+#define PDR_PNGIO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct pdr_image {
+    int      width;    // pixels
+    int      height;   // pixels
+    int      stride;   // bytes per row (>= 4*width)
+    uint8_t* data;     // RGBA8, straight alpha (height*stride), owned
+} pdr_image;
+
+/* fast != 0: zlib level 1 and the Sub filter, for animation frames. */
+int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
+                   int stride, int fast, char* err, size_t errlen);
+/* Reads any PNG into RGBA8. */
+int  pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen);
+/* Allocates a zeroed width x height image. */
+int  pdr_image_alloc(pdr_image* img, int width, int height);
+void pdr_image_free(pdr_image* img);
+
+#endif

@@ -1,0 +1,36 @@
+python3 = find_program('python3')
+seed_ini_c = custom_target('seed_ini.c',
+  input: files('../assets/scenarios/seed.ini'),
+  output: 'seed_ini.c',
+  command: [python3, files('embed_text.py'), '@INPUT@', '@OUTPUT@', 'pd_seed_ini'])
+
+# --- model, start, run, data -------------------------------------------------
+pd_sources = files('trajectory.c')
+
+
+# --- scenario -----------------------------------------------------------------
+pd_scenario_sources = []
+
+
+# --- figures --------------------------------------------------------------------
+pd_figure_sources = []
+
+
+# --- animation -------------------------------------------------------------------
+pd_anim_sources = []
+
+
+# --- compare command ---------------------------------------------------------------
+pd_compare_cmd_sources = []
+
+
+pd_lib = static_library('pd',
+  pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
+    + pd_compare_cmd_sources + [seed_ini_c],
+  include_directories: config_inc,
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+pd_dep = declare_dependency(link_with: pd_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+
+pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)

@@ -1,0 +1,75 @@
+/* scenario — every setting of a run: defaults, INI files (libinih), --set
+ * overrides and validation.
+ *
+ * A scenario starts from pd_scenario_default() (the published example, the
+ * same values as assets/scenarios/seed.ini), then pd_scenario_load() reads a
+ * file over it and pd_scenario_set() applies "section.key=value" overrides.
+ * pd_scenario_finish() resolves per-link lists against `links` and checks
+ * every value.  Each failing call returns a negative code and writes one line
+ * into err that names the origin (file:line or the option), the key and the
+ * value.  Limits (PD_MAX_*) keep absurd requests from exhausting memory.
+ */
+#ifndef PD_SCENARIO_H
+#define PD_SCENARIO_H
+
+#include <stddef.h>
+
+#define PD_MAX_LINKS    64
+#define PD_MAX_SAMPLES  10000000
+#define PD_MAX_FRAMES   100000
+#define PD_MAX_PIXELS   (8192 * 8192)
+
+enum pd_format {
+    PD_FMT_PNG = 1 << 0,
+    PD_FMT_SVG = 1 << 1,
+    PD_FMT_PDF = 1 << 2,
+};
+
+typedef struct pd_scenario {
+    /* [model] */
+    int     links;        // number of links N
+    double* mass;         // kg, per link (links)
+    double* length;       // m, per link (links)
+    double  gravity;      // m/s^2
+    double  friction;     // N s/m, on each link's relative velocity
+    double  spring;       // N m/rad, between consecutive links
+    /* [initial] x_i, y_i relative to P_{i-1}, and their rates */
+    double* pos;          // m, (x1, y1, x2, y2, ...) (2*links)
+    double* vel;          // m/s, (x1d, y1d, ...) (2*links)
+    /* [solver] */
+    double  t0, tf;       // s
+    double  rtol, atol;
+    int     samples;      // output rows on [t0, tf]
+    long    max_steps;    // IDA steps allowed per output interval
+    /* [animation] */
+    int     fps;
+    int     width, height;  // px
+    double  trail;        // s of trail behind the last mass, 0 = off
+    int     crf;          // x264 constant rate factor
+    char*   preset;       // x264 preset name
+    /* [figures] */
+    int     fig_width, fig_height;  // px of the diagnostics figure
+    int     torque_height;          // px of the torque-direction figure
+    double  dpi;
+    /* [output] */
+    char*   dir;
+    unsigned formats;     // enum pd_format bits
+    int     frames;       // write PNG frames
+    int     video;        // write animation.mp4
+    /* where each value came from, for messages after parsing */
+    char*   source;       // file name, or "<embedded default>"
+    void*   priv;         // parser state (origins of keys, raw lists)
+} pd_scenario;
+
+int  pd_scenario_default(pd_scenario* s);
+/* path == NULL reads the embedded default scenario. */
+int  pd_scenario_load(pd_scenario* s, const char* path, char* err, size_t errlen);
+/* "section.key=value", as given to --set. */
+int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen);
+int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
+void pd_scenario_free(pd_scenario* s);
+
+/* The embedded default, byte for byte assets/scenarios/seed.ini. */
+extern const char pd_seed_ini[];
+
+#endif

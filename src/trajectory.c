@@ -1,0 +1,90 @@
+#include "trajectory.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int add_col(pd_traj* tr, const char* fmt, int i)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, fmt, i);
+    tr->name[tr->ncol] = strdup(buf);
+    tr->col[tr->ncol] = malloc(sizeof(double) * (size_t)tr->cap);
+    if (!tr->name[tr->ncol] || !tr->col[tr->ncol]) {
+        free(tr->name[tr->ncol]);
+        free(tr->col[tr->ncol]);
+        return -ENOMEM;
+    }
+    tr->ncol++;
+    return 0;
+}
+
+int pd_traj_init(pd_traj* tr, int nlink, int cap)
+{
+    memset(tr, 0, sizeof(*tr));
+    if (nlink < 1 || cap < 1) return -EINVAL;
+    tr->nlink = nlink;
+    tr->njoint = nlink - 1;
+    tr->cap = cap;
+    // t, 2N q, 2N u, N lam, N nu, N lam', N nu', N constraints, 4 energies, N-1 torques
+    int ncol_max = 1 + 4 * nlink + 5 * nlink + 4 + tr->njoint;
+    tr->name = calloc((size_t)ncol_max, sizeof(char*));
+    tr->col = calloc((size_t)ncol_max, sizeof(double*));
+    if (!tr->name || !tr->col) goto fail;
+    static const char* const energy[4] = { "kinetic", "potential", "spring", "total" };
+    int r = 0;
+    tr->c_t = tr->ncol;
+    r |= add_col(tr, "t", 0);
+    tr->c_q = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "x%d", i) | add_col(tr, "y%d", i);
+    tr->c_u = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "x%dd", i) | add_col(tr, "y%dd", i);
+    tr->c_lam = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "lam%d", i);
+    tr->c_nu = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "nu%d", i);
+    tr->c_lamd = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "lam%dd", i);
+    tr->c_nud = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "nu%dd", i);
+    tr->c_constraint = tr->ncol;
+    for (int i = 1; i <= nlink; i++) r |= add_col(tr, "constraint%d", i);
+    tr->c_energy = tr->ncol;
+    for (int i = 0; i < 4; i++) r |= add_col(tr, energy[i], 0);
+    tr->c_torque = tr->ncol;
+    for (int j = 1; j <= tr->njoint; j++) r |= add_col(tr, "torque_dir%d", j);
+    if (r) goto fail;
+    return 0;
+fail:
+    pd_traj_free(tr);
+    return -ENOMEM;
+}
+
+void pd_traj_free(pd_traj* tr)
+{
+    for (int c = 0; c < tr->ncol; c++) {
+        free(tr->name[c]);
+        free(tr->col[c]);
+    }
+    free(tr->name);
+    free(tr->col);
+    memset(tr, 0, sizeof(*tr));
+}
+
+int pd_traj_find(const pd_traj* tr, const char* name)
+{
+    for (int c = 0; c < tr->ncol; c++)
+        if (strcmp(tr->name[c], name) == 0) return c;
+    return -1;
+}
+
+int pd_traj_write_csv(const pd_traj* tr, FILE* fp)
+{
+    for (int c = 0; c < tr->ncol; c++) fprintf(fp, "%s%s", c ? "," : "", tr->name[c]);
+    fputc('\n', fp);
+    for (int r = 0; r < tr->nrow; r++) {
+        for (int c = 0; c < tr->ncol; c++) fprintf(fp, c ? ",%.17g" : "%.17g", tr->col[c][r]);
+        fputc('\n', fp);
+    }
+    return ferror(fp) ? -EIO : 0;
+}

@@ -1,0 +1,37 @@
+/* trajectory — the run's samples as a table of named columns.
+ *
+ * Columns, for N links (index i = 1..N, joint j = 1..N-1):
+ *   t, x_i y_i, x_id y_id, lam_i, nu_i, lam_id, nu_id, constraint_i,
+ *   kinetic potential spring total, torque_dir_j
+ * Column data are contiguous arrays (one per column) so plots take them
+ * directly.  Rows are appended in time order; `nrow` may stay below `cap`
+ * when the solver stopped early.
+ */
+#ifndef PD_TRAJECTORY_H
+#define PD_TRAJECTORY_H
+
+#include <stdio.h>
+
+typedef struct pd_traj {
+    int      nrow;          // rows filled
+    int      cap;           // rows allocated
+    int      ncol;          // columns
+    char**   name;          // column names (ncol)
+    double** col;           // column data (ncol) x (cap)
+    int      nlink;         // N
+    int      njoint;        // N - 1
+    /* first column of each group */
+    int      c_t, c_q, c_u, c_lam, c_nu, c_lamd, c_nud;
+    int      c_constraint;  // N columns
+    int      c_energy;      // 4 columns: kinetic, potential, spring, total
+    int      c_torque;      // njoint columns: sign of h_z (+1 / -1)
+} pd_traj;
+
+int  pd_traj_init(pd_traj* tr, int nlink, int cap);
+void pd_traj_free(pd_traj* tr);
+/* Index of the column called name, or -1. */
+int  pd_traj_find(const pd_traj* tr, const char* name);
+/* Header line and one row per sample, "%.17g". */
+int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
+
+#endif
