@@ -12,7 +12,7 @@ pdr_plot_sources = []
 # gl_osmesa.c is the context provider behind gl_backend.h; an EGL one
 # replaces it once OSMesa is gone (Mesa >= 25.1).  overlay.c comes from the
 # plots branch.
-pdr_media_sources = files('gl.c', 'gl_osmesa.c', 'scene.c')
+pdr_media_sources = files('gl.c', 'gl_osmesa.c', 'scene.c', 'video.c', 'frames.c')
 if get_option('overlay_stub')
   pdr_media_sources += files('overlay_stub.c')
 endif

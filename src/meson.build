@@ -17,7 +17,7 @@ pd_figure_sources = []
 
 
 # --- animation -------------------------------------------------------------------
-pd_anim_sources = []
+pd_anim_sources = files('animate.c')
 
 
 # --- compare command ---------------------------------------------------------------

@@ -1,0 +1,49 @@
+/* video — an H.264 (MP4) encoder for RGBA8 frames through libavcodec.
+ *
+ * Frames stream through: pdv_encoder_write() converts one frame to yuv420p
+ * (BT.709, limited range) and hands it to libx264, which keeps only its small
+ * look-ahead, so memory does not grow with the frame count.  The file is
+ * written under a temporary name (afile.h) and renamed by
+ * pdv_encoder_close(); pdv_encoder_abort() removes it.  Output is
+ * deterministic on one machine: x264 runs single-threaded (its frame threads
+ * are not), and codec and muxer run bit-exact (no version tag).  H.264 wants
+ * even sizes, so an odd width or height is padded by one repeated edge
+ * column/row.  Without libx264 (absent or failing to open) the encoder falls
+ * back to MPEG-4 Part 2 and says so in pdv_encoder_note().  One encoder per
+ * thread.  Functions return 0 or a negative AVERROR/errno code and write a
+ * message into err.
+ */
+#ifndef PDV_VIDEO_H
+#define PDV_VIDEO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct pdv_encoder pdv_encoder;
+
+typedef struct pdv_settings {
+    int         width, height;  // px of the frames passed in (any size >= 1)
+    int         fps;            // frames per second
+    int         crf;            // x264 constant rate factor, 0..51 (lower = better)
+    const char* preset;         // x264 preset, e.g. "veryfast", "medium"
+    const char* codec;          // encoder name, NULL = "libx264"
+    int         quiet;          // lower libav's (process-wide) log level to errors
+} pdv_settings;
+
+void pdv_default_settings(pdv_settings* s);
+/* The container follows the extension of path (.mp4 if unknown). */
+int  pdv_encoder_open(pdv_encoder** e, const char* path, const pdv_settings* s,
+                      char* err, size_t errlen);
+/* Encodes one width x height RGBA8 frame, rows top-down, stride bytes apart. */
+int  pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride,
+                       char* err, size_t errlen);
+/* Flushes, finishes the file and renames it into place; always frees e. */
+int  pdv_encoder_close(pdv_encoder* e, char* err, size_t errlen);
+/* Drops the temporary file; frees e (NULL is fine). */
+void pdv_encoder_abort(pdv_encoder* e);
+/* "" or e.g. "width 701 padded to 702; libx264 unavailable, MPEG-4 Part 2 used". */
+const char* pdv_encoder_note(const pdv_encoder* e);
+const char* pdv_encoder_codec(const pdv_encoder* e);  // encoder in use, e.g. "libx264"
+long        pdv_encoder_frames(const pdv_encoder* e); // frames written so far
+
+#endif
