@@ -9,6 +9,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cairo.h>
+#include <fontconfig/fontconfig.h>
+#include <pango/pangocairo.h>
+
 #include "animate.h"
 #include "pd_error.h"
 #include "pngio.h"
@@ -176,5 +180,9 @@ int main(void)
     char cmd[4200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
     if (system(cmd) != 0) ok(0, "cleanup");
+    // fontconfig keeps its caches otherwise, and LSan reports them
+    pango_cairo_font_map_set_default(NULL);
+    cairo_debug_reset_static_data();
+    FcFini();
     return tap_done();
 }
