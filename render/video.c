@@ -41,6 +41,16 @@ void pdv_default_settings(pdv_settings* s)
     s->quiet = 1;
 }
 
+int pdv_preset_known(const char* name)
+{
+    static const char* const presets[] = { "ultrafast", "superfast", "veryfast", "faster",
+                                           "fast", "medium", "slow", "slower", "veryslow",
+                                           "placebo" };
+    for (size_t i = 0; name && i < sizeof presets / sizeof *presets; i++)
+        if (strcmp(name, presets[i]) == 0) return 1;
+    return 0;
+}
+
 static void set_err(char* err, size_t errlen, const char* what, const char* path, int r)
 {
     char msg[AV_ERROR_MAX_STRING_SIZE] = "";
@@ -128,6 +138,15 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     if (s->width < 1 || s->height < 1 || s->fps < 1) {
         if (err) snprintf(err, errlen, "%s: video size %dx%d at %d fps out of range", path,
                           s->width, s->height, s->fps);
+        return AVERROR(EINVAL);
+    }
+    // A mistyped preset is the caller's error, not a reason to fall back.
+    if (s->preset && *s->preset && !pdv_preset_known(s->preset)) {
+        if (err) snprintf(err, errlen, "%s: unknown x264 preset '%s'", path, s->preset);
+        return AVERROR(EINVAL);
+    }
+    if (s->crf < 0 || s->crf > 51) {
+        if (err) snprintf(err, errlen, "%s: crf %d out of range 0..51", path, s->crf);
         return AVERROR(EINVAL);
     }
     // libx264 reports its settings and statistics at the info level.

@@ -31,6 +31,8 @@ typedef struct pdv_settings {
 } pdv_settings;
 
 void pdv_default_settings(pdv_settings* s);
+/* 1 if name is one of x264's presets (ultrafast ... placebo). */
+int  pdv_preset_known(const char* name);
 /* The container follows the extension of path (.mp4 if unknown). */
 int  pdv_encoder_open(pdv_encoder** e, const char* path, const pdv_settings* s,
                       char* err, size_t errlen);

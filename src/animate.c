@@ -201,6 +201,25 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
                           in->nlink, in->nframe);
         return PD_ERR_INPUT;
     }
+    if (!outdir || !*outdir) {
+        if (err) snprintf(err, errlen, "animate: empty output directory name");
+        return PD_ERR_INPUT;
+    }
+    if (s->fps < 1 || s->width < 1 || s->height < 1) {
+        if (err) snprintf(err, errlen, "animation: fps %d, size %dx%d out of range", s->fps,
+                          s->width, s->height);
+        return PD_ERR_INPUT;
+    }
+    if (s->video && s->preset && *s->preset && !pdv_preset_known(s->preset)) {
+        if (err) snprintf(err, errlen, "animation.preset = '%s': not an x264 preset "
+                          "(ultrafast, superfast, veryfast, faster, fast, medium, slow, ...)",
+                          s->preset);
+        return PD_ERR_INPUT;
+    }
+    if (s->video && (s->crf < 0 || s->crf > 51)) {
+        if (err) snprintf(err, errlen, "animation.crf = %d: out of range 0..51", s->crf);
+        return PD_ERR_INPUT;
+    }
     int r = 0, code = PD_ERR_INPUT;
     char frames_dir[4096], video_path[4096], probe[4096 + 32], esc[4096], pattern[4096];
     anim_src a = { .in = in, .trail = s->trail > 0 ? s->trail : 0 };

@@ -164,6 +164,18 @@ int main(void)
     ok(r == PD_ERR_INPUT, "unwritable video only: PD_ERR_INPUT (got %d): %s", r, err);
     s.frames = 1;
 
+    // settings x264 cannot take are input errors, found before any drawing
+    s.preset = "warp-speed";
+    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "warp-speed"), "unknown preset: %s", err);
+    s.preset = "veryfast";
+    s.crf = 99;
+    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "99"), "crf 99: %s", err);
+    s.crf = 18;
+    r = pd_animate(&in, &s, "", 1, &st, err, sizeof err);
+    ok(r == PD_ERR_INPUT, "empty output directory: %s", err);
+
     // larger than any GL framebuffer: a rendering failure, nothing half-written
     s.width = 40000;
     s.height = 8;

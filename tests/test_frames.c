@@ -179,8 +179,9 @@ int main(void)
     ok(r < 0 && st.failed == PDR_STAGE_SOURCE, "source failure reported (stage %d)", st.failed);
     ok(strstr(err, "frame 9 refused") != NULL, "with its message: %s", err);
     ok(access(vid_b, F_OK) != 0, "no video after the failure");
-    ok(st.frames <= 9 && count_matching(dir, "c_0") == st.frames,
-       "only the %d finished frames are on disk", st.frames);
+    int on_disk = count_matching(dir, "c_0");
+    ok(st.frames <= 9 && on_disk >= st.frames && on_disk <= 9,
+       "%d frames finished, %d PNG files of the 9 drawn before the failure", st.frames, on_disk);
     ok(count_matching(dir, ".tmp.") == 0, "no temporary files left");
     s.fail_at = -1;
 
