@@ -111,6 +111,9 @@ int main(void)
        "MSAA: mass, bar and background colours");
     r = render(4, &c, b, err, sizeof err);
     ok(r == 0 && memcmp(m, b, bytes) == 0, "MSAA renders are repeatable");
+    // every shape covers its quad with analytic coverage, so extra samples
+    // see the same colour: why the pipeline defaults to no MSAA
+    ok(memcmp(m, a, bytes) == 0, "distance-shaded scene: 4x MSAA gives the same bytes as none");
 
     // a trail running back over itself keeps a single layer's opacity
     double back[6] = { dx(tx), dy(ty0), dx(tx), dy(ty2), dx(tx), dy(ty0) };
