@@ -69,6 +69,8 @@ struct pdr_scene {
     GLint           u_frame, u_over, u_background;
     shape*          buf;           // instances of one draw (cap)
     int             cap;
+    double*         px;            // chain points in pixels (2*pxcap)
+    int             pxcap;
     scene_fns       f;
 };
 
@@ -356,8 +358,13 @@ static int build_chain(pdr_scene* sc, const pdr_chain* c, double side)
     const pdr_scene_style* st = &sc->st;
     double bar_r = 0.5 * st->bar_width * side, mass_r = st->mass_radius * side;
     double piv_r = st->pivot_radius * side, edge = st->edge_width * side;
-    double (*pt)[2] = malloc(sizeof(*pt) * (size_t)np);
-    if (!pt) return -ENOMEM;
+    if (np > sc->pxcap) {
+        double* p = realloc(sc->px, sizeof(double) * 2 * (size_t)np);
+        if (!p) return -ENOMEM;
+        sc->px = p;
+        sc->pxcap = np;
+    }
+    double (*pt)[2] = (double (*)[2])sc->px;
     for (int i = 0; i < np; i++) to_px(sc, c->xy[2 * i], c->xy[2 * i + 1], &pt[i][0], &pt[i][1]);
     int n = 0;
     for (int i = 1; i < np; i++)
@@ -369,7 +376,6 @@ static int build_chain(pdr_scene* sc, const pdr_chain* c, double side)
     for (int i = 1; i < np; i++)
         put(&sc->buf[n++], pt[i][0], pt[i][1], pt[i][0], pt[i][1], mass_r, edge, 1, 1,
             st->mass, st->mass_edge);
-    free(pt);
     return n;
 }
 
@@ -458,5 +464,6 @@ void pdr_scene_destroy(pdr_scene* sc)
     if (f->DeleteBuffers && sc->vbo) f->DeleteBuffers(1, &sc->vbo);
     if (f->DeleteVertexArrays && sc->vao) f->DeleteVertexArrays(1, &sc->vao);
     free(sc->buf);
+    free(sc->px);
     free(sc);
 }
