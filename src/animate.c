@@ -106,8 +106,9 @@ static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
 }
 
 typedef struct progress {
-    double start;     // s, monotonic
-    int    shown;     // frames in the last line printed
+    double start;     // s, monotonic, when the first frame was asked for
+    double shown_at;  // s, when the line was last printed
+    int    shown;     // frames in the line last printed, -1 = none
 } progress;
 
 static double mono_s(void)
@@ -120,9 +121,14 @@ static double mono_s(void)
 static void on_progress(void* user, int done, int total)
 {
     progress* p = user;
-    if (done == p->shown && done != total) return;
+    double now = mono_s();
+    // The rate counts from the first frame, not from the GL set-up; ten
+    // updates a second are plenty for a terminal.
+    if (p->shown < 0) p->start = now;
+    if (done == p->shown || (done != total && p->shown >= 0 && now - p->shown_at < 0.1)) return;
     p->shown = done;
-    double el = mono_s() - p->start;
+    p->shown_at = now;
+    double el = now - p->start;
     double fps = el > 0 ? done / el : 0;
     if (fps > 0)
         printf("\rframes %d/%d  %.0f fps  ETA %.1f s   ", done, total, fps, (total - done) / fps);
@@ -296,7 +302,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.video.fps = s->fps;
     fs.video.crf = s->crf;
     if (s->preset && *s->preset) fs.video.preset = s->preset;
-    progress pr = { .start = t_start, .shown = -1 };
+    progress pr = { .shown = -1 };
     int show = !quiet && isatty(STDOUT_FILENO);
     if (show) {
         fs.progress = on_progress;
