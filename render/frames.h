@@ -48,7 +48,8 @@ typedef struct pdr_frames_settings {
     int             png_fast;                // pngio's fast mode (zlib level 1, Sub filter)
     const char*     video_path;              // NULL = no video
     pdv_settings    video;                   // encoder; its size is taken from width/height
-    int             samples;                 // MSAA samples for GL (<= 1: none)
+    int             samples;                 // GL MSAA samples; default 1: the scene's
+                                             // own antialiasing makes 4x identical, 7x slower
     int             slots;                   // frames in flight, >= 2
     pdr_scene_style style;                   // chain look
     pdr_progress_fn progress;                // may be NULL
