@@ -78,6 +78,35 @@ int pd_traj_find(const pd_traj* tr, const char* name)
     return -1;
 }
 
+int pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp)
+{
+    if (tr->nrow >= tr->cap) return -ENOSPC;
+    const int r = tr->nrow++, N = m->nlink;
+    tr->col[tr->c_t][r] = t;
+    for (int i = 0; i < m->nq; i++) {
+        tr->col[tr->c_q + i][r] = y[m->iq + i];
+        tr->col[tr->c_u + i][r] = y[m->iu + i];
+    }
+    for (int i = 0; i < N; i++) {
+        const double* q = y + m->iq + 2 * i;
+        tr->col[tr->c_lam + i][r] = y[m->ilam + i];
+        tr->col[tr->c_nu + i][r] = y[m->inu + i];
+        tr->col[tr->c_lamd + i][r] = yp[m->ilam + i];
+        tr->col[tr->c_nud + i][r] = yp[m->inu + i];
+        tr->col[tr->c_constraint + i][r] = q[0] * q[0] + q[1] * q[1] - m->length[i] * m->length[i];
+    }
+    double e[PD_NENERGY];
+    pd_energies(m, y, e);
+    for (int k = 0; k < PD_NENERGY; k++) tr->col[tr->c_energy + k][r] = e[k];
+    for (int j = 0; j < m->njoint; j++) {
+        const double* a = y + m->iq + 2 * j;
+        double h = a[0] * a[3] - a[1] * a[2];
+        // The example's Piecewise: +1 if h > 0 else -1 (h = 0 gives -1).
+        tr->col[tr->c_torque + j][r] = h > 0 ? 1.0 : -1.0;
+    }
+    return 0;
+}
+
 int pd_traj_write_csv(const pd_traj* tr, FILE* fp)
 {
     for (int c = 0; c < tr->ncol; c++) fprintf(fp, "%s%s", c ? "," : "", tr->name[c]);

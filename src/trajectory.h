@@ -12,6 +12,8 @@
 
 #include <stdio.h>
 
+#include "model.h"
+
 typedef struct pd_traj {
     int      nrow;          // rows filled
     int      cap;           // rows allocated
@@ -31,6 +33,10 @@ int  pd_traj_init(pd_traj* tr, int nlink, int cap);
 void pd_traj_free(pd_traj* tr);
 /* Index of the column called name, or -1. */
 int  pd_traj_find(const pd_traj* tr, const char* name);
+/* Appends the row for state (y, y') at time t: the derived columns
+ * (constraints, energies, torque direction) are computed here.  Returns
+ * -ENOSPC when the table is full. */
+int  pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp);
 /* Header line and one row per sample, "%.17g". */
 int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
 

@@ -13,7 +13,7 @@ typedef struct csv_table {
     double* v;      // (nrow*ncol)
 } csv_table;
 
-static int csv_read(const char* path, csv_table* t)
+static inline int csv_read(const char* path, csv_table* t)
 {
     memset(t, 0, sizeof(*t));
     FILE* fp = fopen(path, "r");
@@ -44,16 +44,16 @@ static int csv_read(const char* path, csv_table* t)
     return 0;
 }
 
-static int csv_col(const csv_table* t, const char* name)
+static inline int csv_col(const csv_table* t, const char* name)
 {
     for (int c = 0; c < t->ncol; c++)
         if (strcmp(t->name[c], name) == 0) return c;
     return -1;
 }
 
-static double csv_at(const csv_table* t, int row, int col) { return t->v[(size_t)row * t->ncol + col]; }
+static inline double csv_at(const csv_table* t, int row, int col) { return t->v[(size_t)row * t->ncol + col]; }
 
-static void csv_free(csv_table* t)
+static inline void csv_free(csv_table* t)
 {
     for (int c = 0; c < t->ncol; c++) free(t->name[c]);
     free(t->name);
@@ -61,7 +61,7 @@ static void csv_free(csv_table* t)
     memset(t, 0, sizeof(*t));
 }
 
-static const char* test_data_path(const char* file, char* buf, size_t n)
+static inline const char* test_data_path(const char* file, char* buf, size_t n)
 {
     const char* dir = getenv("PD_TEST_DATA");
     snprintf(buf, n, "%s/%s", dir ? dir : "tests/data", file);

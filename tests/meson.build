@@ -8,7 +8,7 @@ test_env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsa
 test_env.set('UBSAN_OPTIONS', 'halt_on_error=1:print_stacktrace=1')
 
 # --- model, start, run -------------------------------------------------------
-foreach t : ['test_model', 'test_start']
+foreach t : ['test_model', 'test_start', 'test_run']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach

@@ -1,0 +1,241 @@
+#include "run.h"
+
+#include <ida/ida.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "pd_error.h"
+
+void pd_run_default_settings(pd_run_settings* s)
+{
+    memset(s, 0, sizeof(*s));
+    s->t0 = 0.0;
+    s->tf = 10.0;
+    s->rtol = 1e-10;
+    s->atol = 1e-10;
+    s->max_steps = 100000;
+    s->errtest_lam = 0;
+    s->errtest_nu = 0;
+    s->analytic_jac = 1;
+}
+
+typedef struct run_ctx {
+    const pd_model* m;
+    pd_run_data*    rd;
+    int             has_spring;
+} run_ctx;
+
+static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
+{
+    (void)t;
+    const run_ctx* c = user;
+    pd_residual(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
+    return 0;
+}
+
+static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr,
+                  SUNMatrix J, void* user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)t; (void)rr; (void)t1; (void)t2; (void)t3;
+    const run_ctx* c = user;
+    pd_iteration_matrix(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), cj,
+                        SUNDenseMatrix_Data(J));
+    return 0;
+}
+
+/* Roots: h_j (torque direction) for each joint, and with a spring r_j . r_{j+1}
+ * (zero at a right angle between consecutive links). */
+static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void* user)
+{
+    (void)t; (void)yp;
+    const run_ctx* c = user;
+    const double* q = N_VGetArrayPointer(yy) + c->m->iq;
+    pd_joint_hz(c->m, q, g);
+    if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    return 0;
+}
+
+static void err_fn(int code, const char* module, const char* function, char* msg, void* user)
+{
+    run_ctx* c = user;
+    (void)module;
+    if (code < 0 || c->rd->message[0] == 0)
+        snprintf(c->rd->message, sizeof c->rd->message, "%s: %s", function, msg);
+}
+
+static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
+{
+    if (rd->nevent == rd->cap_event) {
+        int cap = rd->cap_event ? 2 * rd->cap_event : 16;
+        pd_run_event* e = realloc(rd->event, sizeof(*e) * (size_t)cap);
+        if (!e) return PD_ERR_NOMEM;
+        rd->event = e;
+        rd->cap_event = cap;
+    }
+    rd->event[rd->nevent++] = (pd_run_event){ t, joint, kind, dir };
+    return 0;
+}
+
+static const char* flag_reason(int flag)
+{
+    switch (flag) {
+    case IDA_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps)";
+    case IDA_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give";
+    case IDA_ERR_FAIL:      return "the error test failed repeatedly (step size underflow)";
+    case IDA_CONV_FAIL:     return "the Newton iteration failed to converge repeatedly";
+    case IDA_LSETUP_FAIL:   return "the linear solver setup failed (singular iteration matrix)";
+    case IDA_LSOLVE_FAIL:   return "the linear solve failed";
+    case IDA_RES_FAIL:      return "the residual could not be evaluated";
+    default:                return "the integrator stopped";
+    }
+}
+
+void pd_run_data_free(pd_run_data* rd)
+{
+    free(rd->event);
+    memset(rd, 0, sizeof(*rd));
+}
+
+int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
+           int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
+           pd_run_data* rd)
+{
+    const int ny = m->ny;
+    int rc = PD_ERR_NOMEM, flag;
+    SUNContext sunctx = NULL;
+    N_Vector yy = NULL, yp = NULL, id = NULL;
+    SUNMatrix A = NULL;
+    SUNLinearSolver LS = NULL;
+    void* mem = NULL;
+    int* next = NULL;
+    memset(rd, 0, sizeof(*rd));
+    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0 };
+    rd->t = s->t0;
+
+    next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
+    if (!next || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
+    yy = N_VNew_Serial(ny, sunctx);
+    yp = N_VNew_Serial(ny, sunctx);
+    id = N_VNew_Serial(ny, sunctx);
+    A = SUNDenseMatrix(ny, ny, sunctx);
+    if (!yy || !yp || !id || !A) goto fail;
+    LS = SUNLinSol_Dense(yy, A, sunctx);
+    mem = IDACreate(sunctx);
+    if (!LS || !mem) goto fail;
+    memcpy(N_VGetArrayPointer(yy), y0, sizeof(double) * (size_t)ny);
+    memcpy(N_VGetArrayPointer(yp), yp0, sizeof(double) * (size_t)ny);
+    // lam and nu enter F only through their derivatives; in IDA's error test
+    // they make tight tolerances break down (almost every step fails the
+    // test), so by default they are marked algebraic and left out of it.
+    double* idv = N_VGetArrayPointer(id);
+    for (int i = 0; i < ny; i++) idv[i] = 1.0;
+    if (!s->errtest_lam) for (int i = 0; i < m->nc; i++) idv[m->ilam + i] = 0.0;
+    if (!s->errtest_nu) for (int i = 0; i < m->nc; i++) idv[m->inu + i] = 0.0;
+
+    rc = PD_ERR_SOLVER;
+    if (IDAInit(mem, res_fn, s->t0, yy, yp) != IDA_SUCCESS) goto fail;
+    IDASetErrHandlerFn(mem, err_fn, &ctx);
+    IDASetUserData(mem, &ctx);
+    IDASStolerances(mem, s->rtol, s->atol);
+    IDASetId(mem, id);
+    IDASetSuppressAlg(mem, (!s->errtest_lam || !s->errtest_nu) ? SUNTRUE : SUNFALSE);
+    IDASetMaxNumSteps(mem, s->max_steps);
+    IDASetStopTime(mem, s->tf);
+    if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
+    if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
+    int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int* rootsfound = NULL;
+    if (nroot > 0) {
+        IDARootInit(mem, nroot, root_fn);
+        rootsfound = malloc(sizeof(int) * (size_t)nroot);
+        if (!rootsfound) { rc = PD_ERR_NOMEM; goto fail; }
+    }
+
+    double t = s->t0;
+    rc = PD_OK;
+    for (;;) {
+        // Next requested time over all streams.
+        double tout = INFINITY;
+        for (int k = 0; k < nstream; k++)
+            if (next[k] < streams[k].n) tout = fmin(tout, streams[k].t[next[k]]);
+        if (tout == INFINITY) break;
+        if (tout > s->tf) tout = s->tf;
+        if (s->cancel && *s->cancel) {
+            rc = PD_ERR_INTERRUPTED;
+            rd->interrupted = 1;
+            snprintf(rd->message, sizeof rd->message, "interrupted at t = %.17g", t);
+            break;
+        }
+        if (tout > t) {
+            flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
+            if (flag == IDA_ROOT_RETURN) {
+                IDAGetRootInfo(mem, rootsfound);
+                for (int r = 0; r < nroot; r++) {
+                    if (!rootsfound[r]) continue;
+                    int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
+                    int joint = r % m->njoint;
+                    if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                }
+                continue;  // resume towards the same tout
+            }
+            if (flag < 0) {
+                rd->flag = flag;
+                double tcur = t;
+                IDAGetCurrentTime(mem, &tcur);
+                char detail[sizeof rd->message];
+                snprintf(detail, sizeof detail, "%s", rd->message);
+                char* name = IDAGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
+                snprintf(rd->message, sizeof rd->message,
+                         "IDA stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s", tcur, t,
+                         flag_reason(flag), name ? name : "?", detail[0] ? "; " : "", detail);
+                free(name);
+                rd->t = t;
+                rc = PD_ERR_SOLVER;
+                break;
+            }
+        }
+        // The interpolated state at tout (or the initial state at t0).
+        const double* yv = N_VGetArrayPointer(yy);
+        const double* ypv = N_VGetArrayPointer(yp);
+        for (int k = 0; k < nstream; k++)
+            while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
+                fn(user, k, next[k], streams[k].t[next[k]], yv, ypv);
+                next[k]++;
+            }
+        rd->t = t;
+    }
+done:
+    if (rc == PD_OK) {
+        rd->success = 1;
+        snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
+    }
+    {
+        long v;
+        IDAGetNumSteps(mem, &v); rd->stats.steps = v;
+        IDAGetNumResEvals(mem, &v); rd->stats.residual_evals = v;
+        IDAGetNumJacEvals(mem, &v); rd->stats.jacobian_evals = v;
+        IDAGetNumLinSolvSetups(mem, &v); rd->stats.linear_setups = v;
+        IDAGetNumErrTestFails(mem, &v); rd->stats.error_test_failures = v;
+        IDAGetNumNonlinSolvIters(mem, &v); rd->stats.nonlinear_iterations = v;
+        IDAGetNumNonlinSolvConvFails(mem, &v); rd->stats.nonlinear_convergence_failures = v;
+    }
+    free(rootsfound);
+fail:
+    if (rc == PD_ERR_SOLVER && !rd->message[0])
+        snprintf(rd->message, sizeof rd->message, "IDA setup failed");
+    IDAFree(&mem);
+    SUNLinSolFree(LS);
+    SUNMatDestroy(A);
+    N_VDestroy(id);
+    N_VDestroy(yp);
+    N_VDestroy(yy);
+    SUNContext_Free(&sunctx);
+    free(next);
+    return rc;
+}

@@ -1,0 +1,78 @@
+/* run — the IDA driver.
+ *
+ * Integrates the model's DAE from a consistent (y0, y0') with SUNDIALS IDA
+ * (dense LU, the analytic iteration matrix) and delivers states at any number
+ * of requested time lists ("streams": the samples, the animation's frame
+ * times, ...).  Every delivered state comes from the integrator's own
+ * interpolant at that time, in one pass.  Root finding gives the times each
+ * joint's h changes sign (the spring torque's direction) and, with a spring,
+ * the times a relative angle reaches 90 degrees (where the example's asin
+ * formula stops being the angle).  If IDA fails, the states delivered so far
+ * stand, and the run data say where and why it stopped.
+ */
+#ifndef PD_RUN_H
+#define PD_RUN_H
+
+#include <signal.h>
+#include "model.h"
+
+typedef struct pd_run_settings {
+    double t0, tf;          // s
+    double rtol, atol;
+    long   max_steps;       // IDA steps allowed per output interval
+    int    errtest_lam;     // keep lam in IDA's error test (default 0)
+    int    errtest_nu;      // keep nu in IDA's error test (default 0)
+    int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
+    const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
+} pd_run_settings;
+
+void pd_run_default_settings(pd_run_settings* s);
+
+/* A list of output times, nondecreasing, within [t0, tf]. */
+typedef struct pd_run_stream {
+    const double* t;        // times (n)
+    int           n;
+} pd_run_stream;
+
+/* Called in time order for each requested time of each stream; y, yp (ny). */
+typedef void (*pd_run_output_fn)(void* user, int stream, int k, double t, const double* y,
+                                  const double* yp);
+
+enum pd_run_event_kind {
+    PD_EVENT_TORQUE_SWITCH,  // h_j changed sign
+    PD_EVENT_RIGHT_ANGLE,    // |relative angle| of joint j reached 90 degrees
+};
+
+typedef struct pd_run_event {
+    double t;               // s
+    int    joint;           // 0-based
+    int    kind;            // enum pd_run_event_kind
+    int    dir;             // +1 rising, -1 falling
+} pd_run_event;
+
+typedef struct pd_run_stats {
+    long steps, residual_evals, jacobian_evals, linear_setups;
+    long error_test_failures, nonlinear_iterations, nonlinear_convergence_failures;
+} pd_run_stats;
+
+typedef struct pd_run_data {
+    int           success;      // 1 if tf was reached
+    int           flag;         // last IDA return flag (0 on success)
+    int           interrupted;  // stopped by the cancel flag
+    double        t;            // time reached, s
+    char          message[512]; // where and why the run stopped, or "reached tf"
+    pd_run_stats  stats;
+    int           nevent;       // events found
+    int           cap_event;    // events allocated
+    pd_run_event* event;        // (nevent), in time order
+} pd_run_data;
+
+/* Returns 0 if tf was reached, PD_ERR_SOLVER if IDA failed (rd says where and
+ * why, outputs up to rd->t were delivered), PD_ERR_INTERRUPTED, or
+ * PD_ERR_NOMEM. */
+int  pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
+            int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
+            pd_run_data* rd);
+void pd_run_data_free(pd_run_data* rd);
+
+#endif
