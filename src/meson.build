@@ -5,7 +5,7 @@ seed_ini_c = custom_target('seed_ini.c',
   command: [python3, files('embed_text.py'), '@INPUT@', '@OUTPUT@', 'pd_seed_ini'])
 
 # --- model, start, run, data -------------------------------------------------
-pd_sources = files('model.c', 'start.c', 'run.c', 'trajectory.c', 'files.c')
+pd_sources = files('model.c', 'start.c', 'run.c', 'trajectory.c', 'summary.c', 'files.c')
 
 
 # --- scenario -----------------------------------------------------------------
@@ -33,4 +33,14 @@ pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 
-pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)
+# Stages that land from other branches switch themselves on here.
+fs = import('fs')
+main_args = []
+foreach stage : [['figures.c', '-DPD_HAVE_FIGURES'], ['animate.c', '-DPD_HAVE_ANIMATE'],
+                 ['cmd_compare.c', '-DPD_HAVE_COMPARE']]
+  if fs.exists(stage[0])
+    main_args += stage[1]
+  endif
+endforeach
+pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, c_args: main_args,
+                          install: true)

@@ -69,6 +69,10 @@ int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t e
 int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
 void pd_scenario_free(pd_scenario* s);
 
+struct json_object;
+/* Adds every resolved value (defaults included) to obj, grouped by section. */
+int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
+
 /* The embedded default, byte for byte assets/scenarios/seed.ini. */
 extern const char pd_seed_ini[];
 

@@ -1,0 +1,117 @@
+/* Benchmark of the default run's integration (consistent start + IDA) at
+ * several tolerances: steps, evaluations, median wall time over repeats and
+ * the max position error against the high-accuracy reference.  Also the
+ * residual and iteration-matrix cost per call.  Prints a table; asserts
+ * nothing about speed. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../tests/csv.h"
+#include "model.h"
+#include "run.h"
+#include "start.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct sink {
+    const pd_model* m;
+    const csv_table* ref;
+    double perr;
+} sink;
+
+static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)stream; (void)t; (void)yp;
+    sink* s = user;
+    for (int i = 0; i < s->m->nq; i++) s->perr = fmax(s->perr, fabs(y[i] - csv_at(s->ref, k, 1 + i)));
+}
+
+static int cmp(const void* a, const void* b)
+{
+    double x = *(const double*)a, y = *(const double*)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char** argv)
+{
+    int repeats = argc > 1 ? atoi(argv[1]) : 15;
+    char path[512];
+    csv_table ref;
+    if (csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) != 0) {
+        fprintf(stderr, "bench_run: cannot read %s\n", path);
+        return 1;
+    }
+    double* tref = malloc(sizeof(double) * ref.nrow);
+    for (int r = 0; r < ref.nrow; r++) tref[r] = csv_at(&ref, r, 0);
+    double mass[2] = { 1, 1 }, len[2] = { 2, 2 };
+    pd_model m;
+    pd_model_init(&m, 2, mass, len, 9.81, 0.0, 17.5);
+    double s2 = 1.4142135623730951, pos[4] = { s2, s2, s2, s2 }, vel[4] = { 1, -1, 1, -1 };
+    double y0[12], yp0[12], tm[64];
+    pd_start_report rep;
+    char err[256];
+    static const double rtols[] = { 1e-3, 1e-6, 1e-8, 1e-10 };
+    static const char* const modes[] = { "lam,nu excluded", "nu excluded", "all in error test" };
+    printf("# default scenario, output at the reference's %d times, median of %d runs\n", ref.nrow, repeats);
+    printf("%-18s %-8s %8s %8s %7s %7s %10s %12s %10s\n", "error test", "rtol", "steps", "res", "jac",
+           "etf", "median ms", "us/step", "max |dq|");
+    for (int mode = 0; mode < 3; mode++) {
+        for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
+            pd_run_settings s;
+            pd_run_default_settings(&s);
+            s.rtol = s.atol = rtols[k];
+            s.errtest_lam = mode >= 1;
+            s.errtest_nu = mode >= 2;
+            s.max_steps = 500000;
+            pd_run_data rd;
+            sink sk = { &m, &ref, 0 };
+            int nrep = mode == 2 && rtols[k] < 1e-9 ? 1 : repeats;
+            for (int r = 0; r < nrep; r++) {
+                sk.perr = 0;
+                double t0 = now_s();
+                pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
+                pd_run_stream st = { tref, ref.nrow };
+                pd_run(&m, &s, y0, yp0, 1, &st, on_output, &sk, &rd);
+                tm[r] = now_s() - t0;
+                if (r + 1 < nrep) pd_run_data_free(&rd);
+            }
+            qsort(tm, (size_t)nrep, sizeof(double), cmp);
+            double med = tm[nrep / 2];
+            printf("%-18s %-8.0e %8ld %8ld %7ld %7ld %10.2f %12.2f %10.2e%s\n", modes[mode], rtols[k],
+                   rd.stats.steps, rd.stats.residual_evals, rd.stats.jacobian_evals,
+                   rd.stats.error_test_failures, 1e3 * med, 1e6 * med / (double)rd.stats.steps, sk.perr,
+                   rd.success ? "" : "  (failed)");
+            pd_run_data_free(&rd);
+        }
+    }
+    // Cost of one residual and one iteration matrix.
+    double J[144], F[12];
+    int n = 2000000;
+    double t0 = now_s(), acc = 0;
+    for (int i = 0; i < n; i++) {
+        y0[0] += 1e-12;
+        pd_residual(&m, y0, yp0, F);
+        acc += F[3];
+    }
+    double tres = (now_s() - t0) / n;
+    t0 = now_s();
+    for (int i = 0; i < n / 10; i++) {
+        y0[0] += 1e-12;
+        pd_iteration_matrix(&m, y0, yp0, 100.0, J);
+        acc += J[7];
+    }
+    double tjac = (now_s() - t0) / (n / 10);
+    printf("# residual %.1f ns/call, iteration matrix %.1f ns/call (checksum %g)\n", 1e9 * tres, 1e9 * tjac, acc);
+    free(tref);
+    csv_free(&ref);
+    pd_model_free(&m);
+    return 0;
+}
