@@ -125,6 +125,8 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     id = N_VNew_Serial(ny, sunctx);
     A = SUNDenseMatrix(ny, ny, sunctx);
     if (!yy || !yp || !id || !A) goto fail;
+    N_VEnableFusedOps_Serial(yy, SUNTRUE);
+    N_VEnableFusedOps_Serial(yp, SUNTRUE);
     LS = SUNLinSol_Dense(yy, A, sunctx);
     mem = IDACreate(sunctx);
     if (!LS || !mem) goto fail;
