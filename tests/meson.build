@@ -12,6 +12,8 @@ foreach t : ['test_model', 'test_start', 'test_run']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+test('test_cli_run', find_program('test_cli_run.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
 
 
 # --- scenario ----------------------------------------------------------------
