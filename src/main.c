@@ -113,41 +113,28 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
     }
 }
 
-static int write_csv(const char* dir, const pd_traj* tr, char* err, size_t errlen)
+/* Writes <dir>/<name> through a temporary file; fn produces the content. */
+static int write_output(const char* dir, const char* name, int (*fn)(const void*, FILE*),
+                        const void* arg, char* err, size_t errlen)
 {
     char path[4096];
     pdr_afile f;
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    snprintf(path, sizeof path, "%s/%s", dir, name);
     int r = pdr_afile_open(&f, path);
     if (r == 0) {
-        if (pd_traj_write_csv(tr, f.fp) < 0) {
+        if (fn(arg, f.fp) < 0) {
             pdr_afile_abort(&f);
             r = -EIO;
         } else {
             r = pdr_afile_commit(&f);
         }
     }
-    if (r < 0) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(-r));
+    if (r < 0) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
     return r;
 }
 
-static int write_summary(const char* dir, const pd_summary_input* in, char* err, size_t errlen)
-{
-    char path[4096];
-    pdr_afile f;
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    int r = pdr_afile_open(&f, path);
-    if (r == 0) {
-        if (pd_summary_write(in, f.fp) < 0) {
-            pdr_afile_abort(&f);
-            r = -EIO;
-        } else {
-            r = pdr_afile_commit(&f);
-        }
-    }
-    if (r < 0) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(-r));
-    return r;
-}
+static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 
 static void print_summary(const pd_run_data* rd, const pd_digest* d, const double* timing,
                           const char* dir)
@@ -182,7 +169,7 @@ static int exit_code(int rc)
 static int run_main(const run_options* o)
 {
     char err[1024] = "";
-    int rc = PD_ERR_INPUT, nframe = 0;
+    int rc = PD_ERR_INPUT;
     double t_begin = now_s();
     double timing[PD_NTIMING];
     for (int k = 0; k < PD_NTIMING; k++) timing[k] = -1;
@@ -230,6 +217,7 @@ static int run_main(const run_options* o)
     int nstream = 1;
 #ifdef PD_HAVE_ANIMATE
     if (sc.frames || sc.video) {
+        int nframe = 0;
         if (pd_frame_times(sc.t0, sc.tf, sc.fps, &tf_frames, &nframe) < 0) goto fail;
         frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m.nq);
         if (!frame_q) goto fail;
@@ -256,7 +244,7 @@ static int run_main(const run_options* o)
     t0 = now_s();
     rc = pd_digest_make(&dg, &m, &tr, &rd);
     if (rc < 0) goto fail;
-    rc = write_csv(sc.dir, &tr, err, sizeof err);
+    rc = write_output(sc.dir, "trajectory.csv", csv_writer, &tr, err, sizeof err);
     if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
     timing[PD_T_OUTPUT] = now_s() - t0;
     int stage_rc = 0;
@@ -321,7 +309,7 @@ static int run_main(const run_options* o)
     timing[PD_T_TOTAL] = now_s() - t_begin;
     pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 } };
     memcpy(si.timing, timing, sizeof timing);
-    rc = write_summary(sc.dir, &si, err, sizeof err);
+    rc = write_output(sc.dir, "summary.json", summary_writer, &si, err, sizeof err);
     if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
     if (!o->quiet) print_summary(&rd, &dg, timing, sc.dir);
     rc = run_rc ? run_rc : g_interrupted ? PD_ERR_INTERRUPTED : stage_rc;
@@ -373,7 +361,7 @@ static int cmd_run(int argc, char** argv)
         case 'q': o.quiet = 1; continue;
         case 'h': fputs(usage_run, stdout); rc = 0; goto done;
         default:
-            fprintf(stderr, "pendulum run: unknown option or missing value: '%s'\n\n%s", argv[optind - 1], usage_run);
+            fprintf(stderr, "pendulum run: unknown option or missing value: '%s' (see pendulum run --help)\n", argv[optind - 1]);
             goto done;
         }
         size_t n = strlen(key) + strlen(val) + 2;
