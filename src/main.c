@@ -122,9 +122,9 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
     snprintf(path, sizeof path, "%s/%s", dir, name);
     int r = pdr_afile_open(&f, path);
     if (r == 0) {
-        if (fn(arg, f.fp) < 0) {
+        errno = 0;
+        if ((r = fn(arg, f.fp)) < 0) {
             pdr_afile_abort(&f);
-            r = -EIO;
         } else {
             r = pdr_afile_commit(&f);
         }

@@ -120,7 +120,7 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     json_object_object_add(o, "scenario", sc);
 
     const char* txt = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE);
-    int r = fputs(txt, fp) < 0 || fputc('\n', fp) < 0 ? -EIO : 0;
+    int r = fputs(txt, fp) < 0 || fputc('\n', fp) < 0 || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;
     json_object_put(o);
     return r;
 }

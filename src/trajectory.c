@@ -115,5 +115,5 @@ int pd_traj_write_csv(const pd_traj* tr, FILE* fp)
         for (int c = 0; c < tr->ncol; c++) fprintf(fp, c ? ",%.17g" : "%.17g", tr->col[c][r]);
         fputc('\n', fp);
     }
-    return ferror(fp) ? -EIO : 0;
+    return ferror(fp) || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;
 }

@@ -14,6 +14,8 @@ foreach t : ['test_model', 'test_start', 'test_run']
 endforeach
 test('test_cli_run', find_program('test_cli_run.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+test('test_faults', find_program('test_faults.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
 
 
 # --- scenario ----------------------------------------------------------------
