@@ -8,6 +8,19 @@
  * every value.  Each failing call returns a negative code and writes one line
  * into err that names the origin (file:line or the option), the key and the
  * value.  Limits (PD_MAX_*) keep absurd requests from exhausting memory.
+ *
+ * Values are checked for form (number, list, bool, format names) where they
+ * are given, and for range and consistency in pd_scenario_finish(), so a
+ * later --set may repair an earlier bad value, and `links` may change after
+ * the lists and [initial] keys that depend on it.  Later assignments win; a
+ * key given twice in one file is an error.  An empty file is valid (it
+ * changes nothing).  Files must be UTF-8 text without control characters,
+ * at most PD_MAX_INI_BYTES long, with lines that fit libinih's line buffer;
+ * the lists mass, length and formats may continue on indented lines.
+ * Positions not given default to x_i = y_i = l_i/sqrt(2), rates to
+ * x_id = 1, y_id = -1.  The public fields hold resolved values after
+ * pd_scenario_default() and after each successful pd_scenario_finish().
+ * After a failed call the scenario may be partly updated; free it.
  */
 #ifndef PD_SCENARIO_H
 #define PD_SCENARIO_H
@@ -18,6 +31,7 @@
 #define PD_MAX_SAMPLES  10000000
 #define PD_MAX_FRAMES   100000
 #define PD_MAX_PIXELS   (8192 * 8192)
+#define PD_MAX_INI_BYTES (1 << 20)
 
 enum pd_format {
     PD_FMT_PNG = 1 << 0,
@@ -61,13 +75,25 @@ typedef struct pd_scenario {
     void*   priv;         // parser state (origins of keys, raw lists)
 } pd_scenario;
 
+struct json_object;
+
+/* Built-in defaults (equal to seed.ini), resolved.  0 or PD_ERR_NOMEM. */
 int  pd_scenario_default(pd_scenario* s);
 /* path == NULL reads the embedded default scenario. */
 int  pd_scenario_load(pd_scenario* s, const char* path, char* err, size_t errlen);
+/* INI text of len bytes (any bytes; checked like a file); messages name
+ * origin:line.  _string takes a NUL-terminated text. */
+int  pd_scenario_load_buffer(pd_scenario* s, const char* data, size_t len,
+                             const char* origin, char* err, size_t errlen);
+int  pd_scenario_load_string(pd_scenario* s, const char* text, const char* origin,
+                             char* err, size_t errlen);
 /* "section.key=value", as given to --set. */
 int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen);
 int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
 void pd_scenario_free(pd_scenario* s);
+/* Adds one object per section (model, initial, solver, animation, figures,
+ * output) holding every resolved value to obj.  0 or a negative code. */
+int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
 
 /* The embedded default, byte for byte assets/scenarios/seed.ini. */
 extern const char pd_seed_ini[];

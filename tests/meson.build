@@ -15,6 +15,11 @@ endforeach
 
 
 # --- scenario ----------------------------------------------------------------
+test('test_scenario', executable('test_scenario', 'test_scenario.c', dependencies: pd_scenario_dep),
+     protocol: 'tap', env: test_env)
+if get_option('fuzz')
+  subdir('fuzz')
+endif
 
 
 # --- figures / plots ------------------------------------------------------------

@@ -1,0 +1,1387 @@
+/* scenario — settings from defaults, INI text (libinih) and --set, checked.
+ *
+ * Every key has a slot holding the text it was last given, where it came
+ * from and when.  Setting a key checks only the form of its value; all
+ * ranges and cross-key rules wait for pd_scenario_finish(), which parses the
+ * slots again into the public fields.  Keeping text and origin per key lets
+ * finish() name the file line or option behind any value it rejects.
+ *
+ * libinih is driven through ini_parse_stream() with our own line reader for
+ * files and strings alike: Debian's libinih calls the handler without a
+ * line number (INI_HANDLER_LINENO 0) and silently splits lines longer than
+ * its buffer, so the reader counts lines and rejects the long ones itself.
+ */
+#include "scenario.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#include <ini.h>
+#include <json-c/json.h>
+
+#include "pd_error.h"
+
+#define ORIGIN_DEFAULT  "<default>"
+#define ORIGIN_EMBEDDED "<embedded default>"
+
+enum { MAX_CRF = 51, MAX_DPI = 10000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
+/* How much of a value or key a message quotes before "...". */
+enum { QUOTE_VALUE = 72, QUOTE_KEY = 40 };
+
+enum vtype { T_INT, T_REAL, T_LIST, T_BOOL, T_TEXT, T_FORMATS };
+
+enum key_id {
+    KEY_LINKS, KEY_MASS, KEY_LENGTH, KEY_GRAVITY, KEY_FRICTION, KEY_SPRING,
+    KEY_T0, KEY_TF, KEY_RTOL, KEY_ATOL, KEY_SAMPLES, KEY_MAX_STEPS,
+    KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET,
+    KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
+    KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
+    N_FIXED,
+    /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
+    KEY_INITIAL = N_FIXED,
+    N_SLOTS = N_FIXED + 4 * PD_MAX_LINKS,
+};
+
+static const struct key_def {
+    const char* section;
+    const char* name;
+    enum vtype  type;
+    const char* def;      // built-in default, the value seed.ini gives
+} key_defs[N_FIXED] = {
+    [KEY_LINKS]         = {"model", "links", T_INT, "2"},
+    [KEY_MASS]          = {"model", "mass", T_LIST, "1.0"},
+    [KEY_LENGTH]        = {"model", "length", T_LIST, "2.0"},
+    [KEY_GRAVITY]       = {"model", "gravity", T_REAL, "9.81"},
+    [KEY_FRICTION]      = {"model", "friction", T_REAL, "0.0"},
+    [KEY_SPRING]        = {"model", "spring", T_REAL, "17.5"},
+    [KEY_T0]            = {"solver", "t0", T_REAL, "0.0"},
+    [KEY_TF]            = {"solver", "tf", T_REAL, "10.0"},
+    [KEY_RTOL]          = {"solver", "rtol", T_REAL, "1e-10"},
+    [KEY_ATOL]          = {"solver", "atol", T_REAL, "1e-10"},
+    [KEY_SAMPLES]       = {"solver", "samples", T_INT, "500"},
+    [KEY_MAX_STEPS]     = {"solver", "max_steps", T_INT, "100000"},
+    [KEY_FPS]           = {"animation", "fps", T_INT, "15"},
+    [KEY_WIDTH]         = {"animation", "width", T_INT, "700"},
+    [KEY_HEIGHT]        = {"animation", "height", T_INT, "700"},
+    [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0"},
+    [KEY_CRF]           = {"animation", "crf", T_INT, "18"},
+    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "medium"},
+    [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800"},
+    [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900"},
+    [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300"},
+    [KEY_DPI]           = {"figures", "dpi", T_REAL, "100"},
+    [KEY_DIR]           = {"output", "dir", T_TEXT, "out"},
+    [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
+    [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
+    [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
+};
+
+static const char* const section_names[] = {
+    "model", "initial", "solver", "animation", "figures", "output",
+};
+
+/* Component suffixes of the [initial] keys, in slot order. */
+static const char* const initial_kind[4] = {"x", "y", "xd", "yd"};
+
+static const char* const x264_presets[] = {
+    "ultrafast", "superfast", "veryfast", "faster", "fast",
+    "medium", "slow", "slower", "veryslow", "placebo",
+};
+
+static const struct format_name { const char* name; unsigned bit; } format_names[] = {
+    {"png", PD_FMT_PNG}, {"svg", PD_FMT_SVG}, {"pdf", PD_FMT_PDF},
+};
+
+#define COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+typedef struct slot {
+    char* value;    // text as given, NULL while unset
+    char* origin;   // "path:line", "--set a.b=c" or ORIGIN_DEFAULT
+    long  seq;      // assignment order, to blame the later of two values
+    int   load;     // the load that gave it (0 = none), to find duplicates
+    int   line;     // its line in that load
+} slot;
+
+typedef struct state {
+    slot keys[N_SLOTS];  // (N_SLOTS)
+    long seq;            // assignments so far
+    int  loads;          // loads so far
+} state;
+
+/* ---------------------------------------------------------------- text -- */
+
+static char* dup_range(const char* p, size_t n)
+{
+    char* d = malloc(n + 1);
+    if (d) {
+        memcpy(d, p, n);
+        d[n] = '\0';
+    }
+    return d;
+}
+
+static char* dup_printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+static char* dup_printf(const char* fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0) return NULL;
+    char* d = malloc((size_t)n + 1);
+    if (!d) return NULL;
+    va_start(ap, fmt);
+    vsnprintf(d, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    return d;
+}
+
+/* Text made safe for a one-line message: control bytes as \xNN, cut after
+ * max characters with "...".  out holds at least 4 * max + 4 bytes. */
+static const char* quote(char* out, size_t size, const char* text, size_t max)
+{
+    size_t o = 0, i = 0;
+    for (; text[i] && i < max && o + 5 < size; i++) {
+        unsigned char c = (unsigned char)text[i];
+        if (c < 0x20 || c == 0x7f) o += (size_t)snprintf(out + o, size - o, "\\x%02x", c);
+        else out[o++] = (char)c;
+    }
+    if (text[i] && o + 4 <= size) {
+        memcpy(out + o, "...", 3);
+        o += 3;
+    }
+    out[o] = '\0';
+    return out;
+}
+
+static void say(char* err, size_t errlen, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
+static void say(char* err, size_t errlen, const char* fmt, ...)
+{
+    if (!err || !errlen) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+static void trim_range(const char** b, const char** e)
+{
+    while (*b < *e && isspace((unsigned char)**b)) (*b)++;
+    while (*e > *b && isspace((unsigned char)(*e)[-1])) (*e)--;
+}
+
+/* ---------------------------------------------------------------- keys -- */
+
+static int known_section(const char* section)
+{
+    for (size_t i = 0; i < COUNT(section_names); i++)
+        if (strcmp(section, section_names[i]) == 0) return 1;
+    return 0;
+}
+
+/* Slot of [initial] name: x<i>, y<i>, x<i>d, y<i>d with i = 1..PD_MAX_LINKS
+ * written without leading zeros.  -1 if the name has another form, -2 if
+ * the form is right but i is too large. */
+static int initial_slot(const char* name)
+{
+    int c;
+    if (name[0] == 'x') c = 0;
+    else if (name[0] == 'y') c = 1;
+    else return -1;
+    const char* p = name + 1;
+    if (*p < '1' || *p > '9') return -1;
+    long i = 0;
+    int big = 0;
+    for (; *p >= '0' && *p <= '9'; p++) {
+        i = i * 10 + (*p - '0');
+        if (i > PD_MAX_LINKS) {
+            big = 1;
+            i = PD_MAX_LINKS;
+        }
+    }
+    if (*p == 'd') {
+        c += 2;
+        p++;
+    }
+    if (*p) return -1;
+    if (big) return -2;
+    return KEY_INITIAL + 4 * (int)(i - 1) + c;
+}
+
+/* Slot of section.name, or -1. */
+static int find_slot(const char* section, const char* name)
+{
+    if (strcmp(section, "initial") == 0) {
+        int k = initial_slot(name);
+        return k >= 0 ? k : -1;
+    }
+    for (int k = 0; k < N_FIXED; k++)
+        if (strcmp(section, key_defs[k].section) == 0 && strcmp(name, key_defs[k].name) == 0)
+            return k;
+    return -1;
+}
+
+static enum vtype slot_type(int k)
+{
+    return k < N_FIXED ? key_defs[k].type : T_REAL;
+}
+
+static const char* slot_section(int k)
+{
+    return k < N_FIXED ? key_defs[k].section : "initial";
+}
+
+static const char* slot_name(int k, char* buf, size_t size)
+{
+    if (k < N_FIXED) return key_defs[k].name;
+    int r = k - KEY_INITIAL;
+    const char* kind = initial_kind[r % 4];
+    snprintf(buf, size, "%c%d%s", kind[0], r / 4 + 1, kind + 1);
+    return buf;
+}
+
+/* Why section.name is unknown, listing what is known. */
+static void unknown_key_why(const char* section, const char* name, char* why, size_t size)
+{
+    if (!*section) {
+        snprintf(why, size, "key outside any [section]");
+    } else if (!known_section(section)) {
+        size_t o = (size_t)snprintf(why, size, "unknown section (known:");
+        for (size_t i = 0; i < COUNT(section_names) && o < size; i++)
+            o += (size_t)snprintf(why + o, size - o, " %s", section_names[i]);
+        if (o < size) snprintf(why + o, size - o, ")");
+    } else if (strcmp(section, "initial") == 0) {
+        if (initial_slot(name) == -2)
+            snprintf(why, size, "link index beyond the limit of %d links", PD_MAX_LINKS);
+        else
+            snprintf(why, size, "unknown key (known: x<i>, y<i>, x<i>d, y<i>d for link i)");
+    } else {
+        size_t o = (size_t)snprintf(why, size, "unknown key (known:");
+        for (int k = 0; k < N_FIXED && o < size; k++)
+            if (strcmp(key_defs[k].section, section) == 0)
+                o += (size_t)snprintf(why + o, size - o, " %s", key_defs[k].name);
+        if (o < size) snprintf(why + o, size - o, ")");
+    }
+}
+
+/* -------------------------------------------------------------- values -- */
+
+/* Each parser returns 0, or -1 with the reason in why. */
+
+static int parse_real(const char* text, double* out, char* why, size_t size)
+{
+    const char* p = text;
+    while (isspace((unsigned char)*p)) p++;
+    if (!*p) {
+        snprintf(why, size, "empty, expected a number");
+        return -1;
+    }
+    const char* digits = p + (*p == '+' || *p == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+        snprintf(why, size, "not a decimal number");
+        return -1;
+    }
+    char* end;
+    errno = 0;
+    double v = strtod(p, &end);
+    int range = errno == ERANGE;
+    if (end == p) {
+        snprintf(why, size, "not a number");
+        return -1;
+    }
+    while (isspace((unsigned char)*end)) end++;
+    if (*end) {
+        snprintf(why, size, "not a number (trailing '%c')", isprint((unsigned char)*end) ? *end : '?');
+        return -1;
+    }
+    if (!isfinite(v)) {
+        snprintf(why, size, range ? "out of range of a double" : "not a finite number");
+        return -1;
+    }
+    /* ERANGE with a finite result is an underflow to (nearly) zero: keep it. */
+    *out = v;
+    return 0;
+}
+
+static int parse_int(const char* text, long* out, char* why, size_t size)
+{
+    const char* p = text;
+    while (isspace((unsigned char)*p)) p++;
+    if (!*p) {
+        snprintf(why, size, "empty, expected an integer");
+        return -1;
+    }
+    char* end;
+    errno = 0;
+    long v = strtol(p, &end, 10);
+    int range = errno == ERANGE;
+    if (end != p) {
+        while (isspace((unsigned char)*end)) end++;
+        if (!*end) {
+            if (range) {
+                snprintf(why, size, "out of range of an integer");
+                return -1;
+            }
+            *out = v;
+            return 0;
+        }
+    }
+    /* Integral values written like 1e4 or 500.0 are accepted too. */
+    double d;
+    if (parse_real(p, &d, why, size) < 0) {
+        if (strncmp(why, "not a number", 12) == 0) snprintf(why, size, "not an integer");
+        return -1;
+    }
+    if (d != floor(d)) {
+        snprintf(why, size, "not an integer");
+        return -1;
+    }
+    if (!(d >= (double)LONG_MIN && d < -(double)LONG_MIN)) {
+        snprintf(why, size, "out of range of an integer");
+        return -1;
+    }
+    *out = (long)d;
+    return 0;
+}
+
+static int parse_bool(const char* text, int* out, char* why, size_t size)
+{
+    static const char* const yes[] = {"1", "true", "yes", "on"};
+    static const char* const no[] = {"0", "false", "no", "off"};
+    const char* b = text;
+    const char* e = text + strlen(text);
+    trim_range(&b, &e);
+    size_t n = (size_t)(e - b);
+    for (size_t i = 0; i < COUNT(yes); i++) {
+        if (n == strlen(yes[i]) && strncasecmp(b, yes[i], n) == 0) {
+            *out = 1;
+            return 0;
+        }
+        if (n == strlen(no[i]) && strncasecmp(b, no[i], n) == 0) {
+            *out = 0;
+            return 0;
+        }
+    }
+    snprintf(why, size, "not a boolean (expected 1/0, true/false, yes/no, on/off)");
+    return -1;
+}
+
+/* Comma-separated entries of text; calls each(entry, index, ctx) on the
+ * trimmed entry.  An empty text has no entries; an empty entry is an error. */
+typedef int (*entry_fn)(const char* b, size_t n, int index, void* ctx, char* why, size_t size);
+
+static int for_entries(const char* text, entry_fn each, void* ctx, char* why, size_t size)
+{
+    const char* b = text;
+    const char* e = text + strlen(text);
+    trim_range(&b, &e);
+    if (b == e) return 0;
+    int index = 0;
+    for (const char* p = b;; index++) {
+        const char* comma = memchr(p, ',', (size_t)(e - p));
+        const char* q = comma ? comma : e;
+        const char* eb = p;
+        const char* ee = q;
+        trim_range(&eb, &ee);
+        if (eb == ee) {
+            snprintf(why, size, "entry %d is empty", index + 1);
+            return -1;
+        }
+        if (each(eb, (size_t)(ee - eb), index, ctx, why, size) < 0) return -1;
+        if (!comma) break;
+        p = comma + 1;
+    }
+    return 0;
+}
+
+typedef struct list { double v[PD_MAX_LINKS]; int n; } list;
+
+static int list_entry(const char* b, size_t n, int index, void* ctx, char* why, size_t size)
+{
+    list* l = ctx;
+    if (index >= PD_MAX_LINKS) {
+        snprintf(why, size, "more than %d entries (the link limit)", PD_MAX_LINKS);
+        return -1;
+    }
+    char tmp[64];
+    char sub[96];
+    if (n >= sizeof tmp) {
+        snprintf(why, size, "entry %d is not a number", index + 1);
+        return -1;
+    }
+    memcpy(tmp, b, n);
+    tmp[n] = '\0';
+    if (parse_real(tmp, &l->v[index], sub, sizeof sub) < 0) {
+        snprintf(why, size, "entry %d '%s' is %s", index + 1, tmp, sub);
+        return -1;
+    }
+    l->n = index + 1;
+    return 0;
+}
+
+static int parse_list(const char* text, list* out, char* why, size_t size)
+{
+    out->n = 0;
+    if (for_entries(text, list_entry, out, why, size) < 0) return -1;
+    if (out->n == 0) {
+        snprintf(why, size, "empty, expected one number or a comma list");
+        return -1;
+    }
+    return 0;
+}
+
+static int format_entry(const char* b, size_t n, int index, void* ctx, char* why, size_t size)
+{
+    unsigned* bits = ctx;
+    for (size_t i = 0; i < COUNT(format_names); i++) {
+        if (n == strlen(format_names[i].name) && strncasecmp(b, format_names[i].name, n) == 0) {
+            *bits |= format_names[i].bit;
+            return 0;
+        }
+    }
+    snprintf(why, size, "entry %d '%.*s' is not a format (expected png, svg, pdf)",
+             index + 1, (int)(n < QUOTE_KEY ? n : QUOTE_KEY), b);
+    return -1;
+}
+
+static int parse_formats(const char* text, unsigned* out, char* why, size_t size)
+{
+    *out = 0;
+    return for_entries(text, format_entry, out, why, size);
+}
+
+/* The form check done when a key is set. */
+static int check_form(enum vtype type, const char* text, char* why, size_t size)
+{
+    long i;
+    double r;
+    int b;
+    unsigned f;
+    list* l;
+    int rc;
+    switch (type) {
+    case T_INT:     return parse_int(text, &i, why, size);
+    case T_REAL:    return parse_real(text, &r, why, size);
+    case T_BOOL:    return parse_bool(text, &b, why, size);
+    case T_FORMATS: return parse_formats(text, &f, why, size);
+    case T_TEXT:
+        for (const char* p = text; *p; p++) {
+            if ((unsigned char)*p < 0x20 || *p == 0x7f) {
+                snprintf(why, size, "contains a control character");
+                return -1;
+            }
+        }
+        return 0;
+    case T_LIST:
+        l = malloc(sizeof *l);
+        if (!l) {
+            snprintf(why, size, "out of memory");
+            return -1;
+        }
+        rc = parse_list(text, l, why, size);
+        free(l);
+        return rc;
+    }
+    return -1;
+}
+
+/* The form check for one line of a file: a list may still continue on
+ * the next (indented) line, so it may be empty or end in a comma for now;
+ * check_loaded() checks the whole value once the file is read. */
+static int check_line_form(enum vtype type, const char* text, char* why, size_t size)
+{
+    if (type != T_LIST && type != T_FORMATS) return check_form(type, text, why, size);
+    const char* b = text;
+    const char* e = text + strlen(text);
+    trim_range(&b, &e);
+    if (e > b && e[-1] == ',') e--;
+    if (e == b) return 0;
+    char* head = dup_range(b, (size_t)(e - b));
+    if (!head) {
+        snprintf(why, size, "out of memory");
+        return -1;
+    }
+    int rc = check_form(type, head, why, size);
+    free(head);
+    return rc;
+}
+
+/* ------------------------------------------------------------ messages -- */
+
+/* "<origin>: [section] key = 'value': why" */
+static void report(char* err, size_t errlen, const char* origin, const char* section,
+                   const char* name, const char* value, const char* why)
+{
+    char qo[4 * 256 + 4], qs[4 * QUOTE_KEY + 4], qn[4 * QUOTE_KEY + 4], qv[4 * QUOTE_VALUE + 4];
+    char qw[4 * 512 + 4];   // why may quote user text too
+    say(err, errlen, "%s: [%s] %s = '%s': %s", quote(qo, sizeof qo, origin, 256),
+        quote(qs, sizeof qs, section, QUOTE_KEY), quote(qn, sizeof qn, name, QUOTE_KEY),
+        quote(qv, sizeof qv, value ? value : "", QUOTE_VALUE), quote(qw, sizeof qw, why, 512));
+}
+
+static int report_slot(const state* st, int k, char* err, size_t errlen, const char* fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+static int report_slot(const state* st, int k, char* err, size_t errlen, const char* fmt, ...)
+{
+    char why[512], name[16];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, sizeof why, fmt, ap);
+    va_end(ap);
+    const slot* sl = &st->keys[k];
+    report(err, errlen, sl->origin ? sl->origin : ORIGIN_DEFAULT, slot_section(k),
+           slot_name(k, name, sizeof name), sl->value, why);
+    return PD_ERR_INPUT;
+}
+
+/* ---------------------------------------------------------- assignment -- */
+
+static void slot_clear(slot* sl)
+{
+    free(sl->value);
+    free(sl->origin);
+    memset(sl, 0, sizeof *sl);
+}
+
+/* Stores value into slot k; takes origin (malloc'ed) in any case. */
+static int slot_store(state* st, int k, const char* value, char* origin, int load, int line)
+{
+    char* v = strdup(value);
+    if (!v || !origin) {
+        free(v);
+        free(origin);
+        return PD_ERR_NOMEM;
+    }
+    slot* sl = &st->keys[k];
+    free(sl->value);
+    free(sl->origin);
+    sl->value = v;
+    sl->origin = origin;
+    sl->seq = ++st->seq;
+    sl->load = load;
+    sl->line = line;
+    return 0;
+}
+
+/* ---------------------------------------------------------- INI input -- */
+
+typedef struct loader {
+    state*      st;
+    const char* name;      // file name or origin label for messages
+    int         load;      // this load's number
+    /* the line reader over the text */
+    const char* p;         // next unread byte
+    const char* end;       // end of text
+    int         line;      // lines handed to libinih
+    const char* buf;       // libinih's line buffer (last read)
+    size_t      bufsize;   // its size
+    int         long_line; // first line too long for the buffer, 0 = none
+    size_t      room;      // characters a line may have
+    /* first error found by the handler */
+    int         status;    // 0 or negative code
+    int         err_line;
+    char*       err;
+    size_t      errlen;
+} loader;
+
+/* fgets for libinih over the text in memory, counting lines. */
+static char* read_line(char* str, int num, void* stream)
+{
+    loader* L = stream;
+    if (L->status || L->long_line || L->p >= L->end || num < 4) return NULL;
+    const char* nl = memchr(L->p, '\n', (size_t)(L->end - L->p));
+    const char* stop = nl ? nl + 1 : L->end;
+    size_t len = (size_t)(stop - L->p);
+    size_t text = len - (nl != NULL);
+    if (text && L->p[text - 1] == '\r') text--;
+    L->line++;
+    /* libinih needs room for "\r\n" and the terminator after a line. */
+    L->room = (size_t)num - 3;
+    if (text > L->room) {
+        L->long_line = L->line;
+        return NULL;
+    }
+    memcpy(str, L->p, len);
+    str[len] = '\0';
+    L->buf = str;
+    L->bufsize = (size_t)num;
+    L->p = stop;
+    return str;
+}
+
+static int handler_fail(loader* L, int rc)
+{
+    L->status = rc;
+    L->err_line = L->line;
+    return 0;
+}
+
+
+/* libinih's callback for each name = value (and each continuation line). */
+static int on_pair(void* user, const char* section, const char* name, const char* value)
+{
+    loader* L = user;
+    state* st = L->st;
+    char why[512];
+    char* joined = NULL;
+    int rc = PD_ERR_INPUT;
+    if (L->status) return 0;
+    char* origin = dup_printf("%s:%d", L->name, L->line);
+    if (!origin) return handler_fail(L, PD_ERR_NOMEM);
+    /* libinih passes a continuation line's value with the previous name,
+     * kept outside the line buffer; a new pair's name lies inside it. */
+    uintptr_t np = (uintptr_t)name, bp = (uintptr_t)L->buf;
+    int continued = !(L->buf && np >= bp && np < bp + L->bufsize);
+
+    int k = find_slot(section, name);
+    if (k < 0) {
+        unknown_key_why(section, name, why, sizeof why);
+        goto fail;
+    }
+    slot* sl = &st->keys[k];
+    enum vtype type = slot_type(k);
+    if (continued) {
+        if ((type != T_LIST && type != T_FORMATS) || sl->load != L->load || !sl->value) {
+            snprintf(why, sizeof why, "an indented line continues the value above, which is not"
+                     " a list (remove the indentation)");
+            goto fail;
+        }
+        size_t n = strlen(sl->value);
+        int sep = n && sl->value[n - 1] != ',' && value[0] != ',';
+        joined = dup_printf("%s%s%s", sl->value, sep ? "," : "", value);
+        if (!joined) {
+            rc = PD_ERR_NOMEM;
+            snprintf(why, sizeof why, "out of memory");
+            goto fail;
+        }
+        value = joined;
+    } else if (sl->load == L->load) {
+        snprintf(why, sizeof why, "duplicate key, first given on line %d", sl->line);
+        goto fail;
+    }
+    if (check_line_form(type, value, why, sizeof why) < 0) goto fail;
+    if (continued) {
+        /* The value keeps the origin of its first line. */
+        free(origin);
+        origin = strdup(sl->origin);
+        rc = slot_store(st, k, value, origin, L->load, sl->line);
+    } else {
+        rc = slot_store(st, k, value, origin, L->load, L->line);
+    }
+    origin = NULL;
+    free(joined);
+    if (rc < 0) {
+        say(L->err, L->errlen, "%s:%d: out of memory", L->name, L->line);
+        return handler_fail(L, rc);
+    }
+    return 1;
+
+fail:
+    report(L->err, L->errlen, origin, section, name, value, why);
+    free(origin);
+    free(joined);
+    return handler_fail(L, rc);
+}
+
+/* Length of the UTF-8 sequence at p, or 0 if it is invalid. */
+static size_t utf8_len(const unsigned char* p, size_t n)
+{
+    unsigned lo = 0x80, hi = 0xbf;
+    size_t need;
+    if (p[0] >= 0xc2 && p[0] <= 0xdf) {
+        need = 1;
+    } else if (p[0] >= 0xe0 && p[0] <= 0xef) {
+        need = 2;
+        if (p[0] == 0xe0) lo = 0xa0;   // overlong
+        if (p[0] == 0xed) hi = 0x9f;   // surrogates
+    } else if (p[0] >= 0xf0 && p[0] <= 0xf4) {
+        need = 3;
+        if (p[0] == 0xf0) lo = 0x90;   // overlong
+        if (p[0] == 0xf4) hi = 0x8f;   // beyond U+10FFFF
+    } else {
+        return 0;
+    }
+    if (n <= need || p[1] < lo || p[1] > hi) return 0;
+    for (size_t i = 2; i <= need; i++)
+        if (p[i] < 0x80 || p[i] > 0xbf) return 0;
+    return need + 1;
+}
+
+/* A scenario is UTF-8 text without control characters: anything else is a
+ * binary or mangled file, better named as such than parsed as garbage. */
+static int check_text(const char* data, size_t len, const char* name, char* err, size_t errlen)
+{
+    char qn[4 * 256 + 4];
+    quote(qn, sizeof qn, name, 256);
+    if (len > PD_MAX_INI_BYTES) {
+        say(err, errlen, "%s: larger than the limit of %d bytes for a scenario file", qn,
+            PD_MAX_INI_BYTES);
+        return PD_ERR_INPUT;
+    }
+    const unsigned char* u = (const unsigned char*)data;
+    int line = 1;
+    size_t bol = 0;
+    for (size_t i = 0; i < len;) {
+        unsigned c = u[i];
+        size_t n = 1;
+        if (c == '\n') {
+            line++;
+            bol = i + 1;
+        } else if (c >= 0x80) {
+            n = utf8_len(u + i, len - i);
+            if (!n) {
+                say(err, errlen, "%s:%d: byte 0x%02x at column %zu is not UTF-8 text", qn, line,
+                    c, i - bol + 1);
+                return PD_ERR_INPUT;
+            }
+        } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
+            say(err, errlen, "%s:%d: %s byte 0x%02x at column %zu: not a text file", qn, line,
+                c ? "control" : "NUL", c, i - bol + 1);
+            return PD_ERR_INPUT;
+        }
+        i += n;
+    }
+    return 0;
+}
+
+/* Line number n (from 1) of data, trimmed, quoted into out. */
+static const char* quote_line(char* out, size_t size, const char* data, size_t len, int n)
+{
+    const char* p = data;
+    const char* end = data + len;
+    for (int i = 1; i < n && p < end; i++) {
+        const char* nl = memchr(p, '\n', (size_t)(end - p));
+        p = nl ? nl + 1 : end;
+    }
+    const char* nl = memchr(p, '\n', (size_t)(end - p));
+    const char* e = nl ? nl : end;
+    trim_range(&p, &e);
+    char tmp[QUOTE_VALUE + 2];
+    size_t m = (size_t)(e - p);
+    if (m > QUOTE_VALUE + 1) m = QUOTE_VALUE + 1;   // quote() marks the cut
+    memcpy(tmp, p, m);
+    tmp[m] = '\0';
+    return quote(out, size, tmp, QUOTE_VALUE);
+}
+
+int pd_scenario_load_buffer(pd_scenario* s, const char* data, size_t len, const char* origin,
+                            char* err, size_t errlen)
+{
+    state* st = s ? s->priv : NULL;
+    if (!origin) origin = "<string>";
+    if (!st || (!data && len)) {
+        say(err, errlen, "%s: no scenario to load into", origin);
+        return PD_ERR_INPUT;
+    }
+    if (!data) data = "";
+    int rc = check_text(data, len, origin, err, errlen);
+    if (rc < 0) return rc;
+
+    loader L = {
+        .st = st, .name = origin, .load = ++st->loads,
+        .p = data, .end = data + len, .err = err, .errlen = errlen,
+    };
+    int r = ini_parse_stream(read_line, &L, on_pair, &L);
+    char qo[4 * 256 + 4], ql[4 * QUOTE_VALUE + 4];
+    quote(qo, sizeof qo, origin, 256);
+    if (r == -2) {
+        say(err, errlen, "%s: out of memory", qo);
+        return PD_ERR_NOMEM;
+    }
+    /* Report the first of: a line libinih could not parse (it keeps going
+     * after those), the handler's error, a line too long for the buffer. */
+    int syntax = r > 0 && !(L.status && r == L.err_line) ? r : 0;
+    if (syntax && (!L.status || syntax < L.err_line) && (!L.long_line || syntax < L.long_line)) {
+        say(err, errlen, "%s:%d: '%s': expected [section] or key = value", qo, syntax,
+            quote_line(ql, sizeof ql, data, len, syntax));
+        return PD_ERR_INPUT;
+    }
+    if (L.status) return L.status;
+    if (L.long_line) {
+        say(err, errlen, "%s:%d: line longer than %zu characters (a long list may continue on"
+            " indented lines)", qo, L.long_line, L.room);
+        return PD_ERR_INPUT;
+    }
+    /* Lists are complete now; check them whole. */
+    for (int k = 0; k < N_FIXED; k++) {
+        char why[512];
+        if (st->keys[k].load != L.load) continue;
+        if (check_form(key_defs[k].type, st->keys[k].value, why, sizeof why) < 0)
+            return report_slot(st, k, err, errlen, "%s", why);
+    }
+    char* src = strdup(origin);
+    if (!src) {
+        say(err, errlen, "%s: out of memory", qo);
+        return PD_ERR_NOMEM;
+    }
+    free(s->source);
+    s->source = src;
+    return 0;
+}
+
+int pd_scenario_load_string(pd_scenario* s, const char* text, const char* origin, char* err,
+                            size_t errlen)
+{
+    return pd_scenario_load_buffer(s, text, text ? strlen(text) : 0, origin, err, errlen);
+}
+
+/* The whole file, at most PD_MAX_INI_BYTES + 1 bytes (check_text tells). */
+static int read_file(const char* path, char** out, size_t* outlen, char* err, size_t errlen)
+{
+    char qp[4 * 256 + 4];
+    quote(qp, sizeof qp, path, 256);
+    char* data = NULL;
+    size_t len = 0, cap = 0;
+    int rc = PD_ERR_INPUT;
+    FILE* f = fopen(path, "rb");
+    if (!f) {
+        say(err, errlen, "%s: cannot open: %s", qp, strerror(errno));
+        return PD_ERR_INPUT;
+    }
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        say(err, errlen, "%s: is a directory, not a scenario file", qp);
+        goto fail;
+    }
+    for (;;) {
+        if (len == cap) {
+            if (cap > PD_MAX_INI_BYTES) break;
+            size_t ncap = cap ? 2 * cap : 4096;
+            if (ncap > (size_t)PD_MAX_INI_BYTES + 1) ncap = (size_t)PD_MAX_INI_BYTES + 1;
+            char* d = realloc(data, ncap);
+            if (!d) {
+                say(err, errlen, "%s: out of memory", qp);
+                rc = PD_ERR_NOMEM;
+                goto fail;
+            }
+            data = d;
+            cap = ncap;
+        }
+        size_t n = fread(data + len, 1, cap - len, f);
+        len += n;
+        if (n == 0) break;
+    }
+    if (ferror(f)) {
+        say(err, errlen, "%s: cannot read: %s", qp, strerror(errno));
+        goto fail;
+    }
+    fclose(f);
+    *out = data;
+    *outlen = len;
+    return 0;
+
+fail:
+    fclose(f);
+    free(data);
+    return rc;
+}
+
+int pd_scenario_load(pd_scenario* s, const char* path, char* err, size_t errlen)
+{
+    if (!path) return pd_scenario_load_string(s, pd_seed_ini, ORIGIN_EMBEDDED, err, errlen);
+    char* data = NULL;
+    size_t len = 0;
+    int rc = read_file(path, &data, &len, err, errlen);
+    if (rc < 0) return rc;
+    rc = pd_scenario_load_buffer(s, data, len, path, err, errlen);
+    free(data);
+    return rc;
+}
+
+/* ------------------------------------------------------------- --set ---- */
+
+int pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen)
+{
+    state* st = s ? s->priv : NULL;
+    const char* a = assignment ? assignment : "";
+    char qa[4 * 256 + 4], why[512];
+    char *section = NULL, *name = NULL, *value = NULL, *origin = NULL;
+    int rc = PD_ERR_INPUT;
+    quote(qa, sizeof qa, a, 256);
+    if (!st) {
+        say(err, errlen, "--set '%s': no scenario to set", qa);
+        return PD_ERR_INPUT;
+    }
+    const char* eq = strchr(a, '=');
+    const char* dot = eq ? memchr(a, '.', (size_t)(eq - a)) : NULL;
+    if (!dot) {
+        say(err, errlen, "--set '%s': expected section.key=value", qa);
+        return PD_ERR_INPUT;
+    }
+    const char *sb = a, *se = dot, *kb = dot + 1, *ke = eq, *vb = eq + 1, *ve = eq + strlen(eq);
+    trim_range(&sb, &se);
+    trim_range(&kb, &ke);
+    trim_range(&vb, &ve);
+    if (sb == se || kb == ke) {
+        say(err, errlen, "--set '%s': expected section.key=value", qa);
+        return PD_ERR_INPUT;
+    }
+    section = dup_range(sb, (size_t)(se - sb));
+    name = dup_range(kb, (size_t)(ke - kb));
+    value = dup_range(vb, (size_t)(ve - vb));
+    origin = dup_printf("--set %s", a);
+    if (!section || !name || !value || !origin) {
+        say(err, errlen, "--set '%s': out of memory", qa);
+        rc = PD_ERR_NOMEM;
+        goto done;
+    }
+    int k = find_slot(section, name);
+    if (k < 0) {
+        unknown_key_why(section, name, why, sizeof why);
+        report(err, errlen, origin, section, name, value, why);
+        goto done;
+    }
+    if (ve - vb > MAX_SET_VALUE) {
+        snprintf(why, sizeof why, "longer than %d characters", MAX_SET_VALUE);
+        report(err, errlen, origin, section, name, value, why);
+        goto done;
+    }
+    if (check_form(slot_type(k), value, why, sizeof why) < 0) {
+        report(err, errlen, origin, section, name, value, why);
+        goto done;
+    }
+    rc = slot_store(st, k, value, origin, 0, 0);
+    origin = NULL;
+    if (rc < 0) say(err, errlen, "--set '%s': out of memory", qa);
+
+done:
+    free(section);
+    free(name);
+    free(value);
+    free(origin);
+    return rc;
+}
+
+/* ----------------------------------------------------------- resolving -- */
+
+enum { MAX_FPS = 1000 };
+
+/* Values re-parsed from the slots; a failure names the slot's origin. */
+static int get_int(const state* st, int k, long* v, char* err, size_t errlen)
+{
+    char why[256];
+    const char* t = st->keys[k].value;
+    if (parse_int(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+static int get_real(const state* st, int k, double* v, char* err, size_t errlen)
+{
+    char why[256];
+    const char* t = st->keys[k].value;
+    if (parse_real(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+static int get_bool(const state* st, int k, int* v, char* err, size_t errlen)
+{
+    char why[256];
+    const char* t = st->keys[k].value;
+    if (parse_bool(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+static int get_list(const state* st, int k, list* v, char* err, size_t errlen)
+{
+    char why[256];
+    const char* t = st->keys[k].value;
+    if (parse_list(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+static int get_formats(const state* st, int k, unsigned* v, char* err, size_t errlen)
+{
+    char why[256];
+    const char* t = st->keys[k].value;
+    if (parse_formats(t ? t : "", v, why, sizeof why) < 0)
+        return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+/* Of two or three keys that conflict, the one assigned last is blamed. */
+static int later(const state* st, int a, int b)
+{
+    return st->keys[b].seq > st->keys[a].seq ? b : a;
+}
+
+static const char* origin_of(const state* st, int k)
+{
+    return st->keys[k].origin ? st->keys[k].origin : ORIGIN_DEFAULT;
+}
+
+#define NEED(cond, k, ...)                                           \
+    do {                                                             \
+        if (!(cond)) {                                               \
+            rc = report_slot(st, (k), err, errlen, __VA_ARGS__);     \
+            goto fail;                                               \
+        }                                                            \
+    } while (0)
+
+#define TRY(call)                       \
+    do {                                \
+        if ((rc = (call)) < 0) goto fail; \
+    } while (0)
+
+/* A per-link list: one value for all links or exactly `links` values, each
+ * positive. */
+static int resolve_list(const state* st, int k, long links, double* out, char* err, size_t errlen)
+{
+    list l;
+    int rc = get_list(st, k, &l, err, errlen);
+    if (rc < 0) return rc;
+    if (l.n != 1 && l.n != links)
+        return report_slot(st, k, err, errlen, "has %d entries; links = %ld (%s) needs 1 or %ld",
+                           l.n, links, origin_of(st, KEY_LINKS), links);
+    for (int i = 0; i < l.n; i++) {
+        if (!(l.v[i] > 0)) {
+            if (l.n == 1) return report_slot(st, k, err, errlen, "must be positive");
+            return report_slot(st, k, err, errlen, "entry %d must be positive", i + 1);
+        }
+    }
+    for (long i = 0; i < links; i++) out[i] = l.v[l.n == 1 ? 0 : i];
+    return 0;
+}
+
+/* Sides of an image: each at least MIN_SIDE, their product within
+ * PD_MAX_PIXELS. */
+static int check_image(const state* st, int kw, int kh, long w, long h, char* err, size_t errlen)
+{
+    if (w < MIN_SIDE) return report_slot(st, kw, err, errlen, "must be at least %d", MIN_SIDE);
+    if (h < MIN_SIDE) return report_slot(st, kh, err, errlen, "must be at least %d", MIN_SIDE);
+    double px = (double)w * (double)h;
+    if (px > PD_MAX_PIXELS)
+        return report_slot(st, later(st, kw, kh), err, errlen,
+                           "%ld x %ld = %.0f pixels exceeds the limit of %d", w, h, px,
+                           PD_MAX_PIXELS);
+    return 0;
+}
+
+int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
+{
+    state* st = s ? s->priv : NULL;
+    if (!st) {
+        say(err, errlen, "scenario: not initialised (call pd_scenario_default first)");
+        return PD_ERR_INPUT;
+    }
+    int rc = 0;
+    double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
+    char *preset = NULL, *dir = NULL;
+    long links, samples, max_steps, fps, width, height, crf, fig_w, fig_h, torque_h;
+    double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
+    unsigned formats;
+    int frames, video;
+
+    /* [model] */
+    TRY(get_int(st, KEY_LINKS, &links, err, errlen));
+    NEED(links >= 1 && links <= PD_MAX_LINKS, KEY_LINKS, "must be between 1 and %d", PD_MAX_LINKS);
+    mass = malloc((size_t)links * sizeof *mass);
+    length = malloc((size_t)links * sizeof *length);
+    pos = malloc(2 * (size_t)links * sizeof *pos);
+    vel = malloc(2 * (size_t)links * sizeof *vel);
+    if (!mass || !length || !pos || !vel) goto nomem;
+    TRY(resolve_list(st, KEY_MASS, links, mass, err, errlen));
+    TRY(resolve_list(st, KEY_LENGTH, links, length, err, errlen));
+    TRY(get_real(st, KEY_GRAVITY, &gravity, err, errlen));
+    NEED(gravity >= 0, KEY_GRAVITY, "must not be negative");
+    TRY(get_real(st, KEY_FRICTION, &friction, err, errlen));
+    NEED(friction >= 0, KEY_FRICTION, "must not be negative");
+    TRY(get_real(st, KEY_SPRING, &spring, err, errlen));
+    NEED(spring >= 0, KEY_SPRING, "must not be negative");
+
+    /* [initial]: bars at 45 degrees, moving (1, -1), unless given */
+    for (long i = 0; i < links; i++) {
+        pos[2 * i] = pos[2 * i + 1] = length[i] * M_SQRT1_2;
+        vel[2 * i] = 1.0;
+        vel[2 * i + 1] = -1.0;
+    }
+    for (int k = KEY_INITIAL; k < N_SLOTS; k++) {
+        if (!st->keys[k].value) continue;
+        int r = k - KEY_INITIAL;
+        long link = r / 4 + 1;
+        NEED(link <= links, k, "link %ld does not exist (links = %ld, %s)", link, links,
+             origin_of(st, KEY_LINKS));
+        double* dst = (r % 4 < 2 ? pos : vel) + 2 * (link - 1) + r % 2;
+        TRY(get_real(st, k, dst, err, errlen));
+    }
+
+    /* [solver] */
+    TRY(get_real(st, KEY_T0, &t0, err, errlen));
+    TRY(get_real(st, KEY_TF, &tf, err, errlen));
+    if (!(tf > t0)) {
+        if (later(st, KEY_T0, KEY_TF) == KEY_TF)
+            NEED(0, KEY_TF, "must be greater than t0 = %s (%s)", st->keys[KEY_T0].value,
+                 origin_of(st, KEY_T0));
+        NEED(0, KEY_T0, "must be less than tf = %s (%s)", st->keys[KEY_TF].value,
+             origin_of(st, KEY_TF));
+    }
+    TRY(get_real(st, KEY_RTOL, &rtol, err, errlen));
+    NEED(rtol > 0, KEY_RTOL, "must be positive");
+    TRY(get_real(st, KEY_ATOL, &atol, err, errlen));
+    NEED(atol > 0, KEY_ATOL, "must be positive");
+    TRY(get_int(st, KEY_SAMPLES, &samples, err, errlen));
+    NEED(samples >= 2, KEY_SAMPLES, "must be at least 2");
+    NEED(samples <= PD_MAX_SAMPLES, KEY_SAMPLES, "exceeds the limit of %d", PD_MAX_SAMPLES);
+    TRY(get_int(st, KEY_MAX_STEPS, &max_steps, err, errlen));
+    NEED(max_steps >= 1, KEY_MAX_STEPS, "must be at least 1");
+
+    /* [animation] */
+    TRY(get_int(st, KEY_FPS, &fps, err, errlen));
+    NEED(fps >= 1 && fps <= MAX_FPS, KEY_FPS, "must be between 1 and %d", MAX_FPS);
+    double nframes = (tf - t0) * (double)fps + 1;
+    NEED(nframes <= PD_MAX_FRAMES, later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
+         "(tf - t0) * fps + 1 = %.*g frames exceeds the limit of %d (t0 = %s, tf = %s, fps = %s)",
+         nframes < 1e15 ? 15 : 3, nframes, PD_MAX_FRAMES, st->keys[KEY_T0].value, st->keys[KEY_TF].value,
+         st->keys[KEY_FPS].value);
+    TRY(get_int(st, KEY_WIDTH, &width, err, errlen));
+    TRY(get_int(st, KEY_HEIGHT, &height, err, errlen));
+    TRY(check_image(st, KEY_WIDTH, KEY_HEIGHT, width, height, err, errlen));
+    TRY(get_real(st, KEY_TRAIL, &trail, err, errlen));
+    NEED(trail >= 0, KEY_TRAIL, "must not be negative");
+    TRY(get_int(st, KEY_CRF, &crf, err, errlen));
+    NEED(crf >= 0 && crf <= MAX_CRF, KEY_CRF, "must be between 0 and %d", MAX_CRF);
+    int preset_ok = 0;
+    for (size_t i = 0; i < COUNT(x264_presets); i++)
+        preset_ok |= strcmp(st->keys[KEY_PRESET].value, x264_presets[i]) == 0;
+    NEED(preset_ok, KEY_PRESET, "not an x264 preset (ultrafast, superfast, veryfast, faster, fast,"
+         " medium, slow, slower, veryslow, placebo)");
+
+    /* [figures] */
+    TRY(get_int(st, KEY_FIG_WIDTH, &fig_w, err, errlen));
+    TRY(get_int(st, KEY_FIG_HEIGHT, &fig_h, err, errlen));
+    TRY(get_int(st, KEY_TORQUE_HEIGHT, &torque_h, err, errlen));
+    TRY(check_image(st, KEY_FIG_WIDTH, KEY_FIG_HEIGHT, fig_w, fig_h, err, errlen));
+    TRY(check_image(st, KEY_FIG_WIDTH, KEY_TORQUE_HEIGHT, fig_w, torque_h, err, errlen));
+    TRY(get_real(st, KEY_DPI, &dpi, err, errlen));
+    NEED(dpi > 0 && dpi <= MAX_DPI, KEY_DPI, "must be positive and at most %d", MAX_DPI);
+
+    /* [output] */
+    NEED(st->keys[KEY_DIR].value[0], KEY_DIR, "must not be empty");
+    TRY(get_formats(st, KEY_FORMATS, &formats, err, errlen));
+    TRY(get_bool(st, KEY_FRAMES, &frames, err, errlen));
+    TRY(get_bool(st, KEY_VIDEO, &video, err, errlen));
+
+    preset = strdup(st->keys[KEY_PRESET].value);
+    dir = strdup(st->keys[KEY_DIR].value);
+    if (!preset || !dir) goto nomem;
+
+    free(s->mass);
+    free(s->length);
+    free(s->pos);
+    free(s->vel);
+    free(s->preset);
+    free(s->dir);
+    s->links = (int)links;
+    s->mass = mass;
+    s->length = length;
+    s->gravity = gravity;
+    s->friction = friction;
+    s->spring = spring;
+    s->pos = pos;
+    s->vel = vel;
+    s->t0 = t0;
+    s->tf = tf;
+    s->rtol = rtol;
+    s->atol = atol;
+    s->samples = (int)samples;
+    s->max_steps = max_steps;
+    s->fps = (int)fps;
+    s->width = (int)width;
+    s->height = (int)height;
+    s->trail = trail;
+    s->crf = (int)crf;
+    s->preset = preset;
+    s->fig_width = (int)fig_w;
+    s->fig_height = (int)fig_h;
+    s->torque_height = (int)torque_h;
+    s->dpi = dpi;
+    s->dir = dir;
+    s->formats = formats;
+    s->frames = frames;
+    s->video = video;
+    return 0;
+
+nomem:
+    say(err, errlen, "scenario: out of memory");
+    rc = PD_ERR_NOMEM;
+fail:
+    free(mass);
+    free(length);
+    free(pos);
+    free(vel);
+    free(preset);
+    free(dir);
+    return rc;
+}
+
+#undef NEED
+#undef TRY
+
+/* ------------------------------------------------------------ lifetime -- */
+
+int pd_scenario_default(pd_scenario* s)
+{
+    memset(s, 0, sizeof *s);
+    state* st = calloc(1, sizeof *st);
+    if (!st) return PD_ERR_NOMEM;
+    s->priv = st;
+    int rc = PD_ERR_NOMEM;
+    for (int k = 0; k < N_FIXED; k++)
+        if (slot_store(st, k, key_defs[k].def, strdup(ORIGIN_DEFAULT), 0, 0) < 0) goto fail;
+    s->source = strdup(ORIGIN_DEFAULT);
+    if (!s->source) goto fail;
+    rc = pd_scenario_finish(s, NULL, 0);
+    if (rc < 0) goto fail;
+    return 0;
+
+fail:
+    pd_scenario_free(s);
+    return rc;
+}
+
+void pd_scenario_free(pd_scenario* s)
+{
+    if (!s) return;
+    state* st = s->priv;
+    if (st) {
+        for (int k = 0; k < N_SLOTS; k++) slot_clear(&st->keys[k]);
+        free(st);
+    }
+    free(s->mass);
+    free(s->length);
+    free(s->pos);
+    free(s->vel);
+    free(s->preset);
+    free(s->dir);
+    free(s->source);
+    memset(s, 0, sizeof *s);
+}
+
+/* ---------------------------------------------------------------- JSON -- */
+
+/* The shortest text that reads back as v, so 9.81 stays "9.81". */
+static struct json_object* jreal(double v)
+{
+    char buf[40];
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, sizeof buf, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v) break;
+    }
+    if (!strpbrk(buf, ".eEn")) strcat(buf, ".0");
+    return json_object_new_double_s(v, buf);
+}
+
+/* Adds v (which may be NULL after a failed allocation) to o under key. */
+static int put(struct json_object* o, const char* key, struct json_object* v)
+{
+    if (!v) return PD_ERR_NOMEM;
+    if (json_object_object_add(o, key, v) < 0) {
+        json_object_put(v);
+        return PD_ERR_NOMEM;
+    }
+    return 0;
+}
+
+static int push(struct json_object* a, struct json_object* v)
+{
+    if (!v) return PD_ERR_NOMEM;
+    if (json_object_array_add(a, v) < 0) {
+        json_object_put(v);
+        return PD_ERR_NOMEM;
+    }
+    return 0;
+}
+
+static struct json_object* jreal_array(const double* v, int n)
+{
+    struct json_object* a = json_object_new_array();
+    for (int i = 0; a && i < n; i++) {
+        if (push(a, jreal(v[i])) < 0) {
+            json_object_put(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+/* Names of the [initial] keys for components c0 and c0 + 1 of every link. */
+static struct json_object* jinitial_keys(int links, int c0)
+{
+    struct json_object* a = json_object_new_array();
+    char name[16];
+    for (int k = KEY_INITIAL; a && k < KEY_INITIAL + 4 * links; k++) {
+        if ((k - KEY_INITIAL) % 4 / 2 != c0 / 2) continue;
+        if (push(a, json_object_new_string(slot_name(k, name, sizeof name))) < 0) {
+            json_object_put(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+/* A new object added to o under key, or NULL. */
+static struct json_object* section(struct json_object* o, const char* key)
+{
+    struct json_object* sec = json_object_new_object();
+    return put(o, key, sec) < 0 ? NULL : sec;
+}
+
+int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
+{
+    if (!s || !s->mass || !s->length || !s->pos || !s->vel || !s->preset || !s->dir || !obj
+        || !json_object_is_type(obj, json_type_object))
+        return PD_ERR_INPUT;
+    int n = s->links;
+    struct json_object* o;
+    int rc = 0;
+    if (!(o = section(obj, "model"))) return PD_ERR_NOMEM;
+    rc |= put(o, "links", json_object_new_int(n));
+    rc |= put(o, "mass", jreal_array(s->mass, n));
+    rc |= put(o, "length", jreal_array(s->length, n));
+    rc |= put(o, "gravity", jreal(s->gravity));
+    rc |= put(o, "friction", jreal(s->friction));
+    rc |= put(o, "spring", jreal(s->spring));
+    if (!(o = section(obj, "initial"))) return PD_ERR_NOMEM;
+    rc |= put(o, "position_keys", jinitial_keys(n, 0));
+    rc |= put(o, "position", jreal_array(s->pos, 2 * n));
+    rc |= put(o, "velocity_keys", jinitial_keys(n, 2));
+    rc |= put(o, "velocity", jreal_array(s->vel, 2 * n));
+    if (!(o = section(obj, "solver"))) return PD_ERR_NOMEM;
+    rc |= put(o, "t0", jreal(s->t0));
+    rc |= put(o, "tf", jreal(s->tf));
+    rc |= put(o, "rtol", jreal(s->rtol));
+    rc |= put(o, "atol", jreal(s->atol));
+    rc |= put(o, "samples", json_object_new_int(s->samples));
+    rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
+    if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
+    rc |= put(o, "fps", json_object_new_int(s->fps));
+    rc |= put(o, "width", json_object_new_int(s->width));
+    rc |= put(o, "height", json_object_new_int(s->height));
+    rc |= put(o, "trail", jreal(s->trail));
+    rc |= put(o, "crf", json_object_new_int(s->crf));
+    rc |= put(o, "preset", json_object_new_string(s->preset));
+    if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
+    rc |= put(o, "width", json_object_new_int(s->fig_width));
+    rc |= put(o, "height", json_object_new_int(s->fig_height));
+    rc |= put(o, "torque_height", json_object_new_int(s->torque_height));
+    rc |= put(o, "dpi", jreal(s->dpi));
+    if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
+    rc |= put(o, "dir", json_object_new_string(s->dir));
+    struct json_object* f = json_object_new_array();
+    for (size_t i = 0; f && i < COUNT(format_names); i++)
+        if (s->formats & format_names[i].bit)
+            rc |= push(f, json_object_new_string(format_names[i].name));
+    rc |= put(o, "formats", f);
+    rc |= put(o, "frames", json_object_new_boolean(s->frames));
+    rc |= put(o, "video", json_object_new_boolean(s->video));
+    return rc ? PD_ERR_NOMEM : 0;
+}

@@ -1,0 +1,543 @@
+/* test_scenario — defaults, files, --set overrides, per-link resolution,
+ * JSON, and a table of malformed inputs that must each fail with a message
+ * naming the origin, the key and the value. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <json-c/json.h>
+
+#include "pd_error.h"
+#include "scenario.h"
+#include "tap.h"
+
+#define SQRT2 1.4142135623730951
+
+typedef struct ctx {
+    char dir[64];       // mkdtemp directory for the case files
+    char paths[128][96];// files written there, removed at the end (n)
+    int  n;
+} ctx;
+
+/* Writes len bytes of text to dir/name; the path goes into ctx->paths. */
+static const char* put_file(ctx* c, const char* name, const char* text, size_t len)
+{
+    if (c->n >= (int)(sizeof c->paths / sizeof c->paths[0])) return NULL;
+    char* path = c->paths[c->n++];
+    char tmp[sizeof c->paths[0]];
+    snprintf(tmp, sizeof tmp, "%s/%s", c->dir, name);
+    memcpy(path, tmp, sizeof tmp);
+    FILE* f = fopen(path, "wb");
+    if (!f) return NULL;
+    size_t w = fwrite(text, 1, len, f);
+    if (fclose(f) != 0 || w != len) return NULL;
+    return path;
+}
+
+static const char* put_text(ctx* c, const char* name, const char* text)
+{
+    return put_file(c, name, text, strlen(text));
+}
+
+/* Loads text written as a file over the defaults and finishes. */
+static int load_text(ctx* c, pd_scenario* s, const char* name, const char* text, char* err,
+                     size_t errlen)
+{
+    const char* path = put_text(c, name, text);
+    if (!path) return -100;
+    int rc = pd_scenario_default(s);
+    if (rc == 0) rc = pd_scenario_load(s, path, err, errlen);
+    if (rc == 0) rc = pd_scenario_finish(s, err, errlen);
+    return rc;
+}
+
+/* The first field where a and b differ, or NULL. */
+static const char* differ(const pd_scenario* a, const pd_scenario* b)
+{
+    if (a->links != b->links) return "links";
+    for (int i = 0; i < a->links; i++) {
+        if (a->mass[i] != b->mass[i]) return "mass";
+        if (a->length[i] != b->length[i]) return "length";
+    }
+    for (int i = 0; i < 2 * a->links; i++) {
+        if (a->pos[i] != b->pos[i]) return "pos";
+        if (a->vel[i] != b->vel[i]) return "vel";
+    }
+    if (a->gravity != b->gravity || a->friction != b->friction || a->spring != b->spring)
+        return "model";
+    if (a->t0 != b->t0 || a->tf != b->tf || a->rtol != b->rtol || a->atol != b->atol
+        || a->samples != b->samples || a->max_steps != b->max_steps)
+        return "solver";
+    if (a->fps != b->fps || a->width != b->width || a->height != b->height
+        || a->trail != b->trail || a->crf != b->crf || strcmp(a->preset, b->preset) != 0)
+        return "animation";
+    if (a->fig_width != b->fig_width || a->fig_height != b->fig_height
+        || a->torque_height != b->torque_height || a->dpi != b->dpi)
+        return "figures";
+    if (strcmp(a->dir, b->dir) != 0 || a->formats != b->formats || a->frames != b->frames
+        || a->video != b->video)
+        return "output";
+    return NULL;
+}
+
+static void test_defaults(void)
+{
+    pd_scenario s;
+    ok(pd_scenario_default(&s) == 0, "pd_scenario_default succeeds");
+    ok(s.links == 2, "links = 2");
+    ok(s.mass[0] == 1.0 && s.mass[1] == 1.0, "mass = 1, 1");
+    ok(s.length[0] == 2.0 && s.length[1] == 2.0, "length = 2, 2");
+    ok(s.gravity == 9.81 && s.friction == 0.0 && s.spring == 17.5,
+       "gravity 9.81, friction 0, spring 17.5");
+    int pos_ok = 1;
+    for (int i = 0; i < 4; i++) pos_ok &= s.pos[i] == SQRT2;
+    ok(pos_ok, "x_i = y_i = 1.4142135623730951 (l_i/sqrt 2, exactly the seed's digits)");
+    ok(s.vel[0] == 1 && s.vel[1] == -1 && s.vel[2] == 1 && s.vel[3] == -1, "rates 1, -1");
+    ok(s.t0 == 0 && s.tf == 10 && s.rtol == 1e-10 && s.atol == 1e-10, "t0 0, tf 10, tol 1e-10");
+    ok(s.samples == 500 && s.max_steps == 100000, "samples 500, max_steps 100000");
+    ok(s.fps == 15 && s.width == 700 && s.height == 700 && s.trail == 2.0,
+       "fps 15, 700x700, trail 2");
+    ok(s.crf == 18 && strcmp(s.preset, "medium") == 0, "crf 18, preset medium");
+    ok(s.fig_width == 800 && s.fig_height == 900 && s.torque_height == 300 && s.dpi == 100,
+       "figures 800x900, torque 300, dpi 100");
+    ok(strcmp(s.dir, "out") == 0 && s.formats == (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
+       && s.frames == 1 && s.video == 1, "output out, png+svg+pdf, frames, video");
+    ok(strcmp(s.source, "<default>") == 0, "source is <default>");
+    pd_scenario_free(&s);
+    pd_scenario_free(&s);
+    ok(s.priv == NULL && s.mass == NULL, "free clears the struct and may be repeated");
+}
+
+static void test_seed(void)
+{
+    char err[512] = "";
+    pd_scenario d, e, f;
+    pd_scenario_default(&d);
+
+    pd_scenario_default(&e);
+    int rc = pd_scenario_load(&e, NULL, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&e, err, sizeof err);
+    ok(rc == 0, "embedded default loads (%s)", err);
+    const char* diff = differ(&d, &e);
+    ok(!diff, "embedded default equals the built-in defaults (differs in: %s)", diff ? diff : "-");
+    ok(strcmp(e.source, "<embedded default>") == 0, "source is <embedded default>");
+
+    const char* root = getenv("PD_SOURCE_ROOT");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/assets/scenarios/seed.ini", root ? root : ".");
+    pd_scenario_default(&f);
+    rc = pd_scenario_load(&f, path, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&f, err, sizeof err);
+    ok(rc == 0, "assets/scenarios/seed.ini loads (%s)", err);
+    diff = differ(&d, &f);
+    ok(!diff, "seed.ini equals the embedded default (differs in: %s)", diff ? diff : "-");
+    ok(strcmp(f.source, path) == 0, "source is the file's path");
+
+    /* The embedded bytes are the file's bytes. */
+    FILE* fp = fopen(path, "rb");
+    char buf[8192];
+    size_t n = fp ? fread(buf, 1, sizeof buf, fp) : 0;
+    if (fp) fclose(fp);
+    ok(n == strlen(pd_seed_ini) && memcmp(buf, pd_seed_ini, n) == 0,
+       "pd_seed_ini is byte for byte seed.ini (%zu bytes)", n);
+    pd_scenario_free(&d);
+    pd_scenario_free(&e);
+    pd_scenario_free(&f);
+}
+
+static void test_overrides(ctx* c)
+{
+    char err[512] = "";
+    pd_scenario s;
+    pd_scenario_default(&s);
+    int rc = pd_scenario_load(&s, NULL, err, sizeof err);
+    const char* sets[] = {"solver.tf=20", "model.mass = 1.5", "animation.preset=fast",
+                          "output.formats=", "output.video=no", "solver.tf=30",
+                          "solver.samples=1e3", "figures.dpi=72"};
+    for (size_t i = 0; rc == 0 && i < sizeof sets / sizeof sets[0]; i++)
+        rc = pd_scenario_set(&s, sets[i], err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0, "--set overrides apply (%s)", err);
+    ok(s.tf == 30, "the later --set wins (tf = %g)", s.tf);
+    ok(s.mass[0] == 1.5 && s.mass[1] == 1.5, "one mass applies to every link");
+    ok(strcmp(s.preset, "fast") == 0, "preset = fast");
+    ok(s.formats == 0, "empty formats means none");
+    ok(s.video == 0 && s.frames == 1, "video = no, frames untouched");
+    ok(s.samples == 1000, "samples = 1e3 is the integer 1000 (%d)", s.samples);
+    ok(s.dpi == 72 && s.fig_width == 800, "figures.dpi = 72");
+    pd_scenario_free(&s);
+
+    /* A file over the defaults, then --set over the file. */
+    const char* path = put_text(c, "over.ini", "[solver]\ntf = 5\n[output]\nformats = svg, PDF\nframes = off\n");
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, path, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.t0=1", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.tf == 5 && s.t0 == 1 && s.formats == (PD_FMT_SVG | PD_FMT_PDF) && s.frames == 0,
+       "file values over defaults, --set over the file (%s)", err);
+    /* Two files may give the same key; the second wins. */
+    const char* second = put_text(c, "second.ini", "[solver]\ntf = 7\n");
+    rc = pd_scenario_load(&s, second, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.tf == 7, "a second file overrides the first without a duplicate error");
+    pd_scenario_free(&s);
+}
+
+static void test_links(ctx* c)
+{
+    char err[512] = "";
+    pd_scenario s;
+    int rc = load_text(c, &s, "three.ini",
+                       "[model]\nlinks = 3\nmass = 1, 2, 3\nlength = 0.5,1,1.5\n", err, sizeof err);
+    ok(rc == 0, "per-link lists load (%s)", err);
+    ok(rc == 0 && s.mass[0] == 1 && s.mass[1] == 2 && s.mass[2] == 3, "mass list per link");
+    ok(rc == 0 && s.length[2] == 1.5, "length list per link");
+    ok(rc == 0 && s.pos[4] == 1.5 * M_SQRT1_2 && s.pos[5] == 1.5 * M_SQRT1_2 && s.pos[0] == 0.5 * M_SQRT1_2,
+       "positions not given default to l_i/sqrt 2");
+    pd_scenario_free(&s);
+
+    /* links raised by --set after the seed gave x1..y2: link 3 takes defaults. */
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, NULL, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "model.links=3", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.links == 3, "--set model.links=3 over the seed (%s)", err);
+    ok(rc == 0 && s.pos[4] == SQRT2 && s.pos[5] == SQRT2 && s.vel[4] == 1 && s.vel[5] == -1,
+       "x3 = y3 = 1.4142135623730951, x3d = 1, y3d = -1");
+    ok(rc == 0 && s.mass[2] == 1 && s.length[2] == 2, "link 3 has mass 1 and length 2");
+    pd_scenario_free(&s);
+
+    /* A list longer than links is fine once --set raises links. */
+    const char* path = put_text(c, "list3.ini", "[model]\nmass = 1,2,3\n");
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, path, err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "model.links=3", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.mass[2] == 3, "lists are matched against links only in finish (%s)", err);
+    pd_scenario_free(&s);
+
+    rc = load_text(c, &s, "init.ini", "[initial]\nx2 = 0.5\ny2d = 3\n", err, sizeof err);
+    ok(rc == 0 && s.pos[2] == 0.5 && s.pos[3] == SQRT2 && s.vel[3] == 3 && s.vel[2] == 1,
+       "given initial keys replace only their own defaults (%s)", err);
+    pd_scenario_free(&s);
+
+    rc = load_text(c, &s, "cont.ini", "[model]\nlinks = 4\nmass = 1, ; first\n  2\n  3, 4\n",
+                   err, sizeof err);
+    ok(rc == 0 && s.mass[0] == 1 && s.mass[1] == 2 && s.mass[2] == 3 && s.mass[3] == 4,
+       "a list continues on indented lines (%s)", err);
+    pd_scenario_free(&s);
+
+    /* The maximum: 64 links, a full-precision list on continuation lines. */
+    char text[8192];
+    size_t o = (size_t)snprintf(text, sizeof text, "[model]\nlinks = %d\nlength =", PD_MAX_LINKS);
+    for (int i = 0; i < PD_MAX_LINKS; i++)
+        o += (size_t)snprintf(text + o, sizeof text - o, "%s%.17g%s", i % 4 ? "" : "\n  ",
+                              1.0 + i / 7.0, i + 1 < PD_MAX_LINKS ? "," : "\n");
+    rc = load_text(c, &s, "max.ini", text, err, sizeof err);
+    ok(rc == 0 && s.links == PD_MAX_LINKS && s.length[PD_MAX_LINKS - 1] == 1.0 + 63 / 7.0,
+       "%d links with a 17-digit length list (%s)", PD_MAX_LINKS, err);
+    pd_scenario_free(&s);
+}
+
+static void test_forms(ctx* c)
+{
+    char err[512] = "";
+    pd_scenario s, d;
+    pd_scenario_default(&d);
+    int rc = load_text(c, &s, "empty.ini", "", err, sizeof err);
+    ok(rc == 0 && !differ(&s, &d), "an empty file is valid and changes nothing (%s)", err);
+    pd_scenario_free(&s);
+    rc = load_text(c, &s, "comments.ini", "; only\n# comments\n\n   \n", err, sizeof err);
+    ok(rc == 0 && !differ(&s, &d), "a file of comments and blank lines is valid (%s)", err);
+    pd_scenario_free(&s);
+    rc = load_text(c, &s, "crlf.ini", "\xef\xbb\xbf; caf\xc3\xa9\r\n[model]\r\nlinks = 3\r\n",
+                   err, sizeof err);
+    ok(rc == 0 && s.links == 3, "BOM, UTF-8 comment and CRLF line ends (%s)", err);
+    pd_scenario_free(&s);
+    rc = load_text(c, &s, "forms.ini",
+                   "[solver]\nsamples = 500.0\nrtol = 1e-320\nmax_steps : 7\n"
+                   "[output]\nvideo = TRUE\nframes = 0\nformats = pdf,png,pdf\n", err, sizeof err);
+    ok(rc == 0 && s.samples == 500 && s.rtol > 0 && s.max_steps == 7 && s.video == 1
+       && s.frames == 0 && s.formats == (PD_FMT_PDF | PD_FMT_PNG),
+       "500.0 as integer, underflow to a denormal, ':' pairs, bool words (%s)", err);
+    pd_scenario_free(&s);
+    pd_scenario_free(&d);
+
+    pd_scenario_default(&s);
+    rc = pd_scenario_load_string(&s, "[model]\nlinks=5\n", "text", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.links == 5 && strcmp(s.source, "text") == 0, "pd_scenario_load_string");
+    rc = pd_scenario_load_string(&s, "[model]\nlinks=x\n", "text", err, sizeof err);
+    ok(rc < 0 && strstr(err, "text:2: [model] links = 'x'"), "its messages name origin:line (%s)", err);
+    pd_scenario_free(&s);
+}
+
+static void test_json(void)
+{
+    pd_scenario s;
+    pd_scenario_default(&s);
+    struct json_object* o = json_object_new_object();
+    ok(pd_scenario_to_json(&s, o) == 0, "pd_scenario_to_json succeeds");
+    struct json_object *m, *v, *i, *out;
+    int got = json_object_object_get_ex(o, "model", &m)
+              && json_object_object_get_ex(o, "initial", &i)
+              && json_object_object_get_ex(o, "output", &out);
+    ok(got, "model, initial and output sections");
+    ok(got && json_object_object_get_ex(m, "links", &v) && json_object_get_int(v) == 2,
+       "model.links = 2");
+    ok(got && json_object_object_get_ex(m, "mass", &v) && json_object_array_length(v) == 2,
+       "model.mass is a list of 2");
+    ok(got && json_object_object_get_ex(i, "position_keys", &v) && json_object_array_length(v) == 4
+       && strcmp(json_object_get_string(json_object_array_get_idx(v, 2)), "x2") == 0,
+       "initial.position_keys = x1 y1 x2 y2");
+    ok(got && json_object_object_get_ex(i, "velocity_keys", &v)
+       && strcmp(json_object_get_string(json_object_array_get_idx(v, 3)), "y2d") == 0,
+       "initial.velocity_keys end with y2d");
+    ok(got && json_object_object_get_ex(i, "position", &v)
+       && json_object_get_double(json_object_array_get_idx(v, 0)) == SQRT2,
+       "initial.position[0] reads back exactly");
+    ok(got && json_object_object_get_ex(out, "formats", &v) && json_object_array_length(v) == 3,
+       "output.formats lists png, svg, pdf");
+    const char* text = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PLAIN);
+    ok(strstr(text, "\"gravity\":9.81,") && strstr(text, "\"rtol\":1e-10")
+       && strstr(text, "\"mass\":[1.0,1.0]") && strstr(text, "\"figures\":{\"width\":800"),
+       "numbers written shortest round-trip: %.200s", text);
+    json_object_put(o);
+    pd_scenario_free(&s);
+}
+
+typedef struct bad_case {
+    const char* what;
+    const char* text;       // file content, NULL = no file
+    size_t      len;        // its bytes, 0 = strlen
+    const char* set[2];     // --set assignments, after the file
+    const char* expect[4];  // parts of the message; a leading '@' stands for the file's path
+} bad_case;
+
+#define TXT(s) s, 0
+#define BIN(s) s, sizeof(s) - 1
+#define ONES8 "1,1,1,1,1,1,1,1,"
+
+static const bad_case bad_cases[] = {
+    {"unknown section", TXT("[modle]\nlinks = 2\n"), {0}, {"@:2", "[modle]", "links", "section"}},
+    {"unknown key", TXT("[model]\nlinx = 2\n"), {0}, {"@:2", "linx", "'2'", "unknown key"}},
+    {"number with trailing junk", TXT("[model]\ngravity = 1.0abc\n"), {0}, {"@:2", "gravity", "'1.0abc'"}},
+    {"empty number", TXT("[model]\ngravity =\n"), {0}, {"@:2", "gravity = ''", "empty"}},
+    {"bare hex prefix", TXT("[solver]\ntf = 0x\n"), {0}, {"@:2", "tf", "'0x'"}},
+    {"hex number", TXT("[solver]\ntf = 0x10\n"), {0}, {"@:2", "tf", "'0x10'", "decimal"}},
+    {"nan", TXT("[model]\nspring = nan\n"), {0}, {"@:2", "spring", "'nan'", "finite"}},
+    {"inf", TXT("[solver]\natol = inf\n"), {0}, {"@:2", "atol", "'inf'", "finite"}},
+    {"1e400 overflow", TXT("[solver]\ntf = 1e400\n"), {0}, {"@:2", "tf", "'1e400'", "range"}},
+    {"-1e400 overflow", TXT("[model]\ngravity = -1e400\n"), {0}, {"@:2", "gravity", "'-1e400'"}},
+    {"huge integer", TXT("[solver]\nsamples = 99999999999999999999999\n"), {0},
+     {"@:2", "samples", "'99999999999999999999999'", "range"}},
+    {"negative samples", TXT("[solver]\nsamples = -5\n"), {0}, {"@:2", "samples", "'-5'"}},
+    {"one sample", TXT("[solver]\nsamples = 1\n"), {0}, {"@:2", "samples", "'1'", "at least 2"}},
+    {"absurd samples 1e9", TXT("[solver]\nsamples = 1e9\n"), {0}, {"@:2", "samples", "'1e9'", "limit"}},
+    {"links = 0", TXT("[model]\nlinks = 0\n"), {0}, {"@:2", "links", "'0'"}},
+    {"links = 10000", TXT("[model]\nlinks = 10000\n"), {0}, {"@:2", "links", "'10000'", "64"}},
+    {"fractional links", TXT("[model]\nlinks = 2.5\n"), {0}, {"@:2", "links", "'2.5'", "integer"}},
+    {"mass list too short", TXT("[model]\nlinks = 3\nmass = 1,2\n"), {0},
+     {"@:3", "mass", "'1,2'", "needs 1 or 3"}},
+    {"length list too long", TXT("[model]\nlength = 1,2,3\n"), {0}, {"@:2", "length", "'1,2,3'"}},
+    {"more entries than links can be", TXT("[model]\nmass = " ONES8 ONES8 ONES8 ONES8 ONES8 ONES8
+                                          ONES8 ONES8 "1\n"), {0}, {"@:2", "mass", "more than 64"}},
+    {"mass zero", TXT("[model]\nmass = 0\n"), {0}, {"@:2", "mass", "'0'", "positive"}},
+    {"negative mass entry", TXT("[model]\nmass = 1,-2\n"), {0}, {"@:2", "mass", "'1,-2'", "entry 2"}},
+    {"empty list entry", TXT("[model]\nlength = 1,,2\n"), {0}, {"@:2", "length", "'1,,2'", "empty"}},
+    {"bad list entry", TXT("[model]\nlength = 1,two\n"), {0}, {"@:2", "length", "'1,two'", "'two'"}},
+    {"negative gravity", TXT("[model]\ngravity = -9.81\n"), {0}, {"@:2", "gravity", "'-9.81'"}},
+    {"negative friction", TXT("[model]\nfriction = -1\n"), {0}, {"@:2", "friction", "'-1'"}},
+    {"negative spring", TXT("[model]\nspring = -0.1\n"), {0}, {"@:2", "spring", "'-0.1'"}},
+    {"tf equal to t0", TXT("[solver]\nt0 = 5\ntf = 5\n"), {0}, {"@:3", "tf", "'5'", "t0 = 5"}},
+    {"zero rtol", TXT("[solver]\nrtol = 0\n"), {0}, {"@:2", "rtol", "'0'", "positive"}},
+    {"negative atol", TXT("[solver]\natol = -1e-10\n"), {0}, {"@:2", "atol", "'-1e-10'"}},
+    {"zero max_steps", TXT("[solver]\nmax_steps = 0\n"), {0}, {"@:2", "max_steps", "'0'"}},
+    {"zero fps", TXT("[animation]\nfps = 0\n"), {0}, {"@:2", "fps", "'0'"}},
+    {"narrow frame", TXT("[animation]\nwidth = 8\n"), {0}, {"@:2", "width", "'8'", "16"}},
+    {"100000x100000 frames", TXT("[animation]\nwidth = 100000\nheight = 100000\n"), {0},
+     {"@:3", "height", "'100000'", "pixels"}},
+    {"too many frames", TXT("[animation]\nfps = 1000\n[solver]\ntf = 1000\n"), {0},
+     {"@:4", "tf", "'1000'", "frames"}},
+    {"negative trail", TXT("[animation]\ntrail = -1\n"), {0}, {"@:2", "trail", "'-1'"}},
+    {"crf beyond x264's range", TXT("[animation]\ncrf = 60\n"), {0}, {"@:2", "crf", "'60'", "51"}},
+    {"unknown preset", TXT("[animation]\npreset = turbo\n"), {0}, {"@:2", "preset", "'turbo'", "x264"}},
+    {"zero dpi", TXT("[figures]\ndpi = 0\n"), {0}, {"@:2", "dpi", "'0'"}},
+    {"flat torque figure", TXT("[figures]\ntorque_height = 10\n"), {0}, {"@:2", "torque_height", "'10'"}},
+    {"huge figure", TXT("[figures]\nwidth = 9000\nheight = 9000\n"), {0}, {"@:3", "height", "'9000'"}},
+    {"empty dir", TXT("[output]\ndir =\n"), {0}, {"@:2", "dir = ''", "empty"}},
+    {"unknown format", TXT("[output]\nformats = png,gif\n"), {0}, {"@:2", "formats", "'png,gif'", "'gif'"}},
+    {"bad bool", TXT("[output]\nframes = maybe\n"), {0}, {"@:2", "frames", "'maybe'", "boolean"}},
+    {"duplicate key", TXT("[model]\nlinks = 2\n\nlinks = 3\n"), {0}, {"@:4", "links", "'3'", "line 2"}},
+    {"duplicate key across sections of one name", TXT("[solver]\ntf = 3\n[model]\n[solver]\ntf = 4\n"),
+     {0}, {"@:5", "tf", "'4'", "line 2"}},
+    {"initial key beyond links", TXT("[initial]\nx3 = 1.0\n"), {0}, {"@:2", "x3", "'1.0'", "links = 2"}},
+    {"initial key beyond the limit", TXT("[initial]\ny65d = 1\n"), {0}, {"@:2", "y65d", "64"}},
+    {"initial key of another form", TXT("[initial]\nz1 = 1\n"), {0}, {"@:2", "z1", "'1'"}},
+    {"initial index with a leading zero", TXT("[initial]\nx01 = 1\n"), {0}, {"@:2", "x01"}},
+    {"line without =", TXT("[model]\nthis is not a pair\n"), {0}, {"@:2", "'this is not a pair'"}},
+    {"unterminated section", TXT("[model\nlinks = 2\n"), {0}, {"@:1", "'[model'"}},
+    {"key before any section", TXT("links = 2\n"), {0}, {"@:1", "links", "'2'", "section"}},
+    {"indented scalar continuation", TXT("[model]\nlinks = 2\n  3\n"), {0}, {"@:3", "links", "'3'", "indent"}},
+    {"indented key after a key", TXT("[model]\nlinks = 2\n  mass = 1\n"), {0},
+     {"@:3", "links", "'mass = 1'", "indent"}},
+    {"comment on a continuation line (libinih keeps it)", TXT("[model]\nlinks = 2\nmass = 1,\n  2 ; kg\n"),
+     {0}, {"@:4", "mass", "'1,2 ; kg'", "entry 2"}},
+    {"NUL bytes", BIN("[model]\nlinks = 2\n\0\0\x01garbage"), {0}, {"@:3", "NUL", "column 1"}},
+    {"binary garbage", BIN("\x7f" "ELF\x02\x01\x01\0\0\0\x02\0\x3e\0"), {0}, {"@:1", "not a text file"}},
+    {"invalid UTF-8", BIN("[model]\n; caf\xe9\nlinks = 2\n"), {0}, {"@:2", "UTF-8", "column 6"}},
+    {"overlong UTF-8", BIN("[model]\n; \xc0\xaf\n"), {0}, {"@:2", "UTF-8"}},
+    {"--set without '='", NULL, 0, {"model.links"}, {"--set", "'model.links'", "section.key=value"}},
+    {"--set without '.'", NULL, 0, {"links=2"}, {"--set", "'links=2'", "section.key=value"}},
+    {"--set empty section", NULL, 0, {".links=2"}, {"--set", "'.links=2'"}},
+    {"--set empty key", NULL, 0, {"model.=2"}, {"--set", "'model.=2'"}},
+    {"--set unknown key", NULL, 0, {"model.bogus=1"}, {"--set model.bogus=1", "bogus", "'1'"}},
+    {"--set unknown section", NULL, 0, {"modle.links=1"}, {"--set modle.links=1", "modle"}},
+    {"--set malformed number", NULL, 0, {"solver.samples=abc"}, {"--set solver.samples=abc", "'abc'"}},
+    {"--set control character", NULL, 0, {"output.dir=a\nb"}, {"--set output.dir=a\\x0ab", "control"}},
+    {"--set links below a file's list", TXT("[model]\nmass = 1,2\n"), {"model.links=3"},
+     {"@:2", "mass", "'1,2'", "--set model.links=3"}},
+    {"--set links below a file's initial key", TXT("[initial]\ny3 = 0\n"), {"model.links=3", "model.links=2"},
+     {"@:2", "y3", "'0'", "links = 2"}},
+    {"--set initial key beyond links", NULL, 0, {"initial.x3=1"}, {"--set initial.x3=1", "x3", "'1'"}},
+    {"--set t0 past tf", NULL, 0, {"solver.t0=20"}, {"--set solver.t0=20", "t0", "'20'", "tf = 10.0"}},
+    {"--set fps past the frame limit", NULL, 0, {"animation.fps=1000", "solver.tf=200"},
+     {"--set solver.tf=200", "tf", "'200'", "frames"}},
+};
+
+static int check_message(const char* what, int rc, const char* err, const char* const* expect,
+                         const char* path)
+{
+    int good = rc < 0 && err[0] && !strchr(err, '\n');
+    const char* missing = NULL;
+    for (int i = 0; i < 4 && expect[i]; i++) {
+        char want[512];
+        if (expect[i][0] == '@') snprintf(want, sizeof want, "%s%s", path ? path : "?", expect[i] + 1);
+        else snprintf(want, sizeof want, "%s", expect[i]);
+        if (!strstr(err, want)) {
+            good = 0;
+            missing = expect[i];
+        }
+    }
+    return ok(good, "%s fails (rc %d) with a one-line message: %s%s%s", what, rc, err,
+              missing ? " -- MISSING " : "", missing ? missing : "");
+}
+
+static void test_bad_cases(ctx* c)
+{
+    int n = (int)(sizeof bad_cases / sizeof bad_cases[0]);
+    for (int i = 0; i < n; i++) {
+        const bad_case* b = &bad_cases[i];
+        char err[1024] = "", name[32];
+        const char* path = NULL;
+        pd_scenario s;
+        int rc = pd_scenario_default(&s);
+        if (b->text) {
+            snprintf(name, sizeof name, "bad%02d.ini", i);
+            path = put_file(c, name, b->text, b->len ? b->len : strlen(b->text));
+            if (!path) rc = -100;
+            if (rc == 0) rc = pd_scenario_load(&s, path, err, sizeof err);
+        }
+        for (int j = 0; rc == 0 && j < 2 && b->set[j]; j++)
+            rc = pd_scenario_set(&s, b->set[j], err, sizeof err);
+        if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+        check_message(b->what, rc, err, b->expect, path);
+        pd_scenario_free(&s);
+    }
+    ok(n >= 30, "%d malformed inputs in the table", n);
+}
+
+/* Cases that need the file system rather than a file's content. */
+static void test_bad_files(ctx* c)
+{
+    char err[1024] = "", path[160];
+    pd_scenario s;
+
+    snprintf(path, sizeof path, "%s/missing.ini", c->dir);
+    pd_scenario_default(&s);
+    int rc = pd_scenario_load(&s, path, err, sizeof err);
+    check_message("nonexistent file", rc, err, (const char* const[]){"@", "cannot open", NULL}, path);
+    pd_scenario_free(&s);
+
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, c->dir, err, sizeof err);
+    check_message("directory as file", rc, err, (const char* const[]){"@", "directory", NULL}, c->dir);
+    pd_scenario_free(&s);
+
+    const char* locked = put_text(c, "locked.ini", "[model]\nlinks = 2\n");
+    if (locked && chmod(locked, 0) == 0 && access(locked, R_OK) == 0) {
+        ok(1, "unreadable file # SKIP running as root: chmod 000 does not stop reading");
+    } else {
+        pd_scenario_default(&s);
+        rc = pd_scenario_load(&s, locked, err, sizeof err);
+        check_message("unreadable file", rc, err,
+                      (const char* const[]){"@", "cannot open", "ermission", NULL}, locked);
+        pd_scenario_free(&s);
+    }
+
+    /* /proc/self/mem opens but reading offset 0 fails, even for root. */
+    if (access("/proc/self/mem", F_OK) == 0) {
+        pd_scenario_default(&s);
+        rc = pd_scenario_load(&s, "/proc/self/mem", err, sizeof err);
+        check_message("file that cannot be read", rc, err,
+                      (const char* const[]){"@", "cannot read", NULL}, "/proc/self/mem");
+        pd_scenario_free(&s);
+    } else {
+        ok(1, "file that cannot be read # SKIP no /proc/self/mem");
+    }
+
+    /* Too large: comment lines past PD_MAX_INI_BYTES. */
+    size_t big = PD_MAX_INI_BYTES + 64;
+    char* text = malloc(big);
+    for (size_t i = 0; text && i < big; i++) text[i] = i % 64 == 63 ? '\n' : i % 64 ? 'x' : ';';
+    const char* large = text ? put_file(c, "large.ini", text, big) : NULL;
+    free(text);
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, large, err, sizeof err);
+    check_message("file over the size limit", rc, err, (const char* const[]){"@", "limit", NULL}, large);
+    pd_scenario_free(&s);
+
+    /* A line longer than libinih's buffer, which libinih would split. */
+    char line[1024];
+    int o = snprintf(line, sizeof line, "[model]\nlinks = 2\nmass = 1");
+    while (o < 700) line[o++] = ' ';
+    snprintf(line + o, sizeof line - (size_t)o, "\n");
+    const char* longp = put_file(c, "long.ini", line, strlen(line));
+    pd_scenario_default(&s);
+    rc = pd_scenario_load(&s, longp, err, sizeof err);
+    check_message("over-long line", rc, err, (const char* const[]){"@:3", "longer than", NULL}, longp);
+    pd_scenario_free(&s);
+
+    /* A set after a failed load still works on a valid scenario object. */
+    pd_scenario_default(&s);
+    rc = pd_scenario_set(&s, NULL, err, sizeof err);
+    ok(rc < 0 && strstr(err, "--set"), "a NULL assignment is an error (%s)", err);
+    rc = pd_scenario_load(&s, NULL, NULL, 0);
+    ok(rc == 0, "a NULL message buffer is allowed");
+    pd_scenario_free(&s);
+}
+
+int main(void)
+{
+    ctx c = {.n = 0};
+    snprintf(c.dir, sizeof c.dir, "/tmp/pd_scenario_XXXXXX");
+    if (!mkdtemp(c.dir)) {
+        ok(0, "mkdtemp: %s", strerror(errno));
+        return tap_done();
+    }
+    test_defaults();
+    test_seed();
+    test_overrides(&c);
+    test_links(&c);
+    test_forms(&c);
+    test_json();
+    test_bad_cases(&c);
+    test_bad_files(&c);
+    for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
+    rmdir(c.dir);
+    return tap_done();
+}
