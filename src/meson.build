@@ -10,19 +10,10 @@ pd_sources = files('trajectory.c')
 
 # --- scenario -----------------------------------------------------------------
 pd_scenario_sources = files('scenario.c')
-# The scenario code alone (no SUNDIALS, Cairo, ...) for its test and the
-# fuzzer; with -Dfuzz=true it carries libFuzzer's coverage instrumentation.
-pd_scenario_fuzz_args = []
-if get_option('fuzz')
-  if cc.get_id() != 'clang'
-    error('-Dfuzz=true needs clang: CC=clang meson setup build-fuzz -Dfuzz=true')
-  endif
-  pd_scenario_fuzz_args = ['-fsanitize=fuzzer-no-link,address,undefined',
-                           '-fno-sanitize-recover=all', '-g']
-endif
+# The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the
+# fuzzer builds an instrumented copy from the same sources (tests/fuzz).
 pd_scenario_lib = static_library('pd_scenario', pd_scenario_sources, seed_ini_c,
   include_directories: config_inc,
-  c_args: pd_scenario_fuzz_args,
   dependencies: [inih_dep, jsonc_dep, m_dep])
 pd_scenario_dep = declare_dependency(link_with: pd_scenario_lib,
   include_directories: [include_directories('.'), config_inc],
