@@ -9,7 +9,15 @@ pd_sources = files('model.c', 'start.c', 'run.c', 'trajectory.c', 'summary.c', '
 
 
 # --- scenario -----------------------------------------------------------------
-pd_scenario_sources = []
+pd_scenario_sources = files('scenario.c')
+# The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the
+# fuzzer builds an instrumented copy from the same sources (tests/fuzz).
+pd_scenario_lib = static_library('pd_scenario', pd_scenario_sources, seed_ini_c,
+  include_directories: config_inc,
+  dependencies: [inih_dep, jsonc_dep, m_dep])
+pd_scenario_dep = declare_dependency(link_with: pd_scenario_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: [inih_dep, jsonc_dep, m_dep])
 
 
 # --- figures --------------------------------------------------------------------

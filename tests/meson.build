@@ -19,6 +19,11 @@ test('test_faults', find_program('test_faults.sh'), protocol: 'tap', env: test_e
 
 
 # --- scenario ----------------------------------------------------------------
+test('test_scenario', executable('test_scenario', 'test_scenario.c', dependencies: pd_scenario_dep),
+     protocol: 'tap', env: test_env)
+if get_option('fuzz')
+  subdir('fuzz')
+endif
 
 
 # --- figures / plots ------------------------------------------------------------
