@@ -1137,8 +1137,12 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     /* [animation] */
     TRY(get_int(st, KEY_FPS, &fps, err, errlen));
     NEED(fps >= 1 && fps <= MAX_FPS, KEY_FPS, "must be between 1 and %d", MAX_FPS);
+    // The frame limit only matters when frames or a video are drawn.
+    int want_frames = 1, want_video = 1;
+    TRY(get_bool(st, KEY_FRAMES, &want_frames, err, errlen));
+    TRY(get_bool(st, KEY_VIDEO, &want_video, err, errlen));
     double nframes = (tf - t0) * (double)fps + 1;
-    NEED(nframes <= PD_MAX_FRAMES, later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
+    NEED(nframes <= PD_MAX_FRAMES || !(want_frames || want_video), later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
          "(tf - t0) * fps + 1 = %.*g frames exceeds the limit of %d (t0 = %s, tf = %s, fps = %s)",
          nframes < 1e15 ? 15 : 3, nframes, PD_MAX_FRAMES, st->keys[KEY_T0].value, st->keys[KEY_TF].value,
          st->keys[KEY_FPS].value);

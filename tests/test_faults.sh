@@ -41,7 +41,7 @@ fi
 
 # --- SIGINT during a long run ------------------------------------------------
 o="$T/int"
-"$PD" run -o "$o" --no-frames --no-video --no-figures -q --set solver.tf=5000 --set solver.samples=1000 \
+"$PD" run -o "$o" --no-frames --no-video --no-figures -q --set solver.tf=100000 --set solver.samples=1000 \
   --set model.friction=0.01 2>"$T/err3" &
 pid=$!
 sleep 0.5
