@@ -14,9 +14,14 @@
  * later --set may repair an earlier bad value, and `links` may change after
  * the lists and [initial] keys that depend on it.  Later assignments win; a
  * key given twice in one file is an error.  An empty file is valid (it
- * changes nothing).  Files must be UTF-8 text without control characters,
- * at most PD_MAX_INI_BYTES long, with lines that fit libinih's line buffer;
- * the lists mass, length and formats may continue on indented lines.
+ * changes nothing), and so is a section without keys, whatever its name.
+ * Files must be UTF-8 text without control characters, at most
+ * PD_MAX_INI_BYTES long, with lines that fit libinih's line buffer (197
+ * characters with Debian's build); the lists mass, length and formats may
+ * continue on indented lines (libinih keeps a `;` comment on those as part
+ * of the value).  Numbers are decimal (strtod/strtol in the C locale; hex,
+ * nan and inf are rejected); integer keys also take integral values like
+ * 1e4.  The PD_MAX_* limits hold whether or not frames or video are wanted.
  * Positions not given default to x_i = y_i = l_i/sqrt(2), rates to
  * x_id = 1, y_id = -1.  The public fields hold resolved values after
  * pd_scenario_default() and after each successful pd_scenario_finish().
@@ -71,7 +76,7 @@ typedef struct pd_scenario {
     int     frames;       // write PNG frames
     int     video;        // write animation.mp4
     /* where each value came from, for messages after parsing */
-    char*   source;       // file name, or "<embedded default>"
+    char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)
 } pd_scenario;
 

@@ -349,6 +349,9 @@ static const bad_case bad_cases[] = {
     {"mass zero", TXT("[model]\nmass = 0\n"), {0}, {"@:2", "mass", "'0'", "positive"}},
     {"negative mass entry", TXT("[model]\nmass = 1,-2\n"), {0}, {"@:2", "mass", "'1,-2'", "entry 2"}},
     {"empty list entry", TXT("[model]\nlength = 1,,2\n"), {0}, {"@:2", "length", "'1,,2'", "empty"}},
+    {"empty list", TXT("[model]\nmass =\n"), {0}, {"@:2", "mass = ''", "empty"}},
+    {"list ending in a comma", TXT("[output]\nformats = png,\n[model]\nlinks = 2\n"), {0},
+     {"@:2", "formats", "'png,'", "entry 2 is empty"}},
     {"bad list entry", TXT("[model]\nlength = 1,two\n"), {0}, {"@:2", "length", "'1,two'", "'two'"}},
     {"negative gravity", TXT("[model]\ngravity = -9.81\n"), {0}, {"@:2", "gravity", "'-9.81'"}},
     {"negative friction", TXT("[model]\nfriction = -1\n"), {0}, {"@:2", "friction", "'-1'"}},
@@ -511,6 +514,20 @@ static void test_bad_files(ctx* c)
     rc = pd_scenario_load(&s, longp, err, sizeof err);
     check_message("over-long line", rc, err, (const char* const[]){"@:3", "longer than", NULL}, longp);
     pd_scenario_free(&s);
+
+    /* An absurdly long --set value. */
+    char* huge = malloc(8192);
+    if (huge) {
+        int m = snprintf(huge, 8192, "model.mass=");
+        while (m < 8000) m += snprintf(huge + m, 8192 - (size_t)m, "1,");
+        huge[m - 1] = '\0';
+        pd_scenario_default(&s);
+        rc = pd_scenario_set(&s, huge, err, sizeof err);
+        check_message("--set value of 8000 characters", rc, err,
+                      (const char* const[]){"--set model.mass=1,1", "mass", "longer than", NULL}, NULL);
+        pd_scenario_free(&s);
+        free(huge);
+    }
 
     /* A set after a failed load still works on a valid scenario object. */
     pd_scenario_default(&s);
