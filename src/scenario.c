@@ -34,7 +34,7 @@
 #define ORIGIN_DEFAULT  "<default>"
 #define ORIGIN_EMBEDDED "<embedded default>"
 
-enum { MAX_CRF = 51, MAX_DPI = 10000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
+enum { MAX_CRF = 51, MAX_DPI = 10000, MAX_FPS = 1000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
 /* How much of a value or key a message quotes before "...". */
 enum { QUOTE_VALUE = 72, QUOTE_KEY = 40 };
 
@@ -963,8 +963,6 @@ done:
 }
 
 /* ----------------------------------------------------------- resolving -- */
-
-enum { MAX_FPS = 1000 };
 
 /* Values re-parsed from the slots; a failure names the slot's origin. */
 static int get_int(const state* st, int k, long* v, char* err, size_t errlen)
