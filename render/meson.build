@@ -13,7 +13,8 @@ pdr_media_sources = []
 
 
 # --- image and video comparison ---------------------------------------------
-pdr_compare_sources = []
+pdr_compare_sources = files('video_read.c', 'compare.c', 'compare_report.c')
+pdr_deps += [jsonc_dep]   # report.json / --json
 
 
 pdr_lib = static_library('pdr',

@@ -21,7 +21,7 @@ pd_anim_sources = []
 
 
 # --- compare command ---------------------------------------------------------------
-pd_compare_cmd_sources = []
+pd_compare_cmd_sources = files('cmd_compare.c')
 
 
 pd_lib = static_library('pd',

@@ -25,3 +25,4 @@ endforeach
 
 # --- compare ----------------------------------------------------------------------
 
+compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
