@@ -34,6 +34,11 @@ struct pdv_reader {
     char*              path;      // for messages (owned)
 };
 
+void pdv_log_quiet(int quiet)
+{
+    av_log_set_level(quiet ? AV_LOG_QUIET : AV_LOG_WARNING);
+}
+
 void pdv_reader_default_settings(pdv_reader_settings* s)
 {
     s->threads = 0;

@@ -70,6 +70,10 @@ int  pdv_reader_status(const pdv_reader* r);
 const char* pdv_reader_error(const pdv_reader* r);
 void pdv_reader_close(pdv_reader* r);
 
+/* Process-wide: 1 silences libav's own log lines (the reader's messages say
+ * what failed), 0 lets warnings and errors through. */
+void pdv_log_quiet(int quiet);
+
 /* Whether two frames' planes are byte-identical (same format, size and colour
  * tags); 0 when they differ or cannot be compared that way. */
 int  pdv_planes_equal(const pdv_planes* a, const pdv_planes* b);

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "compare.h"
+#include "video_read.h"
 
 static const char usage_text[] =
     "usage: pendulum compare EXPECTED ACTUAL [options]\n"
@@ -189,6 +190,8 @@ int pd_cmd_compare(int argc, char** argv)
         return usage_error("--diff %s: needs two images or two videos; for directories use "
                            "--report DIR%s", s.diff_path, "");
 
+    // Our messages name the file and the cause; libav's lines would repeat them.
+    pdv_log_quiet(!verbose);
     FILE* text = json ? stderr : stdout;
     pdc_result res;
     char err[512];

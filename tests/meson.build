@@ -26,3 +26,7 @@ endforeach
 # --- compare ----------------------------------------------------------------------
 
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
+foreach t : ['test_compare', 'test_compare_video']
+  test(t, executable(t, t + '.c', dependencies: pd_dep),
+       protocol: 'tap', env: test_env, timeout: 120)
+endforeach
