@@ -1,12 +1,18 @@
 /* compare_cli — `pendulum compare` as a program of its own, until src/main.c
- * dispatches to it: the CLI tests, the report check and golden_check.sh run it. */
+ * dispatches to it: golden_check.sh and the report check run it.  Like
+ * pendulum, it takes the word "compare" first (and also works without it). */
 #include "cmd_compare.h"
 
 #include <stdio.h>
+#include <string.h>
 
 int main(int argc, char** argv)
 {
     char name[] = "compare";
+    if (argc > 1 && strcmp(argv[1], "compare") == 0) {
+        argv++;
+        argc--;
+    }
     argv[0] = name;
     int code = pd_cmd_compare(argc, argv);
     fflush(stdout);

@@ -25,7 +25,11 @@ endforeach
 
 # --- compare ----------------------------------------------------------------------
 
+# compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
+golden_check = files('golden_check.sh')
+test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
+     args: [compare_cli, golden_check], protocol: 'tap', env: test_env, timeout: 120)
 foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
