@@ -177,11 +177,11 @@ static const char* const html_head =
     ".error{color:#a50;font-weight:bold}\n"
     ".row{display:flex;gap:14px;align-items:flex-start;flex-wrap:wrap;margin:6px 0 12px}\n"
     "figure{margin:0}figcaption{font-size:12px;color:#555}\n"
-    "a.pic{position:relative;display:inline-block}\n"
-    ".box{position:absolute;box-sizing:border-box;min-width:9px;min-height:9px;"
-    "margin:-3px 0 0 -3px;padding:3px;border:2px solid #0a0;outline:1px solid #fff;pointer-events:none}\n"
+    "a.pic{position:relative;display:inline-block;line-height:0;border:1px solid #888}\n"
+    ".box{position:absolute;box-sizing:border-box;min-width:8px;min-height:8px;"
+    "border:2px solid #0a0;outline:1px solid #fff;pointer-events:none}\n"
     "div.none{width:200px;height:60px;border:1px dashed #aaa;color:#888;text-align:center;line-height:60px}\n"
-    "img{display:block;max-width:370px;max-height:370px;image-rendering:pixelated;border:1px solid #888;"
+    "img{display:block;max-width:370px;max-height:370px;image-rendering:pixelated;"
     "background:repeating-conic-gradient(#ddd 0 25%,#fff 0 50%) 0 0/16px 16px}\n"
     "img.broken{width:200px;height:60px;border:2px dashed #b00}\n"
     ".legend span{display:inline-block;width:10px;height:10px;margin:0 3px 0 10px;border:1px solid #888}\n"
@@ -216,8 +216,9 @@ static void html_figure(FILE* f, const char* src, const char* caption, const int
         html_text(f, src);
         fprintf(f, "\" alt=\"%s\">", caption);
         if (box && box[0] >= 0 && w > 0 && h > 0)
-            fprintf(f, "<span class=\"box\" style=\"left:%.3f%%;top:%.3f%%;width:%.3f%%;"
-                       "height:%.3f%%\"></span>",
+            // 3 px outside the changed pixels, so the outline does not hide them.
+            fprintf(f, "<span class=\"box\" style=\"left:calc(%.3f%% - 3px);top:calc(%.3f%% - 3px);"
+                       "width:calc(%.3f%% + 6px);height:calc(%.3f%% + 6px)\"></span>",
                     100.0 * box[0] / w, 100.0 * box[1] / h,
                     100.0 * (box[2] - box[0] + 1) / w, 100.0 * (box[3] - box[1] + 1) / h);
         fputs("</a>", f);

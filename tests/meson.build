@@ -28,6 +28,10 @@ endforeach
 # compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
 golden_check = files('golden_check.sh')
+# Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
+test('test_compare_report', executable('test_compare_report', 'test_compare_report.c',
+                                       dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 300)
 test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
      args: [compare_cli, golden_check], protocol: 'tap', env: test_env, timeout: 120)
 foreach t : ['test_compare', 'test_compare_video']
