@@ -12,13 +12,13 @@
 
 /* ---- JSON ---------------------------------------------------------------- */
 
-/* Numbers with 9 significant digits (json-c's default prints 17); null for
+/* Numbers with 12 significant digits (json-c's default prints 17); null for
  * +inf, which JSON cannot spell (PSNR of identical images). */
 static json_object* jnum(double v)
 {
     if (!isfinite(v)) return NULL;
     char b[40];
-    snprintf(b, sizeof b, "%.9g", v);
+    snprintf(b, sizeof b, "%.12g", v);
     return json_object_new_double_s(v, b);
 }
 

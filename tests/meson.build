@@ -28,6 +28,9 @@ endforeach
 # compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
 golden_check = files('golden_check.sh')
+# The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
+test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120)
 # Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
 test('test_compare_report', executable('test_compare_report', 'test_compare_report.c',
                                        dependencies: pd_dep),

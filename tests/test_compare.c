@@ -91,6 +91,7 @@ static void test_metrics(void)
 
     // Shifted one pixel right: against the slow reference.
     pdr_image sh;
+    pdr_image_free(&e);
     cu_pattern(&e, 37, 23);
     cu_pattern(&sh, 37, 23);
     for (int y = 0; y < 23; y++)
