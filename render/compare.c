@@ -192,6 +192,11 @@ int pdc_image_metrics(const pdr_image* e, const pdr_image* a, int threshold, pdc
     return 0;
 }
 
+static const char* px_differ(long n)
+{
+    return n == 1 ? "pixel differs" : "pixels differ";
+}
+
 int pdc_metrics_pass(const pdc_metrics* m, const pdc_settings* s, char* why, size_t whylen)
 {
     char dummy[8];
@@ -203,21 +208,22 @@ int pdc_metrics_pass(const pdc_metrics* m, const pdc_settings* s, char* why, siz
     if (m->opacity_mismatch) {
         // matplotlib compares an RGB array with an RGBA one and fails on the shapes.
         snprintf(why, whylen, "one image is fully opaque, the other has transparent pixels "
-                 "(%ld pixels differ in alpha, by up to %d)", m->alpha_pixels, m->max_alpha_diff);
+                 "(%ld %s in alpha, by up to %d)", m->alpha_pixels, px_differ(m->alpha_pixels),
+                 m->max_alpha_diff);
         return 0;
     }
     if (s->tolerance >= 0 && !(m->rms <= s->tolerance)) {
-        snprintf(why, whylen, "RMS %.4f > tolerance %g (%ld pixels differ, max channel difference %d)",
-                 m->rms, s->tolerance, m->diff_pixels, m->max_diff);
+        snprintf(why, whylen, "RMS %.4f > tolerance %g (%ld %s, max channel difference %d)",
+                 m->rms, s->tolerance, m->diff_pixels, px_differ(m->diff_pixels), m->max_diff);
         return 0;
     }
     if (s->max_pixels >= 0 && m->diff_pixels > s->max_pixels) {
-        snprintf(why, whylen, "%ld pixels differ by more than %d > --max-pixels %ld",
-                 m->diff_pixels, s->threshold, s->max_pixels);
+        snprintf(why, whylen, "%ld %s by more than %d, over --max-pixels %ld",
+                 m->diff_pixels, px_differ(m->diff_pixels), s->threshold, s->max_pixels);
         return 0;
     }
     if (s->max_pixels_pct >= 0 && m->diff_fraction * 100 > s->max_pixels_pct) {
-        snprintf(why, whylen, "%.4g%% of the pixels differ by more than %d > --max-pixels %g%%",
+        snprintf(why, whylen, "%.4g%% of the pixels differ by more than %d, over --max-pixels %g%%",
                  m->diff_fraction * 100, s->threshold, s->max_pixels_pct);
         return 0;
     }

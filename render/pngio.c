@@ -66,6 +66,12 @@ int pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         pdr_afile_abort(&f);
+        // libpng's message alone does not say which file failed.
+        if (err && errlen) {
+            char why[256];
+            snprintf(why, sizeof why, "%s", err);
+            snprintf(err, errlen, "%s: PNG write failed: %s", path, why);
+        }
         return -EIO;
     }
     png_init_io(png, f.fp);

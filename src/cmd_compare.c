@@ -204,6 +204,8 @@ int pd_cmd_compare(int argc, char** argv)
     if (res.directories && r == 0)
         fprintf(text, "pendulum compare: %d pairs: %d pass, %d differ, %d unreadable; %d ignored\n",
                 res.npair, res.npass, res.ndiffer, res.nerror, res.nignored);
+    if (r == 0 && s.diff_path && !res.directories && res.npair == 1 && !res.pair[0].has_metrics)
+        fprintf(text, "no diff image written to %s: nothing to compare pixel by pixel\n", s.diff_path);
     if (r < 0) fprintf(stderr, "pendulum compare: %s\n", err);
     else if (s.report_dir) fprintf(text, "report: %s/index.html\n", s.report_dir);
     if (json) {

@@ -365,6 +365,12 @@ int main(void)
     test_diff_image();
     test_files(dir);
     test_dirs(dir);
+    // pngio: a libpng write error names the file.
+    char bad[700], err[512] = "";
+    uint8_t px[4] = { 0 };
+    int r = pdr_png_write(cu_path(bad, sizeof bad, dir, "zero.png"), px, 0, 1, 4, 0, err, sizeof err);
+    ok(r < 0 && strstr(err, "zero.png") && access(bad, F_OK) != 0,
+       "pdr_png_write of a 0-wide image fails naming the file, leaves nothing: '%s'", err);
     ok(pdc_is_video_name("x/A.MP4") && pdc_is_video_name("b.webm") && !pdc_is_video_name("c.png"),
        "video names by extension, any case");
     cu_rmtree(dir);
