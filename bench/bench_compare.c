@@ -119,7 +119,16 @@ int main(void)
         pdc_image_metrics(&ia, &ib, 0, &m);
         t[i] = now() - t0;
     }
-    row("metrics only (RMS, counts, bbox)", median(t, 9), "");
+    row("metrics only, 40x40 block differs", median(t, 9), "equal rows: memcmp");
+    pdr_image ic;
+    make_image(&ic, w, h, 3);
+    for (int i = 0; i < 9; i++) {
+        double t0 = now();
+        pdc_image_metrics(&ia, &ic, 0, &m);
+        t[i] = now() - t0;
+    }
+    row("metrics only, every row differs", median(t, 9), "");
+    pdr_image_free(&ic);
     for (int i = 0; i < 9; i++) {
         pdr_image d;
         double t0 = now();

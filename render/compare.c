@@ -90,6 +90,16 @@ typedef struct row_sums {
     int      x0, x1;           // first and last pixel over the threshold (w, -1 if none)
 } row_sums;
 
+static int px_maxdiff(const uint8_t* e, const uint8_t* a)
+{
+    int m = 0;
+    for (int c = 0; c < 4; c++) {
+        int d = abs(e[c] - a[c]);
+        m = d > m ? d : m;
+    }
+    return m;
+}
+
 static void row_measure(const uint8_t* pe, const uint8_t* pa, int w, int threshold, row_sums* s)
 {
     uint64_t sse_rgb = 0, sse_a = 0;
@@ -110,11 +120,13 @@ static void row_measure(const uint8_t* pe, const uint8_t* pa, int w, int thresho
         max_diff = md > max_diff ? md : max_diff;
         max_ad = da > max_ad ? da : max_ad;
         nalpha += da != 0;
-        int over = md > threshold;
-        ndiff += over;
-        x0 = over && x < x0 ? x : x0;
-        x1 = over ? x : x1;
+        ndiff += md > threshold;
     }
+    // Found apart from the sums: tracking them inside stops the vectorizer.
+    for (int x = 0; ndiff && x < w && x0 == w; x++)
+        if (px_maxdiff(pe + 4 * x, pa + 4 * x) > threshold) x0 = x;
+    for (int x = w - 1; ndiff && x >= 0 && x1 < 0; x--)
+        if (px_maxdiff(pe + 4 * x, pa + 4 * x) > threshold) x1 = x;
     s->sse_rgb = sse_rgb;
     s->sse_a = sse_a;
     s->and_e = and_e;
@@ -556,7 +568,8 @@ static int write_diff(cmp_ctx* c, const char* path, const pdr_image* e, const pd
     char msg[512];
     int r = pdc_diff_image(e, a, c->s->threshold, &d);
     if (r < 0) return fatal(c, r, "out of memory");
-    r = pdr_png_write(path, d.data, d.width, d.height, d.stride, 0, msg, sizeof msg);
+    // Level 1 + Sub: a third of the default's time; a diff is not kept for long.
+    r = pdr_png_write(path, d.data, d.width, d.height, d.stride, 1, msg, sizeof msg);
     pdr_image_free(&d);
     if (r < 0) return fatal(c, r, msg);
     return 0;
