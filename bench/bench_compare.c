@@ -1,7 +1,8 @@
 /* bench_compare — how long `pendulum compare` takes on the sizes the project
  * makes: 700x700 PNGs and 151-frame 700x700 videos.  Prints a table; asserts
- * nothing.  The videos are made with the ffmpeg program (testsrc2, a busy
- * picture: the worst case for the decoder) in a temporary directory. */
+ * nothing.  The videos are made with the ffmpeg program in a temporary
+ * directory: testsrc2 (a busy picture, the decoder's worst case) and a plain
+ * white one with a moving square (like the project's animation). */
 #include "compare.h"
 #include "pngio.h"
 #include "video_read.h"
@@ -189,6 +190,22 @@ int main(void)
         tc = time_compare(v1, v2, &s, 3, &code);
         row("  + --report (3 frames x 3 PNGs)", tc, "");
         s.report_dir = NULL;
+    }
+    // A plain picture like the project's animation: white, one moving square.
+    snprintf(cmd, sizeof cmd,
+             "cd %s && ffmpeg -v error -y -f lavfi -i \"color=white:size=%dx%d:rate=30,"
+             "drawbox=x='300+200*sin(t)':y='300+100*cos(t)':w=30:h=30:color=black:t=fill\" "
+             "-frames:v 151 -c:v libx264 -preset veryfast -crf 18 -pix_fmt yuv420p s1.mp4 && "
+             "ffmpeg -v error -y -i s1.mp4 -vf hue=h=1 -c:v libx264 -preset veryfast -crf 18 s2.mp4",
+             dir, w, h);
+    if (system(cmd) == 0) {
+        char v1[300], v2[300];
+        snprintf(v1, sizeof v1, "%s/s1.mp4", dir);
+        snprintf(v2, sizeof v2, "%s/s2.mp4", dir);
+        tc = time_compare(v1, v1, &s, 3, &code);
+        row("plain videos (white + square), identical", tc, code == 0 ? "exit 0" : "UNEXPECTED exit");
+        tc = time_compare(v1, v2, &s, 3, &code);
+        row("plain videos, all 151 frames differ", tc, code == 1 ? "exit 1" : "UNEXPECTED exit");
     }
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     if (system(cmd) != 0) return 1;
