@@ -4,6 +4,7 @@
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,11 +42,15 @@ enum {
     OPT_JSON,
 };
 
-static int usage_error(const char* fmt, const char* a, const char* b)
+static int usage_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char* fmt, ...)
 {
+    va_list ap;
+    va_start(ap, fmt);
     fputs("pendulum compare: ", stderr);
-    fprintf(stderr, fmt, a, b);
+    vfprintf(stderr, fmt, ap);
     fputs("\n(see pendulum compare --help)\n", stderr);
+    va_end(ap);
     return 2;
 }
 
@@ -131,19 +136,19 @@ int pd_cmd_compare(int argc, char** argv)
         switch (c) {
         case OPT_TOLERANCE:
             if (parse_double(optarg, 0, 255, &s.tolerance) < 0)
-                return usage_error("--tolerance '%s': expected a number from 0 to 255%s", optarg, "");
+                return usage_error("--tolerance '%s': expected a number from 0 to 255", optarg);
             tolerance_given = 1;
             break;
         case OPT_MAX_PIXELS:
             if (parse_max_pixels(optarg, &s) < 0)
                 return usage_error("--max-pixels '%s': expected a pixel count N >= 0 or a "
-                                   "percentage P%% from 0 to 100%s", optarg, "");
+                                   "percentage P%% from 0 to 100", optarg);
             max_pixels_given = 1;
             break;
         case OPT_THRESHOLD: {
             long t;
             if (parse_long(optarg, 0, 255, &t) < 0)
-                return usage_error("--threshold '%s': expected an integer from 0 to 255%s", optarg, "");
+                return usage_error("--threshold '%s': expected an integer from 0 to 255", optarg);
             s.threshold = (int)t;
             break;
         }
@@ -156,8 +161,7 @@ int pd_cmd_compare(int argc, char** argv)
         case OPT_REPORT_FRAMES: {
             long n;
             if (parse_long(optarg, 0, 100000, &n) < 0)
-                return usage_error("--report-frames '%s': expected an integer from 0 to 100000%s",
-                                   optarg, "");
+                return usage_error("--report-frames '%s': expected an integer from 0 to 100000", optarg);
             s.report_frames = (int)n;
             break;
         }
@@ -171,14 +175,14 @@ int pd_cmd_compare(int argc, char** argv)
             fputs(usage_text, stdout);
             return 0;
         case ':':
-            return usage_error("option '%s' needs a value%s", argv[optind - 1], "");
+            return usage_error("option '%s' needs a value", argv[optind - 1]);
         default:
-            return usage_error("unknown option '%s'%s", argv[optind - 1], "");
+            return usage_error("unknown option '%s'", argv[optind - 1]);
         }
     }
     if (argc - optind != 2) {
-        if (argc - optind < 2) return usage_error("needs EXPECTED and ACTUAL%s%s", "", "");
-        return usage_error("unexpected argument '%s'%s", argv[optind + 2], "");
+        if (argc - optind < 2) return usage_error("needs EXPECTED and ACTUAL");
+        return usage_error("unexpected argument '%s'", argv[optind + 2]);
     }
     const char* expected = argv[optind];
     const char* actual = argv[optind + 1];
@@ -188,7 +192,7 @@ int pd_cmd_compare(int argc, char** argv)
     struct stat st;
     if (s.diff_path && stat(expected, &st) == 0 && S_ISDIR(st.st_mode))
         return usage_error("--diff %s: needs two images or two videos; for directories use "
-                           "--report DIR%s", s.diff_path, "");
+                           "--report DIR", s.diff_path);
 
     // Our messages name the file and the cause; libav's lines would repeat them.
     pdv_log_quiet(!verbose);
