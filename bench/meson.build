@@ -1,5 +1,18 @@
-# `meson test --benchmark -C build` runs these; they print tables, they do not assert speed.
+# `meson test --benchmark -C build --verbose` runs these; they print tables, they do not assert speed.
 
+# --- run ------------------------------------------------------------------------
 bench_run = executable('bench_run', 'bench_run.c', dependencies: pd_dep,
                        include_directories: include_directories('../tests'))
 benchmark('run', bench_run, env: test_env, timeout: 600)
+
+
+# --- compare ----------------------------------------------------------------------
+benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', dependencies: pdr_dep),
+          timeout: 300)
+
+
+# --- figures ----------------------------------------------------------------------
+
+
+# --- frames -----------------------------------------------------------------------
+
