@@ -1,6 +1,20 @@
-# `meson test --benchmark -C build` runs these; they print tables, they do not assert speed.
+# `meson test --benchmark -C build --verbose` runs these; they print tables, they do not assert speed.
 
-# --- animation -------------------------------------------------------------------
+# --- run ------------------------------------------------------------------------
+bench_run = executable('bench_run', 'bench_run.c', dependencies: pd_dep,
+                       include_directories: include_directories('../tests'))
+benchmark('run', bench_run, env: test_env, timeout: 600)
+
+
+# --- compare ----------------------------------------------------------------------
+benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', dependencies: pdr_dep),
+          timeout: 300)
+
+
+# --- figures ----------------------------------------------------------------------
+
+
+# --- frames -----------------------------------------------------------------------
 # Needs render/overlay.c (plots branch).
 if get_option('overlay_stub') or import('fs').exists(meson.project_source_root() / 'render/overlay.c')
   benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',

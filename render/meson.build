@@ -25,7 +25,8 @@ endif
 
 
 # --- image and video comparison ---------------------------------------------
-pdr_compare_sources = []
+pdr_compare_sources = files('video_read.c', 'compare.c', 'compare_report.c')
+pdr_deps += [jsonc_dep]   # report.json / --json
 
 
 pdr_lib = static_library('pdr',

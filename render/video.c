@@ -194,7 +194,8 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
             set_err(err, errlen, "no usable video encoder (libx264, mpeg4)", path, r);
             goto fail;
         }
-        snprintf(msg, sizeof msg, "%s unusable (%s), fell back to MPEG-4 Part 2", want, why);
+        snprintf(msg, sizeof msg, "warning: %s unusable (%s), fell back to MPEG-4 Part 2", want,
+                 why);
         add_note(e, msg);
     }
     e->st = avformat_new_stream(e->oc, NULL);

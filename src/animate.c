@@ -212,7 +212,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
         return PD_ERR_INPUT;
     }
     if (s->fps < 1 || s->width < 1 || s->height < 1) {
-        if (err) snprintf(err, errlen, "animation: fps %d, size %dx%d out of range", s->fps,
+        if (err) snprintf(err, errlen, "animation.fps = %d, size %dx%d: out of range", s->fps,
                           s->width, s->height);
         return PD_ERR_INPUT;
     }
@@ -319,12 +319,10 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     st->frames = fst.frames;
     snprintf(st->note, sizeof st->note, "%s", fst.note);
     if (r < 0) {
-        if (err) snprintf(err, errlen, "animation: %s", msg);
+        if (err) snprintf(err, errlen, "%s", msg);
         code = PD_ERR_RENDER;
         goto fail;
     }
-    if (s->video && strcmp(fst.codec, "libx264") != 0 && !quiet)
-        fprintf(stderr, "pendulum: warning: %s\n", fst.note);
     if (s->frames) remove_stale_frames(frames_dir, in->nframe);
     free(a.pts);
     free(a.trail_xy);

@@ -5,11 +5,19 @@ seed_ini_c = custom_target('seed_ini.c',
   command: [python3, files('embed_text.py'), '@INPUT@', '@OUTPUT@', 'pd_seed_ini'])
 
 # --- model, start, run, data -------------------------------------------------
-pd_sources = files('trajectory.c')
+pd_sources = files('model.c', 'start.c', 'run.c', 'trajectory.c', 'summary.c', 'files.c')
 
 
 # --- scenario -----------------------------------------------------------------
-pd_scenario_sources = []
+pd_scenario_sources = files('scenario.c')
+# The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the
+# fuzzer builds an instrumented copy from the same sources (tests/fuzz).
+pd_scenario_lib = static_library('pd_scenario', pd_scenario_sources, seed_ini_c,
+  include_directories: config_inc,
+  dependencies: [inih_dep, jsonc_dep, m_dep])
+pd_scenario_dep = declare_dependency(link_with: pd_scenario_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: [inih_dep, jsonc_dep, m_dep])
 
 
 # --- figures --------------------------------------------------------------------
@@ -21,7 +29,7 @@ pd_anim_sources = files('animate.c')
 
 
 # --- compare command ---------------------------------------------------------------
-pd_compare_cmd_sources = []
+pd_compare_cmd_sources = files('cmd_compare.c')
 
 
 pd_lib = static_library('pd',
@@ -33,4 +41,14 @@ pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 
-pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)
+# Stages that land from other branches switch themselves on here.
+fs = import('fs')
+main_args = []
+foreach stage : [['figures.c', '-DPD_HAVE_FIGURES'], ['animate.c', '-DPD_HAVE_ANIMATE'],
+                 ['cmd_compare.c', '-DPD_HAVE_COMPARE']]
+  if fs.exists(stage[0])
+    main_args += stage[1]
+  endif
+endforeach
+pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, c_args: main_args,
+                          install: true)

@@ -8,13 +8,22 @@ test_env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsa
 test_env.set('UBSAN_OPTIONS', 'halt_on_error=1:print_stacktrace=1')
 
 # --- model, start, run -------------------------------------------------------
-foreach t : []
+foreach t : ['test_model', 'test_start', 'test_run']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+test('test_cli_run', find_program('test_cli_run.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
+test('test_faults', find_program('test_faults.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
 
 
 # --- scenario ----------------------------------------------------------------
+test('test_scenario', executable('test_scenario', 'test_scenario.c', dependencies: pd_scenario_dep),
+     protocol: 'tap', env: test_env)
+if get_option('fuzz')
+  subdir('fuzz')
+endif
 
 
 # --- figures / plots ------------------------------------------------------------
@@ -40,3 +49,19 @@ endif
 
 # --- compare ----------------------------------------------------------------------
 
+# compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
+compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
+golden_check = files('golden_check.sh')
+# The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
+test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120)
+# Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
+test('test_compare_report', executable('test_compare_report', 'test_compare_report.c',
+                                       dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 300)
+test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
+     args: [compare_cli, golden_check], protocol: 'tap', env: test_env, timeout: 120)
+foreach t : ['test_compare', 'test_compare_video']
+  test(t, executable(t, t + '.c', dependencies: pd_dep),
+       protocol: 'tap', env: test_env, timeout: 120)
+endforeach
