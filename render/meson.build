@@ -5,7 +5,11 @@ pdr_sources = files('afile.c', 'pngio.c')
 pdr_deps = [png_dep, m_dep]
 
 # --- plots (plot.c) ---------------------------------------------------------
-pdr_plot_sources = []
+# text: one font by file (pangoft2 for the private fontconfig set-up);
+# ticks: axis numbers; canvas: PNG/SVG/PDF files; plot: figures; overlay:
+# axes and titles over animation frames.
+pdr_plot_sources = files('text.c', 'ticks.c', 'canvas.c', 'plot.c', 'overlay.c')
+pdr_deps += [dependency('pangoft2')]
 
 
 # --- off-screen GL, scene, overlay, frames, video encoder -------------------

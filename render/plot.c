@@ -1,0 +1,1040 @@
+#include "plot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Proportions of the layout, in units of the base font size (matplotlib's
+ * defaults where it has one). */
+#define PAD          0.5    // general gap
+#define TICK_LEN     0.35   // major tick length
+#define TICK_PAD     0.35   // tick to tick label
+#define LEG_BORDER   0.4    // legend: frame to content
+#define LEG_HANDLE   2.0    // legend: length of the line sample
+#define LEG_TEXTPAD  0.8    // legend: sample to label
+#define LEG_SPACING  0.5    // legend: between rows
+#define LEG_COLSPACE 2.0    // legend: between columns
+#define LEG_INSET    0.5    // legend: axes edge to frame
+#define NOTE_SCALE   0.85   // notes relative to the base font
+
+typedef enum kind { K_LINE, K_STEP, K_VLINES } kind;
+
+typedef struct series {
+    kind      kind;
+    pdp_step  where;
+    int       n;       // samples
+    double*   x;       // (n)
+    double*   y;       // (n); NULL for vertical lines
+    char*     label;   // markup, or NULL
+    pdp_style st;      // colour resolved
+} series;
+
+struct pdp_panel {
+    pdp_figure* fig;
+    char*       title;         // markup or NULL
+    char*       ylabel;        // markup or NULL
+    char*       note;          // caller's notes joined, or NULL
+    pdp_scale   yscale;
+    int         fixed_y;       // ylo/yhi given
+    double      ylo, yhi;
+    int         nyt;           // fixed ticks
+    double*     ytv;           // (nyt)
+    char**      ytl;           // (nyt)
+    pdp_legend  legend;
+    int         nseries, cap;
+    series*     s;             // (nseries)
+    int         ncolor;        // automatic colours handed out
+    long        nonfinite;     // samples left out for NaN/Inf
+    /* layout */
+    double      box[4];        // axes box x, y, w, h
+    double      above;         // height of the title area over the box
+    double      row2;          // height of the corner/note row under the title, 0 = shared
+    pdp_ticks   yt;
+    long        zeros, negatives;  // left out on a log axis
+    char        autonote[160];
+};
+
+struct pdp_figure {
+    pdr_text*           text;      // borrowed
+    pdp_figure_settings s;         // strings owned
+    int                 status;    // first error
+    long                nonfinite;
+    int                 npanel, cap;
+    pdp_panel**         p;         // (npanel)
+    int                 fixed_x;
+    double              xlo, xhi;
+    pdp_ticks           xt;
+    int                 laid_out;
+    /* metrics, px */
+    double pt, font, tfont, nfont, pad, tick, tickpad, lab_h;
+    double header;                 // title and alert height
+};
+
+static const uint32_t tab10[10] = {
+    0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,
+    0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22, 0x17becf,
+};
+
+uint32_t pdp_cycle_color(int i) { return tab10[((i % 10) + 10) % 10]; }
+
+void pdp_style_default(pdp_style* st)
+{
+    st->color = PDP_COLOR_AUTO;
+    st->width_pt = 0;
+    st->alpha = 1;
+    st->dashed = 0;
+}
+
+void pdp_figure_default_settings(pdp_figure_settings* s)
+{
+    memset(s, 0, sizeof(*s));
+    s->width = 800;
+    s->height = 600;
+    s->dpi = 100;
+    s->font_pt = 10;
+    s->title_pt = 12;
+    s->line_pt = 1.5;
+}
+
+static void fail(pdp_figure* f, int r)
+{
+    if (f->status == 0) f->status = r;
+}
+
+static char* dup_or_null(pdp_figure* f, const char* s)
+{
+    if (!s) return NULL;
+    char* d = strdup(s);
+    if (!d) fail(f, -ENOMEM);
+    return d;
+}
+
+static void set_str(pdp_figure* f, char** field, const char* s)
+{
+    free(*field);
+    *field = dup_or_null(f, s);
+}
+
+int pdp_figure_create(pdp_figure** out, pdr_text* text, const pdp_figure_settings* s)
+{
+    *out = NULL;
+    if (!text || !(s->width >= 1) || !(s->height >= 1) || !(s->dpi > 0) ||
+        !(s->font_pt > 0) || !(s->title_pt > 0) || !(s->line_pt > 0))
+        return -EINVAL;
+    pdp_figure* f = calloc(1, sizeof(*f));
+    if (!f) return -ENOMEM;
+    f->text = text;
+    f->s = *s;
+    f->s.title = dup_or_null(f, s->title);
+    f->s.alert = dup_or_null(f, s->alert);
+    f->s.xlabel = dup_or_null(f, s->xlabel);
+    if (f->status) {
+        pdp_figure_destroy(f);
+        return -ENOMEM;
+    }
+    *out = f;
+    return 0;
+}
+
+static void free_panel(pdp_panel* p)
+{
+    if (!p) return;
+    for (int i = 0; i < p->nseries; i++) {
+        free(p->s[i].x);
+        free(p->s[i].y);
+        free(p->s[i].label);
+    }
+    for (int i = 0; i < p->nyt; i++) free(p->ytl[i]);
+    free(p->ytl);
+    free(p->ytv);
+    free(p->s);
+    free(p->title);
+    free(p->ylabel);
+    free(p->note);
+    free(p);
+}
+
+void pdp_figure_destroy(pdp_figure* f)
+{
+    if (!f) return;
+    for (int i = 0; i < f->npanel; i++) free_panel(f->p[i]);
+    free(f->p);
+    free((char*)f->s.title);
+    free((char*)f->s.alert);
+    free((char*)f->s.xlabel);
+    free(f);
+}
+
+int  pdp_figure_status(const pdp_figure* f) { return f->status; }
+long pdp_figure_nonfinite(const pdp_figure* f) { return f->nonfinite; }
+
+void pdp_figure_size(const pdp_figure* f, double* width, double* height, double* dpi)
+{
+    if (width) *width = f->s.width;
+    if (height) *height = f->s.height;
+    if (dpi) *dpi = f->s.dpi;
+}
+
+void pdp_figure_set_xlimits(pdp_figure* f, double lo, double hi)
+{
+    if (!(isfinite(lo) && isfinite(hi) && lo < hi)) {
+        fail(f, -EINVAL);
+        return;
+    }
+    f->fixed_x = 1;
+    f->xlo = lo;
+    f->xhi = hi;
+}
+
+pdp_panel* pdp_figure_add_panel(pdp_figure* f)
+{
+    if (f->npanel == f->cap) {
+        int cap = f->cap ? 2 * f->cap : 4;
+        pdp_panel** p = realloc(f->p, sizeof(*p) * (size_t)cap);
+        if (!p) {
+            fail(f, -ENOMEM);
+            return NULL;
+        }
+        f->p = p;
+        f->cap = cap;
+    }
+    pdp_panel* p = calloc(1, sizeof(*p));
+    if (!p) {
+        fail(f, -ENOMEM);
+        return NULL;
+    }
+    p->fig = f;
+    p->yscale = PDP_SCALE_LINEAR;
+    p->legend = PDP_LEGEND_BEST;
+    f->p[f->npanel++] = p;
+    return p;
+}
+
+void pdp_panel_set_title(pdp_panel* p, const char* m) { set_str(p->fig, &p->title, m); }
+void pdp_panel_set_ylabel(pdp_panel* p, const char* m) { set_str(p->fig, &p->ylabel, m); }
+void pdp_panel_set_yscale(pdp_panel* p, pdp_scale s) { p->yscale = s; }
+void pdp_panel_set_legend(pdp_panel* p, pdp_legend where) { p->legend = where; }
+
+void pdp_panel_set_ylimits(pdp_panel* p, double lo, double hi)
+{
+    if (!(isfinite(lo) && isfinite(hi) && lo < hi) ||
+        (p->yscale == PDP_SCALE_LOG && !(lo > 0))) {
+        fail(p->fig, -EINVAL);
+        return;
+    }
+    p->fixed_y = 1;
+    p->ylo = lo;
+    p->yhi = hi;
+}
+
+void pdp_panel_set_yticks(pdp_panel* p, int n, const double* v, const char* const* labels)
+{
+    if (n < 0 || n > PDP_MAX_TICKS) {
+        fail(p->fig, -EINVAL);
+        return;
+    }
+    for (int i = 0; i < p->nyt; i++) free(p->ytl[i]);
+    free(p->ytl);
+    free(p->ytv);
+    p->nyt = 0;
+    p->ytv = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    p->ytl = calloc((size_t)(n ? n : 1), sizeof(char*));
+    if (!p->ytv || !p->ytl) {
+        fail(p->fig, -ENOMEM);
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        p->ytv[i] = v[i];
+        p->ytl[i] = dup_or_null(p->fig, labels[i] ? labels[i] : "");
+    }
+    p->nyt = n;
+}
+
+void pdp_panel_add_note(pdp_panel* p, const char* m)
+{
+    if (!m || !*m) return;
+    if (!p->note) {
+        p->note = dup_or_null(p->fig, m);
+        return;
+    }
+    size_t a = strlen(p->note), b = strlen(m);
+    char* s = realloc(p->note, a + b + 3);
+    if (!s) {
+        fail(p->fig, -ENOMEM);
+        return;
+    }
+    memcpy(s + a, "; ", 2);
+    memcpy(s + a + 2, m, b + 1);
+    p->note = s;
+}
+
+static series* add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
+                          const char* label, const pdp_style* st)
+{
+    pdp_figure* f = p->fig;
+    if (n < 0 || (n > 0 && (!x || (k != K_VLINES && !y)))) {
+        fail(f, -EINVAL);
+        return NULL;
+    }
+    if (p->nseries == p->cap) {
+        int cap = p->cap ? 2 * p->cap : 8;
+        series* s = realloc(p->s, sizeof(*s) * (size_t)cap);
+        if (!s) {
+            fail(f, -ENOMEM);
+            return NULL;
+        }
+        p->s = s;
+        p->cap = cap;
+    }
+    series* s = &p->s[p->nseries];
+    memset(s, 0, sizeof(*s));
+    s->kind = k;
+    s->n = n;
+    size_t bytes = sizeof(double) * (size_t)(n ? n : 1);
+    s->x = malloc(bytes);
+    s->y = k == K_VLINES ? NULL : malloc(bytes);
+    s->label = dup_or_null(f, label);
+    if (!s->x || (k != K_VLINES && !s->y) || (label && !s->label)) {
+        free(s->x);
+        free(s->y);
+        free(s->label);
+        fail(f, -ENOMEM);
+        return NULL;
+    }
+    long bad = 0;
+    for (int i = 0; i < n; i++) {
+        s->x[i] = x[i];
+        if (s->y) s->y[i] = y[i];
+        bad += !isfinite(x[i]) || (s->y && !isfinite(y[i]));
+    }
+    p->nonfinite += bad;
+    f->nonfinite += bad;
+    if (st) s->st = *st;
+    else pdp_style_default(&s->st);
+    if (s->st.color == PDP_COLOR_AUTO) s->st.color = pdp_cycle_color(p->ncolor++);
+    if (!(s->st.alpha >= 0 && s->st.alpha <= 1)) s->st.alpha = 1;
+    if (!(s->st.width_pt > 0)) s->st.width_pt = f->s.line_pt;
+    p->nseries++;
+    return s;
+}
+
+void pdp_panel_line(pdp_panel* p, const double* x, const double* y, int n, const char* label,
+                    const pdp_style* st)
+{
+    add_series(p, K_LINE, x, y, n, label, st);
+}
+
+void pdp_panel_step(pdp_panel* p, const double* x, const double* y, int n, pdp_step where,
+                    const char* label, const pdp_style* st)
+{
+    series* s = add_series(p, K_STEP, x, y, n, label, st);
+    if (s) s->where = where;
+}
+
+void pdp_panel_vlines(pdp_panel* p, const double* x, int n, const char* label,
+                      const pdp_style* st)
+{
+    add_series(p, K_VLINES, x, NULL, n, label, st);
+}
+
+/* ---- layout ----------------------------------------------------------- */
+
+static pdr_text_box measure(pdp_figure* f, const char* m, double size)
+{
+    pdr_text_box b = { 0, 0, 0 };
+    if (m && *m && pdr_text_measure(f->text, m, size, &b) < 0) fail(f, -ENOMEM);
+    return b;
+}
+
+static int usable_y(const pdp_panel* p, double v)
+{
+    return isfinite(v) && (p->yscale != PDP_SCALE_LOG || v > 0);
+}
+
+static void data_x_range(const pdp_figure* f, double* lo, double* hi)
+{
+    double a = INFINITY, b = -INFINITY;
+    for (int i = 0; i < f->npanel; i++)
+        for (int j = 0; j < f->p[i]->nseries; j++) {
+            const series* s = &f->p[i]->s[j];
+            for (int k = 0; k < s->n; k++)
+                if (isfinite(s->x[k])) {
+                    a = fmin(a, s->x[k]);
+                    b = fmax(b, s->x[k]);
+                }
+        }
+    *lo = a > b ? NAN : a;
+    *hi = a > b ? NAN : b;
+}
+
+static void data_y_range(pdp_panel* p, double* lo, double* hi)
+{
+    double a = INFINITY, b = -INFINITY;
+    p->zeros = p->negatives = 0;
+    for (int j = 0; j < p->nseries; j++) {
+        const series* s = &p->s[j];
+        if (!s->y) continue;
+        for (int k = 0; k < s->n; k++) {
+            double v = s->y[k];
+            if (usable_y(p, v)) {
+                a = fmin(a, v);
+                b = fmax(b, v);
+            } else if (p->yscale == PDP_SCALE_LOG && isfinite(v)) {
+                if (v == 0) p->zeros++;
+                else p->negatives++;
+            }
+        }
+    }
+    *lo = a > b ? NAN : a;
+    *hi = a > b ? NAN : b;
+}
+
+static void make_autonote(pdp_panel* p)
+{
+    char* s = p->autonote;
+    size_t n = sizeof p->autonote, len = 0;
+    s[0] = 0;
+    if (p->nonfinite)
+        len += (size_t)snprintf(s + len, n - len, "%ld non-finite value%s omitted",
+                                p->nonfinite, p->nonfinite == 1 ? "" : "s");
+    if (p->zeros && len < n)
+        len += (size_t)snprintf(s + len, n - len, "%s%ld zero value%s omitted", len ? "; " : "",
+                                p->zeros, p->zeros == 1 ? "" : "s");
+    if (p->negatives && len < n)
+        snprintf(s + len, n - len, "%s%ld negative value%s omitted", len ? "; " : "",
+                 p->negatives, p->negatives == 1 ? "" : "s");
+}
+
+/* The panel's note line: the caller's notes, then ours. */
+static void note_text(const pdp_panel* p, char* buf, size_t n)
+{
+    snprintf(buf, n, "%s%s%s", p->note ? p->note : "",
+             p->note && p->autonote[0] ? "; " : "", p->autonote);
+}
+
+static void fixed_ticks(pdp_panel* p, double lo, double hi)
+{
+    pdp_ticks* t = &p->yt;
+    memset(t, 0, sizeof(*t));
+    t->scale = p->yscale;
+    t->lo = lo;
+    t->hi = hi;
+    for (int i = 0; i < p->nyt && t->n < PDP_MAX_TICKS; i++) {
+        t->v[t->n] = p->ytv[i];
+        snprintf(t->label[t->n], PDP_LABEL_MAX, "%s", p->ytl[i]);
+        t->n++;
+    }
+}
+
+static void y_ticks(pdp_panel* p, double lo, double hi, int max_ticks)
+{
+    if (p->nyt) {
+        fixed_ticks(p, lo, hi);
+        return;
+    }
+    if (pdp_ticks_make(lo, hi, p->yscale, max_ticks, &p->yt) < 0) {
+        // A range below double resolution: show it as one value.
+        double c = 0.5 * (lo + hi), a, b;
+        pdp_view_limits(c, c, p->yscale, &a, &b);
+        if (pdp_ticks_make(a, b, p->yscale, max_ticks, &p->yt) < 0) {
+            memset(&p->yt, 0, sizeof(p->yt));
+            p->yt.lo = lo;
+            p->yt.hi = hi;
+        }
+    }
+    p->yt.lo = lo;
+    p->yt.hi = hi;
+}
+
+static double max_label_width(pdp_figure* f, const pdp_ticks* t)
+{
+    double w = 0;
+    for (int i = 0; i < t->n; i++) w = fmax(w, measure(f, t->label[i], f->font).w);
+    return w;
+}
+
+/* Fewer ticks until neighbouring x labels keep a font's width apart. */
+static void x_ticks(pdp_figure* f, double length)
+{
+    int max = pdp_max_ticks(length, f->font, 1);
+    for (;; max--) {
+        if (pdp_ticks_make(f->xlo, f->xhi, PDP_SCALE_LINEAR, max, &f->xt) < 0) {
+            double c = 0.5 * (f->xlo + f->xhi);
+            pdp_view_limits(c, c, PDP_SCALE_LINEAR, &f->xlo, &f->xhi);
+            pdp_ticks_make(f->xlo, f->xhi, PDP_SCALE_LINEAR, max, &f->xt);
+        }
+        if (max <= 2 || f->xt.n < 2) return;
+        double gap = (f->xt.v[1] - f->xt.v[0]) / (f->xhi - f->xlo) * length;
+        if (gap >= max_label_width(f, &f->xt) + f->font) return;
+    }
+}
+
+static void layout(pdp_figure* f)
+{
+    const pdp_figure_settings* s = &f->s;
+    f->pt = s->dpi / 72.0;
+    f->font = s->font_pt * f->pt;
+    f->tfont = s->title_pt * f->pt;
+    f->nfont = NOTE_SCALE * f->font;
+    f->pad = PAD * f->font;
+    f->tick = TICK_LEN * f->font;
+    f->tickpad = TICK_PAD * f->font;
+    f->lab_h = measure(f, "0123456789", f->font).h;
+
+    double y = f->pad;
+    if (s->title) y += measure(f, s->title, f->tfont).h + 0.5 * f->pad;
+    if (s->alert) y += measure(f, s->alert, f->font).h + f->pad;
+    f->header = y;
+
+    if (!f->fixed_x) {
+        double a, b;
+        data_x_range(f, &a, &b);
+        pdp_view_limits(a, b, PDP_SCALE_LINEAR, &f->xlo, &f->xhi);
+    }
+    // Every layout starts from the same state, so drawing a figure twice
+    // gives the same picture.
+    memset(&f->xt, 0, sizeof(f->xt));
+    double* ylo = malloc(sizeof(double) * (size_t)(f->npanel + 1));
+    double* yhi = malloc(sizeof(double) * (size_t)(f->npanel + 1));
+    if (!ylo || !yhi) {
+        free(ylo);
+        free(yhi);
+        fail(f, -ENOMEM);
+        return;
+    }
+    double ylabel_w = 0;
+    for (int i = 0; i < f->npanel; i++) {
+        pdp_panel* p = f->p[i];
+        double a, b;
+        data_y_range(p, &a, &b);
+        if (p->fixed_y) {
+            ylo[i] = p->ylo;
+            yhi[i] = p->yhi;
+        } else {
+            pdp_view_limits(a, b, p->yscale, &ylo[i], &yhi[i]);
+        }
+        make_autonote(p);
+        p->above = p->row2 = 0;
+        ylabel_w = fmax(ylabel_w, measure(f, p->ylabel, f->font).h);
+    }
+    int n = f->npanel;
+    double gap = f->tick + f->pad;  // between panels: room for the upper one's ticks
+    double right = f->pad + f->font, left = f->pad;
+    for (int iter = 0; iter < 3; iter++) {
+        // Vertical: header, per-panel title areas, equal axes, x labels.
+        double bottom = f->tick + f->tickpad + f->lab_h + f->pad;
+        double xlab_h = fmax(measure(f, s->xlabel, f->font).h, measure(f, f->xt.corner, f->font).h);
+        if (xlab_h > 0) bottom += xlab_h + 0.5 * f->pad;
+        double above = 0;
+        for (int i = 0; i < n; i++) above += f->p[i]->above;
+        double ah = (s->height - f->header - bottom - above - (n - 1) * gap) / (n > 0 ? n : 1);
+        if (ah < 1) ah = 1;
+        double wmax = 0;
+        for (int i = 0; i < n; i++) {
+            pdp_panel* p = f->p[i];
+            y_ticks(p, ylo[i], yhi[i], pdp_max_ticks(ah, f->font, 0));
+            wmax = fmax(wmax, max_label_width(f, &p->yt));
+        }
+        left = f->pad + (ylabel_w > 0 ? ylabel_w + f->pad : 0) + wmax + f->tickpad + f->tick;
+        double aw = s->width - left - right;
+        if (aw < 1) aw = 1;
+        x_ticks(f, aw);
+        if (f->xt.n > 0) {
+            double first = measure(f, f->xt.label[0], f->font).w / 2;
+            double last = measure(f, f->xt.label[f->xt.n - 1], f->font).w / 2;
+            // Labels centred on ticks near the box ends overhang it.
+            double x0 = (f->xt.v[0] - f->xlo) / (f->xhi - f->xlo) * aw;
+            double x1 = (f->xhi - f->xt.v[f->xt.n - 1]) / (f->xhi - f->xlo) * aw;
+            left = fmax(left, f->pad + first - x0);
+            right = f->pad + fmax(0, last - x1);
+            aw = fmax(1, s->width - left - right);
+        }
+        // Title areas now that the boxes' widths are known.
+        double top = f->header;
+        for (int i = 0; i < n; i++) {
+            pdp_panel* p = f->p[i];
+            char note[512];
+            note_text(p, note, sizeof note);
+            pdr_text_box tb = measure(f, p->title, f->tfont);
+            pdr_text_box cb = measure(f, p->yt.corner, f->font);
+            pdr_text_box nb = measure(f, note, f->nfont);
+            double side = fmax(cb.h, nb.h);
+            double half = aw / 2 - tb.w / 2 - f->pad;  // free width beside a centred title
+            p->row2 = (tb.h > 0 && (cb.w > half || nb.w > half)) ? side : 0;
+            double rows = p->row2 > 0 ? tb.h + p->row2 : fmax(tb.h, side);
+            p->above = rows > 0 ? rows + 0.5 * f->pad : 0;
+            top += p->above;
+            p->box[0] = left;
+            p->box[1] = top;
+            p->box[2] = aw;
+            p->box[3] = ah;
+            top += ah + gap;
+        }
+    }
+    free(ylo);
+    free(yhi);
+    f->laid_out = 1;
+}
+
+/* ---- drawing ---------------------------------------------------------- */
+
+static void set_color(cairo_t* cr, uint32_t c, double alpha)
+{
+    cairo_set_source_rgba(cr, ((c >> 16) & 255) / 255.0, ((c >> 8) & 255) / 255.0,
+                          (c & 255) / 255.0, alpha);
+}
+
+static double map_x(const pdp_figure* f, const pdp_panel* p, double v)
+{
+    return p->box[0] + (v - f->xlo) / (f->xhi - f->xlo) * p->box[2];
+}
+
+static double map_y(const pdp_panel* p, double v)
+{
+    double a = p->yt.lo, b = p->yt.hi, t;
+    if (p->yscale == PDP_SCALE_LOG) {
+        if (!(v > 0)) return NAN;
+        t = (log10(v) - log10(a)) / (log10(b) - log10(a));
+    } else {
+        t = (v - a) / (b - a);
+    }
+    return p->box[1] + p->box[3] * (1 - t);
+}
+
+/* Liang-Barsky: clips the segment to r (x0, y0, x1, y1); returns 0 when
+ * nothing is left, else the parameters of the kept part in *ta, *tb. */
+static int clip_segment(const double r[4], double x0, double y0, double x1, double y1,
+                        double* ta, double* tb)
+{
+    double dx = x1 - x0, dy = y1 - y0, a = 0, b = 1;
+    double pq[4][2] = { { -dx, x0 - r[0] }, { dx, r[2] - x0 }, { -dy, y0 - r[1] }, { dy, r[3] - y0 } };
+    for (int i = 0; i < 4; i++) {
+        double pp = pq[i][0], q = pq[i][1];
+        if (pp == 0) {
+            if (q < 0) return 0;
+        } else {
+            double t = q / pp;
+            if (pp < 0) {
+                if (t > b) return 0;
+                if (t > a) a = t;
+            } else {
+                if (t < a) return 0;
+                if (t < b) b = t;
+            }
+        }
+    }
+    *ta = a;
+    *tb = b;
+    return 1;
+}
+
+/* Path of a polyline in px; NaN points break it, isolated points become
+ * dots (zero-length segments with round caps), segments are clipped to r. */
+static void path_polyline(cairo_t* cr, const double* X, const double* Y, int n, const double r[4])
+{
+    int pen = 0;
+    for (int i = 0; i < n; i++) {
+        int ok = isfinite(X[i]) && isfinite(Y[i]);
+        int prev = i > 0 && isfinite(X[i - 1]) && isfinite(Y[i - 1]);
+        int next = i + 1 < n && isfinite(X[i + 1]) && isfinite(Y[i + 1]);
+        if (ok && !prev && !next) {
+            if (X[i] >= r[0] && X[i] <= r[2] && Y[i] >= r[1] && Y[i] <= r[3]) {
+                cairo_move_to(cr, X[i], Y[i]);
+                cairo_line_to(cr, X[i], Y[i]);
+            }
+            pen = 0;
+            continue;
+        }
+        if (!ok || !next) {
+            pen = 0;
+            continue;
+        }
+        double a, b;
+        double dx = X[i + 1] - X[i], dy = Y[i + 1] - Y[i];
+        if (!clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b)) {
+            pen = 0;
+            continue;
+        }
+        if (!pen || a > 0) cairo_move_to(cr, X[i] + a * dx, Y[i] + a * dy);
+        cairo_line_to(cr, X[i] + b * dx, Y[i] + b * dy);
+        pen = b >= 1;
+    }
+}
+
+/* The vertices a series is drawn through, in px; *out is malloc'd. */
+static int series_vertices(const pdp_figure* f, const pdp_panel* p, const series* s,
+                           double** X, double** Y, int* nv)
+{
+    int n = s->n, m = s->kind == K_STEP && n > 0 ? 2 * n : n;
+    *X = malloc(sizeof(double) * (size_t)(m ? m : 1));
+    *Y = malloc(sizeof(double) * (size_t)(m ? m : 1));
+    if (!*X || !*Y) {
+        free(*X);
+        free(*Y);
+        *X = *Y = NULL;
+        return -ENOMEM;
+    }
+    double* x = *X;
+    double* y = *Y;
+    int k = 0;
+    if (s->kind != K_STEP) {
+        for (int i = 0; i < n; i++) {
+            x[k] = map_x(f, p, s->x[i]);
+            y[k++] = map_y(p, s->y[i]);
+        }
+    } else if (n > 0) {
+        x[k] = map_x(f, p, s->x[0]);
+        y[k++] = map_y(p, s->y[0]);
+        for (int i = 1; i < n; i++) {
+            double xs = s->where == PDP_STEP_POST  ? s->x[i]
+                        : s->where == PDP_STEP_PRE ? s->x[i - 1]
+                                                   : 0.5 * (s->x[i - 1] + s->x[i]);
+            x[k] = map_x(f, p, xs);
+            y[k++] = map_y(p, s->y[i - 1]);
+            x[k] = map_x(f, p, xs);
+            y[k++] = map_y(p, s->y[i]);
+        }
+        x[k] = map_x(f, p, s->x[n - 1]);
+        y[k++] = map_y(p, s->y[n - 1]);
+    }
+    *nv = k;
+    return 0;
+}
+
+static void stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st)
+{
+    set_color(cr, st->color, st->alpha);
+    double w = st->width_pt * f->pt;
+    cairo_set_line_width(cr, w);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    if (st->dashed) {
+        double d[2] = { 3.7 * w, 1.6 * w };  // matplotlib's "--" in line widths
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+        cairo_set_dash(cr, d, 2, 0);
+    } else {
+        cairo_set_dash(cr, NULL, 0, 0);
+    }
+}
+
+static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const series* s)
+{
+    const double* b = p->box;
+    stroke_style(f, cr, &s->st);
+    double lw = s->st.width_pt * f->pt;
+    if (s->kind == K_VLINES) {
+        for (int i = 0; i < s->n; i++) {
+            double x = map_x(f, p, s->x[i]);
+            if (!(x >= b[0] - lw && x <= b[0] + b[2] + lw)) continue;
+            cairo_move_to(cr, x, b[1]);
+            cairo_line_to(cr, x, b[1] + b[3]);
+        }
+        cairo_stroke(cr);
+        return;
+    }
+    double *X, *Y;
+    int nv;
+    if (series_vertices(f, p, s, &X, &Y, &nv) < 0) {
+        fail(f, -ENOMEM);
+        return;
+    }
+    double r[4] = { b[0] - 2 * lw, b[1] - 2 * lw, b[0] + b[2] + 2 * lw, b[1] + b[3] + 2 * lw };
+    path_polyline(cr, X, Y, nv, r);
+    cairo_stroke(cr);
+    free(X);
+    free(Y);
+}
+
+static void text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
+                 double ax, double ay, double angle)
+{
+    if (m && *m && pdr_text_draw(f->text, cr, m, size, x, y, ax, ay, angle) < 0)
+        fail(f, -ENOMEM);
+}
+
+/* ---- legend ----------------------------------------------------------- */
+
+typedef struct legend_geom {
+    int    n, rows, cols;
+    double w, h, row_h, col_w[PDP_MAX_TICKS];
+} legend_geom;
+
+static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
+{
+    memset(g, 0, sizeof(*g));
+    double wmax = 0, hmax = 0;
+    for (int j = 0; j < p->nseries; j++) {
+        if (!p->s[j].label) continue;
+        pdr_text_box tb = measure(f, p->s[j].label, f->font);
+        wmax = fmax(wmax, tb.w);
+        hmax = fmax(hmax, tb.h);
+        g->n++;
+    }
+    if (g->n == 0) return 0;
+    double bp = LEG_BORDER * f->font, sp = LEG_SPACING * f->font;
+    g->row_h = fmax(hmax, f->lab_h);
+    double avail = p->box[3] - 2 * LEG_INSET * f->font - 2 * bp;
+    int rows = (int)floor((avail + sp) / (g->row_h + sp));
+    if (rows < 1) rows = 1;
+    g->cols = (g->n + rows - 1) / rows;
+    if (g->cols > PDP_MAX_TICKS) return 0;
+    g->rows = (g->n + g->cols - 1) / g->cols;
+    // Column widths from their own labels.
+    int k = 0;
+    for (int j = 0; j < p->nseries; j++) {
+        if (!p->s[j].label) continue;
+        int c = k++ / g->rows;
+        g->col_w[c] = fmax(g->col_w[c], measure(f, p->s[j].label, f->font).w);
+    }
+    double w = 2 * bp + (g->cols - 1) * LEG_COLSPACE * f->font;
+    for (int c = 0; c < g->cols; c++) w += (LEG_HANDLE + LEG_TEXTPAD) * f->font + g->col_w[c];
+    g->w = w;
+    g->h = 2 * bp + g->rows * g->row_h + (g->rows - 1) * sp;
+    return g->w <= p->box[2] - 2 * LEG_INSET * f->font && g->h <= p->box[3];
+}
+
+/* How much data a legend at rectangle r (x0, y0, x1, y1) would hide:
+ * points inside plus segments crossing it. */
+static long legend_cover(const pdp_figure* f, const pdp_panel* p, const double r[4])
+{
+    long c = 0;
+    for (int j = 0; j < p->nseries; j++) {
+        const series* s = &p->s[j];
+        if (s->kind == K_VLINES) {
+            for (int i = 0; i < s->n; i++) {
+                double x = map_x(f, p, s->x[i]);
+                c += x >= r[0] && x <= r[2];
+            }
+            continue;
+        }
+        double *X, *Y;
+        int nv;
+        if (series_vertices(f, p, s, &X, &Y, &nv) < 0) return 0;
+        for (int i = 0; i < nv; i++) {
+            if (!isfinite(X[i]) || !isfinite(Y[i])) continue;
+            int in = X[i] >= r[0] && X[i] <= r[2] && Y[i] >= r[1] && Y[i] <= r[3];
+            c += in;
+            if (!in && i + 1 < nv && isfinite(X[i + 1]) && isfinite(Y[i + 1])) {
+                double a, b;
+                c += clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b);
+            }
+        }
+        free(X);
+        free(Y);
+    }
+    return c;
+}
+
+static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
+{
+    legend_geom g;
+    if (p->legend == PDP_LEGEND_NONE) return;
+    if (!legend_measure(f, p, &g)) return;
+    const double* b = p->box;
+    double in = LEG_INSET * f->font;
+    double xl = b[0] + in, xr = b[0] + b[2] - in - g.w, xc = b[0] + (b[2] - g.w) / 2;
+    double yt = b[1] + in, yb = b[1] + b[3] - in - g.h, yc = b[1] + (b[3] - g.h) / 2;
+    // matplotlib's order of preference for "best".
+    const double cand[9][2] = {
+        { xr, yt }, { xl, yt }, { xl, yb }, { xr, yb }, { xr, yc },
+        { xl, yc }, { xc, yb }, { xc, yt }, { xc, yc },
+    };
+    int best = 0;
+    long best_c = -1;
+    for (int i = 0; i < 9; i++) {
+        double r[4] = { cand[i][0], cand[i][1], cand[i][0] + g.w, cand[i][1] + g.h };
+        long c = legend_cover(f, p, r);
+        if (best_c < 0 || c < best_c) {
+            best_c = c;
+            best = i;
+        }
+        if (c == 0) break;
+    }
+    double x = cand[best][0], y = cand[best][1], rad = 0.2 * f->font;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, x + g.w - rad, y + rad, rad, -M_PI / 2, 0);
+    cairo_arc(cr, x + g.w - rad, y + g.h - rad, rad, 0, M_PI / 2);
+    cairo_arc(cr, x + rad, y + g.h - rad, rad, M_PI / 2, M_PI);
+    cairo_arc(cr, x + rad, y + rad, rad, M_PI, 1.5 * M_PI);
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+    cairo_set_line_width(cr, 0.8 * f->pt);
+    cairo_set_dash(cr, NULL, 0, 0);
+    cairo_stroke(cr);
+    double bp = LEG_BORDER * f->font, sp = LEG_SPACING * f->font;
+    int k = 0;
+    double cx = x + bp;
+    for (int j = 0; j < p->nseries; j++) {
+        const series* s = &p->s[j];
+        if (!s->label) continue;
+        int c = k / g.rows, r = k % g.rows;
+        if (r == 0 && c > 0) cx += (LEG_HANDLE + LEG_TEXTPAD + LEG_COLSPACE) * f->font + g.col_w[c - 1];
+        k++;
+        double ym = y + bp + r * (g.row_h + sp) + g.row_h / 2;
+        stroke_style(f, cr, &s->st);
+        cairo_move_to(cr, cx, ym);
+        cairo_line_to(cr, cx + LEG_HANDLE * f->font, ym);
+        cairo_stroke(cr);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        text(f, cr, s->label, f->font, cx + (LEG_HANDLE + LEG_TEXTPAD) * f->font, ym, 0, 0.5, 0);
+    }
+}
+
+/* ---- panels ------------------------------------------------------------ */
+
+static int in_view(double v, double lo, double hi)
+{
+    double eps = 1e-9 * (hi - lo);
+    return v >= lo - eps && v <= hi + eps;
+}
+
+static int in_view_log(double v, double lo, double hi)
+{
+    return v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9);
+}
+
+static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, double ylabel_x)
+{
+    const double* b = p->box;
+    const pdp_ticks* yt = &p->yt;
+    const pdp_ticks* xt = &f->xt;
+    int logy = p->yscale == PDP_SCALE_LOG;
+
+    // Light grid under the data, at the major ticks.
+    cairo_save(cr);
+    cairo_rectangle(cr, b[0], b[1], b[2], b[3]);
+    cairo_clip(cr);
+    cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
+    cairo_set_line_width(cr, 0.8 * f->pt);
+    for (int i = 0; i < xt->n; i++) {
+        double x = map_x(f, p, xt->v[i]);
+        cairo_move_to(cr, x, b[1]);
+        cairo_line_to(cr, x, b[1] + b[3]);
+    }
+    for (int i = 0; i < yt->n; i++) {
+        double y = map_y(p, yt->v[i]);
+        if (!isfinite(y)) continue;
+        cairo_move_to(cr, b[0], y);
+        cairo_line_to(cr, b[0] + b[2], y);
+    }
+    cairo_stroke(cr);
+    for (int j = 0; j < p->nseries; j++) draw_series(f, cr, p, &p->s[j]);
+    cairo_restore(cr);
+
+    // Frame and ticks.
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_dash(cr, NULL, 0, 0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+    cairo_set_line_width(cr, 0.8 * f->pt);
+    cairo_rectangle(cr, b[0], b[1], b[2], b[3]);
+    cairo_stroke(cr);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    for (int i = 0; i < yt->n; i++) {
+        if (!(logy ? in_view_log(yt->v[i], yt->lo, yt->hi) : in_view(yt->v[i], yt->lo, yt->hi)))
+            continue;
+        double y = map_y(p, yt->v[i]);
+        cairo_move_to(cr, b[0], y);
+        cairo_line_to(cr, b[0] - f->tick, y);
+    }
+    for (int i = 0; i < xt->n; i++) {
+        double x = map_x(f, p, xt->v[i]);
+        cairo_move_to(cr, x, b[1] + b[3]);
+        cairo_line_to(cr, x, b[1] + b[3] + f->tick);
+    }
+    cairo_stroke(cr);
+    cairo_set_line_width(cr, 0.6 * f->pt);
+    for (int i = 0; i < yt->nminor; i++) {
+        if (!in_view_log(yt->minor[i], yt->lo, yt->hi)) continue;
+        double y = map_y(p, yt->minor[i]);
+        cairo_move_to(cr, b[0], y);
+        cairo_line_to(cr, b[0] - 0.6 * f->tick, y);
+    }
+    cairo_stroke(cr);
+
+    for (int i = 0; i < yt->n; i++) {
+        if (!(logy ? in_view_log(yt->v[i], yt->lo, yt->hi) : in_view(yt->v[i], yt->lo, yt->hi)))
+            continue;
+        text(f, cr, yt->label[i], f->font, b[0] - f->tick - f->tickpad, map_y(p, yt->v[i]), 1,
+             0.5, 0);
+    }
+    if (bottom) {
+        double y = b[1] + b[3] + f->tick + f->tickpad;
+        for (int i = 0; i < xt->n; i++)
+            text(f, cr, xt->label[i], f->font, map_x(f, p, xt->v[i]), y, 0.5, 0, 0);
+        y += f->lab_h + 0.5 * f->pad;
+        text(f, cr, f->s.xlabel, f->font, b[0] + b[2] / 2, y, 0.5, 0, 0);
+        text(f, cr, xt->corner, f->font, b[0] + b[2], y, 1, 0, 0);
+    }
+    text(f, cr, p->ylabel, f->font, ylabel_x, b[1] + b[3] / 2, 0.5, 0.5, -M_PI / 2);
+
+    draw_legend(f, cr, p);
+
+    // Title area: title centred; corner label left and note right, on the
+    // title's line when there is room, else on a line of their own below it.
+    double base = b[1] - 0.5 * f->pad;
+    text(f, cr, p->title, f->tfont, b[0] + b[2] / 2, base - p->row2, 0.5, 1, 0);
+    text(f, cr, yt->corner, f->font, b[0], base, 0, 1, 0);
+    char note[512];
+    note_text(p, note, sizeof note);
+    cairo_set_source_rgb(cr, 0.33, 0.33, 0.33);
+    text(f, cr, note, f->nfont, b[0] + b[2], base, 1, 1, 0);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+}
+
+int pdp_figure_draw(pdp_figure* f, cairo_t* cr)
+{
+    if (f->status) return f->status;
+    layout(f);
+    if (f->status) return f->status;
+    cairo_save(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_rectangle(cr, 0, 0, f->s.width, f->s.height);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    double y = f->pad;
+    if (f->s.title) {
+        text(f, cr, f->s.title, f->tfont, f->s.width / 2, y, 0.5, 0, 0);
+        y += measure(f, f->s.title, f->tfont).h + 0.5 * f->pad;
+    }
+    if (f->s.alert) {
+        cairo_set_source_rgb(cr, 0.8, 0, 0);
+        text(f, cr, f->s.alert, f->font, f->s.width / 2, y, 0.5, 0, 0);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+    }
+    double ylabel_w = 0;
+    for (int i = 0; i < f->npanel; i++)
+        ylabel_w = fmax(ylabel_w, measure(f, f->p[i]->ylabel, f->font).h);
+    for (int i = 0; i < f->npanel; i++)
+        draw_panel(f, cr, f->p[i], i == f->npanel - 1, f->pad + ylabel_w / 2);
+    cairo_restore(cr);
+    if (f->status) return f->status;
+    return cairo_status(cr) == CAIRO_STATUS_SUCCESS ? 0 : -EIO;
+}
+
+int pdp_figure_write(pdp_figure* f, const char* path, pdr_format fmt, char* err, size_t errlen)
+{
+    pdr_canvas* c;
+    int r = pdr_canvas_open(&c, path, fmt, f->s.width, f->s.height, f->s.dpi, err, errlen);
+    if (r < 0) return r;
+    r = pdp_figure_draw(f, pdr_canvas_cairo(c));
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s: drawing failed: %s", path, strerror(-r));
+        pdr_canvas_abort(c);
+        return r;
+    }
+    return pdr_canvas_close(c, err, errlen);
+}
+
+int pdp_figure_axes(const pdp_figure* f, int i, double box[4], pdp_ticks* xt, pdp_ticks* yt)
+{
+    if (i < 0 || i >= f->npanel || !f->laid_out) return -EINVAL;
+    if (box) memcpy(box, f->p[i]->box, 4 * sizeof(double));
+    if (xt) *xt = f->xt;
+    if (yt) *yt = f->p[i]->yt;
+    return 0;
+}
