@@ -51,6 +51,7 @@ struct pdp_panel {
     double      box[4];        // axes box x, y, w, h
     double      above;         // height of the title area over the box
     double      row2;          // height of the corner/note row under the title, 0 = shared
+    double      legend_box[4]; // x, y, w, h of the drawn legend; w = 0 when none
     pdp_ticks   yt;
     long        zeros, negatives;  // left out on a log axis
     char        autonote[160];
@@ -830,6 +831,7 @@ static long legend_cover(const pdp_figure* f, const pdp_panel* p, const double r
 static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
 {
     legend_geom g;
+    memset(p->legend_box, 0, sizeof p->legend_box);
     if (p->legend == PDP_LEGEND_NONE) return;
     if (!legend_measure(f, p, &g)) return;
     const double* b = p->box;
@@ -853,6 +855,10 @@ static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
         if (c == 0) break;
     }
     double x = cand[best][0], y = cand[best][1], rad = 0.2 * f->font;
+    p->legend_box[0] = x;
+    p->legend_box[1] = y;
+    p->legend_box[2] = g.w;
+    p->legend_box[3] = g.h;
     cairo_new_sub_path(cr);
     cairo_arc(cr, x + g.w - rad, y + rad, rad, -M_PI / 2, 0);
     cairo_arc(cr, x + g.w - rad, y + g.h - rad, rad, 0, M_PI / 2);
@@ -1018,6 +1024,10 @@ int pdp_figure_draw(pdp_figure* f, cairo_t* cr)
 
 int pdp_figure_write(pdp_figure* f, const char* path, pdr_format fmt, char* err, size_t errlen)
 {
+    if (f->status) {
+        if (err) snprintf(err, errlen, "%s: figure not drawn: %s", path, strerror(-f->status));
+        return f->status;
+    }
     pdr_canvas* c;
     int r = pdr_canvas_open(&c, path, fmt, f->s.width, f->s.height, f->s.dpi, err, errlen);
     if (r < 0) return r;
@@ -1037,4 +1047,11 @@ int pdp_figure_axes(const pdp_figure* f, int i, double box[4], pdp_ticks* xt, pd
     if (xt) *xt = f->xt;
     if (yt) *yt = f->p[i]->yt;
     return 0;
+}
+
+int pdp_figure_legend(const pdp_figure* f, int i, double box[4])
+{
+    if (i < 0 || i >= f->npanel || !f->laid_out) return -EINVAL;
+    memcpy(box, f->p[i]->legend_box, 4 * sizeof(double));
+    return box[2] > 0;
 }

@@ -114,5 +114,7 @@ void pdp_figure_size(const pdp_figure* f, double* width, double* height, double*
 
 /* After drawing: the axes box of panel i (px: x, y, w, h) and its ticks. */
 int  pdp_figure_axes(const pdp_figure* f, int i, double box[4], pdp_ticks* xt, pdp_ticks* yt);
+/* After drawing: 1 and the legend box of panel i (px), or 0 when it has none. */
+int  pdp_figure_legend(const pdp_figure* f, int i, double box[4]);
 
 #endif

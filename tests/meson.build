@@ -18,6 +18,16 @@ endforeach
 
 
 # --- figures / plots ------------------------------------------------------------
+plot_test_args = xml_dep.found() ? ['-DPD_HAVE_LIBXML2'] : []
+test('test_ticks', executable('test_ticks', 'test_ticks.c', dependencies: pdr_dep),
+     protocol: 'tap', env: test_env)
+foreach t : ['test_plot', 'test_overlay']
+  test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+       protocol: 'tap', env: test_env, timeout: 120)
+endforeach
+test('test_figures', executable('test_figures', 'test_figures.c', dependencies: [pd_dep, xml_dep],
+                                c_args: plot_test_args),
+     protocol: 'tap', env: test_env, timeout: 120)
 
 
 # --- animation ------------------------------------------------------------------
