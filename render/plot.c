@@ -19,6 +19,14 @@
 #define LEG_INSET    0.5    // legend: axes edge to frame
 #define NOTE_SCALE   0.85   // notes relative to the base font
 
+/* Long lines are thinned when added: per bucket of consecutive samples only
+ * the first, last, lowest, highest and lowest positive sample (and the first
+ * non-finite one, to keep its gap) stay, in their order.  2048 buckets are
+ * more than two per pixel column of any sensible figure, so the drawing does
+ * not change visibly, and 10^7 samples cost about 10^4 points. */
+#define THIN_ABOVE   16384
+#define THIN_BUCKETS 2048
+
 typedef enum kind { K_LINE, K_STEP, K_VLINES } kind;
 
 typedef struct series {
@@ -271,6 +279,55 @@ void pdp_panel_add_note(pdp_panel* p, const char* m)
     p->note = s;
 }
 
+static int nondecreasing(const double* x, int n)
+{
+    for (int i = 1; i < n; i++)
+        if (!(x[i] >= x[i - 1])) return 0;
+    return 1;
+}
+
+/* Indices of the samples a line keeps (see THIN_ABOVE); returns their count. */
+static int thin_line(const double* y, int n, int* keep)
+{
+    int m = 0;
+    for (int b = 0; b < THIN_BUCKETS; b++) {
+        int i0 = (int)((long long)n * b / THIN_BUCKETS);
+        int i1 = (int)((long long)n * (b + 1) / THIN_BUCKETS);
+        if (i1 <= i0) continue;
+        int c[6] = { i0, i1 - 1, -1, -1, -1, -1 };
+        for (int i = i0; i < i1; i++) {
+            double v = y[i];
+            if (!isfinite(v)) {
+                if (c[5] < 0) c[5] = i;
+                continue;
+            }
+            if (c[2] < 0 || v < y[c[2]]) c[2] = i;
+            if (c[3] < 0 || v > y[c[3]]) c[3] = i;
+            if (v > 0 && (c[4] < 0 || v < y[c[4]])) c[4] = i;
+        }
+        // Sort the (at most six) candidates and drop repeats.
+        for (int i = 1; i < 6; i++)
+            for (int j = i; j > 0 && c[j] < c[j - 1]; j--) {
+                int t = c[j];
+                c[j] = c[j - 1];
+                c[j - 1] = t;
+            }
+        for (int i = 0; i < 6; i++)
+            if (c[i] >= 0 && (m == 0 || keep[m - 1] != c[i])) keep[m++] = c[i];
+    }
+    return m;
+}
+
+/* Indices of a step series without the inside of constant runs: they add
+ * no corner, so the drawing is exactly the same. */
+static int thin_step(const double* y, int n, int* keep)
+{
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (i == 0 || i == n - 1 || !(y[i] == y[i - 1]) || !(y[i] == y[i + 1])) keep[m++] = i;
+    return m;
+}
+
 static series* add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
                           const char* label, const pdp_style* st)
 {
@@ -289,11 +346,23 @@ static series* add_series(pdp_panel* p, kind k, const double* x, const double* y
         p->s = s;
         p->cap = cap;
     }
+    long bad = 0;
+    for (int i = 0; i < n; i++) bad += !isfinite(x[i]) || (y && k != K_VLINES && !isfinite(y[i]));
+    int* keep = NULL;
+    int m = n;
+    if (k == K_STEP || (k == K_LINE && n > THIN_ABOVE && nondecreasing(x, n))) {
+        keep = malloc(sizeof(int) * (size_t)(n ? n : 1));
+        if (!keep) {
+            fail(f, -ENOMEM);
+            return NULL;
+        }
+        m = k == K_STEP ? thin_step(y, n, keep) : thin_line(y, n, keep);
+    }
     series* s = &p->s[p->nseries];
     memset(s, 0, sizeof(*s));
     s->kind = k;
-    s->n = n;
-    size_t bytes = sizeof(double) * (size_t)(n ? n : 1);
+    s->n = m;
+    size_t bytes = sizeof(double) * (size_t)(m ? m : 1);
     s->x = malloc(bytes);
     s->y = k == K_VLINES ? NULL : malloc(bytes);
     s->label = dup_or_null(f, label);
@@ -301,15 +370,16 @@ static series* add_series(pdp_panel* p, kind k, const double* x, const double* y
         free(s->x);
         free(s->y);
         free(s->label);
+        free(keep);
         fail(f, -ENOMEM);
         return NULL;
     }
-    long bad = 0;
-    for (int i = 0; i < n; i++) {
-        s->x[i] = x[i];
-        if (s->y) s->y[i] = y[i];
-        bad += !isfinite(x[i]) || (s->y && !isfinite(y[i]));
+    for (int i = 0; i < m; i++) {
+        int j = keep ? keep[i] : i;
+        s->x[i] = x[j];
+        if (s->y) s->y[i] = y[j];
     }
+    free(keep);
     p->nonfinite += bad;
     f->nonfinite += bad;
     if (st) s->st = *st;

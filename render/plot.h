@@ -3,7 +3,10 @@
  * A figure holds panels top to bottom; each panel is one axes box with its
  * own y axis (linear or log) and series: lines, step lines and vertical
  * marker lines.  The x axis is shared: its tick labels and label appear
- * under the bottom panel only.  Data are copied when added.  Text is Pango
+ * under the bottom panel only.  Data are copied when added; lines of more
+ * than 16384 samples with ordered x are thinned to the samples that shape
+ * them (min/max per bucket, some 10^4 points), step series to their corners,
+ * so figures of millions of samples stay small and fast.  Text is Pango
  * markup drawn with the figure's pdr_text (one font, loaded by file).
  *
  * Everything is laid out from measured text: margins from tick-label

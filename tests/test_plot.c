@@ -194,6 +194,50 @@ static void test_legend(pdr_text* text)
     }
 }
 
+/* Long lines are thinned without losing their extremes. */
+static void test_thinning(pdr_text* text)
+{
+    enum { BIG = 400000 };
+    double* x = malloc(sizeof(double) * BIG);
+    double* y = malloc(sizeof(double) * BIG);
+    for (int i = 0; i < BIG; i++) {
+        x[i] = 10.0 * i / (BIG - 1);
+        y[i] = sin(3 * x[i]);
+    }
+    int spike = 123457;
+    y[spike] = 5;  // one sample far above the rest
+    pdp_figure_settings fs;
+    pdp_figure_default_settings(&fs);
+    fs.width = 600;
+    fs.height = 300;
+    pdp_figure* f;
+    pdp_figure_create(&f, text, &fs);
+    pdp_panel* p = pdp_figure_add_panel(f);
+    pdp_panel_line(p, x, y, BIG, NULL, NULL);
+    int st;
+    cairo_surface_t* s = render(f, 600, 300, &st);
+    pdp_ticks yt;
+    double b[4];
+    pdp_figure_axes(f, 0, b, NULL, &yt);
+    ok(st == 0 && yt.hi > 5, "400000 samples drawn; the range still reaches the spike");
+    double px, py;
+    to_px(f, 0, x[spike], 4.8, &px, &py);
+    ok(far_from_blue(pixel(s, px, py)) < 80, "the one-sample spike survives thinning");
+    cairo_surface_destroy(s);
+    char dir[256], path[512], err[512];
+    ft_tmpdir(dir, sizeof dir, "thin");
+    snprintf(path, sizeof path, "%s/big.svg", dir);
+    size_t n = 0;
+    pdp_figure_write(f, path, PDR_FORMAT_SVG, err, sizeof err);
+    char* svg = ft_read(path, &n);
+    ok(svg && n < 1000000, "SVG of 400000 samples stays small (%zu bytes)", n);
+    free(svg);
+    ft_rmtree(dir);
+    pdp_figure_destroy(f);
+    free(x);
+    free(y);
+}
+
 static void test_errors(pdr_text* text)
 {
     pdp_figure_settings fs;
@@ -260,6 +304,7 @@ int main(void)
        strstr(err, "/nonexistent.ttf"), "missing font file: -ENOENT, named");
     test_layout_and_data(text);
     test_legend(text);
+    test_thinning(text);
     test_errors(text);
     pdr_text_destroy(text);
     ft_xml_cleanup();
