@@ -1089,7 +1089,9 @@ int pdp_figure_draw(pdp_figure* f, cairo_t* cr)
         draw_panel(f, cr, f->p[i], i == f->npanel - 1, f->pad + ylabel_w / 2);
     cairo_restore(cr);
     if (f->status) return f->status;
-    return cairo_status(cr) == CAIRO_STATUS_SUCCESS ? 0 : -EIO;
+    cairo_status_t cs = cairo_status(cr);
+    if (cs == CAIRO_STATUS_SUCCESS) return 0;
+    return cs == CAIRO_STATUS_WRITE_ERROR ? -EIO : -ENOMEM;
 }
 
 int pdp_figure_write(pdp_figure* f, const char* path, pdr_format fmt, char* err, size_t errlen)

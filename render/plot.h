@@ -107,8 +107,8 @@ void pdp_panel_vlines(pdp_panel* p, const double* x, int n, const char* label,
                       const pdp_style* st);
 
 /* Lays out and draws the figure with its top-left corner at the user-space
- * origin of cr, one user unit per px.  Returns the sticky status, or -EIO if
- * cr is in an error state afterwards. */
+ * origin of cr, one user unit per px.  Returns the sticky status, or for a
+ * cr in an error state afterwards -EIO (a write error) or -ENOMEM. */
 int  pdp_figure_draw(pdp_figure* f, cairo_t* cr);
 /* Draws into a new file (render/canvas.h).  Returns 0 or a negative code with err set. */
 int  pdp_figure_write(pdp_figure* f, const char* path, pdr_format fmt, char* err, size_t errlen);

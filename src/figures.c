@@ -15,6 +15,10 @@
 
 /* Torque-direction panels after the first add this share of torque_height. */
 #define EXTRA_JOINT_SHARE (2.0 / 3.0)
+/* Text of the summary page, pt: body, page title, section headings. */
+#define SUMMARY_PT       10.0
+#define SUMMARY_TITLE_PT 16.0
+#define SUMMARY_HEAD_PT  12.0
 
 typedef struct fig_ctx {
     const pd_figures_input* in;
@@ -25,12 +29,12 @@ typedef struct fig_ctx {
     size_t                  errlen;
 } fig_ctx;
 
-/* Maps the plot layer's errno-style codes onto the program's: files that
- * cannot be made are the user's input, everything else is rendering. */
+/* Maps the plot layer's errno-style codes onto the program's: Cairo and
+ * Pango failing (-ENOMEM) is rendering; a file that cannot be made or
+ * written, or a size out of range, is the user's input. */
 static int map_err(int r)
 {
-    if (r == -ENOMEM || r == -EIO) return PD_ERR_RENDER;
-    return PD_ERR_INPUT;
+    return r == -ENOMEM ? PD_ERR_RENDER : PD_ERR_INPUT;
 }
 
 static int render_fail(fig_ctx* c, const char* what, int r)
@@ -204,7 +208,8 @@ static int summary_break(fig_ctx* c, page* pg, double need, double font)
 
 static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
 {
-    double pt = c->s->dpi / 72.0, font = 10 * pt, big = 16 * pt, head = 12 * pt;
+    double pt = c->s->dpi / 72.0, font = SUMMARY_PT * pt, big = SUMMARY_TITLE_PT * pt;
+    double head = SUMMARY_HEAD_PT * pt;
     int r = pdr_canvas_new_page(cv, w, h);
     if (r < 0) return r;
     page pg = { cv, pdr_canvas_cairo(cv), w, h, 4 * font, 4 * font, 1 };
@@ -291,7 +296,8 @@ static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, const 
     if (r == 0) r = draw_summary(c, cv, w, h);
     if (r < 0) {
         pdr_canvas_abort(cv);
-        return render_fail(c, path, r);
+        snprintf(c->err, c->errlen, "%s: drawing failed: %s", path, strerror(-r));
+        return map_err(r);
     }
     r = pdr_canvas_close(cv, c->err, c->errlen);
     return r < 0 ? map_err(r) : 0;
