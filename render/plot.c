@@ -18,6 +18,10 @@
 #define LEG_COLSPACE 2.0    // legend: between columns
 #define LEG_INSET    0.5    // legend: axes edge to frame
 #define NOTE_SCALE   0.85   // notes relative to the base font
+/* A legend larger than this share of its axes box, or of more columns,
+ * would hide more than it explains: it is left out, with a note. */
+#define LEG_MAX_AREA 0.35
+#define LEG_MAX_COLS 3
 
 /* Long lines are thinned when added: per bucket of consecutive samples only
  * the first, last, lowest, highest and lowest positive sample (and the first
@@ -462,13 +466,20 @@ static void data_y_range(pdp_panel* p, double* lo, double* hi)
     *hi = a > b ? NAN : b;
 }
 
-static void make_autonote(pdp_panel* p)
+static int legend_fits(pdp_figure* f, const pdp_panel* p, int* entries);
+
+static void make_autonote(pdp_figure* f, pdp_panel* p)
 {
     char* s = p->autonote;
     size_t n = sizeof p->autonote, len = 0;
     s[0] = 0;
-    if (p->nonfinite)
-        len += (size_t)snprintf(s + len, n - len, "%ld non-finite value%s omitted",
+    int entries = 0;
+    // Once the box is known (later layout passes): say when a legend of many
+    // entries cannot fit rather than leave it out silently.
+    if (p->box[2] > 0 && p->legend != PDP_LEGEND_NONE && !legend_fits(f, p, &entries) && entries)
+        len += (size_t)snprintf(s + len, n - len, "legend of %d entries left out: no room", entries);
+    if (p->nonfinite && len < n)
+        len += (size_t)snprintf(s + len, n - len, "%s%ld non-finite value%s omitted", len ? "; " : "",
                                 p->nonfinite, p->nonfinite == 1 ? "" : "s");
     if (p->zeros && len < n)
         len += (size_t)snprintf(s + len, n - len, "%s%ld zero value%s omitted", len ? "; " : "",
@@ -586,7 +597,8 @@ static void layout(pdp_figure* f)
         } else {
             pdp_view_limits(a, b, p->yscale, &ylo[i], &yhi[i]);
         }
-        make_autonote(p);
+        memset(p->box, 0, sizeof p->box);
+        make_autonote(f, p);
         p->above = p->row2 = 0;
         ylabel_w = fmax(ylabel_w, measure(f, p->ylabel, f->font).h);
     }
@@ -626,6 +638,7 @@ static void layout(pdp_figure* f)
         double top = f->header;
         for (int i = 0; i < n; i++) {
             pdp_panel* p = f->p[i];
+            if (iter > 0) make_autonote(f, p);
             char note[512];
             note_text(p, note, sizeof note);
             pdr_text_box tb = measure(f, p->title, f->tfont);
@@ -850,7 +863,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     int rows = (int)floor((avail + sp) / (g->row_h + sp));
     if (rows < 1) rows = 1;
     g->cols = (g->n + rows - 1) / rows;
-    if (g->cols > PDP_MAX_TICKS) return 0;
+    if (g->cols > LEG_MAX_COLS) return 0;
     g->rows = (g->n + g->cols - 1) / g->cols;
     // Column widths from their own labels.
     int k = 0;
@@ -863,7 +876,16 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     for (int c = 0; c < g->cols; c++) w += (LEG_HANDLE + LEG_TEXTPAD) * f->font + g->col_w[c];
     g->w = w;
     g->h = 2 * bp + g->rows * g->row_h + (g->rows - 1) * sp;
-    return g->w <= p->box[2] - 2 * LEG_INSET * f->font && g->h <= p->box[3];
+    return g->w <= p->box[2] - 2 * LEG_INSET * f->font && g->h <= p->box[3] &&
+           g->cols <= LEG_MAX_COLS && g->w * g->h <= LEG_MAX_AREA * p->box[2] * p->box[3];
+}
+
+static int legend_fits(pdp_figure* f, const pdp_panel* p, int* entries)
+{
+    legend_geom g;
+    int fits = legend_measure(f, p, &g);
+    *entries = g.n;
+    return fits;
 }
 
 /* How much data a legend at rectangle r (x0, y0, x1, y1) would hide:
