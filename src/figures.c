@@ -79,7 +79,8 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
     pdp_panel* p = pdp_figure_add_panel(f);
     if (p) {
         pdp_panel_set_title(p, "Configuration constraints over time");
-        pdp_panel_set_ylabel(p, "[m]");
+        // The constraints are x_i^2 + y_i^2 - l_i^2: an area, not a length as the example labels it.
+        pdp_panel_set_ylabel(p, "x<sub>i</sub>² + y<sub>i</sub>² − l<sub>i</sub>²  [m²]");
         for (int i = 0; i < N; i++) {
             snprintf(label, sizeof label, "constraint %d", i + 1);
             pdp_panel_line(p, t, tr->col[tr->c_constraint + i], n, label, NULL);
