@@ -12,6 +12,8 @@ benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', depend
 
 
 # --- figures ----------------------------------------------------------------------
+benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', dependencies: pd_dep),
+          timeout: 300)
 
 
 # --- frames -----------------------------------------------------------------------
