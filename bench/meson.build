@@ -17,9 +17,6 @@ benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', depend
 
 
 # --- frames -----------------------------------------------------------------------
-# Needs render/overlay.c (plots branch).
-if get_option('overlay_stub') or import('fs').exists(meson.project_source_root() / 'render/overlay.c')
-  benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
-                                       dependencies: [pdr_dep, m_dep]),
-            timeout: 300)
-endif
+benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
+                                     dependencies: [pdr_dep, m_dep]),
+          timeout: 300)

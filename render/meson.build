@@ -14,17 +14,14 @@ pdr_deps += [dependency('pangoft2')]
 
 # --- off-screen GL, scene, overlay, frames, video encoder -------------------
 # The GL context provider behind gl_backend.h: OSMesa, or EGL surfaceless
-# (-Dgl_backend=egl) once OSMesa is gone (Mesa >= 25.1).  overlay.c comes
-# from the plots branch.
+# (-Dgl_backend=egl) once OSMesa is gone (Mesa >= 25.1).  overlay.c is in
+# the plots block.
 pdr_media_sources = files('gl.c', 'scene.c', 'video.c', 'frames.c')
 if get_option('gl_backend') == 'egl'
   pdr_media_sources += files('gl_egl.c')
   pdr_deps += [dependency('egl')]
 else
   pdr_media_sources += files('gl_osmesa.c')
-endif
-if get_option('overlay_stub')
-  pdr_media_sources += files('overlay_stub.c')
 endif
 
 

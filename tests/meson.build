@@ -40,21 +40,16 @@ test('test_figures', executable('test_figures', 'test_figures.c', dependencies: 
 
 
 # --- animation ------------------------------------------------------------------
-# Render-only tests link pdr_dep; the ones that draw a whole frame need
-# render/overlay.c (plots branch) and animate.c (compiled in directly until
-# pd_lib is complete).
-anim_inc = include_directories('../src')
+# scene and video are render/ alone; the frame pipeline and the stage need
+# the overlay (plots) and animate.c, so they take pd_dep.
 foreach t : ['test_scene', 'test_video']
   test(t, executable(t, t + '.c', dependencies: [pdr_dep, m_dep]),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
-if get_option('overlay_stub') or import('fs').exists(meson.project_source_root() / 'render/overlay.c')
-  foreach t : ['test_frame_times', 'test_frames', 'test_animate']
-    test(t, executable(t, t + '.c', '../src/animate.c', include_directories: anim_inc,
-                       dependencies: [pdr_dep, m_dep]),
-         protocol: 'tap', env: test_env, timeout: 120)
-  endforeach
-endif
+foreach t : ['test_frame_times', 'test_frames', 'test_animate']
+  test(t, executable(t, t + '.c', dependencies: [pd_dep, m_dep]),
+       protocol: 'tap', env: test_env, timeout: 120)
+endforeach
 
 
 # --- compare ----------------------------------------------------------------------
