@@ -75,7 +75,7 @@ static const struct key_def {
     [KEY_HEIGHT]        = {"animation", "height", T_INT, "700"},
     [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0"},
     [KEY_CRF]           = {"animation", "crf", T_INT, "18"},
-    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "medium"},
+    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast"},
     [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800"},
     [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900"},
     [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300"},

@@ -101,7 +101,7 @@ static void test_defaults(void)
     ok(s.samples == 500 && s.max_steps == 100000, "samples 500, max_steps 100000");
     ok(s.fps == 15 && s.width == 700 && s.height == 700 && s.trail == 2.0,
        "fps 15, 700x700, trail 2");
-    ok(s.crf == 18 && strcmp(s.preset, "medium") == 0, "crf 18, preset medium");
+    ok(s.crf == 18 && strcmp(s.preset, "veryfast") == 0, "crf 18, preset veryfast");
     ok(s.fig_width == 800 && s.fig_height == 900 && s.torque_height == 300 && s.dpi == 100,
        "figures 800x900, torque 300, dpi 100");
     ok(strcmp(s.dir, "out") == 0 && s.formats == (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
