@@ -1,5 +1,6 @@
 #include "canvas.h"
 #include "afile.h"
+#include "pngio.h"
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
@@ -204,7 +205,16 @@ int pdr_canvas_close(pdr_canvas* c, char* err, size_t errlen)
     cairo_status_t st = cairo_status(c->cr);
     if (c->fmt == PDR_FORMAT_PNG && st == CAIRO_STATUS_SUCCESS) {
         cairo_surface_flush(c->surf);
-        st = cairo_surface_write_to_png_stream(c->surf, write_file, c);
+        // libpng directly: cairo's own writer uses zlib's default level,
+        // which made PNG figures the slowest output by far.
+        if (pdr_png_write_stream(c->file.fp, c->file.path, cairo_image_surface_get_data(c->surf),
+                                 cairo_image_surface_get_width(c->surf),
+                                 cairo_image_surface_get_height(c->surf),
+                                 cairo_image_surface_get_stride(c->surf), PDR_PNG_FAST | PDR_PNG_CAIRO,
+                                 err, errlen) < 0) {
+            c->write_failed = 1;
+            st = CAIRO_STATUS_WRITE_ERROR;
+        }
     }
     cairo_destroy(c->cr);
     c->cr = NULL;

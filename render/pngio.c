@@ -44,49 +44,109 @@ static void on_png_warning(png_structp p, png_const_charp msg)
     (void)msg;
 }
 
+static int all_opaque(const uint8_t* px, int width, int height, int stride, int alpha_at)
+{
+    for (int y = 0; y < height; y++) {
+        const uint8_t* row = px + (size_t)y * (size_t)stride + alpha_at;
+        for (int x = 0; x < width; x++)
+            if (row[4 * x] != 255) return 0;
+    }
+    return 1;
+}
+
+/* Cairo's ARGB32 is a native-endian 0xAARRGGBB word. */
+static int cairo_bytes_are_bgra(void)
+{
+    const uint32_t probe = 0x01020304u;
+    return *(const uint8_t*)&probe == 0x04;
+}
+
+int pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int width, int height,
+                         int stride, unsigned flags, char* err, size_t errlen)
+{
+    png_err_ctx ectx = { err, errlen };
+    const int cairo = (flags & PDR_PNG_CAIRO) != 0;
+    const int bgra = cairo && cairo_bytes_are_bgra();
+    const int alpha_at = cairo && !bgra ? 0 : 3;
+    // Opaque images (figures, frames) are stored as RGB: a quarter less data
+    // to filter and compress, and premultiplication does not matter.
+    const volatile int opaque = all_opaque(px, width, height, stride, alpha_at);
+    uint8_t* volatile row = NULL;
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ectx,
+                                              on_png_error, on_png_warning);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!info) {
+        png_destroy_write_struct(&png, NULL);
+        if (err) snprintf(err, errlen, "%s: out of memory", name);
+        return -ENOMEM;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        free(row);
+        // libpng's message alone does not say which file failed.
+        if (err && errlen) {
+            char why[256];
+            snprintf(why, sizeof why, "%s", err);
+            snprintf(err, errlen, "%s: PNG write failed: %s", name, why);
+        }
+        return -EIO;
+    }
+    png_init_io(png, fp);
+    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
+                 opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    // Fixed settings keep the bytes identical run to run; level 1 + Sub is
+    // about 3x faster than the defaults for flat-coloured pictures.
+    const int fast = (flags & PDR_PNG_FAST) != 0;
+    png_set_compression_level(png, fast ? 1 : 6);
+    png_set_filter(png, 0, fast ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
+    png_write_info(png, info);
+    if (opaque) {
+        png_set_filler(png, 0, cairo && !bgra ? PNG_FILLER_BEFORE : PNG_FILLER_AFTER);
+        if (bgra) png_set_bgr(png);
+        for (int y = 0; y < height; y++) png_write_row(png, px + (size_t)y * (size_t)stride);
+    } else if (!cairo) {
+        for (int y = 0; y < height; y++) png_write_row(png, px + (size_t)y * (size_t)stride);
+    } else {
+        // Translucent cairo pixels: un-premultiply into straight RGBA.
+        row = malloc((size_t)width * 4);
+        if (!row) png_error(png, "out of memory");
+        for (int y = 0; y < height; y++) {
+            const uint8_t* s = px + (size_t)y * (size_t)stride;
+            for (int x = 0; x < width; x++, s += 4) {
+                uint32_t v;
+                memcpy(&v, s, 4);
+                unsigned a = v >> 24, r = (v >> 16) & 255, g = (v >> 8) & 255, b = v & 255;
+                uint8_t* d = row + 4 * x;
+                d[0] = a ? (uint8_t)((r * 255 + a / 2) / a) : 0;
+                d[1] = a ? (uint8_t)((g * 255 + a / 2) / a) : 0;
+                d[2] = a ? (uint8_t)((b * 255 + a / 2) / a) : 0;
+                d[3] = (uint8_t)a;
+            }
+            png_write_row(png, row);
+        }
+    }
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    free(row);
+    return 0;
+}
+
 int pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                   int stride, int fast, char* err, size_t errlen)
 {
-    png_err_ctx ectx = { err, errlen };
     pdr_afile f;
     int r = pdr_afile_open(&f, path);
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s: cannot create: %s", path, strerror(-r));
         return r;
     }
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ectx,
-                                              on_png_error, on_png_warning);
-    png_infop info = png ? png_create_info_struct(png) : NULL;
-    if (!info) {
-        png_destroy_write_struct(&png, NULL);
+    r = pdr_png_write_stream(f.fp, path, rgba, width, height, stride, fast ? PDR_PNG_FAST : 0,
+                             err, errlen);
+    if (r < 0) {
         pdr_afile_abort(&f);
-        if (err) snprintf(err, errlen, "%s: out of memory", path);
-        return -ENOMEM;
+        return r;
     }
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
-        pdr_afile_abort(&f);
-        // libpng's message alone does not say which file failed.
-        if (err && errlen) {
-            char why[256];
-            snprintf(why, sizeof why, "%s", err);
-            snprintf(err, errlen, "%s: PNG write failed: %s", path, why);
-        }
-        return -EIO;
-    }
-    png_init_io(png, f.fp);
-    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
-                 PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    // Fixed settings keep the bytes identical run to run; level 1 + Sub is
-    // about 3x faster than the defaults for flat-coloured frames.
-    png_set_compression_level(png, fast ? 1 : 6);
-    png_set_filter(png, 0, fast ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
-    png_write_info(png, info);
-    for (int y = 0; y < height; y++)
-        png_write_row(png, rgba + (size_t)y * (size_t)stride);
-    png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
     r = pdr_afile_commit(&f);
     if (r < 0 && err) snprintf(err, errlen, "%s: write failed: %s", path, strerror(-r));
     return r;

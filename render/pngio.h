@@ -9,6 +9,7 @@
 #define PDR_PNGIO_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 typedef struct pdr_image {
@@ -18,7 +19,16 @@ typedef struct pdr_image {
     uint8_t* data;     // RGBA8, straight alpha (height*stride), owned
 } pdr_image;
 
-/* fast != 0: zlib level 1 and the Sub filter, for animation frames. */
+enum pdr_png_flags {
+    PDR_PNG_FAST  = 1 << 0,  // zlib level 1 and the Sub filter (frames, figures)
+    PDR_PNG_CAIRO = 1 << 1,  // pixels are cairo ARGB32: native-endian, premultiplied
+};
+
+/* Writes a PNG to an open stream (name is for messages).  Fully opaque
+ * images are stored as RGB. */
+int  pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int width, int height,
+                          int stride, unsigned flags, char* err, size_t errlen);
+/* fast != 0: PDR_PNG_FAST. */
 int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                    int stride, int fast, char* err, size_t errlen);
 /* Reads any PNG into RGBA8. */
