@@ -301,6 +301,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.video_path = s->video ? video_path : NULL;
     fs.video.fps = s->fps;
     fs.video.crf = s->crf;
+    fs.samples = s->msaa > 1 ? s->msaa : 1;
     if (s->preset && *s->preset) fs.video.preset = s->preset;
     progress pr = { .shown = -1 };
     int show = !quiet && isatty(STDOUT_FILENO);

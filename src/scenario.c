@@ -43,7 +43,7 @@ enum vtype { T_INT, T_REAL, T_LIST, T_BOOL, T_TEXT, T_FORMATS };
 enum key_id {
     KEY_LINKS, KEY_MASS, KEY_LENGTH, KEY_GRAVITY, KEY_FRICTION, KEY_SPRING,
     KEY_T0, KEY_TF, KEY_RTOL, KEY_ATOL, KEY_SAMPLES, KEY_MAX_STEPS,
-    KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET,
+    KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
     N_FIXED,
@@ -76,6 +76,7 @@ static const struct key_def {
     [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0"},
     [KEY_CRF]           = {"animation", "crf", T_INT, "18"},
     [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast"},
+    [KEY_MSAA]          = {"animation", "msaa", T_INT, "1"},
     [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800"},
     [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900"},
     [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300"},
@@ -1074,7 +1075,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int rc = 0;
     double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
     char *preset = NULL, *dir = NULL;
-    long links, samples, max_steps, fps, width, height, crf, fig_w, fig_h, torque_h;
+    long links, samples, max_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats;
     int frames, video;
@@ -1147,6 +1148,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     TRY(get_int(st, KEY_WIDTH, &width, err, errlen));
     TRY(get_int(st, KEY_HEIGHT, &height, err, errlen));
     TRY(check_image(st, KEY_WIDTH, KEY_HEIGHT, width, height, err, errlen));
+    TRY(get_int(st, KEY_MSAA, &msaa, err, errlen));
+    NEED(msaa == 1 || msaa == 2 || msaa == 4, KEY_MSAA, "must be 1 (off), 2 or 4 samples per pixel");
     TRY(get_real(st, KEY_TRAIL, &trail, err, errlen));
     NEED(trail >= 0, KEY_TRAIL, "must not be negative");
     TRY(get_int(st, KEY_CRF, &crf, err, errlen));
@@ -1201,6 +1204,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->height = (int)height;
     s->trail = trail;
     s->crf = (int)crf;
+    s->msaa = (int)msaa;
     s->preset = preset;
     s->fig_width = (int)fig_w;
     s->fig_height = (int)fig_h;
@@ -1370,6 +1374,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "height", json_object_new_int(s->height));
     rc |= put(o, "trail", jreal(s->trail));
     rc |= put(o, "crf", json_object_new_int(s->crf));
+    rc |= put(o, "msaa", json_object_new_int(s->msaa));
     rc |= put(o, "preset", json_object_new_string(s->preset));
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
     rc |= put(o, "width", json_object_new_int(s->fig_width));

@@ -66,6 +66,7 @@ typedef struct pd_scenario {
     double  trail;        // s of trail behind the last mass, 0 = off
     int     crf;          // x264 constant rate factor
     char*   preset;       // x264 preset name
+    int     msaa;         // GL samples per pixel: 1 (shapes antialias themselves), 2 or 4
     /* [figures] */
     int     fig_width, fig_height;  // px of the diagnostics figure
     int     torque_height;          // px of the torque-direction figure

@@ -119,6 +119,7 @@ bad "output dir is a file" "afile" "not a directory" -- --set "output.dir=$T/afi
 bad "unknown option" "--bogus" -- --bogus
 bad "two scenarios" "more than one scenario" -- a.ini b.ini
 bad "bad format" "formats" "gif" -- --format png,gif
+bad "msaa 3" "msaa" "3" -- --set animation.msaa=3
 exit_code=0; [ $failed = 0 ] || exit_code=1
 echo "1..$n"
 exit $exit_code
