@@ -16,6 +16,14 @@ test('test_cli_run', find_program('test_cli_run.sh'), protocol: 'tap', env: test
      timeout: 300, depends: pendulum_exe)
 test('test_faults', find_program('test_faults.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+golden_env = test_env
+golden_env.set('PD_GOLDEN_REPORT', meson.current_build_dir() / 'golden-report')
+test('test_golden', find_program('test_golden.sh'), protocol: 'tap', env: golden_env,
+     timeout: 300, depends: pendulum_exe)
+test('test_determinism', find_program('test_determinism.sh'), protocol: 'tap', env: test_env,
+     timeout: 600, depends: pendulum_exe, is_parallel: false)
+run_target('update-golden', command: [find_program('update_golden.sh'), pendulum_exe,
+                                      meson.current_source_dir() / 'golden' / 'default'])
 
 
 # --- scenario ----------------------------------------------------------------

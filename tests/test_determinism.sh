@@ -9,8 +9,12 @@ trap 'rm -rf "$T"' EXIT
 n=0; failed=0
 ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
 
+# Each run in its own directory with the same relative output path, so the
+# resolved scenario in summary.json is the same too.
 for r in 1 2 3; do
-  "$PD" run -o "$T/r$r" -q; ok $? "run $r exits 0"
+  mkdir -p "$T/w$r"
+  (cd "$T/w$r" && "$PD" run -o out -q); ok $? "run $r exits 0"
+  mv "$T/w$r/out" "$T/r$r"
 done
 strip_timings() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); s.pop('timings_s'); print(json.dumps(s, sort_keys=True))" "$1"; }
 for r in 2 3; do
