@@ -16,6 +16,8 @@ test('test_cli_run', find_program('test_cli_run.sh'), protocol: 'tap', env: test
      timeout: 300, depends: pendulum_exe)
 test('test_faults', find_program('test_faults.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+test('test_default_video', executable('test_default_video', 'test_default_video.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 300, depends: pendulum_exe)
 golden_env = test_env
 golden_env.set('PD_GOLDEN_REPORT', meson.current_build_dir() / 'golden-report')
 test('test_golden', find_program('test_golden.sh'), protocol: 'tap', env: golden_env,
