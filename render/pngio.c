@@ -80,16 +80,19 @@ int pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int widt
         if (err) snprintf(err, errlen, "%s: out of memory", name);
         return -ENOMEM;
     }
+    errno = 0;
     if (setjmp(png_jmpbuf(png))) {
+        int e = errno;  // libpng's "Write Error" hides the cause (ENOSPC, EFBIG)
         png_destroy_write_struct(&png, &info);
         free(row);
         // libpng's message alone does not say which file failed.
         if (err && errlen) {
             char why[256];
             snprintf(why, sizeof why, "%s", err);
-            snprintf(err, errlen, "%s: PNG write failed: %s", name, why);
+            snprintf(err, errlen, "%s: PNG write failed: %s%s%s", name, why, e ? ": " : "",
+                     e ? strerror(e) : "");
         }
-        return -EIO;
+        return e ? -e : -EIO;
     }
     png_init_io(png, fp);
     png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,

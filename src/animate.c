@@ -80,6 +80,10 @@ static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
         if (err) snprintf(err, errlen, "animate: frame %d of %d requested", k, in->nframe);
         return -EINVAL;
     }
+    if (in->cancel && *in->cancel) {
+        if (err) snprintf(err, errlen, "interrupted before frame %d of %d", k, in->nframe);
+        return -EINTR;
+    }
     const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
     a->pts[0] = 0;
     a->pts[1] = 0;
@@ -321,7 +325,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     snprintf(st->note, sizeof st->note, "%s", fst.note);
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s", msg);
-        code = PD_ERR_RENDER;
+        code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : PD_ERR_RENDER;
         goto fail;
     }
     if (s->frames) remove_stale_frames(frames_dir, in->nframe);

@@ -10,6 +10,7 @@
 #ifndef PD_ANIMATE_H
 #define PD_ANIMATE_H
 
+#include <signal.h>
 #include <stddef.h>
 #include "scenario.h"
 
@@ -19,6 +20,7 @@ typedef struct pd_anim_input {
     int           nframe;  // frames
     const double* t;       // frame times, s (nframe)
     const double* q;       // link vectors (x_i, y_i) relative to P_{i-1} (nframe * 2*nlink)
+    const volatile sig_atomic_t* cancel;  // stop between frames when non-zero (may be NULL)
 } pd_anim_input;
 
 typedef struct pd_anim_stats {
@@ -30,7 +32,8 @@ typedef struct pd_anim_stats {
 /* Allocates *t (free() it) with the frame times. */
 int pd_frame_times(double t0, double tf, int fps, double** t, int* n);
 /* Writes <outdir>/frames/frame_%04d.png (if s->frames) and <outdir>/animation.mp4
- * (if s->video).  Returns 0, PD_ERR_INPUT or PD_ERR_RENDER with err set. */
+ * (if s->video).  Returns 0, PD_ERR_INPUT, PD_ERR_RENDER or PD_ERR_INTERRUPTED
+ * (frames written so far stay; the unfinished video is removed) with err set. */
 int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir,
                int quiet, pd_anim_stats* st, char* err, size_t errlen);
 

@@ -292,7 +292,7 @@ static int run_main(const run_options* o)
 #endif
 #ifdef PD_HAVE_ANIMATE
     if ((sc.frames || sc.video) && sink.nframe_got > 0 && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
-        pd_anim_input ai = { m.nlink, m.length, sink.nframe_got, tf_frames, frame_q };
+        pd_anim_input ai = { m.nlink, m.length, sink.nframe_got, tf_frames, frame_q, &g_interrupted };
         pd_anim_stats as;
         memset(&as, 0, sizeof as);
         t0 = now_s();
@@ -300,14 +300,14 @@ static int run_main(const run_options* o)
         timing[PD_T_ANIMATION] = now_s() - t0;
         if (r < 0) {
             fprintf(stderr, "pendulum: animation: %s\n", err);
-            if (!stage_rc) stage_rc = r;
+            if (!stage_rc || r == PD_ERR_INTERRUPTED) stage_rc = r;
         } else if (as.note[0] && !o->quiet) {
             printf("pendulum: animation: %s\n", as.note);
         }
     }
 #endif
     timing[PD_T_TOTAL] = now_s() - t_begin;
-    pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 } };
+    pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 }, g_interrupted != 0 };
     memcpy(si.timing, timing, sizeof timing);
     rc = write_output(sc.dir, "summary.json", summary_writer, &si, err, sizeof err);
     if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }

@@ -78,6 +78,7 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     json_object_object_add(o, "success", json_object_new_boolean(rd->success));
     json_object_object_add(o, "message", json_object_new_string(rd->message));
     json_object_object_add(o, "t_end", json_object_new_double(rd->t));
+    json_object_object_add(o, "interrupted", json_object_new_boolean(in->interrupted || rd->interrupted));
 
     json_object* st = json_object_new_object();
     json_object_object_add(st, "steps", json_object_new_int64(rd->stats.steps));

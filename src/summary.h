@@ -34,6 +34,7 @@ typedef struct pd_summary_input {
     const pd_run_data*     run;
     const pd_digest*       digest;
     double                 timing[PD_NTIMING];   // seconds; < 0 = stage not run
+    int                    interrupted;          // SIGINT stopped a stage
 } pd_summary_input;
 
 /* Writes the summary as JSON to fp.  0 or negative. */

@@ -17,6 +17,18 @@ csv_complete() {  # header + rows, every row with the header's column count
   awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad || NR<2}' "$1"
 }
 json_valid() { python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$1" 2>/dev/null; }
+# Every frame_*.png in $1 is a whole PNG (signature ... IEND); prints the count.
+frames_complete() {
+  python3 - "$1" <<'PY'
+import glob, os, sys
+fs = sorted(glob.glob(os.path.join(sys.argv[1], "frame_*.png")))
+for f in fs:
+    d = open(f, "rb").read()
+    if d[:8] != b"\x89PNG\r\n\x1a\n" or d[-8:-4] != b"IEND":
+        sys.exit("incomplete: " + f)
+print(len(fs))
+PY
+}
 no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 
 # --- full disk via RLIMIT_FSIZE: writes past 16 KiB fail with EFBIG ---------
@@ -34,9 +46,20 @@ if mount -t tmpfs -o size=128k tmpfs "$T/small" 2>/dev/null; then
   { [ ! -e "$T/small/out/trajectory.csv" ] || csv_complete "$T/small/out/trajectory.csv"; } && no_temps "$T/small/out"
   ok $? "128 KiB tmpfs: nothing half-written"
   umount "$T/small"
+  # 2 MiB: the data and figures fit, the disk fills during the frames.
+  mount -t tmpfs -o size=2m tmpfs "$T/small"
+  "$PD" run -o "$T/small/out" -q 2>"$T/err5"; rc=$?
+  good=0
+  [ $rc = 4 ] || [ $rc = 2 ] || good=1
+  grep -q 'No space' "$T/err5" || good=1
+  frames_complete "$T/small/out/frames" >/dev/null || good=1
+  [ ! -e "$T/small/out/animation.mp4" ] && no_temps "$T/small/out" && csv_complete "$T/small/out/trajectory.csv" || good=1
+  ok $good "2 MiB tmpfs filled by the frames: exit $rc, complete frames only, no video, no temporaries ($(grep -o "PNG write failed.*" "$T/err5" | head -c 90))"
+  umount "$T/small"
 else
   skip "128 KiB tmpfs" "mount not permitted here; RLIMIT_FSIZE above covers the full-disk path"
   skip "128 KiB tmpfs: nothing half-written" "mount not permitted here"
+  skip "2 MiB tmpfs filled by the frames" "mount not permitted here"
 fi
 
 # --- SIGINT during a long run ------------------------------------------------
@@ -54,24 +77,34 @@ ok $? "SIGINT: what was written is complete and valid"
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['success'] is False and 'interrupted' in s['message']" "$o/summary.json"
 ok $? "SIGINT: summary says the run was interrupted"
 
-# --- SIGKILL while writing ----------------------------------------------------
-o="$T/kill"
-"$PD" run -o "$o" -q --no-video --set solver.samples=200000 2>/dev/null &
+# --- SIGINT while frames are drawn ----------------------------------------------
+o="$T/int_anim"
+"$PD" run -o "$o" -q --set animation.fps=60 2>"$T/err4" &
 pid=$!
 sleep 0.8
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc = 130 ]; ok $? "SIGINT during the animation: exit 130 (got $rc)"
+grep -q 'interrupted' "$T/err4"; ok $? "SIGINT during the animation: message ($(head -c 100 "$T/err4" | tr '\n' ' '))"
+good=0
+nf=$(frames_complete "$o/frames") || good=1
+[ "$nf" -gt 0 ] && [ "$nf" -lt 601 ] || good=1
+[ ! -e "$o/animation.mp4" ] && no_temps "$o" || good=1
+ok $good "SIGINT during the animation: $nf complete frames kept, no video, no temporaries"
+python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['interrupted'] is True" "$o/summary.json"
+ok $? "SIGINT during the animation: summary says interrupted"
+
+# --- SIGKILL while writing ----------------------------------------------------
+o="$T/kill"
+"$PD" run -o "$o" -q --set animation.fps=60 2>/dev/null &
+pid=$!
+sleep 1.0
 kill -KILL $pid
 wait $pid 2>/dev/null
 good=0
 for f in "$o"/*.csv; do [ -e "$f" ] || continue; csv_complete "$f" || good=1; done
 for f in "$o"/*.json; do [ -e "$f" ] || continue; json_valid "$f" || good=1; done
-if [ -d "$o/frames" ]; then
-  for f in "$o"/frames/frame_*.png; do [ -e "$f" ] || continue; python3 - "$f" <<'PY' || good=1
-import sys, zlib, struct
-d = open(sys.argv[1], 'rb').read()
-assert d[:8] == b'\x89PNG\r\n\x1a\n' and d[-8:-4] == b'IEND'
-PY
-  done
-fi
+if [ -d "$o/frames" ]; then frames_complete "$o/frames" >/dev/null || good=1; fi
 ok $good "SIGKILL: every visible output file is complete (only hidden temporaries may remain)"
 
 echo "1..$n"
