@@ -253,7 +253,7 @@ static int run_main(const run_options* o)
     if (o->figures && sc.formats && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
         t0 = now_s();
         char stopped[600];
-        snprintf(stopped, sizeof stopped, "%s", rd.message);
+        snprintf(stopped, sizeof stopped, "%s", rd.reason);
         pd_figures_input fi = { .traj = &tr, .friction = sc.friction, .njoint = m.njoint,
                                 .nswitch = dg.nswitch, .switch_t = (const double* const*)dg.switch_t,
                                 .stopped_early = rd.success ? NULL : stopped };

@@ -172,6 +172,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
             rc = PD_ERR_INTERRUPTED;
             rd->interrupted = 1;
             snprintf(rd->message, sizeof rd->message, "interrupted at t = %.17g", t);
+            snprintf(rd->reason, sizeof rd->reason, "interrupted");
             break;
         }
         if (tout > t) {
@@ -197,6 +198,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                          "IDA stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s", tcur, t,
                          flag_reason(flag), name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
+                snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag));
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;

@@ -61,6 +61,7 @@ typedef struct pd_run_data {
     int           interrupted;  // stopped by the cancel flag
     double        t;            // time reached, s
     char          message[512]; // where and why the run stopped, or "reached tf"
+    char          reason[160];  // why, in a few words (for figure captions)
     pd_run_stats  stats;
     int           nevent;       // events found
     int           cap_event;    // events allocated

@@ -75,6 +75,12 @@ python3 -c "import json,sys; s=json.load(open('$T/fail/summary.json')); assert s
 ok $? "summary.json written with success: false"
 [ "$(wc -l < "$T/fail/trajectory.csv")" = 2 ]; ok $? "partial trajectory kept (the t0 row)"
 
+"$PD" run -o "$T/fail2" -q --no-frames --no-video --set solver.max_steps=100 --set solver.samples=100 2>/dev/null; rc=$?
+[ $rc = 3 ] && [ -s "$T/fail2/figures/diagnostics.png" ] && [ -s "$T/fail2/figures/torque_direction.svg" ] && [ -s "$T/fail2/report.pdf" ]
+ok $? "solver failure: the partial run's figures and report.pdf are still drawn"
+n_rows=$(($(wc -l < "$T/fail2/trajectory.csv") - 1))
+[ "$n_rows" -gt 1 ] && [ "$n_rows" -lt 100 ]; ok $? "partial trajectory has $n_rows of 100 rows"
+
 # --- bad input -----------------------------------------------------------------
 # bad NAME EXPECT... -- ARGS: exit 2, each EXPECT in the one-line message, no output.
 bad() {
