@@ -161,6 +161,17 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
 
     double t = s->t0;
     rc = PD_OK;
+    if (ctx.has_spring) {
+        // Root finding only sees crossings: a start already past 90 degrees
+        // is reported at t0.
+        for (int j = 0; j < m->njoint; j++) {
+            const double* q = y0 + m->iq + 2 * j;
+            if (q[0] * q[2] + q[1] * q[3] < 0 && add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
+                rc = PD_ERR_NOMEM;
+                goto done;
+            }
+        }
+    }
     for (;;) {
         // Next requested time over all streams.
         double tout = INFINITY;

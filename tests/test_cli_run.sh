@@ -126,6 +126,23 @@ bad "unknown option" "--bogus" -- --bogus
 bad "two scenarios" "more than one scenario" -- a.ini b.ini
 bad "bad format" "formats" "gif" -- --format png,gif
 bad "msaa 3" "msaa" "3" -- --set animation.msaa=3
+printf '\x7fELF\x02\x01\x00\x00\xff\xfe garbage \x00\x01\n' > "$T/garbage.ini"
+bad "binary garbage" "garbage.ini" -- "$T/garbage.ini"
+bad "duplicate key" "duplicate key" "dup.ini:3" -- "$(ini dup.ini '[model]\nmass = 1\nmass = 2\n')"
+bad "huge number" "gravity" "1e308000" -- --set model.gravity=1e308000
+bad "negative samples" "samples" "-5" -- --set solver.samples=-5
+bad "inf" "tf" "inf" -- --set solver.tf=inf
+bad "over-long line" "long.ini" -- "$(ini long.ini "[model]\nmass = $(printf '1%.0s' $(seq 1 5000))\n")"
+bad "fps 0" "fps" "0" -- --set animation.fps=0
+bad "tiny frame" "width" "5" -- --set animation.width=5
+bad "absurd frame 100000x100000" "100000" -- --set animation.width=100000 --set animation.height=100000
+bad "crf 99" "crf" "99" -- --set animation.crf=99
+bad "unknown preset" "preset" "warp" -- --set animation.preset=warp
+bad "negative trail" "trail" "-1" -- --set animation.trail=-1
+bad "initial key beyond links" "x3" -- --set initial.x3=1.0
+bad "dpi 0" "dpi" "0" -- --set figures.dpi=0
+bad "bad bool" "frames" "maybe" -- --set output.frames=maybe
+bad "empty --set value" "tf" -- --set solver.tf=
 exit_code=0; [ $failed = 0 ] || exit_code=1
 echo "1..$n"
 exit $exit_code

@@ -10,6 +10,7 @@
 #include "pd_error.h"
 #include "run.h"
 #include "start.h"
+#include "summary.h"
 #include "tap.h"
 #include "trajectory.h"
 
@@ -250,8 +251,54 @@ static void three_links(void)
     pd_model_free(&m);
 }
 
+/* A relative angle driven past 90 degrees: the run warns with the time. */
+static void right_angle(void)
+{
+    double mass[2] = { 1, 1 }, len[2] = { 1, 1 };
+    pd_model m;
+    pd_model_init(&m, 2, mass, len, 9.81, 0.0, 0.5);
+    double a2 = -M_PI / 2 + 80 * M_PI / 180;  // link 2 at +80 degrees from link 1
+    double pos[4] = { 0, -1, cos(a2), sin(a2) }, vel[4] = { 0, 0, -3 * sin(a2), 3 * cos(a2) };
+    double y0[12], yp0[12];
+    pd_start_report rep;
+    char err[512] = "";
+    pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
+    double* ts = linspace(0, 0.5, 11);
+    pd_run_stream st = { ts, 11 };
+    collect c = { .m = &m };
+    pd_traj_init(&c.tr[0], 2, 11);
+    pd_run_settings s;
+    pd_run_default_settings(&s);
+    s.tf = 0.5;
+    pd_run_data rd;
+    pd_run(&m, &s, y0, yp0, 1, &st, on_output, &c, &rd);
+    double t90 = -1;
+    for (int e = 0; e < rd.nevent; e++)
+        if (rd.event[e].kind == PD_EVENT_RIGHT_ANGLE && rd.event[e].dir < 0 && t90 < 0) t90 = rd.event[e].t;
+    // 10 degrees at a relative rate of about 3 rad/s: after roughly 0.06 s.
+    ok(t90 > 0.02 && t90 < 0.15, "right angle reached at t = %.4f", t90);
+    pd_digest d;
+    pd_digest_make(&d, &m, &c.tr[0], &rd);
+    ok(d.nwarning >= 1 && strstr(d.warning[0], "joint 1") && strstr(d.warning[0], "90"),
+       "validity warning: %s", d.nwarning ? d.warning[0] : "(none)");
+    pd_digest_free(&d);
+    pd_run_data_free(&rd);
+    // Started beyond 90 degrees: warned at t0.
+    double a3 = -M_PI / 2 + 100 * M_PI / 180;
+    double pos3[4] = { 0, -1, cos(a3), sin(a3) }, vel3[4] = { 0, 0, 0, 0 };
+    pd_start(&m, pos3, vel3, y0, yp0, &rep, err, sizeof err);
+    pd_run(&m, &s, y0, yp0, 1, &st, on_output, &c, &rd);
+    ok(rd.nevent >= 1 && rd.event[0].kind == PD_EVENT_RIGHT_ANGLE && rd.event[0].t == 0.0,
+       "start beyond 90 degrees: warned at t0");
+    pd_run_data_free(&rd);
+    pd_traj_free(&c.tr[0]);
+    free(ts);
+    pd_model_free(&m);
+}
+
 int main(void)
 {
+    right_angle();
     seed_run();
     friction_run();
     period_run();
