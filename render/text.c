@@ -244,3 +244,10 @@ char* pdr_text_escape(const char* s)
     g_free(g);
     return r;
 }
+
+void pdr_text_release_globals(void)
+{
+    pango_cairo_font_map_set_default(NULL);
+    cairo_debug_reset_static_data();
+    FcFini();
+}

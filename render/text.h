@@ -28,6 +28,10 @@ typedef struct pdr_text_box {
  * loadable as a font), -ENOMEM or -EIO; err names the file. */
 int  pdr_text_create(pdr_text** t, const char* font_file, char* err, size_t errlen);
 void pdr_text_destroy(pdr_text* t);
+/* Releases fontconfig's, Pango's and Cairo's process-wide caches so a leak
+ * checker sees a clean exit.  Call once, at exit, after every pdr_text (and
+ * everything drawn with one) is destroyed. */
+void pdr_text_release_globals(void);
 /* The family name read from the font file, e.g. "DejaVu Sans". */
 const char* pdr_text_family(const pdr_text* t);
 

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "afile.h"
+#include "text.h"
 #include "files.h"
 #include "model.h"
 #include "pd_config.h"
@@ -402,7 +403,11 @@ int main(int argc, char** argv)
         fputs(usage_main, stdout);
         return 0;
     }
-    if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
+    if (!strcmp(cmd, "run")) {
+        int rc = cmd_run(argc - 1, argv + 1);
+        pdr_text_release_globals();
+        return rc;
+    }
 #ifdef PD_HAVE_COMPARE
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
 #endif

@@ -4,7 +4,7 @@ test_env = environment()
 test_env.set('PD_TEST_DATA', meson.current_source_dir() / 'data')
 test_env.set('PD_SOURCE_ROOT', meson.project_source_root())
 test_env.set('PD_PENDULUM', pendulum_exe.full_path())
-test_env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsan.supp')
+test_env.set('LSAN_OPTIONS', 'print_suppressions=0:suppressions=' + meson.current_source_dir() / 'lsan.supp')
 test_env.set('UBSAN_OPTIONS', 'halt_on_error=1:print_stacktrace=1')
 
 # --- model, start, run -------------------------------------------------------

@@ -29,6 +29,14 @@ for f in fs:
 print(len(fs))
 PY
 }
+# Waits (up to 30 s) until $1 holds a frame_*.png: the run is then inside the animation.
+wait_frames() {
+  for _ in $(seq 300); do
+    ls "$1"/frame_*.png >/dev/null 2>&1 && return 0
+    sleep 0.1
+  done
+  return 1
+}
 no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 
 # --- full disk via RLIMIT_FSIZE: writes past 16 KiB fail with EFBIG ---------
@@ -81,7 +89,7 @@ ok $? "SIGINT: summary says the run was interrupted"
 o="$T/int_anim"
 "$PD" run -o "$o" -q --set animation.fps=60 2>"$T/err4" &
 pid=$!
-sleep 0.8
+wait_frames "$o/frames"
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc = 130 ]; ok $? "SIGINT during the animation: exit 130 (got $rc)"
@@ -98,7 +106,8 @@ ok $? "SIGINT during the animation: summary says interrupted"
 o="$T/kill"
 "$PD" run -o "$o" -q --set animation.fps=60 2>/dev/null &
 pid=$!
-sleep 1.0
+wait_frames "$o/frames"
+sleep 0.2
 kill -KILL $pid
 wait $pid 2>/dev/null
 good=0
