@@ -13,7 +13,9 @@
 #include <time.h>
 
 #include "afile.h"
-#include "text.h"
+#include "animate.h"
+#include "cmd_compare.h"
+#include "figures.h"
 #include "files.h"
 #include "model.h"
 #include "pd_config.h"
@@ -22,16 +24,8 @@
 #include "scenario.h"
 #include "start.h"
 #include "summary.h"
+#include "text.h"
 #include "trajectory.h"
-#ifdef PD_HAVE_FIGURES
-#include "figures.h"
-#endif
-#ifdef PD_HAVE_ANIMATE
-#include "animate.h"
-#endif
-#ifdef PD_HAVE_COMPARE
-#include "cmd_compare.h"
-#endif
 
 enum { EXIT_DIFF = 1, EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
 
@@ -216,7 +210,6 @@ static int run_main(const run_options* o)
     ts[sc.samples - 1] = sc.tf;
     pd_run_stream streams[2] = { { ts, sc.samples }, { NULL, 0 } };
     int nstream = 1;
-#ifdef PD_HAVE_ANIMATE
     if (sc.frames || sc.video) {
         int nframe = 0;
         if (pd_frame_times(sc.t0, sc.tf, sc.fps, &tf_frames, &nframe) < 0) goto fail;
@@ -225,7 +218,6 @@ static int run_main(const run_options* o)
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-#endif
     run_sink sink = { &m, &tr, frame_q, 0 };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
@@ -250,7 +242,6 @@ static int run_main(const run_options* o)
     timing[PD_T_OUTPUT] = now_s() - t0;
     int stage_rc = 0;
 
-#ifdef PD_HAVE_FIGURES
     if (o->figures && sc.formats && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
         t0 = now_s();
         char stopped[600];
@@ -290,8 +281,6 @@ static int run_main(const run_options* o)
             stage_rc = r;
         }
     }
-#endif
-#ifdef PD_HAVE_ANIMATE
     if ((sc.frames || sc.video) && sink.nframe_got > 0 && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
         pd_anim_input ai = { m.nlink, m.length, sink.nframe_got, tf_frames, frame_q, &g_interrupted };
         pd_anim_stats as;
@@ -306,7 +295,6 @@ static int run_main(const run_options* o)
             printf("pendulum: animation: %s\n", as.note);
         }
     }
-#endif
     timing[PD_T_TOTAL] = now_s() - t_begin;
     pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 }, g_interrupted != 0 };
     memcpy(si.timing, timing, sizeof timing);
@@ -408,9 +396,7 @@ int main(int argc, char** argv)
         pdr_text_release_globals();
         return rc;
     }
-#ifdef PD_HAVE_COMPARE
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
-#endif
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

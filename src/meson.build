@@ -41,14 +41,4 @@ pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 
-# Stages that land from other branches switch themselves on here.
-fs = import('fs')
-main_args = []
-foreach stage : [['figures.c', '-DPD_HAVE_FIGURES'], ['animate.c', '-DPD_HAVE_ANIMATE'],
-                 ['cmd_compare.c', '-DPD_HAVE_COMPARE']]
-  if fs.exists(stage[0])
-    main_args += stage[1]
-  endif
-endforeach
-pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, c_args: main_args,
-                          install: true)
+pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)
