@@ -34,6 +34,11 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
     for (int i = 0; i < s->m->nq; i++) s->perr = fmax(s->perr, fabs(y[i] - csv_at(s->ref, k, 1 + i)));
 }
 
+static void on_nothing(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)user; (void)stream; (void)k; (void)t; (void)y; (void)yp;
+}
+
 static int cmp(const void* a, const void* b)
 {
     double x = *(const double*)a, y = *(const double*)b;
@@ -91,6 +96,30 @@ int main(int argc, char** argv)
                    rd.success ? "" : "  (failed)");
             pd_run_data_free(&rd);
         }
+    }
+    // The default run exactly as `pendulum run` does it: 500 samples and the
+    // 151 frame times as two streams of the one integration.
+    {
+        double ts[500], tfr[151];
+        for (int k = 0; k < 500; k++) ts[k] = 10.0 * k / 499;
+        for (int k = 0; k < 151; k++) tfr[k] = k / 15.0;
+        tfr[150] = 10.0;
+        pd_run_stream st[2] = { { ts, 500 }, { tfr, 151 } };
+        pd_run_settings s;
+        pd_run_default_settings(&s);
+        pd_run_data rd;
+        for (int r = 0; r < repeats; r++) {
+            double t0 = now_s();
+            pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
+            pd_run(&m, &s, y0, yp0, 2, st, on_nothing, NULL, &rd);
+            tm[r] = now_s() - t0;
+            if (r + 1 < repeats) pd_run_data_free(&rd);
+        }
+        qsort(tm, (size_t)repeats, sizeof(double), cmp);
+        printf("# default run (start + IDA, 500 samples + 151 frame times, root finding): "
+               "median %.2f ms, best %.2f ms, %ld steps, %.2f us/step\n",
+               1e3 * tm[repeats / 2], 1e3 * tm[0], rd.stats.steps, 1e6 * tm[repeats / 2] / (double)rd.stats.steps);
+        pd_run_data_free(&rd);
     }
     // Cost of one residual and one iteration matrix.
     double J[144], F[12];
