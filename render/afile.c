@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int pdr_afile_tmpname(const char* path, char* buf, size_t size)
@@ -25,6 +26,26 @@ int pdr_afile_rename(const char* tmp, const char* path)
         return -e;
     }
     return 0;
+}
+
+int pdr_mkdirs(const char* dir)
+{
+    char* p = strdup(dir);
+    if (!p) return -ENOMEM;
+    int r = 0;
+    for (char* s = p + 1;; s++) {
+        if (*s != '/' && *s != 0) continue;
+        char c = *s;
+        *s = 0;
+        if (mkdir(p, 0777) != 0 && errno != EEXIST) r = -errno;
+        *s = c;
+        if (r < 0 || c == 0) break;
+    }
+    free(p);
+    struct stat st;
+    if (r == 0 && stat(dir, &st) != 0) r = -errno;
+    if (r == 0 && !S_ISDIR(st.st_mode)) r = -ENOTDIR;
+    return r;
 }
 
 int pdr_afile_open(pdr_afile* f, const char* path)

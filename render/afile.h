@@ -29,4 +29,7 @@ int  pdr_afile_tmpname(const char* path, char* buf, size_t size);
 /* rename(tmp, path); on failure the temporary is removed. */
 int  pdr_afile_rename(const char* tmp, const char* path);
 
+/* mkdir -p: 0 once dir is a directory, -ENOTDIR if a file is in the way, or -errno. */
+int  pdr_mkdirs(const char* dir);
+
 #endif

@@ -326,32 +326,6 @@ static char* path_join(const char* a, const char* b)
     return p;
 }
 
-static int mkdir_p(const char* path)
-{
-    char* p = strdup(path);
-    if (!p) return -ENOMEM;
-    int r = 0;
-    for (char* q = p + 1;; q++) {
-        if (*q == '/' || *q == 0) {
-            char c = *q;
-            *q = 0;
-            if (mkdir(p, 0777) != 0 && errno != EEXIST) {
-                r = -errno;
-                break;
-            }
-            *q = c;
-            if (!c) break;
-        }
-    }
-    free(p);
-    if (r == 0) {
-        struct stat st;
-        if (stat(path, &st) != 0) r = -errno;
-        else if (!S_ISDIR(st.st_mode)) r = -ENOTDIR;
-    }
-    return r;
-}
-
 static int copy_file(const char* src, const char* dst, char* err, size_t errlen)
 {
     FILE* in = fopen(src, "rb");
@@ -938,7 +912,7 @@ int pdc_compare(const char* expected, const char* actual, const pdc_settings* s,
     }
     if (s->report_dir) {
         char* img = path_join(s->report_dir, "img");
-        int r = img ? mkdir_p(img) : -ENOMEM;
+        int r = img ? pdr_mkdirs(img) : -ENOMEM;
         free(img);
         if (r < 0) {
             snprintf(err, errlen, "--report %s: cannot create: %s", s->report_dir, strerror(-r));

@@ -141,24 +141,6 @@ static void on_progress(void* user, int done, int total)
     fflush(stdout);
 }
 
-/* mkdir -p for the directory path (which is modified and restored). */
-static int make_dirs(char* path)
-{
-    for (char* p = path + 1;; p++) {
-        if (*p != '/' && *p != '\0') continue;
-        char c = *p;
-        *p = '\0';
-        int r = mkdir(path, 0777);
-        int e = errno;
-        *p = c;
-        if (r != 0 && e != EEXIST) return -e;
-        if (c == '\0') break;
-    }
-    struct stat sb;
-    if (stat(path, &sb) != 0) return -errno;
-    return S_ISDIR(sb.st_mode) ? 0 : -ENOTDIR;
-}
-
 /* Can a file be created next to `path`?  Tried with the temporary name, so
  * nothing is left behind either way. */
 static int probe_writable(const char* path)
@@ -246,7 +228,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     // Unwritable places are the user's to fix (exit 2), so find them before
     // any drawing; later failures are rendering failures.
     if (s->frames) {
-        r = make_dirs(frames_dir);
+        r = pdr_mkdirs(frames_dir);
         if (r == 0) {
             snprintf(probe, sizeof probe, "%s/frame_0000.png", frames_dir);
             r = probe_writable(probe);
@@ -259,7 +241,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     }
     if (s->video) {
         snprintf(probe, sizeof probe, "%s", outdir);
-        r = make_dirs(probe);
+        r = pdr_mkdirs(probe);
         if (r == 0) r = probe_writable(video_path);
         if (r < 0) {
             if (err) snprintf(err, errlen, "%s: cannot write the video: %s", video_path,

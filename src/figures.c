@@ -340,15 +340,16 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     }
     fig_ctx c = { in, s, NULL, NULL, err, errlen };
     pdp_figure *diag = NULL, *torque = NULL;
-    int r = 0;
+    int r = 0, e;
     snprintf(path, plen, "%s/figures", outdir);
+    // One level only: the output directory itself was checked by the caller.
     if (mkdir(path, 0777) != 0 && errno != EEXIST) {
         snprintf(err, errlen, "%s: cannot create directory: %s", path, strerror(errno));
         r = PD_ERR_INPUT;
         goto done;
     }
     char terr[256];
-    int e = pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr);
+    e = pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr);
     if (e < 0) {
         snprintf(err, errlen, "figures: %s", terr);
         r = PD_ERR_RENDER;

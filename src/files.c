@@ -11,24 +11,6 @@
 #include "afile.h"
 #include "pd_error.h"
 
-int pd_mkdirs(const char* dir)
-{
-    char* p = strdup(dir);
-    if (!p) return -ENOMEM;
-    int r = 0;
-    for (char* s = p + 1; ; s++) {
-        if (*s == '/' || *s == 0) {
-            char c = *s;
-            *s = 0;
-            if (mkdir(p, 0777) != 0 && errno != EEXIST) { r = -errno; break; }
-            *s = c;
-            if (c == 0) break;
-        }
-    }
-    free(p);
-    return r;
-}
-
 int pd_outdir_prepare(const char* dir, char* err, size_t errlen)
 {
     struct stat st;
@@ -40,7 +22,7 @@ int pd_outdir_prepare(const char* dir, char* err, size_t errlen)
         snprintf(err, errlen, "output directory '%s' exists and is not a directory", dir);
         return PD_ERR_INPUT;
     }
-    int r = pd_mkdirs(dir);
+    int r = pdr_mkdirs(dir);
     if (r < 0) {
         snprintf(err, errlen, "output directory '%s' cannot be created: %s", dir, strerror(-r));
         return PD_ERR_INPUT;

@@ -8,7 +8,5 @@
 
 /* Returns 0 or PD_ERR_INPUT with a message naming the path and the reason. */
 int pd_outdir_prepare(const char* dir, char* err, size_t errlen);
-/* mkdir -p; 0 or -errno. */
-int pd_mkdirs(const char* dir);
 
 #endif

@@ -965,47 +965,23 @@ done:
 
 /* ----------------------------------------------------------- resolving -- */
 
-/* Values re-parsed from the slots; a failure names the slot's origin. */
-static int get_int(const state* st, int k, long* v, char* err, size_t errlen)
-{
-    char why[256];
-    const char* t = st->keys[k].value;
-    if (parse_int(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
-    return 0;
-}
-
-static int get_real(const state* st, int k, double* v, char* err, size_t errlen)
-{
-    char why[256];
-    const char* t = st->keys[k].value;
-    if (parse_real(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
-    return 0;
-}
-
-static int get_bool(const state* st, int k, int* v, char* err, size_t errlen)
-{
-    char why[256];
-    const char* t = st->keys[k].value;
-    if (parse_bool(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
-    return 0;
-}
-
-static int get_list(const state* st, int k, list* v, char* err, size_t errlen)
-{
-    char why[256];
-    const char* t = st->keys[k].value;
-    if (parse_list(t ? t : "", v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
-    return 0;
-}
-
-static int get_formats(const state* st, int k, unsigned* v, char* err, size_t errlen)
-{
-    char why[256];
-    const char* t = st->keys[k].value;
-    if (parse_formats(t ? t : "", v, why, sizeof why) < 0)
-        return report_slot(st, k, err, errlen, "%s", why);
-    return 0;
-}
+/* Values re-parsed from the slots; a failure names the slot's origin.  One
+ * getter per value type, all the same but for the parser. */
+#define DEFINE_GETTER(name, type, parser)                                              \
+    static int name(const state* st, int k, type* v, char* err, size_t errlen)        \
+    {                                                                                   \
+        char why[256];                                                                  \
+        const char* t = st->keys[k].value;                                              \
+        if (parser(t ? t : "", v, why, sizeof why) < 0)                                 \
+            return report_slot(st, k, err, errlen, "%s", why);                          \
+        return 0;                                                                       \
+    }
+DEFINE_GETTER(get_int, long, parse_int)
+DEFINE_GETTER(get_real, double, parse_real)
+DEFINE_GETTER(get_bool, int, parse_bool)
+DEFINE_GETTER(get_list, list, parse_list)
+DEFINE_GETTER(get_formats, unsigned, parse_formats)
+#undef DEFINE_GETTER
 
 /* Of two or three keys that conflict, the one assigned last is blamed. */
 static int later(const state* st, int a, int b)

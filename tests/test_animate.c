@@ -16,28 +16,8 @@
 #include "animate.h"
 #include "pd_error.h"
 #include "pngio.h"
+#include "files_util.h"
 #include "tap.h"
-
-static int file_size(const char* path)
-{
-    struct stat sb;
-    return stat(path, &sb) == 0 ? (int)sb.st_size : -1;
-}
-
-static int same_file(const char* a, const char* b)
-{
-    FILE* fa = fopen(a, "rb");
-    FILE* fb = fopen(b, "rb");
-    int same = fa && fb;
-    while (same) {
-        int ca = fgetc(fa), cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
-}
 
 /* Files whose name holds ".tmp." below dir (one level of subdirectories). */
 static int count_tmp(const char* dir)
@@ -54,18 +34,6 @@ static int count_tmp(const char* dir)
             n += count_tmp(sub);
         }
     }
-    closedir(d);
-    return n;
-}
-
-static int count_frames(const char* dir)
-{
-    DIR* d = opendir(dir);
-    if (!d) return -1;
-    int n = 0;
-    struct dirent* de;
-    while ((de = readdir(d)))
-        if (strncmp(de->d_name, "frame_", 6) == 0) n++;
     closedir(d);
     return n;
 }
@@ -119,7 +87,7 @@ int main(void)
     ok(r == 0, "pd_animate returns 0 (%d: %s)", r, err);
     ok(st.frames == nframe, "%d frames reported (got %d)", nframe, st.frames);
     snprintf(path1, sizeof path1, "%s/frames", out1);
-    ok(count_frames(path1) == nframe, "%d frame files (got %d)", nframe, count_frames(path1));
+    ok(count_matching(path1, "frame_") == nframe, "%d frame files (got %d)", nframe, count_matching(path1, "frame_"));
     ok(access(stale, F_OK) != 0, "stale frame_%04d.png removed", nframe + 5);
     snprintf(path1, sizeof path1, "%s/animation.mp4", out1);
     ok(file_size(path1) > 1000, "animation.mp4 written (%d bytes)", file_size(path1));

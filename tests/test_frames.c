@@ -15,6 +15,7 @@
 
 #include "frames.h"
 #include "pngio.h"
+#include "files_util.h"
 #include "tap.h"
 
 typedef struct src {
@@ -67,32 +68,6 @@ static void on_progress(void* user, int done, int total)
     p->calls++;
     p->last = done;
     p->total = total;
-}
-
-static int same_file(const char* a, const char* b)
-{
-    FILE* fa = fopen(a, "rb");
-    FILE* fb = fopen(b, "rb");
-    int same = fa && fb;
-    while (same) {
-        int ca = fgetc(fa), cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
-}
-
-static int count_matching(const char* dir, const char* part)
-{
-    DIR* d = opendir(dir);
-    int n = 0;
-    struct dirent* de;
-    while (d && (de = readdir(d)))
-        if (strstr(de->d_name, part)) n++;
-    if (d) closedir(d);
-    return n;
 }
 
 static void settings(pdr_frames_settings* fs, const char* dir, const char* sub, int n,

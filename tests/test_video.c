@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "files_util.h"
 #include "tap.h"
 #include "video.h"
 
@@ -152,21 +153,6 @@ static double psnr(const uint8_t* src, int w, int h, const uint8_t* dec, int dw)
             }
     double mse = se / (3.0 * w * h);
     return mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : 99;
-}
-
-static int same_file(const char* a, const char* b)
-{
-    FILE* fa = fopen(a, "rb");
-    FILE* fb = fopen(b, "rb");
-    int same = fa && fb;
-    while (same) {
-        int ca = fgetc(fa), cb = fgetc(fb);
-        if (ca != cb) same = 0;
-        if (ca == EOF || cb == EOF) break;
-    }
-    if (fa) fclose(fa);
-    if (fb) fclose(fb);
-    return same;
 }
 
 static int count_entries(const char* dir)
