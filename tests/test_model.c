@@ -10,6 +10,21 @@
 
 static double rel(double a, double b) { return fabs(a - b) / fmax(1.0, fabs(b)); }
 
+/* The model of row r (parameters m, l, g, reibung, k_spring from column c_m
+ * on, equal links) and its v, vp (vp may be NULL). */
+static void row_model(const csv_table* t, int r, int c_m, int c_v, int c_vp, pd_model* m, double* y,
+                      double* yp)
+{
+    double mass[2], len[2];
+    mass[0] = mass[1] = csv_at(t, r, c_m);
+    len[0] = len[1] = csv_at(t, r, c_m + 1);
+    pd_model_init(m, 2, mass, len, csv_at(t, r, c_m + 2), csv_at(t, r, c_m + 3), csv_at(t, r, c_m + 4));
+    for (int i = 0; i < NY; i++) {
+        y[i] = csv_at(t, r, c_v + i);
+        if (yp) yp[i] = csv_at(t, r, c_vp + i);
+    }
+}
+
 static void test_residuals(void)
 {
     char path[512];
@@ -21,16 +36,9 @@ static void test_residuals(void)
     double worst = 0;
     int worst_row = -1, nan_seen = 0;
     for (int r = 0; r < t.nrow; r++) {
-        double mass[2], len[2], y[NY], yp[NY], F[NY];
-        mass[0] = mass[1] = csv_at(&t, r, c_m);
-        len[0] = len[1] = csv_at(&t, r, c_m + 1);
+        double y[NY], yp[NY], F[NY];
         pd_model m;
-        pd_model_init(&m, 2, mass, len, csv_at(&t, r, c_m + 2), csv_at(&t, r, c_m + 3),
-                      csv_at(&t, r, c_m + 4));
-        for (int i = 0; i < NY; i++) {
-            y[i] = csv_at(&t, r, c_v + i);
-            yp[i] = csv_at(&t, r, c_vp + i);
-        }
+        row_model(&t, r, c_m, c_v, c_vp, &m, y, yp);
         pd_residual(&m, y, yp, F);
         for (int i = 0; i < NY; i++) {
             if (!isfinite(F[i])) nan_seen++;
@@ -54,13 +62,9 @@ static void test_energies(void)
     int c_m = csv_col(&t, "m"), c_v = csv_col(&t, "v0"), c_k = csv_col(&t, "kinetic");
     double worst[3] = { 0, 0, 0 };
     for (int r = 0; r < t.nrow; r++) {
-        double mass[2], len[2], y[NY], e[PD_NENERGY];
-        mass[0] = mass[1] = csv_at(&t, r, c_m);
-        len[0] = len[1] = csv_at(&t, r, c_m + 1);
+        double y[NY], e[PD_NENERGY];
         pd_model m;
-        pd_model_init(&m, 2, mass, len, csv_at(&t, r, c_m + 2), csv_at(&t, r, c_m + 3),
-                      csv_at(&t, r, c_m + 4));
-        for (int i = 0; i < NY; i++) y[i] = csv_at(&t, r, c_v + i);
+        row_model(&t, r, c_m, c_v, 0, &m, y, NULL);
         pd_energies(&m, y, e);
         for (int k = 0; k < 3; k++) worst[k] = fmax(worst[k], rel(e[k], csv_at(&t, r, c_k + k)));
         if (e[PD_E_TOTAL] != e[0] + e[1] + e[2]) worst[0] = INFINITY;  // total must be the sum
@@ -111,16 +115,9 @@ static void test_jacobian(void)
     int c_m = csv_col(&t, "m"), c_v = csv_col(&t, "v0"), c_vp = csv_col(&t, "vp0");
     double worst = 0;
     for (int r = 0; r < t.nrow; r++) {
-        double mass[2], len[2], y[NY], yp[NY];
-        mass[0] = mass[1] = csv_at(&t, r, c_m);
-        len[0] = len[1] = csv_at(&t, r, c_m + 1);
+        double y[NY], yp[NY];
         pd_model m;
-        pd_model_init(&m, 2, mass, len, csv_at(&t, r, c_m + 2), csv_at(&t, r, c_m + 3),
-                      csv_at(&t, r, c_m + 4));
-        for (int i = 0; i < NY; i++) {
-            y[i] = csv_at(&t, r, c_v + i);
-            yp[i] = csv_at(&t, r, c_vp + i);
-        }
+        row_model(&t, r, c_m, c_v, c_vp, &m, y, yp);
         worst = fmax(worst, jacobian_error(&m, y, yp, 1.0 / 0.0137));
         pd_model_free(&m);
     }
