@@ -121,6 +121,56 @@ int main(int argc, char** argv)
                1e3 * tm[repeats / 2], 1e3 * tm[0], rd.stats.steps, 1e6 * tm[repeats / 2] / (double)rd.stats.steps);
         pd_run_data_free(&rd);
     }
+    // Whether lam and nu belong in IDA's error test, on more scenarios.
+    {
+        typedef struct { const char* name; int n; double m, l, g, c, k, ang[3]; } case_t;
+        static const case_t cases[] = {
+            { "seed, friction 0.3", 2, 1.0, 2.0, 9.81, 0.3, 17.5, { M_PI / 4, M_PI / 4, 0 } },
+            { "stiff spring 60", 2, 2.5, 0.75, 3.71, 0.05, 60.0, { 0.3, 1.2, 0 } },
+            { "no spring", 2, 1.0, 1.0, 9.81, 0.0, 0.0, { 0.0, 1.0, 0 } },
+            { "three links", 3, 1.0, 1.0, 9.81, 0.0, 6.0, { 0.3, 0.7, 1.1 } },
+        };
+        static const char* const mode_name[] = { "lam,nu excluded", "nu excluded", "all" };
+        printf("# error test choice at rtol = atol = 1e-10, tf = 10 (steps, error test failures, ms)\n");
+        printf("%-20s", "scenario");
+        for (int mode = 0; mode < 3; mode++) printf(" %26s", mode_name[mode]);
+        printf("\n");
+        for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+            const case_t* c = &cases[ci];
+            double ms[3] = { c->m, c->m, c->m }, ls[3] = { c->l, c->l, c->l };
+            pd_model mc;
+            pd_model_init(&mc, c->n, ms, ls, c->g, c->c, c->k);
+            double p[6], v[6], yc[18], ypc[18];
+            for (int i = 0; i < c->n; i++) {
+                p[2 * i] = c->l * cos(c->ang[i]);
+                p[2 * i + 1] = c->l * sin(c->ang[i]);
+                v[2 * i] = -sin(c->ang[i]);
+                v[2 * i + 1] = cos(c->ang[i]);
+            }
+            printf("%-20s", c->name);
+            for (int mode = 0; mode < 3; mode++) {
+                pd_run_settings s;
+                pd_run_default_settings(&s);
+                s.errtest_lam = mode >= 1;
+                s.errtest_nu = mode >= 2;
+                s.max_steps = 1000000;
+                double ts[2] = { 0, 10 };
+                pd_run_stream st = { ts, 2 };
+                pd_run_data rd;
+                double t0 = now_s();
+                pd_start(&mc, p, v, yc, ypc, &rep, err, sizeof err);
+                pd_run(&mc, &s, yc, ypc, 1, &st, on_nothing, NULL, &rd);
+                double dt = now_s() - t0;
+                char cell[64];
+                snprintf(cell, sizeof cell, "%ld, %ld, %.1f%s", rd.stats.steps, rd.stats.error_test_failures,
+                         1e3 * dt, rd.success ? "" : " FAILED");
+                printf(" %26s", cell);
+                pd_run_data_free(&rd);
+            }
+            printf("\n");
+            pd_model_free(&mc);
+        }
+    }
     // Cost of one residual and one iteration matrix.
     double J[144], F[12];
     int n = 2000000;
