@@ -20,6 +20,7 @@
 #include "model.h"
 #include "pd_config.h"
 #include "pd_error.h"
+#include "report_page.h"
 #include "run.h"
 #include "scenario.h"
 #include "start.h"
@@ -249,32 +250,13 @@ static int run_main(const run_options* o)
         pd_figures_input fi = { .traj = &tr, .friction = sc.friction, .njoint = m.njoint,
                                 .nswitch = dg.nswitch, .switch_t = (const double* const*)dg.switch_t,
                                 .stopped_early = rd.success ? NULL : stopped };
-        // The report's summary page.
-        char v[16][128];
-        const char* keys[16];
-        const char* vals[16];
-        int n = 0;
-#define KV(k, ...) do { keys[n] = (k); snprintf(v[n], sizeof v[n], __VA_ARGS__); vals[n] = v[n]; n++; } while (0)
-        KV("links", "%d", sc.links);
-        KV("gravity, friction, spring", "%g m/s², %g N s/m, %g N m/rad", sc.gravity, sc.friction, sc.spring);
-        KV("time span", "[%g, %g] s, %d samples", sc.t0, sc.tf, sc.samples);
-        KV("tolerances", "rtol %g, atol %g", sc.rtol, sc.atol);
-        KV("result", "%s", rd.success ? "reached tf" : "stopped early");
-        KV("steps", "%ld (residual evals %ld, jacobian evals %ld)", rd.stats.steps, rd.stats.residual_evals,
-           rd.stats.jacobian_evals);
-        KV("error test / convergence failures", "%ld / %ld", rd.stats.error_test_failures,
-           rd.stats.nonlinear_convergence_failures);
-        KV("initial |F|, |Wᵀq'|, |d/dt Wᵀu|", "%.3g, %.3g, %.3g", rep.res_F, rep.res_Wq, rep.res_Wu_dot);
-        KV("energy deviation (max − min)", "%.6g J", dg.energy_deviation);
-        double cmax = 0;
-        for (int i = 0; i < dg.nc; i++) cmax = fmax(cmax, dg.max_abs_constraint[i]);
-        KV("max |constraint|", "%.3g m²", cmax);
-        KV("validity warnings", "%d", dg.nwarning);
-#undef KV
-        pd_report_section sec[1] = { { "Run", n, keys, vals } };
-        fi.nsection = 1;
-        fi.section = sec;
+        pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 }, 0 };
+        pd_report_page page;
+        if (pd_report_page_build(&page, &si) < 0) { rc = PD_ERR_NOMEM; goto fail; }
+        fi.nsection = page.nsection;
+        fi.section = page.section;
         int r = pd_figures_write(&fi, &sc, sc.dir, err, sizeof err);
+        pd_report_page_free(&page);
         timing[PD_T_FIGURES] = now_s() - t0;
         if (r < 0) {
             fprintf(stderr, "pendulum: figures: %s\n", err);

@@ -78,6 +78,13 @@ ok $? "summary.json written with success: false"
 "$PD" run -o "$T/fail2" -q --no-frames --no-video --set solver.max_steps=100 --set solver.samples=100 2>/dev/null; rc=$?
 [ $rc = 3 ] && [ -s "$T/fail2/figures/diagnostics.png" ] && [ -s "$T/fail2/figures/torque_direction.svg" ] && [ -s "$T/fail2/report.pdf" ]
 ok $? "solver failure: the partial run's figures and report.pdf are still drawn"
+python3 -c "
+import re, sys
+d = open(sys.argv[1], 'rb').read()
+n = len(re.findall(rb'/Type\s*/Page[^s]', d))
+assert n == 3, n
+" "$T/fail2/report.pdf"
+ok $? "report.pdf: diagnostics, torque direction and the summary page"
 n_rows=$(($(wc -l < "$T/fail2/trajectory.csv") - 1))
 [ "$n_rows" -gt 1 ] && [ "$n_rows" -lt 100 ]; ok $? "partial trajectory has $n_rows of 100 rows"
 
