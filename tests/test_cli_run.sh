@@ -67,6 +67,18 @@ ok $? "--set overrides: tf = 2, 11 samples"
 head -1 "$T/n3/trajectory.csv" | grep -q 'x3,y3' && head -1 "$T/n3/trajectory.csv" | grep -q 'torque_dir2'
 ok $? "three links through --set model.links=3"
 
+# --- progress line: only on a terminal, never with -q -----------------------
+if command -v script >/dev/null; then
+  script -qc "'$PD' run -o '$T/tty' --no-figures --set solver.tf=2" /dev/null > "$T/tty.out" 2>&1
+  tr '\r' '\n' < "$T/tty.out" | grep -aq '^frames 31/31 .*fps'; ok $? "terminal: updating progress line (frames done/total, fps, ETA)"
+  script -qc "'$PD' run -o '$T/tty' --no-figures --set solver.tf=2 -q" /dev/null > "$T/ttyq.out" 2>&1
+  ! grep -aq 'frames' "$T/ttyq.out"; ok $? "terminal with -q: no progress line"
+else
+  n=$((n+1)); echo "ok $n - progress line # SKIP script(1) missing"
+fi
+"$PD" run -o "$T/pipe" --no-figures --set solver.tf=2 | cat > "$T/pipe.out"
+! grep -aq 'frames [0-9]' "$T/pipe.out"; ok $? "stdout not a terminal: no progress line"
+
 # --- solver failure ----------------------------------------------------------
 "$PD" run -o "$T/fail" $NOANIM -q --set solver.max_steps=30 --set solver.samples=3 2>"$T/err"; rc=$?
 [ $rc = 3 ]; ok $? "solver failure: exit 3 (got $rc)"
