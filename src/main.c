@@ -245,22 +245,23 @@ static int run_main(const run_options* o)
 
     if (o->figures && sc.formats && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
         t0 = now_s();
-        char stopped[600];
-        snprintf(stopped, sizeof stopped, "%s", rd.reason);
         pd_figures_input fi = { .traj = &tr, .friction = sc.friction, .njoint = m.njoint,
                                 .nswitch = dg.nswitch, .switch_t = (const double* const*)dg.switch_t,
-                                .stopped_early = rd.success ? NULL : stopped };
+                                .stopped_early = rd.success ? NULL : rd.reason };
         pd_summary_input si = { &sc, &rep, &rd, &dg, { 0 }, 0 };
         pd_report_page page;
         if (pd_report_page_build(&page, &si) < 0) { rc = PD_ERR_NOMEM; goto fail; }
         fi.nsection = page.nsection;
         fi.section = page.section;
+        err[0] = 0;
         int r = pd_figures_write(&fi, &sc, sc.dir, err, sizeof err);
         pd_report_page_free(&page);
         timing[PD_T_FIGURES] = now_s() - t0;
         if (r < 0) {
             fprintf(stderr, "pendulum: figures: %s\n", err);
             stage_rc = r;
+        } else if (err[0]) {
+            fprintf(stderr, "pendulum: %s\n", err);  // e.g. non-finite samples left out
         }
     }
     if ((sc.frames || sc.video) && sink.nframe_got > 0 && run_rc != PD_ERR_INTERRUPTED && !g_interrupted) {
