@@ -30,7 +30,8 @@ int pd_traj_init(pd_traj* tr, int nlink, int cap)
     int ncol_max = 1 + 4 * nlink + 5 * nlink + 4 + tr->njoint;
     tr->name = calloc((size_t)ncol_max, sizeof(char*));
     tr->col = calloc((size_t)ncol_max, sizeof(double*));
-    if (!tr->name || !tr->col) goto fail;
+    tr->scratch = malloc(sizeof(double) * (size_t)nlink);
+    if (!tr->name || !tr->col || !tr->scratch) goto fail;
     static const char* const energy[4] = { "kinetic", "potential", "spring", "total" };
     int r = 0;
     tr->c_t = tr->ncol;
@@ -68,6 +69,7 @@ void pd_traj_free(pd_traj* tr)
     }
     free(tr->name);
     free(tr->col);
+    free(tr->scratch);
     memset(tr, 0, sizeof(*tr));
 }
 
@@ -87,23 +89,20 @@ int pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, co
         tr->col[tr->c_q + i][r] = y[m->iq + i];
         tr->col[tr->c_u + i][r] = y[m->iu + i];
     }
+    pd_constraints(m, y + m->iq, tr->scratch);
     for (int i = 0; i < N; i++) {
-        const double* q = y + m->iq + 2 * i;
         tr->col[tr->c_lam + i][r] = y[m->ilam + i];
         tr->col[tr->c_nu + i][r] = y[m->inu + i];
         tr->col[tr->c_lamd + i][r] = yp[m->ilam + i];
         tr->col[tr->c_nud + i][r] = yp[m->inu + i];
-        tr->col[tr->c_constraint + i][r] = q[0] * q[0] + q[1] * q[1] - m->length[i] * m->length[i];
+        tr->col[tr->c_constraint + i][r] = tr->scratch[i];
     }
     double e[PD_NENERGY];
     pd_energies(m, y, e);
     for (int k = 0; k < PD_NENERGY; k++) tr->col[tr->c_energy + k][r] = e[k];
-    for (int j = 0; j < m->njoint; j++) {
-        const double* a = y + m->iq + 2 * j;
-        double h = a[0] * a[3] - a[1] * a[2];
-        // The example's Piecewise: +1 if h > 0 else -1 (h = 0 gives -1).
-        tr->col[tr->c_torque + j][r] = h > 0 ? 1.0 : -1.0;
-    }
+    pd_joint_hz(m, y + m->iq, tr->scratch);
+    // The example's Piecewise: +1 if h > 0 else -1 (h = 0 gives -1).
+    for (int j = 0; j < m->njoint; j++) tr->col[tr->c_torque + j][r] = tr->scratch[j] > 0 ? 1.0 : -1.0;
     return 0;
 }
 

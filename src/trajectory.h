@@ -27,6 +27,7 @@ typedef struct pd_traj {
     int      c_constraint;  // N columns
     int      c_energy;      // 4 columns: kinetic, potential, spring, total
     int      c_torque;      // njoint columns: sign of h_z (+1 / -1)
+    double*  scratch;       // one row's constraints or h values (nlink)
 } pd_traj;
 
 int  pd_traj_init(pd_traj* tr, int nlink, int cap);
