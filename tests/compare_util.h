@@ -18,6 +18,7 @@
 #include <libavformat/avformat.h>
 #include <libavutil/opt.h>
 
+#include "files_util.h"
 #include "pngio.h"
 
 /* A fresh directory under TMPDIR (or /tmp); path in buf. */
@@ -96,22 +97,7 @@ static inline long cu_file_size(const char* path)
 }
 
 /* Reads a whole file (malloc'd, NUL-terminated); NULL if unreadable. */
-static inline char* cu_slurp(const char* path)
-{
-    FILE* f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char* s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s) s[n] = 0;
-    fclose(f);
-    return s;
-}
+static inline char* cu_slurp(const char* path) { return read_whole_file(path, NULL); }
 
 /* Whether any file under dir has ".tmp." in its name (an unfinished atomic write). */
 static inline int cu_has_tmp_files(const char* dir)

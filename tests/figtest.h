@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "files_util.h"
 #include "pngio.h"
 
 #ifdef PD_HAVE_LIBXML2
@@ -52,25 +53,7 @@ static inline void ft_rmtree(const char* dir)
     rmdir(dir);
 }
 
-static inline char* ft_read(const char* path, size_t* len)
-{
-    FILE* f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char* b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    fclose(f);
-    if (b) {
-        b[n] = 0;
-        if (len) *len = (size_t)n;
-    }
-    return b;
-}
+static inline char* ft_read(const char* path, size_t* len) { return read_whole_file(path, len); }
 
 static inline int ft_exists(const char* path)
 {

@@ -4,6 +4,7 @@
 
 #include <dirent.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -39,6 +40,28 @@ static inline int count_matching(const char* dir, const char* part)
         if (strstr(de->d_name, part)) n++;
     if (d) closedir(d);
     return n;
+}
+
+/* A whole file, malloc'd and NUL-terminated; NULL if unreadable.  *len
+ * (if not NULL) gets its size. */
+static inline char* read_whole_file(const char* path, size_t* len)
+{
+    FILE* f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char* b = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+        free(b);
+        b = NULL;
+    }
+    fclose(f);
+    if (b) {
+        b[n] = 0;
+        if (len) *len = (size_t)n;
+    }
+    return b;
 }
 
 #endif
