@@ -5,7 +5,7 @@ seed_ini_c = custom_target('seed_ini.c',
   command: [python3, files('embed_text.py'), '@INPUT@', '@OUTPUT@', 'pd_seed_ini'])
 
 # --- model, start, run, data -------------------------------------------------
-pd_sources = files('model.c', 'start.c', 'run.c', 'trajectory.c', 'summary.c', 'files.c')
+pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
 
 
 # --- scenario -----------------------------------------------------------------

@@ -8,7 +8,7 @@ test_env.set('LSAN_OPTIONS', 'print_suppressions=0:suppressions=' + meson.curren
 test_env.set('UBSAN_OPTIONS', 'halt_on_error=1:print_stacktrace=1')
 
 # --- model, start, run -------------------------------------------------------
-foreach t : ['test_model', 'test_start', 'test_run']
+foreach t : ['test_model', 'test_start', 'test_run', 'test_pipeline']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach

@@ -1,0 +1,271 @@
+#include "pipeline.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "afile.h"
+#include "animate.h"
+#include "figures.h"
+#include "files.h"
+#include "pd_error.h"
+#include "report_page.h"
+
+void pd_pipeline_default_settings(pd_pipeline_settings* s)
+{
+    memset(s, 0, sizeof *s);
+    s->data = 1;
+    s->figures = 1;
+    s->animation = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cancelled(const pd_pipeline_settings* ps)
+{
+    return ps->cancel && *ps->cancel;
+}
+
+/* Collects the run's outputs: samples go to the trajectory, frame times to
+ * the frame states. */
+typedef struct sink {
+    const pd_model* m;
+    pd_traj*        traj;
+    double*         frame_q;     // (nframe * nq)
+    int             nframe_got;
+} sink;
+
+static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    sink* s = user;
+    if (stream == 0) {
+        pd_traj_append(s->traj, s->m, t, y, yp);
+    } else {
+        memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
+        s->nframe_got = k + 1;
+    }
+}
+
+/* Writes <dir>/<name> through a temporary file; fn produces the content. */
+static int write_output(const char* dir, const char* name, int (*fn)(const void*, FILE*),
+                        const void* arg, char* err, size_t errlen)
+{
+    char path[4096];
+    pdr_afile f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    int r = pdr_afile_open(&f, path);
+    if (r == 0) {
+        errno = 0;
+        if ((r = fn(arg, f.fp)) < 0) {
+            pdr_afile_abort(&f);
+        } else {
+            r = pdr_afile_commit(&f);
+        }
+    }
+    if (r < 0) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
+    return r;
+}
+
+static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
+
+static void print_summary(FILE* log, const pd_pipeline_result* res, const char* dir, int wrote)
+{
+    const pd_run_data* rd = &res->run;
+    const pd_digest* d = &res->digest;
+    const double* timing = res->timing;
+    fprintf(log, "pendulum: %s (%s)\n", rd->success ? "success" : "FAILED", rd->message);
+    fprintf(log, "  steps %ld  (residual evals %ld, jacobian evals %ld, error test failures %ld)\n",
+            rd->stats.steps, rd->stats.residual_evals, rd->stats.jacobian_evals,
+            rd->stats.error_test_failures);
+    fprintf(log, "  max |constraint|");
+    for (int i = 0; i < d->nc; i++) fprintf(log, " %.3g", d->max_abs_constraint[i]);
+    fprintf(log, " m^2\n  total energy deviation %.3g J\n", d->energy_deviation);
+    for (int j = 0; j < d->njoint; j++) fprintf(log, "  joint %d: %d torque switches\n", j + 1, d->nswitch[j]);
+    for (int i = 0; i < d->nwarning; i++) fprintf(log, "  warning: %s\n", d->warning[i]);
+    fprintf(log, "  wall time %.3f s (start %.4f, integration %.4f, output %.4f", timing[PD_T_TOTAL],
+            timing[PD_T_START], timing[PD_T_INTEGRATION], timing[PD_T_OUTPUT]);
+    if (timing[PD_T_FIGURES] >= 0) fprintf(log, ", figures %.3f", timing[PD_T_FIGURES]);
+    if (timing[PD_T_ANIMATION] >= 0) fprintf(log, ", animation %.3f", timing[PD_T_ANIMATION]);
+    fprintf(log, ")\n");
+    if (wrote) fprintf(log, "  output in %s/\n", dir);
+}
+
+void pd_pipeline_result_free(pd_pipeline_result* res)
+{
+    pd_digest_free(&res->digest);
+    pd_run_data_free(&res->run);
+    pd_traj_free(&res->traj);
+    pd_model_free(&res->model);
+    free(res->y_end);
+    memset(res, 0, sizeof *res);
+}
+
+/* The figures stage: both figures and report.pdf.  Returns the stage's code. */
+static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
+                         char* err, size_t errlen)
+{
+    pd_figures_input fi = { .traj = &res->traj, .friction = sc->friction, .njoint = res->model.njoint,
+                            .nswitch = res->digest.nswitch,
+                            .switch_t = (const double* const*)res->digest.switch_t,
+                            .stopped_early = res->run.success ? NULL : res->run.reason };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0 };
+    pd_report_page page;
+    if (pd_report_page_build(&page, &si) < 0) {
+        snprintf(err, errlen, "out of memory building the report page");
+        return PD_ERR_NOMEM;
+    }
+    fi.nsection = page.nsection;
+    fi.section = page.section;
+    char msg[1024] = "";
+    int r = pd_figures_write(&fi, sc, sc->dir, msg, sizeof msg);
+    pd_report_page_free(&page);
+    if (r < 0) {
+        snprintf(err, errlen, "figures: %s", msg);
+        if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
+    } else if (msg[0] && ps->errlog) {
+        fprintf(ps->errlog, "pendulum: %s\n", msg);  // e.g. non-finite samples left out
+    }
+    return r;
+}
+
+int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
+                    char* err, size_t errlen)
+{
+    int rc = PD_ERR_NOMEM;
+    double t_begin = now_s();
+    double *y0 = NULL, *yp0 = NULL, *ts = NULL, *tf_frames = NULL, *frame_q = NULL;
+    memset(res, 0, sizeof *res);
+    for (int k = 0; k < PD_NTIMING; k++) res->timing[k] = -1;
+    if (errlen) err[0] = 0;
+    pd_model* m = &res->model;
+    pd_traj* tr = &res->traj;
+    int want_anim = ps->animation && (sc->frames || sc->video);
+    int want_figs = ps->figures && sc->formats;
+    int writes = ps->data || want_figs || want_anim;
+
+    if (pd_model_init(m, sc->links, sc->mass, sc->length, sc->gravity, sc->friction, sc->spring) < 0) goto fail;
+    y0 = malloc(sizeof(double) * (size_t)m->ny);
+    yp0 = malloc(sizeof(double) * (size_t)m->ny);
+    res->y_end = malloc(sizeof(double) * (size_t)m->ny);
+    if (!y0 || !yp0 || !res->y_end) goto fail;
+    double t0 = now_s();
+    rc = pd_start(m, sc->pos, sc->vel, y0, yp0, &res->start, err, errlen);
+    if (rc < 0) goto fail;
+    res->timing[PD_T_START] = now_s() - t0;
+    if (ps->log && res->start.projected)
+        fprintf(ps->log, "pendulum: initial state projected onto the constraints (position offset %.3g, "
+                "velocity offset %.3g)\n", res->start.pos_offset, res->start.vel_offset);
+    if (writes && (rc = pd_outdir_prepare(sc->dir, err, errlen)) < 0) goto fail;
+
+    // Output times: the samples, and the animation's frame times, both from
+    // the one integration.
+    rc = PD_ERR_NOMEM;
+    ts = malloc(sizeof(double) * (size_t)sc->samples);
+    if (!ts || pd_traj_init(tr, m->nlink, sc->samples) < 0) goto fail;
+    for (int k = 0; k < sc->samples; k++) ts[k] = sc->t0 + (sc->tf - sc->t0) * k / (sc->samples - 1);
+    ts[sc->samples - 1] = sc->tf;
+    pd_run_stream streams[2] = { { ts, sc->samples }, { NULL, 0 } };
+    int nstream = 1;
+    if (want_anim) {
+        int nframe = 0;
+        if (pd_frame_times(sc->t0, sc->tf, sc->fps, &tf_frames, &nframe) < 0) goto fail;
+        frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
+        if (!frame_q) goto fail;
+        streams[1] = (pd_run_stream){ tf_frames, nframe };
+        nstream = 2;
+    }
+    sink sk = { m, tr, frame_q, 0 };
+    pd_run_settings rs;
+    pd_run_default_settings(&rs);
+    rs.t0 = sc->t0;
+    rs.tf = sc->tf;
+    rs.rtol = sc->rtol;
+    rs.atol = sc->atol;
+    rs.max_steps = sc->max_steps;
+    rs.cancel = ps->cancel;
+    t0 = now_s();
+    int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
+    res->timing[PD_T_INTEGRATION] = now_s() - t0;
+    if (run_rc == PD_ERR_NOMEM) { rc = run_rc; goto fail; }
+    if (ps->errlog) {
+        if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
+        if (run_rc == PD_ERR_INTERRUPTED) fprintf(ps->errlog, "pendulum: %s\n", res->run.message);
+    }
+    if (tr->nrow > 0) {
+        // The last sample's state, for callers that tabulate final values.
+        res->t_end = tr->col[tr->c_t][tr->nrow - 1];
+        for (int i = 0; i < m->nq; i++) res->y_end[m->iq + i] = tr->col[tr->c_q + i][tr->nrow - 1];
+        for (int i = 0; i < m->nq; i++) res->y_end[m->iu + i] = tr->col[tr->c_u + i][tr->nrow - 1];
+        for (int i = 0; i < m->nc; i++) res->y_end[m->ilam + i] = tr->col[tr->c_lam + i][tr->nrow - 1];
+        for (int i = 0; i < m->nc; i++) res->y_end[m->inu + i] = tr->col[tr->c_nu + i][tr->nrow - 1];
+    } else {
+        free(res->y_end);
+        res->y_end = NULL;
+    }
+
+    t0 = now_s();
+    rc = pd_digest_make(&res->digest, m, tr, &res->run);
+    if (rc < 0) goto fail;
+    if (ps->data) {
+        rc = write_output(sc->dir, "trajectory.csv", csv_writer, tr, err, errlen);
+        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        res->timing[PD_T_OUTPUT] = now_s() - t0;
+    }
+    int stage_rc = 0;
+    int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
+    if (want_figs && !stopped) {
+        t0 = now_s();
+        stage_rc = figures_stage(sc, ps, res, err, errlen);
+        res->timing[PD_T_FIGURES] = now_s() - t0;
+    }
+    if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
+        pd_anim_input ai = { m->nlink, m->length, sk.nframe_got, tf_frames, frame_q, ps->cancel };
+        pd_anim_stats as;
+        memset(&as, 0, sizeof as);
+        char msg[1024] = "";
+        t0 = now_s();
+        int r = pd_animate(&ai, sc, sc->dir, !ps->progress, &as, msg, sizeof msg);
+        res->timing[PD_T_ANIMATION] = now_s() - t0;
+        if (r < 0) {
+            if (ps->errlog) fprintf(ps->errlog, "pendulum: animation: %s\n", msg);
+            if (!stage_rc || r == PD_ERR_INTERRUPTED) {
+                stage_rc = r;
+                snprintf(err, errlen, "animation: %s", msg);
+            }
+        } else if (as.note[0] && ps->log) {
+            fprintf(ps->log, "pendulum: animation: %s\n", as.note);
+        }
+    }
+    res->timing[PD_T_TOTAL] = now_s() - t_begin;
+    if (ps->data) {
+        pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps) };
+        memcpy(si.timing, res->timing, sizeof si.timing);
+        rc = write_output(sc->dir, "summary.json", summary_writer, &si, err, errlen);
+        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+    }
+    if (ps->log) print_summary(ps->log, res, sc->dir, writes);
+    rc = run_rc ? run_rc : cancelled(ps) ? PD_ERR_INTERRUPTED : stage_rc;
+    if (rc == PD_ERR_INTERRUPTED && ps->errlog) fprintf(ps->errlog, "pendulum: interrupted; complete files kept\n");
+    if (rc == PD_ERR_SOLVER || rc == PD_ERR_INTERRUPTED) snprintf(err, errlen, "%s", res->run.message);
+    goto done;
+fail:
+    if (rc == PD_ERR_NOMEM && errlen && !err[0]) snprintf(err, errlen, "out of memory");
+    // Stage failures were logged where they happened; this is for the rest.
+    if (ps->errlog && errlen && err[0]) fprintf(ps->errlog, "pendulum: %s\n", err);
+done:
+    if (!ps->keep_traj) pd_traj_free(tr);
+    free(y0);
+    free(yp0);
+    free(ts);
+    free(tf_frames);
+    free(frame_q);
+    res->rc = rc;
+    return rc;
+}
