@@ -167,28 +167,35 @@ void pdr_canvas_abort(pdr_canvas* c)
     release(c);
 }
 
-/* Writes the SVG with every "surface<N>" renamed "surface<k>", k counting
- * distinct N in order of first appearance from 1.  Cairo takes N from a
- * process-wide surface counter, which would make the bytes depend on what
- * else the process (or another thread) drew before. */
+/* Writes the SVG with every "surface<N>" (and "image<N>") renamed
+ * "surface<k>", k counting distinct N in order of first appearance from 1.
+ * Cairo takes N from a process-wide surface counter, which would make the
+ * bytes depend on what else the process (or another thread) drew before. */
 static int store_svg(pdr_canvas* c)
 {
-    static const char key[] = "surface";
-    const size_t klen = sizeof key - 1;
-    long seen[64];
-    int nseen = 0;
+    static const char* const keys[2] = { "surface", "image" };
+    long seen[2][64];
+    int nseen[2] = { 0, 0 };
     const char* s = c->svg.data;
     size_t n = c->svg.len, done = 0;
-    for (size_t i = 0; i + klen < n; i++) {
+    for (size_t i = 0; i + 5 < n; i++) {
         // Only ids and references to them: id="surface3", href="#surface3".
         if (i == 0 || (s[i - 1] != '"' && s[i - 1] != '#')) continue;
-        if (memcmp(s + i, key, klen) != 0 || s[i + klen] < '0' || s[i + klen] > '9') continue;
+        int q = 0;
+        size_t klen = 0;
+        for (; q < 2; q++) {
+            klen = strlen(keys[q]);
+            if (i + klen < n && memcmp(s + i, keys[q], klen) == 0 && s[i + klen] >= '0' &&
+                s[i + klen] <= '9')
+                break;
+        }
+        if (q == 2) continue;
         size_t j = i + klen;
         long id = 0;
         while (j < n && s[j] >= '0' && s[j] <= '9' && id < 100000000) id = id * 10 + (s[j++] - '0');
         int k = 0;
-        while (k < nseen && seen[k] != id) k++;
-        if (k == nseen && nseen < 64) seen[nseen++] = id;
+        while (k < nseen[q] && seen[q][k] != id) k++;
+        if (k == nseen[q] && nseen[q] < 64) seen[q][nseen[q]++] = id;
         fwrite(s + done, 1, i + klen - done, c->file.fp);
         fprintf(c->file.fp, "%d", k + 1);
         done = j;

@@ -9,6 +9,8 @@ pdr_deps = [png_dep, m_dep]
 # ticks: axis numbers; canvas: PNG/SVG/PDF files; plot: figures; overlay:
 # axes and titles over animation frames.
 pdr_plot_sources = files('text.c', 'ticks.c', 'canvas.c', 'plot.c', 'overlay.c')
+# heatmaps, coloured lines, colorbars (plot_image.c) and their colour maps
+pdr_plot_sources += files('plot_image.c', 'colormap.c')
 pdr_deps += [dependency('pangoft2')]
 
 

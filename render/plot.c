@@ -1,4 +1,5 @@
 #include "plot.h"
+#include "plot_priv.h"
 
 #include <errno.h>
 #include <math.h>
@@ -30,60 +31,6 @@
  * not change visibly, and 10^7 samples cost about 10^4 points. */
 #define THIN_ABOVE   16384
 #define THIN_BUCKETS 2048
-
-typedef enum kind { K_LINE, K_STEP, K_VLINES } kind;
-
-typedef struct series {
-    kind      kind;
-    pdp_step  where;
-    int       n;       // samples
-    double*   x;       // (n)
-    double*   y;       // (n); NULL for vertical lines
-    char*     label;   // markup, or NULL
-    pdp_style st;      // colour resolved
-} series;
-
-struct pdp_panel {
-    pdp_figure* fig;
-    char*       title;         // markup or NULL
-    char*       ylabel;        // markup or NULL
-    char*       note;          // caller's notes joined, or NULL
-    pdp_scale   yscale;
-    int         fixed_y;       // ylo/yhi given
-    double      ylo, yhi;
-    int         nyt;           // fixed ticks
-    double*     ytv;           // (nyt)
-    char**      ytl;           // (nyt)
-    pdp_legend  legend;
-    int         nseries, cap;
-    series*     s;             // (nseries)
-    int         ncolor;        // automatic colours handed out
-    long        nonfinite;     // samples left out for NaN/Inf
-    /* layout */
-    double      box[4];        // axes box x, y, w, h
-    double      above;         // height of the title area over the box
-    double      row2;          // height of the corner/note row under the title, 0 = shared
-    double      legend_box[4]; // x, y, w, h of the drawn legend; w = 0 when none
-    pdp_ticks   yt;
-    long        zeros, negatives;  // left out on a log axis
-    char        autonote[160];
-};
-
-struct pdp_figure {
-    pdr_text*           text;      // borrowed
-    pdp_figure_settings s;         // strings owned
-    int                 status;    // first error
-    long                nonfinite;
-    int                 npanel, cap;
-    pdp_panel**         p;         // (npanel)
-    int                 fixed_x;
-    double              xlo, xhi;
-    pdp_ticks           xt;
-    int                 laid_out;
-    /* metrics, px */
-    double pt, font, tfont, nfont, pad, tick, tickpad, lab_h;
-    double header;                 // title and alert height
-};
 
 static const uint32_t tab10[10] = {
     0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,
@@ -158,6 +105,7 @@ static void free_panel(pdp_panel* p)
         free(p->s[i].x);
         free(p->s[i].y);
         free(p->s[i].label);
+        pdp__series_free(&p->s[i]);
     }
     for (int i = 0; i < p->nyt; i++) free(p->ytl[i]);
     free(p->ytl);
@@ -166,6 +114,7 @@ static void free_panel(pdp_panel* p)
     free(p->title);
     free(p->ylabel);
     free(p->note);
+    pdp__panel_free_colors(p);
     free(p);
 }
 
@@ -221,6 +170,7 @@ pdp_panel* pdp_figure_add_panel(pdp_figure* f)
     p->fig = f;
     p->yscale = PDP_SCALE_LINEAR;
     p->legend = PDP_LEGEND_BEST;
+    pdp__panel_init_colors(p);
     f->p[f->npanel++] = p;
     return p;
 }
@@ -574,6 +524,12 @@ static void layout(pdp_figure* f)
         double a, b;
         data_x_range(f, &a, &b);
         pdp_view_limits(a, b, PDP_SCALE_LINEAR, &f->xlo, &f->xhi);
+        // Images fill their axes, as matplotlib's imshow.
+        for (int i = 0; i < f->npanel && a < b; i++)
+            if (pdp__panel_has_image(f->p[i])) {
+                f->xlo = a;
+                f->xhi = b;
+            }
     }
     // Every layout starts from the same state, so drawing a figure twice
     // gives the same picture.
@@ -596,6 +552,10 @@ static void layout(pdp_figure* f)
             yhi[i] = p->yhi;
         } else {
             pdp_view_limits(a, b, p->yscale, &ylo[i], &yhi[i]);
+            if (pdp__panel_has_image(p) && a < b) {
+                ylo[i] = a;
+                yhi[i] = b;
+            }
         }
         memset(p->box, 0, sizeof p->box);
         make_autonote(f, p);
@@ -620,6 +580,8 @@ static void layout(pdp_figure* f)
             y_ticks(p, ylo[i], yhi[i], pdp_max_ticks(ah, f->font, 0));
             wmax = fmax(wmax, max_label_width(f, &p->yt));
         }
+        double cbar = pdp__colorbar_reserve(f, ah);
+        right = f->pad + f->font + cbar;
         left = f->pad + (ylabel_w > 0 ? ylabel_w + f->pad : 0) + wmax + f->tickpad + f->tick;
         double aw = s->width - left - right;
         if (aw < 1) aw = 1;
@@ -631,7 +593,7 @@ static void layout(pdp_figure* f)
             double x0 = (f->xt.v[0] - f->xlo) / (f->xhi - f->xlo) * aw;
             double x1 = (f->xhi - f->xt.v[f->xt.n - 1]) / (f->xhi - f->xlo) * aw;
             left = fmax(left, f->pad + first - x0);
-            right = f->pad + fmax(0, last - x1);
+            right = f->pad + fmax(0, last - x1) + cbar;
             aw = fmax(1, s->width - left - right);
         }
         // Title areas now that the boxes' widths are known.
@@ -808,6 +770,14 @@ static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const se
     const double* b = p->box;
     stroke_style(f, cr, &s->st);
     double lw = s->st.width_pt * f->pt;
+    if (s->kind == K_IMAGE) {
+        pdp__draw_image(f, cr, p, s);
+        return;
+    }
+    if (s->kind == K_CLINE) {
+        pdp__draw_cline(f, cr, p, s);
+        return;
+    }
     if (s->kind == K_VLINES) {
         for (int i = 0; i < s->n; i++) {
             double x = map_x(f, p, s->x[i]);
@@ -850,7 +820,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     memset(g, 0, sizeof(*g));
     double wmax = 0, hmax = 0;
     for (int j = 0; j < p->nseries; j++) {
-        if (!p->s[j].label) continue;
+        if (!pdp__in_legend(p, &p->s[j])) continue;
         pdr_text_box tb = measure(f, p->s[j].label, f->font);
         wmax = fmax(wmax, tb.w);
         hmax = fmax(hmax, tb.h);
@@ -868,7 +838,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     // Column widths from their own labels.
     int k = 0;
     for (int j = 0; j < p->nseries; j++) {
-        if (!p->s[j].label) continue;
+        if (!pdp__in_legend(p, &p->s[j])) continue;
         int c = k++ / g->rows;
         g->col_w[c] = fmax(g->col_w[c], measure(f, p->s[j].label, f->font).w);
     }
@@ -968,15 +938,19 @@ static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
     double cx = x + bp;
     for (int j = 0; j < p->nseries; j++) {
         const series* s = &p->s[j];
-        if (!s->label) continue;
+        if (!pdp__in_legend(p, s)) continue;
         int c = k / g.rows, r = k % g.rows;
         if (r == 0 && c > 0) cx += (LEG_HANDLE + LEG_TEXTPAD + LEG_COLSPACE) * f->font + g.col_w[c - 1];
         k++;
         double ym = y + bp + r * (g.row_h + sp) + g.row_h / 2;
-        stroke_style(f, cr, &s->st);
-        cairo_move_to(cr, cx, ym);
-        cairo_line_to(cr, cx + LEG_HANDLE * f->font, ym);
-        cairo_stroke(cr);
+        if (s->kind == K_IMAGE) {
+            pdp__draw_swatch(f, cr, p, cx, ym - 0.35 * f->font, LEG_HANDLE * f->font, 0.7 * f->font);
+        } else {
+            stroke_style(f, cr, &s->st);
+            cairo_move_to(cr, cx, ym);
+            cairo_line_to(cr, cx + LEG_HANDLE * f->font, ym);
+            cairo_stroke(cr);
+        }
         cairo_set_source_rgb(cr, 0, 0, 0);
         text(f, cr, s->label, f->font, cx + (LEG_HANDLE + LEG_TEXTPAD) * f->font, ym, 0, 0.5, 0);
     }
@@ -1071,6 +1045,7 @@ static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, dou
     text(f, cr, p->ylabel, f->font, ylabel_x, b[1] + b[3] / 2, 0.5, 0.5, -M_PI / 2);
 
     draw_legend(f, cr, p);
+    pdp__draw_colorbar(f, cr, p);
 
     // Title area: title centred; corner label left and note right, on the
     // title's line when there is room, else on a line of their own below it.
@@ -1149,3 +1124,22 @@ int pdp_figure_legend(const pdp_figure* f, int i, double box[4])
     memcpy(box, f->p[i]->legend_box, 4 * sizeof(double));
     return box[2] > 0;
 }
+
+/* ---- for plot_image.c (plot_priv.h) ----------------------------------- */
+
+void    pdp__fail(pdp_figure* f, int r) { fail(f, r); }
+series* pdp__add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
+                        const char* label, const pdp_style* st)
+{
+    return add_series(p, k, x, y, n, label, st);
+}
+double pdp__map_x(const pdp_figure* f, const pdp_panel* p, double v) { return map_x(f, p, v); }
+double pdp__map_y(const pdp_panel* p, double v) { return map_y(p, v); }
+pdr_text_box pdp__measure(pdp_figure* f, const char* m, double size) { return measure(f, m, size); }
+void pdp__text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
+               double ax, double ay, double angle)
+{
+    text(f, cr, m, size, x, y, ax, ay, angle);
+}
+void pdp__set_color(cairo_t* cr, uint32_t c, double alpha) { set_color(cr, c, alpha); }
+void pdp__stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st) { stroke_style(f, cr, st); }

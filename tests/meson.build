@@ -44,6 +44,10 @@ foreach t : ['test_plot', 'test_overlay']
   test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+# heatmaps, coloured lines, colorbars, colour maps (render/plot_image.c, colormap.c)
+test('test_plot_image', executable('test_plot_image', 'test_plot_image.c',
+                                   dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+     protocol: 'tap', env: test_env, timeout: 120)
 test('test_figures', executable('test_figures', 'test_figures.c', dependencies: [pd_dep, xml_dep],
                                 c_args: plot_test_args),
      protocol: 'tap', env: test_env, timeout: 120)
