@@ -52,39 +52,81 @@ enum key_id {
     N_SLOTS = N_FIXED + 4 * PD_MAX_LINKS,
 };
 
+/* The one key table: the parser reads section, name, type and default; the
+ * unit, range and description are what `pendulum scenario`, its --keys
+ * list, the generated man page pendulum-scenario(5) and the shell
+ * completion show.  A range states what pd_scenario_finish() accepts. */
+#define STR_(x) #x
+#define STR(x)  STR_(x)
 static const struct key_def {
     const char* section;
     const char* name;
     enum vtype  type;
     const char* def;      // built-in default, the value seed.ini gives
+    const char* unit;     // "" when the value has none
+    const char* range;    // accepted values, as the documentation states them
+    const char* desc;     // one line of meaning
 } key_defs[N_FIXED] = {
-    [KEY_LINKS]         = {"model", "links", T_INT, "2"},
-    [KEY_MASS]          = {"model", "mass", T_LIST, "1.0"},
-    [KEY_LENGTH]        = {"model", "length", T_LIST, "2.0"},
-    [KEY_GRAVITY]       = {"model", "gravity", T_REAL, "9.81"},
-    [KEY_FRICTION]      = {"model", "friction", T_REAL, "0.0"},
-    [KEY_SPRING]        = {"model", "spring", T_REAL, "17.5"},
-    [KEY_T0]            = {"solver", "t0", T_REAL, "0.0"},
-    [KEY_TF]            = {"solver", "tf", T_REAL, "10.0"},
-    [KEY_RTOL]          = {"solver", "rtol", T_REAL, "1e-10"},
-    [KEY_ATOL]          = {"solver", "atol", T_REAL, "1e-10"},
-    [KEY_SAMPLES]       = {"solver", "samples", T_INT, "500"},
-    [KEY_MAX_STEPS]     = {"solver", "max_steps", T_INT, "100000"},
-    [KEY_FPS]           = {"animation", "fps", T_INT, "15"},
-    [KEY_WIDTH]         = {"animation", "width", T_INT, "700"},
-    [KEY_HEIGHT]        = {"animation", "height", T_INT, "700"},
-    [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0"},
-    [KEY_CRF]           = {"animation", "crf", T_INT, "18"},
-    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast"},
-    [KEY_MSAA]          = {"animation", "msaa", T_INT, "1"},
-    [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800"},
-    [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900"},
-    [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300"},
-    [KEY_DPI]           = {"figures", "dpi", T_REAL, "100"},
-    [KEY_DIR]           = {"output", "dir", T_TEXT, "out"},
-    [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
-    [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
-    [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
+    [KEY_LINKS]         = {"model", "links", T_INT, "2", "",
+                           "1.." STR(PD_MAX_LINKS), "number of links N of the chain"},
+    [KEY_MASS]          = {"model", "mass", T_LIST, "1.0", "kg",
+                           "> 0; one value for all links or N values",
+                           "mass at the end of each link"},
+    [KEY_LENGTH]        = {"model", "length", T_LIST, "2.0", "m",
+                           "> 0; one value for all links or N values", "length of each link"},
+    [KEY_GRAVITY]       = {"model", "gravity", T_REAL, "9.81", "m/s^2", ">= 0",
+                           "gravitational acceleration, pointing down (-y)"},
+    [KEY_FRICTION]      = {"model", "friction", T_REAL, "0.0", "N s/m", ">= 0",
+                           "viscous friction on each link's velocity relative to the link before"},
+    [KEY_SPRING]        = {"model", "spring", T_REAL, "17.5", "N m/rad", ">= 0",
+                           "torsion spring between consecutive links"},
+    [KEY_T0]            = {"solver", "t0", T_REAL, "0.0", "s", "< tf", "start time"},
+    [KEY_TF]            = {"solver", "tf", T_REAL, "10.0", "s",
+                           "> t0; (tf - t0) * fps + 1 <= " STR(PD_MAX_FRAMES)
+                           " frames when frames or video are written", "end time"},
+    [KEY_RTOL]          = {"solver", "rtol", T_REAL, "1e-10", "", "> 0",
+                           "IDA relative tolerance"},
+    [KEY_ATOL]          = {"solver", "atol", T_REAL, "1e-10", "", "> 0",
+                           "IDA absolute tolerance, in the units of each state"},
+    [KEY_SAMPLES]       = {"solver", "samples", T_INT, "500", "",
+                           "2.." STR(PD_MAX_SAMPLES),
+                           "rows of trajectory.csv, evenly spaced on [t0, tf]"},
+    [KEY_MAX_STEPS]     = {"solver", "max_steps", T_INT, "100000", "", ">= 1",
+                           "IDA steps allowed per output interval"},
+    [KEY_FPS]           = {"animation", "fps", T_INT, "15", "1/s", "1..1000",
+                           "frames per second of simulated time"},
+    [KEY_WIDTH]         = {"animation", "width", T_INT, "700", "px",
+                           ">= 16; width * height <= 8192 * 8192", "frame width"},
+    [KEY_HEIGHT]        = {"animation", "height", T_INT, "700", "px",
+                           ">= 16; width * height <= 8192 * 8192", "frame height"},
+    [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0", "s", ">= 0",
+                           "length of the fading trail behind the last mass, 0 = none"},
+    [KEY_CRF]           = {"animation", "crf", T_INT, "18", "", "0..51",
+                           "x264 constant rate factor (lower is better and larger)"},
+    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast", "",
+                           "ultrafast, superfast, veryfast, faster, fast, medium, slow,"
+                           " slower, veryslow, placebo", "x264 speed preset"},
+    [KEY_MSAA]          = {"animation", "msaa", T_INT, "1", "samples/px", "1, 2 or 4",
+                           "GL multisampling (1 = off; the shapes antialias themselves)"},
+    [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800", "px",
+                           ">= 16; width * height <= 8192 * 8192", "width of both figures"},
+    [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900", "px",
+                           ">= 16; width * height <= 8192 * 8192",
+                           "height of the diagnostics figure"},
+    [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300", "px",
+                           ">= 16; width * torque_height <= 8192 * 8192",
+                           "height of the torque-direction figure"},
+    [KEY_DPI]           = {"figures", "dpi", T_REAL, "100", "px/in", "> 0, <= 10000",
+                           "pixels per inch: PDF and SVG size = px * 72 / dpi pt"},
+    [KEY_DIR]           = {"output", "dir", T_TEXT, "out", "", "a non-empty path",
+                           "output directory (-o DIR)"},
+    [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf", "",
+                           "comma list of png, svg, pdf; empty = no figures",
+                           "figure formats (-f LIST)"},
+    [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1", "",
+                           "1/0, true/false, yes/no, on/off", "write PNG frames (--no-frames)"},
+    [KEY_VIDEO]         = {"output", "video", T_BOOL, "1", "",
+                           "1/0, true/false, yes/no, on/off", "write animation.mp4 (--no-video)"},
 };
 
 static const char* const section_names[] = {
@@ -93,6 +135,17 @@ static const char* const section_names[] = {
 
 /* Component suffixes of the [initial] keys, in slot order. */
 static const char* const initial_kind[4] = {"x", "y", "xd", "yd"};
+
+/* The [initial] keys, one pattern per component (slot order), documented
+ * like the fixed keys; i runs over the links. */
+static const struct key_def initial_defs[4] = {
+    {"initial", "x<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+     "end point of link i relative to the end of link i-1 (P_0 = pivot), to the right"},
+    {"initial", "y<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+     "the same, upward"},
+    {"initial", "x<i>d", T_REAL, "1", "m/s", "any number; i = 1..links", "rate of x<i>"},
+    {"initial", "y<i>d", T_REAL, "-1", "m/s", "any number; i = 1..links", "rate of y<i>"},
+};
 
 static const char* const x264_presets[] = {
     "ultrafast", "superfast", "veryfast", "faster", "fast",
@@ -273,6 +326,59 @@ static void unknown_key_why(const char* section, const char* name, char* why, si
                 o += (size_t)snprintf(why + o, size - o, " %s", key_defs[k].name);
         if (o < size) snprintf(why + o, size - o, ")");
     }
+}
+
+static const char* type_name(enum vtype t)
+{
+    switch (t) {
+    case T_INT:     return "integer";
+    case T_REAL:    return "number";
+    case T_LIST:    return "list";
+    case T_BOOL:    return "boolean";
+    case T_TEXT:    return "text";
+    case T_FORMATS: return "formats";
+    }
+    return "?";
+}
+
+static void fill_info(const struct key_def* d, pd_key_info* out)
+{
+    *out = (pd_key_info){
+        .section = d->section, .name = d->name, .type = type_name(d->type),
+        .def = d->def ? d->def : "", .unit = d->unit ? d->unit : "",
+        .range = d->range ? d->range : "", .desc = d->desc ? d->desc : "",
+    };
+}
+
+int pd_scenario_key_info(int i, pd_key_info* out)
+{
+    if (i < 0) return -1;
+    for (size_t s = 0; s < COUNT(section_names); s++) {
+        if (strcmp(section_names[s], "initial") == 0) {
+            if (i < (int)COUNT(initial_defs)) {
+                fill_info(&initial_defs[i], out);
+                return 0;
+            }
+            i -= (int)COUNT(initial_defs);
+            continue;
+        }
+        for (int k = 0; k < N_FIXED; k++) {
+            if (strcmp(key_defs[k].section, section_names[s]) != 0) continue;
+            if (i-- == 0) {
+                fill_info(&key_defs[k], out);
+                return 0;
+            }
+        }
+    }
+    return -1;
+}
+
+const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name)
+{
+    const state* st = s ? s->priv : NULL;
+    if (!st || !section || !name) return NULL;
+    int k = find_slot(section, name);
+    return k < 0 ? NULL : st->keys[k].value;
 }
 
 /* -------------------------------------------------------------- values -- */

@@ -105,6 +105,23 @@ struct json_object;
 /* Adds every resolved value (defaults included) to obj, grouped by section. */
 int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
 
+/* One documented key, from the table the parser reads: a fixed key, or an
+ * [initial] pattern such as "x<i>d" (i = link index).  Strings are static;
+ * unit is "" for a value without one. */
+typedef struct pd_key_info {
+    const char* section;
+    const char* name;     // key, or pattern with <i>
+    const char* type;     // integer, number, list, boolean, text or formats
+    const char* def;      // built-in default as text
+    const char* unit;
+    const char* range;    // what pd_scenario_finish() accepts
+    const char* desc;     // one line of meaning
+} pd_key_info;
+/* The i-th key (0, 1, ...) in section order; 0, or -1 past the last. */
+int  pd_scenario_key_info(int i, pd_key_info* out);
+/* The text key section.name was last given (NULL if unknown or unset). */
+const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name);
+
 /* The embedded default, byte for byte assets/scenarios/seed.ini. */
 extern const char pd_seed_ini[];
 

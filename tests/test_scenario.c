@@ -538,6 +538,47 @@ static void test_bad_files(ctx* c)
     pd_scenario_free(&s);
 }
 
+/* The key table the documentation is printed from: every entry documented,
+ * every fixed key accepted by --set with its own default, every [initial]
+ * pattern accepted for link 1, and each section's keys contiguous. */
+static void test_key_table(void)
+{
+    pd_key_info k;
+    char err[1024], a[256];
+    int n = 0, patterns = 0, prev_changes = 0;
+    const char* prev = "";
+    pd_scenario s;
+    pd_scenario_default(&s);
+    for (int i = 0; pd_scenario_key_info(i, &k) == 0; i++, n++) {
+        ok(k.section && k.name && k.type && k.def && k.unit && k.range && k.desc && k.desc[0]
+           && k.range[0] && k.def[0], "key %d [%s] %s documented (range '%s', desc '%s')", i,
+           k.section, k.name, k.range, k.desc);
+        if (strcmp(prev, k.section) != 0) prev_changes++;
+        prev = k.section;
+        char* lt = strstr(k.name, "<i>");
+        if (lt) {
+            patterns++;
+            snprintf(a, sizeof a, "%s.%.*s1%s=0.5", k.section, (int)(lt - k.name), k.name, lt + 3);
+        } else {
+            snprintf(a, sizeof a, "%s.%s=%s", k.section, k.name, k.def);
+        }
+        int rc = pd_scenario_set(&s, a, err, sizeof err);
+        ok(rc == 0, "--set %s accepted (%s)", a, rc ? err : "");
+        if (!lt) {
+            const char* v = pd_scenario_value(&s, k.section, k.name);
+            ok(v && strcmp(v, k.def) == 0, "value of %s.%s reads back as '%s'", k.section, k.name,
+               v ? v : "(null)");
+        }
+    }
+    ok(pd_scenario_finish(&s, err, sizeof err) == 0, "the table's defaults finish (%s)", err);
+    pd_scenario_free(&s);
+    ok(n >= 31, "%d keys documented", n);
+    ok(patterns == 4, "4 [initial] patterns (%d)", patterns);
+    ok(prev_changes == 6, "6 sections, each contiguous (%d runs)", prev_changes);
+    ok(pd_scenario_key_info(n, &k) < 0 && pd_scenario_key_info(-1, &k) < 0,
+       "indices outside the table are refused");
+}
+
 int main(void)
 {
     ctx c = {.n = 0};
@@ -554,6 +595,7 @@ int main(void)
     test_json();
     test_bad_cases(&c);
     test_bad_files(&c);
+    test_key_table();
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
     rmdir(c.dir);
     return tap_done();
