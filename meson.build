@@ -42,10 +42,20 @@ xml_dep     = dependency('libxml-2.0', required: false)
 conf = configuration_data()
 conf.set_quoted('PD_VERSION', meson.project_version())
 conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
+# Where `meson install` puts the example scenarios (share/pendulum/scenarios).
+pd_datadir = get_option('prefix') / get_option('datadir') / 'pendulum'
+conf.set_quoted('PD_DATADIR', pd_datadir)
 configure_file(output: 'pd_config.h', configuration: conf)
 config_inc = include_directories('.')
 
 subdir('render')
 subdir('src')
+subdir('doc')
 subdir('tests')
 subdir('bench')
+
+# --- installed files: examples, licence, shell completion ------------------------
+install_subdir('assets/scenarios', install_dir: pd_datadir)
+install_data('LICENSE', 'README.md', install_dir: get_option('datadir') / 'doc' / 'pendulum')
+install_data('completion/pendulum.bash', rename: 'pendulum',
+             install_dir: get_option('datadir') / 'bash-completion' / 'completions')

@@ -14,7 +14,7 @@
 #include "video_read.h"
 
 static const char usage_text[] =
-    "usage: pendulum compare EXPECTED ACTUAL [options]\n"
+    "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
     "Compares two PNG images, two videos (frame by frame) or two directories (every\n"
     ".png, .mp4, .mkv, .webm, .avi, .mov file, paired by relative path).\n"
     "  --tolerance RMS     largest RMS allowed, in 0..255 channel units (default 0: exact)\n"

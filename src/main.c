@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cmd_compare.h"
+#include "cmd_scenario.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline.h"
@@ -38,6 +39,7 @@ static const char usage_main[] =
     "  run [SCENARIO.ini]        simulate; write trajectory.csv, summary.json,\n"
     "                            figures, report.pdf, frames and animation.mp4\n"
     "  compare EXPECTED ACTUAL   compare PNG images, directories or videos (CI)\n"
+    "  scenario [NAME|--keys]    print the default scenario with every key, or an example\n"
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
@@ -47,20 +49,42 @@ static const char usage_main[] =
     "3 solver failure (partial result kept), 4 rendering/encoding failure, 130 interrupted.\n";
 
 static const char usage_run[] =
-    "Usage: pendulum run [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [-q]\n"
+    "Usage: pendulum run [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [-f LIST]\n"
+    "                    [--no-frames] [--no-video] [--no-figures] [-q]\n"
     "\n"
     "Without SCENARIO.ini the embedded default runs (the published example;\n"
-    "the same as assets/scenarios/seed.ini).\n"
+    "`pendulum scenario` prints it with every key, `pendulum scenario --list`\n"
+    "names the installed examples, in " PD_DATADIR "/scenarios).\n"
     "\n"
     "  -o, --output DIR          output directory (default [output] dir = out)\n"
     "  -s, --set S.K=V           override one scenario value, e.g. --set solver.tf=5;\n"
     "                            applied in order after the file\n"
+    "                            (`pendulum scenario --keys` lists the keys)\n"
     "  -f, --format LIST         figure formats, comma list of png,svg,pdf (or none)\n"
     "      --no-frames           do not write PNG frames\n"
     "      --no-video            do not write animation.mp4\n"
     "      --no-figures          do not draw figures or report.pdf\n"
     "  -q, --quiet               print nothing but errors\n"
-    "  -h, --help                this text\n";
+    "  -h, --help                this text\n"
+    "\n"
+    "Environment: PENDULUM_FONT_FILE replaces the configured font file\n"
+    "(" PD_FONT_FILE ").\n";
+
+/* The option getopt_long() stopped at, named: c is ':' for a missing value
+ * (optstring starts with ':'), '?' for an unknown option. */
+static void bad_option(const char* cmd, int c, char** argv)
+{
+    const char* arg = argv[optind - 1];
+    if (c == ':')
+        fprintf(stderr, "pendulum %s: option '%s' needs a value (see pendulum %s --help)\n", cmd,
+                arg, cmd);
+    else if (optopt && strncmp(arg, "--", 2) != 0)
+        fprintf(stderr, "pendulum %s: unknown option '-%c' (see pendulum %s --help)\n", cmd,
+                optopt, cmd);
+    else
+        fprintf(stderr, "pendulum %s: unknown option '%.*s' (see pendulum %s --help)\n", cmd,
+                (int)strcspn(arg, "="), arg, cmd);
+}
 
 typedef struct run_options {
     const char*  scenario_path;  // NULL = embedded default
@@ -125,7 +149,7 @@ static int cmd_run(int argc, char** argv)
     if (!own || !o.set) goto done;
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "o:s:f:qh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":o:s:f:qh", opts, NULL)) != -1) {
         const char* key = NULL;
         const char* val = "";
         switch (c) {
@@ -138,7 +162,7 @@ static int cmd_run(int argc, char** argv)
         case 'q': o.quiet = 1; continue;
         case 'h': fputs(usage_run, stdout); rc = 0; goto done;
         default:
-            fprintf(stderr, "pendulum run: unknown option or missing value: '%s' (see pendulum run --help)\n", argv[optind - 1]);
+            bad_option("run", c, argv);
             goto done;
         }
         size_t n = strlen(key) + strlen(val) + 2;
@@ -185,6 +209,7 @@ int main(int argc, char** argv)
         return rc;
     }
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
+    if (!strcmp(cmd, "scenario")) return pd_cmd_scenario(argc - 1, argv + 1);
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

@@ -140,7 +140,7 @@ static const char* const initial_kind[4] = {"x", "y", "xd", "yd"};
  * like the fixed keys; i runs over the links. */
 static const struct key_def initial_defs[4] = {
     {"initial", "x<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
-     "end point of link i relative to the end of link i-1 (P_0 = pivot), to the right"},
+     "end of link i relative to the end of link i-1 (or the pivot), to the right"},
     {"initial", "y<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
      "the same, upward"},
     {"initial", "x<i>d", T_REAL, "1", "m/s", "any number; i = 1..links", "rate of x<i>"},
@@ -1189,6 +1189,12 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         if (!st->keys[k].value) continue;
         int r = k - KEY_INITIAL;
         long link = r / 4 + 1;
+        /* The embedded default describes its own links; with fewer links
+         * asked for, its extra [initial] keys just fall away.  A user's
+         * file or --set naming a missing link stays an error. */
+        const char* from = st->keys[k].origin;
+        if (link > links && from && strncmp(from, ORIGIN_EMBEDDED, strlen(ORIGIN_EMBEDDED)) == 0)
+            continue;
         NEED(link <= links, k, "link %ld does not exist (links = %ld, %s)", link, links,
              origin_of(st, KEY_LINKS));
         double* dst = (r % 4 < 2 ? pos : vel) + 2 * (link - 1) + r % 2;

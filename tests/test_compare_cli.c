@@ -38,7 +38,7 @@ static void test_usage(const char* pe)
     int c = cli(NULL, NULL, NULL, NULL, NULL, NULL);
     ok(c == 2 && has(g_err, "needs EXPECTED and ACTUAL"), "no operands: exit %d, '%s'", c, g_err);
     c = cli("--help", NULL, NULL, NULL, NULL, NULL);
-    ok(c == 0 && has(g_out, "usage: pendulum compare") && has(g_out, "--max-pixels"), "--help: exit %d", c);
+    ok(c == 0 && has(g_out, "Usage: pendulum compare") && has(g_out, "--max-pixels"), "--help: exit %d", c);
     c = cli(pe, pe, "--tolerance", "abc", NULL, NULL);
     ok(c == 2 && has(g_err, "--tolerance 'abc'"), "--tolerance abc: exit %d, '%s'", c, g_err);
     c = cli(pe, pe, "--tolerance", "-1", NULL, NULL);

@@ -1,0 +1,75 @@
+# bash completion for pendulum(1): subcommands, options, --set keys (asked
+# from `pendulum scenario --keys`, the parser's own table) and example names.
+_pendulum()
+{
+    local cur prev words cword
+    _init_completion -n = || return
+
+    local cmd=${words[1]}
+    if ((cword == 1)); then
+        COMPREPLY=($(compgen -W 'run compare scenario --help --version' -- "$cur"))
+        return
+    fi
+
+    case $cmd in
+    run)
+        case $prev in
+        -o | --output)
+            _filedir -d
+            return
+            ;;
+        -f | --format)
+            local f=${cur##*,} head=
+            [[ $cur == *,* ]] && head=${cur%,*},
+            COMPREPLY=($(compgen -P "$head" -W 'png svg pdf' -- "$f"))
+            compopt -o nospace
+            return
+            ;;
+        -s | --set)
+            local keys
+            keys=$("${words[0]}" scenario --keys 2>/dev/null | awk '$1 !~ /</ {print $1 "="}')
+            COMPREPLY=($(compgen -W "$keys" -- "$cur"))
+            compopt -o nospace
+            return
+            ;;
+        esac
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--output --set --format --no-frames --no-video
+                --no-figures --quiet --help' -- "$cur"))
+            return
+        fi
+        _filedir ini
+        ;;
+    compare)
+        case $prev in
+        --tolerance | --max-pixels | --threshold | --report-frames)
+            return
+            ;;
+        --report)
+            _filedir -d
+            return
+            ;;
+        --diff)
+            _filedir png
+            return
+            ;;
+        esac
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --diff --report
+                --report-frames --json --verbose --help' -- "$cur"))
+            return
+        fi
+        _filedir
+        ;;
+    scenario)
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--keys --list --man --help' -- "$cur"))
+            return
+        fi
+        local names
+        names=$("${words[0]}" scenario --list 2>/dev/null | awk '{print $1}')
+        COMPREPLY=($(compgen -W "$names" -- "$cur"))
+        ;;
+    esac
+} &&
+    complete -F _pendulum pendulum
