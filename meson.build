@@ -45,6 +45,9 @@ conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
 # Where `meson install` puts the example scenarios (share/pendulum/scenarios).
 pd_datadir = get_option('prefix') / get_option('datadir') / 'pendulum'
 conf.set_quoted('PD_DATADIR', pd_datadir)
+# The same relative to the prefix, for an installed tree that was moved
+# (or staged with DESTDIR): <bin>/../<datadir>/pendulum.
+conf.set_quoted('PD_DATADIR_REL', get_option('datadir') / 'pendulum')
 configure_file(output: 'pd_config.h', configuration: conf)
 config_inc = include_directories('.')
 

@@ -7,6 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "pd_config.h"
 #include "scenario.h"
@@ -27,7 +29,8 @@ static const char usage_text[] =
     "  -h, --help                this text\n"
     "\n"
     "Examples are read from " PD_DATADIR "/scenarios\n"
-    "($PENDULUM_DATADIR/scenarios when that is set).\n";
+    "($PENDULUM_DATADIR/scenarios when that is set; " PD_DATADIR_REL "/scenarios\n"
+    "beside the executable's directory when the installed tree was moved).\n";
 
 /* ------------------------------------------------------------- helpers -- */
 
@@ -68,10 +71,29 @@ static int load_default(pd_scenario* s)
     return rc;
 }
 
-static const char* data_dir(void)
+/* $PENDULUM_DATADIR, else the configured directory, else the same
+ * directory relative to the executable's (a tree installed with DESTDIR or
+ * moved elsewhere), else the configured one for the error message. */
+static const char* data_dir(char* buf, size_t size)
 {
     const char* d = getenv("PENDULUM_DATADIR");
-    return d && d[0] ? d : PD_DATADIR;
+    if (d && d[0]) return d;
+    struct stat sb;
+    if (stat(PD_DATADIR, &sb) == 0 && S_ISDIR(sb.st_mode)) return PD_DATADIR;
+    char exe[2048];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) {
+        exe[n] = '\0';
+        char* slash = strrchr(exe, '/');              // .../bin/pendulum -> .../bin
+        if (slash) *slash = '\0';
+        slash = strrchr(exe, '/');                    // .../bin -> ...
+        if (slash) {
+            *slash = '\0';
+            snprintf(buf, size, "%s/%s", exe, PD_DATADIR_REL);
+            if (stat(buf, &sb) == 0 && S_ISDIR(sb.st_mode)) return buf;
+        }
+    }
+    return PD_DATADIR;
 }
 
 /* ------------------------------------------------------------- default -- */
@@ -159,8 +181,8 @@ static void first_comment(const char* path, char* out, size_t size)
 
 static int list_examples(void)
 {
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/scenarios", data_dir());
+    char dir[4096], buf[4096];
+    snprintf(dir, sizeof dir, "%s/scenarios", data_dir(buf, sizeof buf));
     DIR* d = opendir(dir);
     if (!d) {
         fprintf(stderr, "pendulum scenario: %s: cannot open: %s\n", dir, strerror(errno));
@@ -212,17 +234,17 @@ static int print_example(const char* name)
                 " --list)\n", name);
         return EXIT_USAGE;
     }
-    char path[4400];
-    snprintf(path, sizeof path, "%s/scenarios/%.*s.ini", data_dir(), (int)len, name);
+    char path[4400], buf[4096];
+    snprintf(path, sizeof path, "%s/scenarios/%.*s.ini", data_dir(buf, sizeof buf), (int)len, name);
     FILE* f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "pendulum scenario: no example '%.*s' (%s: %s; see pendulum scenario"
                 " --list)\n", (int)len, name, path, strerror(errno));
         return EXIT_USAGE;
     }
-    char buf[8192];
+    char chunk[8192];
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0) fwrite(buf, 1, n, stdout);
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) fwrite(chunk, 1, n, stdout);
     int bad = ferror(f);
     fclose(f);
     if (bad) {

@@ -80,3 +80,12 @@ foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- install, man pages, pendulum scenario, completion (issue #13) -------------------
+install_env = test_env
+install_env.set('PD_MESON', find_program('meson').full_path())
+install_env.set('PD_BUILD_ROOT', meson.project_build_root())
+install_env.set('PD_PREFIX', get_option('prefix'))
+test('test_install', find_program('test_install.sh'), protocol: 'tap', env: install_env,
+     timeout: 300, depends: [pendulum_exe, man_pendulum, man_scenario])
