@@ -98,7 +98,7 @@ int main(void)
     const char* k[2] = { "links", "samples" };
     const char* v[2] = { "2", "500" };
     pd_report_section sec = { "Run", 2, k, v };
-    pd_figures_input in = { &tr, 0.0, 1, &nsw, swp, NULL, 1, &sec };
+    pd_figures_input in = { &tr, 0.0, 1, &nsw, swp, NULL, 1, &sec, NULL };
 
     double t0 = now();
     pdr_text* text;
@@ -126,7 +126,7 @@ int main(void)
         if (time_figures(&in, row[i].formats, dir, &row[i].best, &row[i].med) < 0) return 1;
 
     // Overlay: static layer once, then title + composite per frame.
-    pdr_overlay_settings os = { 700, 700, -4.25, 4.25, -4.25, 4.25, "x", "y", 0 };
+    pdr_overlay_settings os = { 700, 700, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, NULL };
     pdr_overlay* ov;
     t0 = now();
     if (pdr_overlay_create(&ov, &os) < 0) return 1;

@@ -218,7 +218,7 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
     pdr_overlay_settings os = {
         .width = s->width, .height = s->height,
         .xmin = s->xmin, .xmax = s->xmax, .ymin = s->ymin, .ymax = s->ymax,
-        .xlabel = s->xlabel, .ylabel = s->ylabel, .font_px = 0,
+        .xlabel = s->xlabel, .ylabel = s->ylabel, .font_px = 0, .font_file = s->font_file,
     };
     r = pdr_overlay_create(&ov, &os);
     if (r < 0) {

@@ -115,7 +115,7 @@ int pdr_overlay_create(pdr_overlay** out, const pdr_overlay_settings* s)
     if (!ov) return -ENOMEM;
     ov->width = s->width;
     ov->height = s->height;
-    int r = pdr_text_create(&ov->text, NULL, NULL, 0);
+    int r = pdr_text_create(&ov->text, s->font_file, NULL, 0);
     if (r < 0) goto fail;
     r = -ENOMEM;
     double font = s->font_px > 0 ? s->font_px : s->height * FONT_PER_HEIGHT;

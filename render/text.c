@@ -101,6 +101,58 @@ fail:
     return r;
 }
 
+/* 1 when file loads as a font with a family name (what pdr_text_create
+ * needs), else 0; *family (may be NULL) gets a copy of the name. */
+static int font_loads(const char* file, char** family)
+{
+    FcConfig* fc = FcConfigCreate();
+    int ok = 0;
+    if (fc && FcConfigAppFontAddFile(fc, (const FcChar8*)file)) {
+        FcFontSet* set = FcConfigGetFonts(fc, FcSetApplication);
+        FcChar8* fam = NULL;
+        ok = set && set->nfont >= 1 && FcPatternGetString(set->fonts[0], FC_FAMILY, 0, &fam) == FcResultMatch;
+        if (ok && family) ok = (*family = strdup((const char*)fam)) != NULL;
+    }
+    if (fc) FcConfigDestroy(fc);
+    return ok;
+}
+
+int pdr_text_font_resolve(const char* file, const char* family, char* used, size_t usedlen,
+                          char* used_family, size_t famlen)
+{
+    if (!file) file = PD_FONT_FILE;
+    char* fam = NULL;
+    if (font_loads(file, &fam)) {
+        snprintf(used, usedlen, "%s", file);
+        if (used_family) snprintf(used_family, famlen, "%s", fam);
+        free(fam);
+        return 0;
+    }
+    // The system's own configuration, as any fontconfig client sees it;
+    // made and dropped here, so the process-wide one stays untouched.
+    int r = -ENOENT;
+    FcConfig* sys = FcInitLoadConfigAndFonts();
+    FcPattern* pat = FcNameParse((const FcChar8*)family);
+    FcPattern* match = NULL;
+    FcChar8* path = NULL;
+    if (sys && pat && FcConfigSubstitute(sys, pat, FcMatchPattern)) {
+        FcDefaultSubstitute(pat);
+        FcResult res;
+        match = FcFontMatch(sys, pat, &res);
+        if (match && FcPatternGetString(match, FC_FILE, 0, &path) == FcResultMatch
+            && font_loads((const char*)path, &fam)) {
+            snprintf(used, usedlen, "%s", (const char*)path);
+            if (used_family) snprintf(used_family, famlen, "%s", fam);
+            free(fam);
+            r = 1;
+        }
+    }
+    if (match) FcPatternDestroy(match);
+    if (pat) FcPatternDestroy(pat);
+    if (sys) FcConfigDestroy(sys);
+    return r;
+}
+
 void pdr_text_destroy(pdr_text* t)
 {
     if (!t) return;

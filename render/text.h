@@ -28,6 +28,13 @@ typedef struct pdr_text_box {
  * loadable as a font), -ENOMEM or -EIO; err names the file. */
 int  pdr_text_create(pdr_text** t, const char* font_file, char* err, size_t errlen);
 void pdr_text_destroy(pdr_text* t);
+/* The font file to create texts with: file itself (NULL: PD_FONT_FILE) when
+ * it loads, else the file of fontconfig's match for family among the
+ * system's fonts — which makes output depend on the machine.  Returns 0
+ * (file loads), 1 (fallback used) or -ENOENT (neither); used and
+ * used_family (may be NULL) receive the file and its family name. */
+int  pdr_text_font_resolve(const char* file, const char* family, char* used, size_t usedlen,
+                           char* used_family, size_t famlen);
 /* Releases fontconfig's, Pango's and Cairo's process-wide caches so a leak
  * checker sees a clean exit.  Call once, at exit, after every pdr_text (and
  * everything drawn with one) is destroyed. */

@@ -288,6 +288,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.video.fps = s->fps;
     fs.video.crf = s->crf;
     fs.samples = s->msaa > 1 ? s->msaa : 1;
+    fs.font_file = in->font_file;
     if (s->preset && *s->preset) fs.video.preset = s->preset;
     progress pr = { .shown = -1 };
     int show = !quiet && isatty(STDOUT_FILENO);

@@ -21,6 +21,7 @@ typedef struct pd_anim_input {
     const double* t;       // frame times, s (nframe)
     const double* q;       // link vectors (x_i, y_i) relative to P_{i-1} (nframe * 2*nlink)
     const volatile sig_atomic_t* cancel;  // stop between frames when non-zero (may be NULL)
+    const char*   font_file;  // overlay font, NULL = PD_FONT_FILE
 } pd_anim_input;
 
 typedef struct pd_anim_stats {

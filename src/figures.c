@@ -39,7 +39,7 @@ static int map_err(int r)
 
 static int render_fail(fig_ctx* c, const char* what, int r)
 {
-    snprintf(c->err, c->errlen, "figures: %s: %s", what, strerror(-r));
+    snprintf(c->err, c->errlen, "%s: %s", what, strerror(-r));
     return PD_ERR_RENDER;
 }
 
@@ -329,30 +329,31 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     }
     err[0] = 0;
     if (!in || !in->traj || !s || !outdir) {
-        snprintf(err, errlen, "figures: missing input");
+        snprintf(err, errlen, "missing input");
         return PD_ERR_INPUT;
     }
     size_t plen = strlen(outdir) + 64;
     char* path = malloc(plen);
     if (!path) {
-        snprintf(err, errlen, "figures: out of memory");
+        snprintf(err, errlen, "out of memory");
         return PD_ERR_RENDER;
     }
     fig_ctx c = { in, s, NULL, NULL, err, errlen };
     pdp_figure *diag = NULL, *torque = NULL;
     int r = 0, e;
+    // The font first: a run that cannot draw leaves no empty figures/.
+    char terr[256];
+    e = pdr_text_create(&c.text, in->font_file ? in->font_file : PD_FONT_FILE, terr, sizeof terr);
+    if (e < 0) {
+        snprintf(err, errlen, "%s", terr);
+        r = PD_ERR_RENDER;
+        goto done;
+    }
     snprintf(path, plen, "%s/figures", outdir);
     // One level only: the output directory itself was checked by the caller.
     if (mkdir(path, 0777) != 0 && errno != EEXIST) {
         snprintf(err, errlen, "%s: cannot create directory: %s", path, strerror(errno));
         r = PD_ERR_INPUT;
-        goto done;
-    }
-    char terr[256];
-    e = pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr);
-    if (e < 0) {
-        snprintf(err, errlen, "figures: %s", terr);
-        r = PD_ERR_RENDER;
         goto done;
     }
     if (in->stopped_early && !(c.alert = make_alert(in))) {
@@ -361,13 +362,13 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     }
     if ((e = build_diagnostics(&c, &diag)) < 0 || (e = pdp_figure_status(diag)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
-        snprintf(err, errlen, "figures: diagnostics: %s (figure %dx%d px at %g dpi)",
+        snprintf(err, errlen, "diagnostics: %s (figure %dx%d px at %g dpi)",
                  strerror(-e), s->fig_width, s->fig_height, s->dpi);
         goto done;
     }
     if ((e = build_torque(&c, &torque)) < 0 || (e = pdp_figure_status(torque)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
-        snprintf(err, errlen, "figures: torque direction: %s (figure %dx%d px at %g dpi)",
+        snprintf(err, errlen, "torque direction: %s (figure %dx%d px at %g dpi)",
                  strerror(-e), s->fig_width, s->torque_height, s->dpi);
         goto done;
     }
@@ -394,7 +395,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
         // Success may still carry a warning for the caller to print.
         long bad = pdp_figure_nonfinite(diag) + pdp_figure_nonfinite(torque);
         if (bad > 0)
-            snprintf(err, errlen, "figures: warning: %ld non-finite sample%s left out of the plots",
+            snprintf(err, errlen, "warning: %ld non-finite sample%s left out of the plots",
                      bad, bad == 1 ? "" : "s");
     }
 done:

@@ -26,6 +26,7 @@ typedef struct pd_figures_input {
     const char*              stopped_early;   // NULL, or why the run ended before tf
     int                      nsection;
     const pd_report_section* section;         // summary page (nsection)
+    const char*              font_file;       // NULL = PD_FONT_FILE
 } pd_figures_input;
 
 /* Writes the figures in s->formats into <outdir>/figures/ and <outdir>/report.pdf.

@@ -124,6 +124,8 @@ static int run_main(const run_options* o)
         ps.log = o->quiet ? NULL : stdout;
         ps.errlog = stderr;
         ps.cancel = &g_interrupted;
+        const char* font = getenv("PENDULUM_FONT_FILE");
+        if (font && font[0]) ps.font_file = font;
         rc = pd_pipeline_run(&sc, &ps, &res, err, sizeof err);
         pd_pipeline_result_free(&res);
     }

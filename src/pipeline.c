@@ -9,8 +9,10 @@
 #include "animate.h"
 #include "figures.h"
 #include "files.h"
+#include "pd_config.h"
 #include "pd_error.h"
 #include "report_page.h"
+#include "text.h"
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s)
 {
@@ -75,12 +77,18 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 
-static void print_summary(FILE* log, const pd_pipeline_result* res, const char* dir, int wrote)
+/* failed: the figures' or the animation's message when that stage failed
+ * (the run then is no success, whatever the solver did), else NULL. */
+static void print_summary(FILE* log, const pd_pipeline_result* res, const char* dir, int wrote,
+                          const char* failed)
 {
     const pd_run_data* rd = &res->run;
     const pd_digest* d = &res->digest;
     const double* timing = res->timing;
-    fprintf(log, "pendulum: %s (%s)\n", rd->success ? "success" : "FAILED", rd->message);
+    if (failed && rd->success)
+        fprintf(log, "pendulum: FAILED (%s; the integration %s)\n", failed, rd->message);
+    else
+        fprintf(log, "pendulum: %s (%s)\n", rd->success ? "success" : "FAILED", rd->message);
     fprintf(log, "  steps %ld  (residual evals %ld, jacobian evals %ld, error test failures %ld)\n",
             rd->stats.steps, rd->stats.residual_evals, rd->stats.jacobian_evals,
             rd->stats.error_test_failures);
@@ -115,7 +123,7 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
                             .nswitch = res->digest.nswitch,
                             .switch_t = (const double* const*)res->digest.switch_t,
                             .stopped_early = res->run.success ? NULL : res->run.reason };
-    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0 };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL };
     pd_report_page page;
     if (pd_report_page_build(&page, &si) < 0) {
         snprintf(err, errlen, "out of memory building the report page");
@@ -124,13 +132,14 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
     fi.nsection = page.nsection;
     fi.section = page.section;
     char msg[1024] = "";
+    fi.font_file = res->font_used;
     int r = pd_figures_write(&fi, sc, sc->dir, msg, sizeof msg);
     pd_report_page_free(&page);
     if (r < 0) {
         snprintf(err, errlen, "figures: %s", msg);
         if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
     } else if (msg[0] && ps->errlog) {
-        fprintf(ps->errlog, "pendulum: %s\n", msg);  // e.g. non-finite samples left out
+        fprintf(ps->errlog, "pendulum: figures: %s\n", msg);  // e.g. non-finite samples left out
     }
     return r;
 }
@@ -162,6 +171,24 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (ps->log && res->start.projected)
         fprintf(ps->log, "pendulum: initial state projected onto the constraints (position offset %.3g, "
                 "velocity offset %.3g)\n", res->start.pos_offset, res->start.vel_offset);
+    if (want_figs || want_anim) {
+        // One font for figures and frames, chosen before anything is written.
+        const char* want = ps->font_file ? ps->font_file : PD_FONT_FILE;
+        char fam[128];
+        int fr = pdr_text_font_resolve(want, "DejaVu Sans", res->font_used, sizeof res->font_used,
+                                       fam, sizeof fam);
+        if (fr < 0) {
+            snprintf(err, errlen, "%.400s: cannot load font file, and fontconfig has no match for"
+                     " DejaVu Sans (install fonts-dejavu-core)", want);
+            rc = PD_ERR_RENDER;
+            goto fail;
+        }
+        res->font_fallback = fr == 1;
+        if (res->font_fallback && ps->errlog)
+            fprintf(ps->errlog, "pendulum: warning: %s: cannot load font file; drawing with"
+                    " fontconfig's match for DejaVu Sans instead (%s, %s): figures and frames"
+                    " are not byte-reproducible\n", want, fam, res->font_used);
+    }
     if (writes && (rc = pd_outdir_prepare(sc->dir, err, errlen)) < 0) goto fail;
 
     // Output times: the samples, and the animation's frame times, both from
@@ -226,7 +253,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
-        pd_anim_input ai = { m->nlink, m->length, sk.nframe_got, tf_frames, frame_q, ps->cancel };
+        pd_anim_input ai = { m->nlink, m->length, sk.nframe_got, tf_frames, frame_q, ps->cancel,
+                             res->font_used };
         pd_anim_stats as;
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
@@ -245,12 +273,17 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     }
     res->timing[PD_T_TOTAL] = now_s() - t_begin;
     if (ps->data) {
-        pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps) };
+        pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps),
+                                NULL, NULL };
         memcpy(si.timing, res->timing, sizeof si.timing);
+        if (res->font_fallback) {
+            si.font_requested = ps->font_file ? ps->font_file : PD_FONT_FILE;
+            si.font_used = res->font_used;
+        }
         rc = write_output(sc->dir, "summary.json", summary_writer, &si, err, errlen);
         if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
     }
-    if (ps->log) print_summary(ps->log, res, sc->dir, writes);
+    if (ps->log) print_summary(ps->log, res, sc->dir, writes, stage_rc < 0 ? err : NULL);
     rc = run_rc ? run_rc : cancelled(ps) ? PD_ERR_INTERRUPTED : stage_rc;
     if (rc == PD_ERR_INTERRUPTED && ps->errlog) fprintf(ps->errlog, "pendulum: interrupted; complete files kept\n");
     if (rc == PD_ERR_SOLVER || rc == PD_ERR_INTERRUPTED) snprintf(err, errlen, "%s", res->run.message);

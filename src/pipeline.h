@@ -40,6 +40,9 @@ typedef struct pd_pipeline_settings {
     FILE* log;            // notes and the closing summary; NULL = silent (default NULL)
     FILE* errlog;         // warnings and errors; NULL = silent (default NULL)
     const volatile sig_atomic_t* cancel;  // stop cleanly when non-zero (may be NULL)
+    const char* font_file;  // figures' and frames' font; NULL = PD_FONT_FILE.  If it
+                            // cannot be loaded, fontconfig's DejaVu Sans is used with
+                            // a warning (output then not byte-reproducible)
 } pd_pipeline_settings;
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s);
@@ -54,6 +57,8 @@ typedef struct pd_pipeline_result {
     double*         y_end;               // state at the last sample (model.ny); NULL if none
     double          t_end;               // time of y_end, s
     double          timing[PD_NTIMING];  // s; < 0 = stage not run
+    char            font_used[512];      // the font file drawn with ("" = none needed)
+    int             font_fallback;       // font_used is fontconfig's match, not font_file
 } pd_pipeline_result;
 
 /* sc must have passed pd_scenario_finish().  res is always initialised and

@@ -48,11 +48,14 @@ int pd_digest_make(pd_digest* d, const pd_model* m, const pd_traj* tr, const pd_
         if (e->kind == PD_EVENT_TORQUE_SWITCH) {
             d->switch_t[e->joint][d->nswitch[e->joint]++] = e->t;
         } else if (e->dir < 0) {  // r_j . r_{j+1} turning negative: angle past 90 degrees
-            char buf[256];
+            char buf[512];
+            int j = e->joint + 1;
             snprintf(buf, sizeof buf,
-                     "t = %.6f s: joint %d reached a relative angle of 90 degrees; beyond it the "
-                     "example's spring law k*asin(|h|/l^2) no longer measures the angle",
-                     e->t, e->joint + 1);
+                     "t = %.6f s: joint %d (links %d and %d) passed a relative angle of 90 degrees. The spring"
+                     " torque k*asin(h/(l%d*l%d)), h the cross product of the two links, is k times"
+                     " their angle only up to 90 degrees: beyond, asin takes 90+a degrees for 90-a,"
+                     " so the torque shrinks instead of growing, unlike a linear torsion spring",
+                     e->t, j, j, j + 1, j, j + 1);
             if (!(d->warning[d->nwarning] = strdup(buf))) goto fail;
             d->nwarning++;
         }
@@ -115,6 +118,17 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     for (int k = 0; k < PD_NTIMING; k++)
         if (in->timing[k] >= 0) json_object_object_add(tm, tname[k], json_object_new_double(in->timing[k]));
     json_object_object_add(o, "timings_s", tm);
+
+    if (in->font_requested && in->font_used) {
+        json_object* ff = json_object_new_object();
+        json_object_object_add(ff, "requested", json_object_new_string(in->font_requested));
+        json_object_object_add(ff, "used", json_object_new_string(in->font_used));
+        json_object_object_add(ff, "byte_reproducible", json_object_new_boolean(0));
+        json_object_object_add(ff, "note", json_object_new_string(
+            "the configured font file could not be loaded; figures and frames were drawn with"
+            " fontconfig's match for DejaVu Sans, so they depend on this machine's fonts"));
+        json_object_object_add(o, "font_fallback", ff);
+    }
 
     json_object* sc = json_object_new_object();
     pd_scenario_to_json(in->scenario, sc);

@@ -35,6 +35,8 @@ typedef struct pd_summary_input {
     const pd_digest*       digest;
     double                 timing[PD_NTIMING];   // seconds; < 0 = stage not run
     int                    interrupted;          // SIGINT stopped a stage
+    const char*            font_requested;       // non-NULL when the figures fell back
+    const char*            font_used;            //   to this font: not byte-reproducible
 } pd_summary_input;
 
 /* Writes the summary as JSON to fp.  0 or negative. */
