@@ -49,7 +49,7 @@ static int usage_error(const char* fmt, ...)
     va_start(ap, fmt);
     fputs("pendulum compare: ", stderr);
     vfprintf(stderr, fmt, ap);
-    fputs("\n(see pendulum compare --help)\n", stderr);
+    fputs(" (see pendulum compare --help)\n", stderr);
     va_end(ap);
     return 2;
 }

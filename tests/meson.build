@@ -89,3 +89,7 @@ install_env.set('PD_BUILD_ROOT', meson.project_build_root())
 install_env.set('PD_PREFIX', get_option('prefix'))
 test('test_install', find_program('test_install.sh'), protocol: 'tap', env: install_env,
      timeout: 300, depends: [pendulum_exe, man_pendulum, man_scenario])
+foreach t : ['test_scenario_cli', 'test_cli_edges']
+  test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 300,
+       depends: pendulum_exe)
+endforeach
