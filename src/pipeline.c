@@ -190,6 +190,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.atol = sc->atol;
     rs.max_steps = sc->max_steps;
     rs.cancel = ps->cancel;
+    rs.flips = ps->flips;
+    rs.stop_at_flip = ps->stop_at_flip;
     t0 = now_s();
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;

@@ -40,6 +40,8 @@ typedef struct pd_pipeline_settings {
     FILE* log;            // notes and the closing summary; NULL = silent (default NULL)
     FILE* errlog;         // warnings and errors; NULL = silent (default NULL)
     const volatile sig_atomic_t* cancel;  // stop cleanly when non-zero (may be NULL)
+    int   flips;          // record link flips as run events (default 0)
+    int   stop_at_flip;   // end each run at its first flip (default 0)
 } pd_pipeline_settings;
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s);

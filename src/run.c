@@ -29,6 +29,7 @@ typedef struct run_ctx {
     const pd_model* m;
     pd_run_data*    rd;
     int             has_spring;
+    int             flips;       // the link directions' roots follow the joints'
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -58,6 +59,11 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
     const double* q = N_VGetArrayPointer(yy) + c->m->iq;
     pd_joint_hz(c->m, q, g);
     if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    // A flip: the link's x component crosses zero while it points up.
+    if (c->flips) {
+        double* gf = g + c->m->njoint * (c->has_spring ? 2 : 1);
+        for (int i = 0; i < c->m->nlink; i++) gf[i] = q[2 * i];
+    }
     return 0;
 }
 
@@ -99,6 +105,7 @@ static const char* flag_reason(int flag)
 void pd_run_data_free(pd_run_data* rd)
 {
     free(rd->event);
+    free(rd->y_end);
     memset(rd, 0, sizeof(*rd));
 }
 
@@ -115,7 +122,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     void* mem = NULL;
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
-    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0 };
+    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -151,7 +158,8 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
-    int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int nroot = njroot + (ctx.flips ? m->nlink : 0);
     int* rootsfound = NULL;
     if (nroot > 0) {
         IDARootInit(mem, nroot, root_fn);
@@ -190,11 +198,23 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
             flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
             if (flag == IDA_ROOT_RETURN) {
                 IDAGetRootInfo(mem, rootsfound);
+                int flipped = 0;
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
-                    int joint = r % m->njoint;
+                    int joint = r < njroot ? r % m->njoint : r - njroot;
+                    if (r >= njroot) {
+                        // x = 0 at the bottom too: only the top is a flip.
+                        if (!(N_VGetArrayPointer(yy)[m->iq + 2 * joint + 1] > 0)) continue;
+                        kind = PD_EVENT_FLIP;
+                        flipped = 1;
+                    }
                     if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                }
+                if (flipped && s->stop_at_flip) {
+                    rd->stopped_at_flip = 1;
+                    rd->t = t;
+                    break;
                 }
                 continue;  // resume towards the same tout
             }
@@ -228,8 +248,14 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
 done:
     if (rc == PD_OK) {
         rd->success = 1;
-        snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
+        if (rd->stopped_at_flip)
+            snprintf(rd->message, sizeof rd->message, "stopped at the first flip, t = %.17g", rd->t);
+        else
+            snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
     }
+    // The state where the run ended (IDA's own at a stop, root or failure).
+    if ((rd->y_end = malloc(sizeof(double) * (size_t)ny)))
+        memcpy(rd->y_end, N_VGetArrayPointer(yy), sizeof(double) * (size_t)ny);
     {
         long v;
         IDAGetNumSteps(mem, &v); rd->stats.steps = v;

@@ -7,7 +7,10 @@
  * interpolant at that time, in one pass.  Root finding gives the times each
  * joint's h changes sign (the spring torque's direction) and, with a spring,
  * the times a relative angle reaches 90 degrees (where the example's asin
- * formula stops being the angle).  If IDA fails, the states delivered so far
+ * formula stops being the angle).  On request (flips) it also finds the
+ * times each link passes through the upward vertical (root of the link's x
+ * component while its y component is positive), and may stop at the first
+ * such flip (stop_at_flip: a successful run that ends there).  If IDA fails, the states delivered so far
  * stand, and the run data say where and why it stopped.
  */
 #ifndef PD_RUN_H
@@ -23,6 +26,8 @@ typedef struct pd_run_settings {
     int    errtest_lam;     // keep lam in IDA's error test (default 0)
     int    errtest_nu;      // keep nu in IDA's error test (default 0)
     int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
+    int    flips;           // find each link's passages through the upward vertical (default 0)
+    int    stop_at_flip;    // end the run at the first flip of any link (default 0; implies flips)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
 } pd_run_settings;
 
@@ -41,6 +46,7 @@ typedef void (*pd_run_output_fn)(void* user, int stream, int k, double t, const 
 enum pd_run_event_kind {
     PD_EVENT_TORQUE_SWITCH,  // h_j changed sign
     PD_EVENT_RIGHT_ANGLE,    // |relative angle| of joint j reached 90 degrees
+    PD_EVENT_FLIP,           // link `joint` passed through the upward vertical (dir: +1 clockwise)
 };
 
 typedef struct pd_run_event {
@@ -66,6 +72,8 @@ typedef struct pd_run_data {
     int           nevent;       // events found
     int           cap_event;    // events allocated
     pd_run_event* event;        // (nevent), in time order
+    int           stopped_at_flip;  // ended at the first flip (stop_at_flip)
+    double*       y_end;        // state at t, where the run ended (ny); NULL if not reached
 } pd_run_data;
 
 /* Returns 0 if tf was reached, PD_ERR_SOLVER if IDA failed (rd says where and

@@ -47,9 +47,12 @@ enum key_id {
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
     N_FIXED,
-    /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
+    /* [initial]: slot N_FIXED + INIT_KINDS*(i-1) + c, c = x, y, xd, yd,
+     * theta, omega of link i */
     KEY_INITIAL = N_FIXED,
-    N_SLOTS = N_FIXED + 4 * PD_MAX_LINKS,
+    INIT_KINDS = 6,
+    INIT_THETA = 4, INIT_OMEGA = 5,
+    N_SLOTS = N_FIXED + INIT_KINDS * PD_MAX_LINKS,
 };
 
 static const struct key_def {
@@ -92,7 +95,7 @@ static const char* const section_names[] = {
 };
 
 /* Component suffixes of the [initial] keys, in slot order. */
-static const char* const initial_kind[4] = {"x", "y", "xd", "yd"};
+static const char* const initial_kind[INIT_KINDS] = {"x", "y", "xd", "yd", "theta", "omega"};
 
 static const char* const x264_presets[] = {
     "ultrafast", "superfast", "veryfast", "faster", "fast",
@@ -117,6 +120,7 @@ typedef struct state {
     slot keys[N_SLOTS];  // (N_SLOTS)
     long seq;            // assignments so far
     int  loads;          // loads so far
+    char skip[32];       // a section loads pass over (pd_scenario_ignore_section), "" = none
 } state;
 
 /* ---------------------------------------------------------------- text -- */
@@ -196,10 +200,12 @@ static int known_section(const char* section)
 static int initial_slot(const char* name)
 {
     int c;
+    const char* p = name + 1;
     if (name[0] == 'x') c = 0;
     else if (name[0] == 'y') c = 1;
+    else if (strncmp(name, "theta", 5) == 0) c = INIT_THETA, p = name + 5;
+    else if (strncmp(name, "omega", 5) == 0) c = INIT_OMEGA, p = name + 5;
     else return -1;
-    const char* p = name + 1;
     if (*p < '1' || *p > '9') return -1;
     long i = 0;
     int big = 0;
@@ -210,13 +216,13 @@ static int initial_slot(const char* name)
             i = PD_MAX_LINKS;
         }
     }
-    if (*p == 'd') {
+    if (*p == 'd' && c < 2) {
         c += 2;
         p++;
     }
     if (*p) return -1;
     if (big) return -2;
-    return KEY_INITIAL + 4 * (int)(i - 1) + c;
+    return KEY_INITIAL + INIT_KINDS * (int)(i - 1) + c;
 }
 
 /* Slot of section.name, or -1. */
@@ -246,8 +252,9 @@ static const char* slot_name(int k, char* buf, size_t size)
 {
     if (k < N_FIXED) return key_defs[k].name;
     int r = k - KEY_INITIAL;
-    const char* kind = initial_kind[r % 4];
-    snprintf(buf, size, "%c%d%s", kind[0], r / 4 + 1, kind + 1);
+    const char* kind = initial_kind[r % INIT_KINDS];
+    if (r % INIT_KINDS >= INIT_THETA) snprintf(buf, size, "%s%d", kind, r / INIT_KINDS + 1);
+    else snprintf(buf, size, "%c%d%s", kind[0], r / INIT_KINDS + 1, kind + 1);
     return buf;
 }
 
@@ -265,7 +272,7 @@ static void unknown_key_why(const char* section, const char* name, char* why, si
         if (initial_slot(name) == -2)
             snprintf(why, size, "link index beyond the limit of %d links", PD_MAX_LINKS);
         else
-            snprintf(why, size, "unknown key (known: x<i>, y<i>, x<i>d, y<i>d for link i)");
+            snprintf(why, size, "unknown key (known: x<i>, y<i>, x<i>d, y<i>d, theta<i>, omega<i> for link i)");
     } else {
         size_t o = (size_t)snprintf(why, size, "unknown key (known:");
         for (int k = 0; k < N_FIXED && o < size; k++)
@@ -637,6 +644,7 @@ static int on_pair(void* user, const char* section, const char* name, const char
     char* joined = NULL;
     int rc = PD_ERR_INPUT;
     if (L->status) return 0;
+    if (st->skip[0] && strcmp(section, st->skip) == 0) return 1;
     char* origin = dup_printf("%s:%d", L->name, L->line);
     if (!origin) return handler_fail(L, PD_ERR_NOMEM);
     /* libinih passes a continuation line's value with the previous name,
@@ -901,6 +909,14 @@ int pd_scenario_load(pd_scenario* s, const char* path, char* err, size_t errlen)
 
 /* ------------------------------------------------------------- --set ---- */
 
+int pd_scenario_ignore_section(pd_scenario* s, const char* section)
+{
+    state* st = s ? s->priv : NULL;
+    if (!st || strlen(section) >= sizeof st->skip || known_section(section)) return PD_ERR_INPUT;
+    snprintf(st->skip, sizeof st->skip, "%s", section);
+    return 0;
+}
+
 int pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen)
 {
     state* st = s ? s->priv : NULL;
@@ -1055,6 +1071,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats;
     int frames, video;
+    char qbuf[32];
 
     /* [model] */
     TRY(get_int(st, KEY_LINKS, &links, err, errlen));
@@ -1082,11 +1099,44 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     for (int k = KEY_INITIAL; k < N_SLOTS; k++) {
         if (!st->keys[k].value) continue;
         int r = k - KEY_INITIAL;
-        long link = r / 4 + 1;
+        long link = r / INIT_KINDS + 1;
         NEED(link <= links, k, "link %ld does not exist (links = %ld, %s)", link, links,
              origin_of(st, KEY_LINKS));
-        double* dst = (r % 4 < 2 ? pos : vel) + 2 * (link - 1) + r % 2;
+        if (r % INIT_KINDS >= INIT_THETA) continue;
+        double* dst = (r % INIT_KINDS < 2 ? pos : vel) + 2 * (link - 1) + r % 2;
         TRY(get_real(st, k, dst, err, errlen));
+    }
+    /* theta<i>, omega<i>: absolute angle from the downward vertical,
+     * counter-clockwise, and its rate, in degrees; instead of x/y (and
+     * xd/yd) of that link, never with them.  A link placed by angle
+     * without any rate starts at rest. */
+    for (long i = 0; i < links; i++) {
+        int kb = KEY_INITIAL + INIT_KINDS * (int)i;
+        int kt = kb + INIT_THETA, kw = kb + INIT_OMEGA;
+        for (int c = 0; c < 4; c++) {
+            int ka = c < 2 ? kt : kw;
+            NEED(!(st->keys[ka].value && st->keys[kb + c].value), later(st, ka, kb + c),
+                 "cannot be combined with %s of the same link (%s): give the link by angle or by"
+                 " coordinates", slot_name(later(st, ka, kb + c) == ka ? kb + c : ka, qbuf, sizeof qbuf),
+                 origin_of(st, later(st, ka, kb + c) == ka ? kb + c : ka));
+        }
+        double* q = pos + 2 * i;
+        double* v = vel + 2 * i;
+        if (st->keys[kt].value) {
+            double th;
+            TRY(get_real(st, kt, &th, err, errlen));
+            q[0] = length[i] * sin(th * M_PI / 180);
+            q[1] = -length[i] * cos(th * M_PI / 180);
+            if (!st->keys[kw].value && !st->keys[kb + 2].value && !st->keys[kb + 3].value)
+                v[0] = v[1] = 0;
+        }
+        if (st->keys[kw].value) {
+            double w;
+            TRY(get_real(st, kw, &w, err, errlen));
+            w *= M_PI / 180;
+            v[0] = -w * q[1];  // d/dt l (sin th, -cos th) = omega (-y, x)
+            v[1] = w * q[0];
+        }
     }
 
     /* [solver] */
@@ -1300,8 +1350,9 @@ static struct json_object* jinitial_keys(int links, int c0)
 {
     struct json_object* a = json_object_new_array();
     char name[16];
-    for (int k = KEY_INITIAL; a && k < KEY_INITIAL + 4 * links; k++) {
-        if ((k - KEY_INITIAL) % 4 / 2 != c0 / 2) continue;
+    for (int k = KEY_INITIAL; a && k < KEY_INITIAL + INIT_KINDS * links; k++) {
+        if ((k - KEY_INITIAL) % INIT_KINDS >= INIT_THETA) continue;
+        if ((k - KEY_INITIAL) % INIT_KINDS / 2 != c0 / 2) continue;
         if (push(a, json_object_new_string(slot_name(k, name, sizeof name))) < 0) {
             json_object_put(a);
             return NULL;

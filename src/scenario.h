@@ -52,7 +52,8 @@ typedef struct pd_scenario {
     double  gravity;      // m/s^2
     double  friction;     // N s/m, on each link's relative velocity
     double  spring;       // N m/rad, between consecutive links
-    /* [initial] x_i, y_i relative to P_{i-1}, and their rates */
+    /* [initial] x_i, y_i relative to P_{i-1}, and their rates (also given
+     * as theta<i>/omega<i>: degrees from the downward vertical, ccw) */
     double* pos;          // m, (x1, y1, x2, y2, ...) (2*links)
     double* vel;          // m/s, (x1d, y1d, ...) (2*links)
     /* [solver] */
@@ -93,6 +94,9 @@ int  pd_scenario_load_buffer(pd_scenario* s, const char* data, size_t len,
                              const char* origin, char* err, size_t errlen);
 int  pd_scenario_load_string(pd_scenario* s, const char* text, const char* origin,
                              char* err, size_t errlen);
+/* Later loads pass over [section] (a name that is not a scenario section):
+ * `pendulum sweep` reads its [sweep] from the same file.  0 or PD_ERR_INPUT. */
+int  pd_scenario_ignore_section(pd_scenario* s, const char* section);
 /* "section.key=value", as given to --set. */
 int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen);
 int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
