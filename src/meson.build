@@ -32,9 +32,14 @@ pd_anim_sources = files('animate.c')
 pd_compare_cmd_sources = files('cmd_compare.c')
 
 
+# --- sweeps -----------------------------------------------------------------------
+# definition and expansion, worker pool, journals/table, figures; the command
+pd_sweep_sources = files('sweep_def.c', 'sweep_pool.c', 'sweep_table.c', 'sweep_fig.c', 'cmd_sweep.c')
+
+
 pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
-    + pd_compare_cmd_sources + [seed_ini_c],
+    + pd_compare_cmd_sources + pd_sweep_sources + [seed_ini_c],
   include_directories: config_inc,
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 pd_dep = declare_dependency(link_with: pd_lib,
