@@ -25,19 +25,20 @@
 typedef struct metric {
     const char* col;     // column of sweep.csv
     const char* label;   // markup
+    const char* brief;   // a panel's y label (markup)
     const char* units;   // markup or NULL
     const char* nan;     // what a NaN cell means
     int         log;     // log scale when every value is positive
 } metric;
 
 static const metric metrics[] = {
-    { "first_flip_t", "time to the first flip", "s", "no flip by t<sub>f</sub>, or failed run", 1 },
-    { "energy_deviation", "energy deviation", "J", "failed run", 1 },
-    { "steps", "IDA steps", NULL, "failed run", 0 },
-    { "torque_switches", "torque switches", NULL, "failed run", 0 },
-    { "first_switch_t", "first torque switch", "s", "no switch, or failed run", 0 },
-    { "max_abs_constraint", "max |g|", "m<sup>2</sup>", "failed run", 1 },
-    { "t_end", "end time", "s", "failed run", 0 },
+    { "first_flip_t", "time to the first flip", "first flip", "s", "no flip by t<sub>f</sub>, or failed run", 1 },
+    { "energy_deviation", "energy deviation", "ΔE", "J", "failed run", 1 },
+    { "steps", "IDA steps", "steps", NULL, "failed run", 0 },
+    { "torque_switches", "torque switches", "switches", NULL, "failed run", 0 },
+    { "first_switch_t", "first torque switch", "1st switch", "s", "no switch, or failed run", 0 },
+    { "max_abs_constraint", "max |g|", "max |g|", "m<sup>2</sup>", "failed run", 1 },
+    { "t_end", "end time", "t<sub>end</sub>", "s", "failed run", 0 },
 };
 enum { NMETRIC = sizeof metrics / sizeof metrics[0] };
 
@@ -126,16 +127,26 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
                      char* err, size_t errlen)
 {
     *nfig = 0;
-    if (d->mode != PD_SWEEP_GRID || d->nkey > 2 || !d->formats) return 0;
+    // The varied keys: those of more than one value.
+    int kv[2], nv = 0;
+    for (int k = 0; k < d->nkey; k++)
+        if (d->key[k].n > 1) {
+            if (nv == 2) return 0;
+            kv[nv++] = k;
+        }
+    if (d->mode != PD_SWEEP_GRID || nv == 0 || !d->formats) return 0;
+    const pd_sweep_key* kx = &d->key[kv[0]];
+    const pd_sweep_key* ky = nv == 2 ? &d->key[kv[1]] : NULL;
     int rc = PD_ERR_NOMEM;
     long n = d->count;
     const char** line = malloc(sizeof(char*) * (size_t)n);
     double* v = malloc(sizeof(double) * (size_t)n);
     double* z = malloc(sizeof(double) * (size_t)n);
-    double* cx = malloc(sizeof(double) * (size_t)d->key[0].n);
-    double* cy = d->nkey == 2 ? malloc(sizeof(double) * (size_t)d->key[1].n) : NULL;
+    double* cx = malloc(sizeof(double) * (size_t)kx->n);
+    double* cy = ky ? malloc(sizeof(double) * (size_t)ky->n) : NULL;
+    double* xs = malloc(sizeof(double) * (size_t)n);
     pdr_text* text = NULL;
-    if (!line || !v || !z || !cx || (d->nkey == 2 && !cy)) goto fail;
+    if (!line || !v || !z || !cx || !xs || (ky && !cy)) goto fail;
     const char* p = memchr(csv, '\n', len);
     for (long i = 0; i < n; i++) {
         line[i] = p + 1;
@@ -152,22 +163,23 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
     }
     char xl[300], yl[300];
     double ex[2], ey[2] = { 0, 1 };
-    axis(&d->key[0], cx, ex, xl, sizeof xl);
-    if (d->nkey == 2) axis(&d->key[1], cy, ey, yl, sizeof yl);
+    axis(kx, cx, ex, xl, sizeof xl);
+    if (ky) axis(ky, cy, ey, yl, sizeof yl);
     pdp_figure_settings fs;
     pdp_figure_default_settings(&fs);
     fs.width = d->fig_width;
     fs.dpi = d->dpi;
     fs.xlabel = xl;
     pdp_figure* f = NULL;
-    if (d->nkey == 1) {
+    if (!ky) {
         fs.height = d->fig_width * 9 / 8;
         char title[400];
-        snprintf(title, sizeof title, "Sweep over %s (%ld runs)", d->key[0].name, n);
+        snprintf(title, sizeof title, "Sweep over %s (%ld runs)", kx->name, n);
         fs.title = title;
         if (pdp_figure_create(&f, text, &fs) < 0) goto fail;
-        pdp_figure_set_xlimits(f, cx[0] < cx[n - 1] ? cx[0] : cx[n - 1], cx[0] < cx[n - 1] ? cx[n - 1] : cx[0]);
-        if (cx[0] == cx[n - 1]) pdp_figure_set_xlimits(f, cx[0] - 0.5, cx[0] + 0.5);
+        int m1 = kx->n - 1;
+        pdp_figure_set_xlimits(f, fmin(cx[0], cx[m1]), fmax(cx[0], cx[m1]));
+        for (long i = 0; i < n; i++) xs[i] = cx[pd_sweep_value_index(d, i, kv[0])];
         for (int m = 0; m < NMETRIC - 1; m++) {
             int col = column(csv, metrics[m].col);
             int pos = 1;
@@ -177,19 +189,19 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
             }
             pdp_panel* pn = pdp_figure_add_panel(f);
             char yl1[200];
-            snprintf(yl1, sizeof yl1, "%s%s%s%s", metrics[m].label, metrics[m].units ? " [" : "",
+            snprintf(yl1, sizeof yl1, "%s%s%s%s", metrics[m].brief, metrics[m].units ? " [" : "",
                      metrics[m].units ? metrics[m].units : "", metrics[m].units ? "]" : "");
             pdp_panel_set_ylabel(pn, yl1);
             if (metrics[m].log && pos) pdp_panel_set_yscale(pn, PDP_SCALE_LOG);
-            pdp_panel_line(pn, cx, v, (int)n, NULL, NULL);
+            pdp_panel_line(pn, xs, v, (int)n, NULL, NULL);
         }
         char base[300];
-        snprintf(base, sizeof base, "sweep_%s", d->key[0].name);
+        snprintf(base, sizeof base, "sweep_%s", kx->name);
         rc = write_all(f, d, dir, base, nfig, err, errlen);
         pdp_figure_destroy(f);
         if (rc < 0) goto fail;
     } else {
-        int nx = d->key[0].n, ny = d->key[1].n;
+        int nx = kx->n, ny = ky->n;
         fs.height = d->fig_width * 7 / 8;
         for (int m = 0; m < NMETRIC; m++) {
             int col = column(csv, metrics[m].col);
@@ -197,14 +209,14 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
             for (long i = 0; i < n; i++) {
                 double val = field_num(line[i], csv + len, col);
                 if (failed_row(line[i], d->nkey)) val = NAN;
-                int a = (int)(i / ny), b = (int)(i % ny);
+                int a = pd_sweep_value_index(d, i, kv[0]), b = pd_sweep_value_index(d, i, kv[1]);
                 z[(long)b * nx + a] = val;
                 pos &= !(val <= 0);
                 any |= isfinite(val);
             }
             char title[400];
-            snprintf(title, sizeof title, "%s over %s and %s (%d × %d runs)", metrics[m].label, d->key[0].name,
-                     d->key[1].name, nx, ny);
+            snprintf(title, sizeof title, "%s over %s and %s (%d × %d runs)", metrics[m].label, kx->name,
+                     ky->name, nx, ny);
             fs.title = title;
             if (pdp_figure_create(&f, text, &fs) < 0) goto fail;
             pdp_panel* pn = pdp_figure_add_panel(f);
@@ -232,5 +244,6 @@ fail:
     free(z);
     free(cx);
     free(cy);
+    free(xs);
     return rc;
 }

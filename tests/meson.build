@@ -84,3 +84,10 @@ foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- sweeps (src/sweep*.c, cmd_sweep.c) --------------------------------------------
+test('test_sweep', executable('test_sweep', 'test_sweep.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
