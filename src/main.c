@@ -11,6 +11,7 @@
 
 #include "cmd_compare.h"
 #include "cmd_scenario.h"
+#include "cmd_sweep.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline.h"
@@ -40,6 +41,7 @@ static const char usage_main[] =
     "                            figures, report.pdf, frames and animation.mp4\n"
     "  compare EXPECTED ACTUAL   compare PNG images, directories or videos (CI)\n"
     "  scenario [NAME|--keys]    print the default scenario with every key, or an example\n"
+    "  sweep SWEEP.ini           many runs with keys varied, on all cores or sharded\n"
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
@@ -212,6 +214,7 @@ int main(int argc, char** argv)
     }
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
     if (!strcmp(cmd, "scenario")) return pd_cmd_scenario(argc - 1, argv + 1);
+    if (!strcmp(cmd, "sweep")) return pd_cmd_sweep(argc - 1, argv + 1);
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

@@ -97,3 +97,8 @@ foreach t : ['test_scenario_cli', 'test_cli_edges']
   test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 300,
        depends: pendulum_exe)
 endforeach
+# --- sweeps (src/sweep*.c, cmd_sweep.c) --------------------------------------------
+test('test_sweep', executable('test_sweep', 'test_sweep.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)

@@ -87,8 +87,14 @@ PENDULUM_DATADIR="$T/none" "$PD" scenario --list >/dev/null 2>"$T/e"; rc=$?
 for f in "$S"/*.ini; do
   name=$(basename "$f" .ini)
   "$PD" scenario "$name" | cmp -s - "$f"; ok $? "scenario $name prints the installed file"
-  "$PD" run "$f" -o "$T/run_$name" --no-frames --no-video -q >"$T/run.log" 2>&1; rc=$?
-  [ $rc = 0 ] && grep -q '"success": *true' "$T/run_$name/summary.json"
+  if grep -q '^\[sweep\]' "$f"; then
+    # A sweep example runs as a sweep, on a small grid of its own keys.
+    "$PD" sweep "$f" -o "$T/run_$name" -j 2 --set sweep.initial.theta1=-90:90:3 --set sweep.initial.theta2=-90:90:3 >"$T/run.log" 2>&1; rc=$?
+    [ $rc = 0 ] && [ -s "$T/run_$name/sweep.csv" ]
+  else
+    "$PD" run "$f" -o "$T/run_$name" --no-frames --no-video -q >"$T/run.log" 2>&1; rc=$?
+    [ $rc = 0 ] && grep -q '"success": *true' "$T/run_$name/summary.json"
+  fi
   ok $? "installed example $name runs (exit $rc) $(head -c 200 "$T/run.log" | tr '\n' ' ')"
 done
 cmp -s "$R/share/doc/pendulum/LICENSE" "$SRC/LICENSE"; ok $? "LICENSE installed in share/doc/pendulum"

@@ -30,6 +30,9 @@ for l in lines:
     m = re.match(r"^\[(\w+)\]$", l)
     if m: sec = m.group(1)
     m = re.match(r"^(\w+) = (.*)$", l)
+    alt = re.match(r"^; ((theta|omega)\d+) = (.*)$", l)  # the angle keys, commented out
+    if alt:
+        seen.setdefault((sec, alt.group(1)), prev)
     if m:
         assert prev.startswith("; ") or re.match(r"^(\w+) = ", prev), (l, prev)
         seen.setdefault((sec, m.group(1)), prev)
@@ -67,7 +70,7 @@ printf '; A tiny test example\n[solver]\ntf = 1\n' > "$T/data/scenarios/tiny.ini
 "$PD" scenario tiny | cmp -s - "$T/data/scenarios/tiny.ini"; ok $? "scenario NAME prints the example"
 "$PD" scenario tiny.ini | cmp -s - "$T/data/scenarios/tiny.ini"; ok $? "scenario NAME.ini too"
 "$PD" scenario --list > "$T/list"
-grep -qx 'tiny  A tiny test example' "$T/list" && grep -q '^seed  ' "$T/list"
+grep -Eqx 'tiny +A tiny test example' "$T/list" && grep -q '^seed  ' "$T/list"
 ok $? "--list: names with their first comment, sorted: $(tr '\n' '|' < "$T/list")"
 bad() {  # name expected-text -- args
   local name=$1 want=$2; shift 3
