@@ -37,6 +37,17 @@ wait_frames() {
   done
   return 1
 }
+# Waits (up to 30 s) until process $1 catches SIGINT: before that, a
+# background job of a script ignores it (inherited SIG_IGN), and on a loaded
+# machine loading the libraries alone can take longer than any fixed sleep.
+wait_handler() {
+  for _ in $(seq 600); do
+    mask=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
+    [ -n "$mask" ] && [ $(( 0x$mask & 2 )) != 0 ] && return 0
+    sleep 0.05
+  done
+  return 1
+}
 no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 
 # --- full disk via RLIMIT_FSIZE: writes past 16 KiB fail with EFBIG ---------
@@ -75,7 +86,8 @@ o="$T/int"
 "$PD" run -o "$o" --no-frames --no-video --no-figures -q --set solver.tf=100000 --set solver.samples=1000 \
   --set model.friction=0.01 2>"$T/err3" &
 pid=$!
-sleep 0.5
+wait_handler $pid
+sleep 0.3
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc = 130 ]; ok $? "SIGINT: exit 130 (got $rc)"
