@@ -223,6 +223,22 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
         cairo_set_source_rgb(pg.cr, 0, 0, 0);
         pg.y += hh + 0.6 * font;
     }
+    // One key column for every section, as wide as the widest key (at most
+    // 40 % of the line), so the values line up down the whole page.
+    double kw = 0;
+    for (int si = 0; si < c->in->nsection; si++) {
+        const pd_report_section* sec = &c->in->section[si];
+        for (int i = 0; i < sec->n; i++) {
+            char* k = pdr_text_escape(sec->key[i]);
+            if (!k) return -ENOMEM;
+            pdr_text_box tb;
+            pdr_text_measure(c->text, k, font, &tb);
+            kw = fmax(kw, tb.w);
+            free(k);
+        }
+    }
+    kw = fmin(kw, 0.4 * width);
+    double gap = 1.5 * font;
     for (int si = 0; si < c->in->nsection && r == 0; si++) {
         const pd_report_section* sec = &c->in->section[si];
         char* title = pdr_text_escape(sec->title ? sec->title : "");
@@ -244,17 +260,6 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
             pg.y += hh + 0.4 * font;
         }
         free(mk);
-        // Key column as wide as the widest key, at most 40 % of the line.
-        double kw = 0;
-        for (int i = 0; i < sec->n; i++) {
-            char* k = pdr_text_escape(sec->key[i]);
-            if (!k) return -ENOMEM;
-            pdr_text_measure(c->text, k, font, &tb);
-            kw = fmax(kw, tb.w);
-            free(k);
-        }
-        kw = fmin(kw, 0.4 * width);
-        double gap = 1.5 * font;
         for (int i = 0; i < sec->n && r == 0; i++) {
             char* k = pdr_text_escape(sec->key[i]);
             char* v = pdr_text_escape(sec->value[i]);
@@ -263,17 +268,26 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
                 free(v);
                 return -ENOMEM;
             }
-            pdr_text_box kb, vb;
+            pdr_text_box kb, vb, one;
             pdr_text_measure_wrap(c->text, k, font, kw, &kb);
-            pdr_text_measure_wrap(c->text, v, font, width - kw - gap, &vb);
+            double vx = pg.margin + kw + gap, vw = width - kw - gap;
+            pdr_text_measure_wrap(c->text, v, font, vw, &vb);
+            pdr_text_measure(c->text, "X", font, &one);
+            // A value without a key that needs more than one line of the
+            // value column (a warning) takes the whole line, indented, and
+            // wraps there rather than running down the page.
+            if (!sec->key[i][0] && vb.h > 1.5 * one.h) {
+                vx = pg.margin + 2 * font;
+                vw = width - 2 * font;
+                pdr_text_measure_wrap(c->text, v, font, vw, &vb);
+            }
             double rh = fmax(kb.h, vb.h);
             r = summary_break(c, &pg, rh, font);
             if (r == 0) {
                 cairo_set_source_rgb(pg.cr, 0.33, 0.33, 0.33);
                 pdr_text_draw_wrap(c->text, pg.cr, k, font, pg.margin, pg.y, kw, NULL);
                 cairo_set_source_rgb(pg.cr, 0, 0, 0);
-                pdr_text_draw_wrap(c->text, pg.cr, v, font, pg.margin + kw + gap, pg.y,
-                                   width - kw - gap, NULL);
+                pdr_text_draw_wrap(c->text, pg.cr, v, font, vx, pg.y, vw, NULL);
                 pg.y += rh + 0.25 * font;
             }
             free(k);

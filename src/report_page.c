@@ -127,7 +127,18 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
         }
     }
     r |= line(p, "validity warnings", "%d", d->nwarning);
-    for (int i = 0; i < d->nwarning; i++) r |= line(p, "", "%s", d->warning[i]);
+    // A warning is "what happened. Why it matters": when every warning
+    // gives the same why, the page lists what happened and explains once.
+    const char* why = d->nwarning ? strstr(d->warning[0], ". ") : NULL;
+    for (int i = 1; why && i < d->nwarning; i++) {
+        const char* w = strstr(d->warning[i], ". ");
+        if (!w || strcmp(w, why) != 0) why = NULL;
+    }
+    for (int i = 0; i < d->nwarning; i++) {
+        int n = why ? (int)(strstr(d->warning[i], ". ") - d->warning[i]) : (int)strlen(d->warning[i]);
+        r |= line(p, "", "%.*s%s", n, d->warning[i], why ? "." : "");
+    }
+    if (why) r |= line(p, "", "%s.", why + 2);
     if (r) goto fail;
 
     p->nsection = NSECTION;

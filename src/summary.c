@@ -50,12 +50,15 @@ int pd_digest_make(pd_digest* d, const pd_model* m, const pd_traj* tr, const pd_
         } else if (e->dir < 0) {  // r_j . r_{j+1} turning negative: angle past 90 degrees
             char buf[512];
             int j = e->joint + 1;
+            // What happened, then one explanation shared by all such
+            // warnings (the report page prints it once).
             snprintf(buf, sizeof buf,
-                     "t = %.6f s: joint %d (links %d and %d) passed a relative angle of 90 degrees. The spring"
-                     " torque k*asin(h/(l%d*l%d)), h the cross product of the two links, is k times"
-                     " their angle only up to 90 degrees: beyond, asin takes 90+a degrees for 90-a,"
-                     " so the torque shrinks instead of growing, unlike a linear torsion spring",
-                     e->t, j, j, j + 1, j, j + 1);
+                     "t = %.6f s: joint %d (links %d and %d) passed a relative angle of 90 degrees."
+                     " The spring torque between two links, k*asin(h/(l_a*l_b)) with h the cross"
+                     " product of their vectors, is k times their relative angle only up to 90"
+                     " degrees: beyond, asin takes 90+a degrees for 90-a, so the torque shrinks"
+                     " instead of growing, unlike a linear torsion spring",
+                     e->t, j, j, j + 1);
             if (!(d->warning[d->nwarning] = strdup(buf))) goto fail;
             d->nwarning++;
         }

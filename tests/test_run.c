@@ -283,7 +283,7 @@ static void right_angle(void)
        "validity warning: %s", d.nwarning ? d.warning[0] : "(none)");
     // The spring law in the tool's own terms: the formula it uses, what
     // goes wrong past 90 degrees, no reference to someone else's example.
-    ok(d.nwarning >= 1 && strstr(d.warning[0], "k*asin(h/(l1*l2))")
+    ok(d.nwarning >= 1 && strstr(d.warning[0], "k*asin(h/(l_a*l_b))")
        && strstr(d.warning[0], "90+a degrees for 90-a") && !strstr(d.warning[0], "example"),
        "validity warning explains the spring law");
     pd_digest_free(&d);
