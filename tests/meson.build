@@ -89,6 +89,16 @@ install_env.set('PD_BUILD_ROOT', meson.project_build_root())
 install_env.set('PD_PREFIX', get_option('prefix'))
 test('test_install', find_program('test_install.sh'), protocol: 'tap', env: install_env,
      timeout: 300, depends: [pendulum_exe, man_pendulum, man_scenario])
+# The summary page read back with poppler (libpoppler-glib-dev, a test package).
+poppler_dep = dependency('poppler-glib', required: false)
+if poppler_dep.found()
+  test('test_report_layout', executable('test_report_layout', 'test_report_layout.c',
+                                        dependencies: [poppler_dep, jsonc_dep, m_dep]),
+       protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
+else
+  test('test_report_layout', python3, args: ['-c', 'print("1..0 # SKIP poppler-glib not found (package libpoppler-glib-dev)")'],
+       protocol: 'tap')
+endif
 foreach t : ['test_scenario_cli', 'test_cli_edges']
   test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 300,
        depends: pendulum_exe)
