@@ -68,6 +68,25 @@ for pair in run:main.c compare:cmd_compare.c scenario:cmd_scenario.c; do
   [ $count -ge 3 ] && [ $missing = 0 ]; ok $? "$c --help lists all $count options of its getopt table ($missing missing)"
 done
 
+# --- README: its two commands, no links out of the repository ----------------------
+blocks=$(awk '/^```sh$/ {b++; in_b = 1; next} /^```$/ {in_b = 0; next} in_b && b <= 2 {print b ": " $0}' "$SRC/README.md")
+echo "$blocks" | grep -q '^1: .*install -y $(cat .ci/packages) ' && ! echo "$blocks" | grep -q '^1: .*packages-test' \
+  && echo "$blocks" | grep -q '^2: .*install -y $(cat .ci/packages-test) .*meson test'
+ok $? "README: first command installs .ci/packages only, second .ci/packages-test and tests"
+for f in .ci/packages .ci/packages-test; do
+  [ -s "$SRC/$f" ] && [ "$(wc -l < "$SRC/$f")" = 1 ]; ok $? "$f: one line"
+done
+for p in chromium clang python3-matplotlib man-db; do
+  grep -qw "$p" "$SRC/.ci/packages-test" && ! grep -qw "$p" "$SRC/.ci/packages"; ok $? "$p is a test package only"
+done
+grep -q 'cat .ci/packages .ci/packages-test' "$SRC/.ci/run"; ok $? ".ci/run installs both lists"
+! grep -nE '\]\(\.\./|`\.\./' "$SRC/README.md"; ok $? "README links no file outside the repository"
+for f in $(grep -oE '`(tests|src|render|assets|doc|completion|bench)/[A-Za-z0-9_./-]+`' "$SRC/README.md" | tr -d '`' | sort -u); do
+  case $f in *'*'*|*'{'*) continue;; esac
+  [ -e "$SRC/$f" ] || [ -e "$SRC/${f%/}" ] || { echo "# README names missing $f"; false; } || ok 1 "README: $f exists"
+done
+ok 0 "README's repository paths checked"
+
 # --- font fallback ------------------------------------------------------------------
 short="--set solver.tf=1 --no-video"
 "$PD" run -o "$T/f0" $short -q; ok $? "reference run with the configured font"
