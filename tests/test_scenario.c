@@ -579,6 +579,67 @@ static void test_key_table(void)
        "indices outside the table are refused");
 }
 
+/* finish() after one --set over the built-in defaults: 0 or the code. */
+static int set_finish(const char* section, const char* name, double v, char* err, size_t errlen)
+{
+    char a[160];
+    snprintf(a, sizeof a, "%s.%s=%.17g", section, name, v);
+    pd_scenario s;
+    pd_scenario_default(&s);
+    int rc = pd_scenario_set(&s, a, err, errlen);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, errlen);
+    pd_scenario_free(&s);
+    return rc;
+}
+
+/* The documented ranges are the ones finish() enforces: for every numeric
+ * range of the table ("A..B", ">= A", "> A", "<= B" after a comma), the
+ * bounds are accepted and the values just outside refused. */
+static void test_key_ranges(void)
+{
+    pd_key_info k;
+    char err[1024];
+    int checked = 0;
+    for (int i = 0; pd_scenario_key_info(i, &k) == 0; i++) {
+        if (strstr(k.name, "<i>")) continue;
+        int integer = strcmp(k.type, "integer") == 0;
+        double step = integer ? 1 : 1e-9;
+        double lo, hi;
+        char* end;
+        const char* r = k.range;
+        int have_lo = 0, have_hi = 0, lo_open = 0;
+        if (strstr(r, "..") && (lo = strtod(r, &end), end != r && end[0] == '.' && end[1] == '.')) {
+            hi = strtod(end + 2, NULL);
+            have_lo = have_hi = 1;
+        } else if (strncmp(r, ">= ", 3) == 0 || strncmp(r, "> ", 2) == 0) {
+            lo_open = r[1] != '=';
+            lo = strtod(r + (lo_open ? 2 : 3), &end);
+            have_lo = end != r + (lo_open ? 2 : 3);
+            const char* le = strstr(r, ", <= ");
+            if (le) {
+                hi = strtod(le + 5, NULL);
+                have_hi = 1;
+            }
+        }
+        if (!have_lo) continue;
+        checked++;
+        double first = lo_open ? lo + step : lo;
+        int rc_in = set_finish(k.section, k.name, first, err, sizeof err);
+        ok(rc_in == 0, "[%s] %s = %g accepted (range '%s') %s", k.section, k.name, first, k.range,
+           rc_in ? err : "");
+        double below = lo_open ? lo : lo - step;
+        ok(set_finish(k.section, k.name, below, err, sizeof err) < 0,
+           "[%s] %s = %g refused (range '%s')", k.section, k.name, below, k.range);
+        if (have_hi) {
+            int rc_hi = set_finish(k.section, k.name, hi, err, sizeof err);
+            ok(rc_hi == 0, "[%s] %s = %g accepted %s", k.section, k.name, hi, rc_hi ? err : "");
+            ok(set_finish(k.section, k.name, hi + step * (integer ? 1 : hi), err, sizeof err) < 0,
+               "[%s] %s above %g refused", k.section, k.name, hi);
+        }
+    }
+    ok(checked >= 15, "%d numeric ranges checked against finish()", checked);
+}
+
 int main(void)
 {
     ctx c = {.n = 0};
@@ -596,6 +657,7 @@ int main(void)
     test_bad_cases(&c);
     test_bad_files(&c);
     test_key_table();
+    test_key_ranges();
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
     rmdir(c.dir);
     return tap_done();

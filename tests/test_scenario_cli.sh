@@ -48,6 +48,15 @@ ok $? "printed default: every key of --keys, each after its comment line"
 grep -qx '; mass at the end of each link (kg; > 0; one value for all links or N values)' "$T/d.ini"
 ok $? "printed default: comment gives meaning, unit and range"
 
+# README's key table names every fixed key in its section's rows.
+missing=0
+while read -r key def unit; do
+  sec=${key%%.*}; name=${key#*.}
+  case $name in *'<'*) continue;; esac
+  grep -E "^\| $sec \| " "$SRC/README.md" | grep -qE "(\| |, )$name(,| \|)" || { missing=$((missing+1)); echo "# README lacks $key"; }
+done < "$T/keys"
+[ $missing = 0 ]; ok $? "README's key table lists every key of --keys ($missing missing)"
+
 # It runs, to exactly the embedded default's resolved scenario and trajectory.
 "$PD" run -o "$T/emb" $NOANIM; r1=$?
 "$PD" run "$T/d.ini" -o "$T/prt" $NOANIM; r2=$?
