@@ -43,19 +43,11 @@ static const char* instance(const char* pattern, int link, char* buf, size_t siz
     return buf;
 }
 
-/* "; meaning (unit; range)" */
+/* "; meaning [unit], range: range" */
 static void comment_line(FILE* f, const pd_key_info* k)
 {
-    fprintf(f, "; %s (%s%s%s)\n", k->desc, k->unit, k->unit[0] ? "; " : "", k->range);
-}
-
-/* The resolved value of an [initial] key that no file gave: component
- * 0..3 = x, y, xd, yd of the link, as the pattern's name says. */
-static double initial_value(const pd_scenario* s, const char* pattern, int link)
-{
-    int c = (pattern[0] == 'y') + 2 * (pattern[strlen(pattern) - 1] == 'd');
-    const double* v = c < 2 ? s->pos : s->vel;
-    return v[2 * (link - 1) + c % 2];
+    fprintf(f, "; %s%s%s%s, range: %s\n", k->desc, k->unit[0] ? " [" : "", k->unit,
+            k->unit[0] ? "]" : "", k->range);
 }
 
 static int load_default(pd_scenario* s)
@@ -113,16 +105,14 @@ static int print_default(void)
         if (strcmp(section, k.section) != 0) printf("\n[%s]\n", k.section);
         section = k.section;
         comment_line(stdout, &k);
-        if (!strstr(k.name, "<i>")) {
-            const char* v = pd_scenario_value(&s, k.section, k.name);
-            printf("%s = %s\n", k.name, v ? v : k.def);
-            continue;
-        }
-        for (int link = 1; link <= s.links; link++) {
+        // A key the embedded default leaves unset is shown commented out,
+        // with the default that then applies.
+        int links = strstr(k.name, "<i>") ? s.links : 1;
+        for (int link = 1; link <= links; link++) {
             instance(k.name, link, name, sizeof name);
             const char* v = pd_scenario_value(&s, k.section, name);
             if (v) printf("%s = %s\n", name, v);
-            else printf("%s = %.17g\n", name, initial_value(&s, k.name, link));
+            else printf("; %s = %s\n", name, k.def);
         }
     }
     pd_scenario_free(&s);
@@ -346,8 +336,12 @@ static int print_man(void)
         fputs("* = ", stdout);
         scd(stdout, k.def);
         // The meaning as a sentence, then type, unit and range on a line of their own.
-        printf("\n\t%c", toupper((unsigned char)k.desc[0]));
-        scd(stdout, k.desc[0] ? k.desc + 1 : "");
+        if (k.desc[0]) {
+            printf("\n\t%c", toupper((unsigned char)k.desc[0]));
+            scd(stdout, k.desc + 1);
+        } else {
+            fputs("\n\t(undocumented)", stdout);
+        }
         printf(".++\nType: %s. Unit: ", k.type);
         scd(stdout, k.unit[0] ? k.unit : "none");
         fputs(". Range: ", stdout);

@@ -29,7 +29,7 @@ sec, seen, prev = None, {}, ""
 for l in lines:
     m = re.match(r"^\[(\w+)\]$", l)
     if m: sec = m.group(1)
-    m = re.match(r"^(\w+) = (.*)$", l)
+    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = default": left unset
     if m:
         assert prev.startswith("; ") or re.match(r"^(\w+) = ", prev), (l, prev)
         seen.setdefault((sec, m.group(1)), prev)
@@ -45,7 +45,7 @@ for k in keys:
         assert seen[(s, name)].startswith("; "), (k, "no comment line")
 PY
 ok $? "printed default: every key of --keys, each after its comment line"
-grep -qx '; mass at the end of each link (kg; > 0; one value for all links or N values)' "$T/d.ini"
+grep -qx '; mass at the end of each link \[kg\], range: > 0; one value for all links or N values' "$T/d.ini"
 ok $? "printed default: comment gives meaning, unit and range"
 
 # README's key table names every fixed key in its section's rows.
