@@ -4,7 +4,6 @@
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,19 +43,11 @@ static const char* instance(const char* pattern, int link, char* buf, size_t siz
     return buf;
 }
 
-/* "; meaning (unit; range)" */
+/* "; meaning [unit], range: range" */
 static void comment_line(FILE* f, const pd_key_info* k)
 {
-    fprintf(f, "; %s (%s%s%s)\n", k->desc, k->unit, k->unit[0] ? "; " : "", k->range);
-}
-
-/* The resolved value of an [initial] key that no file gave: component
- * 0..3 = x, y, xd, yd of the link, as the pattern's name says. */
-static double initial_value(const pd_scenario* s, const char* pattern, int link)
-{
-    int c = (pattern[0] == 'y') + 2 * (pattern[strlen(pattern) - 1] == 'd');
-    const double* v = c < 2 ? s->pos : s->vel;
-    return v[2 * (link - 1) + c % 2];
+    fprintf(f, "; %s%s%s%s, range: %s\n", k->desc, k->unit[0] ? " [" : "", k->unit,
+            k->unit[0] ? "]" : "", k->range);
 }
 
 static int load_default(pd_scenario* s)
@@ -114,29 +105,14 @@ static int print_default(void)
         if (strcmp(section, k.section) != 0) printf("\n[%s]\n", k.section);
         section = k.section;
         comment_line(stdout, &k);
-        if (!strstr(k.name, "<i>")) {
-            const char* v = pd_scenario_value(&s, k.section, k.name);
-            printf("%s = %s\n", k.name, v ? v : k.def);
-            continue;
-        }
-        int angle = !strncmp(k.name, "theta", 5) || !strncmp(k.name, "omega", 5);
-        for (int link = 1; link <= s.links; link++) {
+        // A key the embedded default leaves unset is shown commented out,
+        // with the default that then applies.
+        int links = strstr(k.name, "<i>") ? s.links : 1;
+        for (int link = 1; link <= links; link++) {
             instance(k.name, link, name, sizeof name);
             const char* v = pd_scenario_value(&s, k.section, name);
-            if (angle) {
-                // The alternative to x/y: shown commented out, with the value
-                // the coordinates above amount to, since a link takes one or
-                // the other.
-                const double* q = s.pos + 2 * (link - 1);
-                const double* u = s.vel + 2 * (link - 1);
-                double deg = 180 / M_PI;
-                double a = k.name[0] == 't' ? atan2(q[0], -q[1]) * deg
-                                            : (q[0] * u[1] - q[1] * u[0]) / (q[0] * q[0] + q[1] * q[1]) * deg;
-                printf("; %s = %.17g\n", name, v ? atof(v) : a);
-                continue;
-            }
             if (v) printf("%s = %s\n", name, v);
-            else printf("%s = %.17g\n", name, initial_value(&s, k.name, link));
+            else printf("; %s = %s\n", name, k.def);
         }
     }
     pd_scenario_free(&s);
@@ -307,8 +283,7 @@ static const char man_head[] =
     "value; *pendulum* then exits with status 2 and writes nothing.\n\n"
     "# KEYS\n\n"
     "Each key is shown as _key_ = _default_, with its type, unit and accepted range. "
-    "N is the number of links. *\\[initial\\]* holds four keys per link i = 1..N "
-    "(or, instead, the two angle keys *theta<i>* and *omega<i>*), "
+    "N is the number of links. *\\[initial\\]* holds four keys per link i = 1..N, "
     "written as patterns: *x<i>* stands for x1, x2, ... A position or rate a file "
     "does not give keeps its default; keys of links beyond N are an error in a "
     "file or *--set*, while the embedded default's extra links are dropped when "
@@ -361,8 +336,12 @@ static int print_man(void)
         fputs("* = ", stdout);
         scd(stdout, k.def);
         // The meaning as a sentence, then type, unit and range on a line of their own.
-        printf("\n\t%c", toupper((unsigned char)k.desc[0]));
-        scd(stdout, k.desc[0] ? k.desc + 1 : "");
+        if (k.desc[0]) {
+            printf("\n\t%c", toupper((unsigned char)k.desc[0]));
+            scd(stdout, k.desc + 1);
+        } else {
+            fputs("\n\t(undocumented)", stdout);
+        }
         printf(".++\nType: %s. Unit: ", k.type);
         scd(stdout, k.unit[0] ? k.unit : "none");
         fputs(". Range: ", stdout);

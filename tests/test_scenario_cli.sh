@@ -29,10 +29,7 @@ sec, seen, prev = None, {}, ""
 for l in lines:
     m = re.match(r"^\[(\w+)\]$", l)
     if m: sec = m.group(1)
-    m = re.match(r"^(\w+) = (.*)$", l)
-    alt = re.match(r"^; ((theta|omega)\d+) = (.*)$", l)  # the angle keys, commented out
-    if alt:
-        seen.setdefault((sec, alt.group(1)), prev)
+    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = default": left unset
     if m:
         assert prev.startswith("; ") or re.match(r"^(\w+) = ", prev), (l, prev)
         seen.setdefault((sec, m.group(1)), prev)
@@ -48,8 +45,17 @@ for k in keys:
         assert seen[(s, name)].startswith("; "), (k, "no comment line")
 PY
 ok $? "printed default: every key of --keys, each after its comment line"
-grep -qx '; mass at the end of each link (kg; > 0; one value for all links or N values)' "$T/d.ini"
+grep -qx '; mass at the end of each link \[kg\], range: > 0; one value for all links or N values' "$T/d.ini"
 ok $? "printed default: comment gives meaning, unit and range"
+
+# README's key table names every fixed key in its section's rows.
+missing=0
+while read -r key def unit; do
+  sec=${key%%.*}; name=${key#*.}
+  case $name in *'<'*) continue;; esac
+  grep -E "^\| $sec \| " "$SRC/README.md" | grep -qE "(\| |, )$name(,| \|)" || { missing=$((missing+1)); echo "# README lacks $key"; }
+done < "$T/keys"
+[ $missing = 0 ]; ok $? "README's key table lists every key of --keys ($missing missing)"
 
 # It runs, to exactly the embedded default's resolved scenario and trajectory.
 "$PD" run -o "$T/emb" $NOANIM; r1=$?
