@@ -91,3 +91,6 @@ test('test_sweep', executable('test_sweep', 'test_sweep.c', dependencies: [pd_de
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+# A real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch.
+test('test_slurm', find_program('test_slurm.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, is_parallel: false)
