@@ -20,3 +20,8 @@ benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', depend
 benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
                                      dependencies: [pdr_dep, m_dep]),
           timeout: 300)
+
+
+# --- sweep (the 100 x 100 flip map) ---------------------------------------------------
+benchmark('bench_sweep', executable('bench_sweep', 'bench_sweep.c', dependencies: pd_dep),
+          env: test_env, timeout: 900)

@@ -210,7 +210,7 @@ static int run_sweep(const options* o)
     char err[2048] = "";
     pd_sweep_def d;
     int rc = pd_sweep_def_load(&d, o->ini, o->nset, o->set, err, sizeof err);
-    if (rc == 0) rc = pd_sweep_check(&d, err, sizeof err);
+    if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "pendulum sweep: %s\n", err);
         return rc == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;

@@ -82,9 +82,11 @@ const char* pd_sweep_value_text(const pd_sweep_def* d, long i, int k, char* buf,
  * output.dir, or NULL to keep the base one. */
 int  pd_sweep_scenario(const pd_sweep_def* d, long i, const char* outdir, pd_scenario* sc,
                        char* err, size_t errlen);
-/* Builds every run's scenario once: the first bad one is an input error
- * naming the run and its values.  Sets max_links, formats, fig_width, dpi. */
-int  pd_sweep_check(pd_sweep_def* d, char* err, size_t errlen);
+/* Builds every run's scenario once (of shard K of N when nshard > 0): the
+ * first bad one is an input error naming the run and its values.  Sets
+ * max_links (over the links key's values when it varies, else the base
+ * scenario's), formats, fig_width, dpi. */
+int  pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t errlen);
 
 /* ---- sweep_pool.c ---- */
 typedef struct pd_sweep_pool_settings {

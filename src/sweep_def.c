@@ -483,7 +483,7 @@ int pd_sweep_scenario(const pd_sweep_def* d, long i, const char* outdir, pd_scen
     return rc;
 }
 
-int pd_sweep_check(pd_sweep_def* d, char* err, size_t errlen)
+int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t errlen)
 {
     pd_scenario sc;
     char msg[1024];
@@ -499,9 +499,18 @@ int pd_sweep_check(pd_sweep_def* d, char* err, size_t errlen)
         snprintf(err, errlen, "%s", msg);
         return rc;
     }
-    for (long i = 0; i < d->count; i++) {
+    // The table's per-link columns: from the values of links itself, so
+    // every shard agrees without building the others' runs.
+    for (int k = 0; k < d->nkey; k++) {
+        const pd_sweep_key* key = &d->key[k];
+        if (strcmp(key->name, "model.links") != 0) continue;
+        double top = key->kind == PD_SPEC_LIST || d->mode != PD_SWEEP_RANDOM ? -1 : fmax(key->lo, key->hi);
+        for (int j = 0; j < key->n; j++)
+            if (isfinite(key->num[j])) top = fmax(top, key->num[j]);
+        if (top > d->max_links) d->max_links = top < PD_MAX_LINKS ? (int)top : PD_MAX_LINKS;
+    }
+    for (long i = nshard > 0 ? shard : 0; i < d->count; i += nshard > 0 ? nshard : 1) {
         rc = pd_sweep_scenario(d, i, NULL, &sc, msg, sizeof msg);
-        if (rc == 0 && sc.links > d->max_links) d->max_links = sc.links;
         pd_scenario_free(&sc);
         if (rc < 0) {
             char vals[512] = "";

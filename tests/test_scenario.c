@@ -538,6 +538,38 @@ static void test_bad_files(ctx* c)
     pd_scenario_free(&s);
 }
 
+/* [initial] theta<i>/omega<i> (issue #10): degrees from the downward
+ * vertical, counter-clockwise; instead of x/y, never with them; through
+ * --set like any key, and the skipped [sweep] section. */
+static void test_angles(void)
+{
+    char err[512] = "";
+    pd_scenario s;
+    pd_scenario_default(&s);
+    pd_scenario_ignore_section(&s, "sweep");
+    int r = pd_scenario_load_string(&s, "[initial]\ntheta1 = -90\n[sweep]\nmodel.spring = 1:2:2\n", "a.ini", err, sizeof err);
+    if (r == 0) r = pd_scenario_set(&s, "initial.omega2=-90", err, sizeof err);
+    if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
+    ok(r == 0, "theta1 in a file, omega2 by --set, [sweep] passed over (%s)", err);
+    ok(fabs(s.pos[0] + 2) < 1e-15 && fabs(s.pos[1]) < 1e-15 && s.vel[0] == 0 && s.vel[1] == 0,
+       "theta1 = -90: link 1 to the left, at rest");
+    // Link 2 keeps its default position (45 degrees up-right); omega about it.
+    double w = -M_PI / 2, x = s.pos[2], y = s.pos[3];
+    ok(fabs(s.vel[2] + w * y) < 1e-15 && fabs(s.vel[3] - w * x) < 1e-15, "omega2 = -90 deg/s turns link 2 clockwise");
+    pd_scenario_free(&s);
+    pd_scenario_default(&s);
+    r = pd_scenario_load_string(&s, "[initial]\nx2 = 1\ntheta2 = 10\n", "b.ini", err, sizeof err);
+    if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "b.ini:3") && strstr(err, "theta2") && strstr(err, "x2") && strstr(err, "b.ini:2"),
+       "x2 and theta2: error at the later line naming both keys and lines (%s)", err);
+    pd_scenario_free(&s);
+    pd_scenario_default(&s);
+    r = pd_scenario_load_string(&s, "[sweep]\nx = 1\n", "c.ini", err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "sweep"), "[sweep] is an unknown section unless passed over");
+    ok(pd_scenario_ignore_section(&s, "model") == PD_ERR_INPUT, "a scenario section cannot be passed over");
+    pd_scenario_free(&s);
+}
+
 int main(void)
 {
     ctx c = {.n = 0};
@@ -554,6 +586,7 @@ int main(void)
     test_json();
     test_bad_cases(&c);
     test_bad_files(&c);
+    test_angles();
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
     rmdir(c.dir);
     return tap_done();

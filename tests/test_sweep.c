@@ -71,7 +71,7 @@ static void test_expansion(void)
     for (long i = 0; i < 200; i++)
         same &= strcmp(pd_sweep_value_text(&d, i, 0, b, sizeof b), pd_sweep_value_text(&d2, i, 0, b2, sizeof b2)) == 0;
     ok(same && d.hash == d2.hash, "same seed, same draws and hash");
-    r = pd_sweep_check(&d, err, sizeof err);
+    r = pd_sweep_check(&d, 0, 0, err, sizeof err);
     ok(r == 0 && d.max_links == 2, "all random runs check; max links 2");
     pd_sweep_def_free(&d);
     pd_sweep_def_free(&d2);
@@ -83,7 +83,7 @@ static void bad(const char* ini, const char* want, const char* what)
     pd_sweep_def d;
     int r = parse(&d, ini, 0, NULL, err, sizeof err);
     if (r == 0) {
-        r = pd_sweep_check(&d, err, sizeof err);
+        r = pd_sweep_check(&d, 0, 0, err, sizeof err);
         pd_sweep_def_free(&d);
     }
     ok(r == PD_ERR_INPUT && strstr(err, want) != NULL, "%s: input error naming '%s' (%s)", what, want, err);
