@@ -80,6 +80,19 @@ static int column(const char* header, const char* name)
     return -1;
 }
 
+/* Units of the keys people sweep most, for axis labels ("" if none). */
+static const char* key_units(const char* name)
+{
+    static const struct { const char* prefix; const char* units; } u[] = {
+        { "initial.theta", " [deg]" }, { "initial.omega", " [deg/s]" }, { "model.spring", " [N·m/rad]" },
+        { "model.friction", " [N·s/m]" }, { "model.gravity", " [m/s<sup>2</sup>]" }, { "model.mass", " [kg]" },
+        { "model.length", " [m]" }, { "solver.tf", " [s]" }, { "solver.t0", " [s]" },
+    };
+    for (size_t i = 0; i < sizeof u / sizeof *u; i++)
+        if (strncmp(name, u[i].prefix, strlen(u[i].prefix)) == 0) return u[i].units;
+    return "";
+}
+
 /* Axis coordinates of key k's values and their cell extent; label in buf. */
 static void axis(const pd_sweep_key* key, double* c, double ext[2], char* label, size_t size)
 {
@@ -88,10 +101,10 @@ static void axis(const pd_sweep_key* key, double* c, double ext[2], char* label,
     int uniform = numeric;
     if (key->kind == PD_SPEC_LOG) {
         for (int i = 0; i < n; i++) c[i] = log10(key->num[i]);
-        snprintf(label, size, "log<sub>10</sub> %s", key->name);
+        snprintf(label, size, "log<sub>10</sub> %s%s", key->name, key_units(key->name));
     } else if (numeric) {
         for (int i = 0; i < n; i++) c[i] = key->num[i];
-        snprintf(label, size, "%s", key->name);
+        snprintf(label, size, "%s%s", key->name, key_units(key->name));
     } else {
         for (int i = 0; i < n; i++) c[i] = i;
         snprintf(label, size, "%s (position in its list)", key->name);
