@@ -1,5 +1,6 @@
 #include "run.h"
 
+#include <float.h>
 #include <ida/ida.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -58,6 +59,14 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
     const double* q = N_VGetArrayPointer(yy) + c->m->iq;
     pd_joint_hz(c->m, q, g);
     if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    // IDA refuses a root function that is exactly zero at a root and just
+    // after it (IDARcheck2, "root found at and very near"): parallel links
+    // give h = 0 exactly, and h then hovers in rounding noise.  A zero
+    // counts as positive, so a sign change is still found once, where the
+    // function leaves zero for the other side.
+    int nroot = c->m->njoint * (c->has_spring ? 2 : 1);
+    for (int r = 0; r < nroot; r++)
+        if (g[r] == 0.0) g[r] = DBL_MIN;
     return 0;
 }
 
