@@ -34,7 +34,7 @@
 #define ORIGIN_DEFAULT  "<default>"
 #define ORIGIN_EMBEDDED "<embedded default>"
 
-enum { MAX_CRF = 51, MAX_DPI = 10000, MAX_FPS = 1000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
+enum { MAX_CRF = 51, MIN_DPI = 1, MAX_DPI = 10000, MAX_FPS = 1000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
 /* How much of a value or key a message quotes before "...". */
 enum { QUOTE_VALUE = 72, QUOTE_KEY = 40 };
 
@@ -46,6 +46,7 @@ enum key_id {
     KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
+    KEY_MAX_TOTAL_STEPS, KEY_MAX_MEMORY,
     N_FIXED,
     /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
     KEY_INITIAL = N_FIXED,
@@ -85,6 +86,8 @@ static const struct key_def {
     [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
     [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
     [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
+    [KEY_MAX_TOTAL_STEPS] = {"solver", "max_total_steps", T_INT, "10000000"},
+    [KEY_MAX_MEMORY]    = {"output", "max_memory", T_TEXT, "auto"},
 };
 
 static const char* const section_names[] = {
@@ -461,6 +464,42 @@ static int parse_formats(const char* text, unsigned* out, char* why, size_t size
     return for_entries(text, format_entry, out, why, size);
 }
 
+/* [output] max_memory: "auto" (0) or bytes with an optional K/M/G/T
+ * suffix (powers of 1024, an optional trailing B or iB); at least 1 MiB. */
+static int parse_size(const char* text, double* out)
+{
+    const char* b = text;
+    const char* e = text + strlen(text);
+    trim_range(&b, &e);
+    if (e - b == 4 && strncasecmp(b, "auto", 4) == 0) {
+        *out = 0;
+        return 0;
+    }
+    char num[64];
+    size_t n = (size_t)(e - b);
+    if (n == 0 || n >= sizeof num) return -1;
+    memcpy(num, b, n);
+    num[n] = 0;
+    char* end;
+    errno = 0;
+    double v = strtod(num, &end);
+    if (end == num || !isfinite(v) || (num[0] == '0' && (num[1] == 'x' || num[1] == 'X'))) return -1;
+    static const char units[] = "KMGT";
+    const char* u = *end ? strchr(units, toupper((unsigned char)*end)) : NULL;
+    if (*end && !u) return -1;
+    if (u) {
+        v *= pow(1024.0, (double)(u - units + 1));
+        end++;
+        if (*end == 'i' || *end == 'I') end++;
+        if (*end == 'b' || *end == 'B') end++;
+    } else if (*end == 'b' || *end == 'B') {
+        end++;
+    }
+    if (*end || !(v >= 1024.0 * 1024.0) || v > 9e18) return -1;
+    *out = v;
+    return 0;
+}
+
 /* The form check done when a key is set. */
 static int check_form(enum vtype type, const char* text, char* why, size_t size)
 {
@@ -595,6 +634,19 @@ typedef struct loader {
     size_t      errlen;
 } loader;
 
+/* A "[section]" line with more than a comment after the ']': libinih
+ * would silently drop the rest. */
+static int section_junk(const char* p, size_t n)
+{
+    const char* e = p + n;
+    while (p < e && isspace((unsigned char)*p)) p++;
+    if (p == e || *p != '[') return 0;
+    const char* close = memchr(p, ']', (size_t)(e - p));
+    if (!close) return 0;  // libinih reports the missing ']' itself
+    for (p = close + 1; p < e && isspace((unsigned char)*p); p++) {}
+    return p < e && *p != ';' && *p != '#';
+}
+
 /* fgets for libinih over the text in memory, counting lines. */
 static char* read_line(char* str, int num, void* stream)
 {
@@ -610,6 +662,18 @@ static char* read_line(char* str, int num, void* stream)
     L->room = (size_t)num - 3;
     if (text > L->room) {
         L->long_line = L->line;
+        return NULL;
+    }
+    if (section_junk(L->p, text)) {
+        L->status = PD_ERR_INPUT;
+        L->err_line = L->line;
+        char ql[4 * QUOTE_VALUE + 4], tmp[QUOTE_VALUE + 2];
+        size_t m = text < sizeof tmp - 1 ? text : sizeof tmp - 1;
+        memcpy(tmp, L->p, m);
+        tmp[m] = '\0';
+        say(L->err, L->errlen, "%s:%d: '%s': text after the section header's ']' (expected "
+            "[section], optionally followed by a ; or # comment)", L->name, L->line,
+            quote(ql, sizeof ql, tmp, QUOTE_VALUE));
         return NULL;
     }
     memcpy(str, L->p, len);
@@ -745,6 +809,13 @@ static int check_text(const char* data, size_t len, const char* name, char* err,
                     c, i - bol + 1);
                 return PD_ERR_INPUT;
             }
+        } else if (c == '\r' && (i + 1 >= len || u[i + 1] != '\n')) {
+            // A lone CR would glue lines together for the parser (old Mac
+            // line ends): every key after it would be taken as garbage.
+            say(err, errlen, "%s:%d: carriage return without line feed at column %zu (CR line "
+                "ends are not supported: save the file with LF or CRLF line ends)", qn, line,
+                i - bol + 1);
+            return PD_ERR_INPUT;
         } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
             say(err, errlen, "%s:%d: %s byte 0x%02x at column %zu: not a text file", qn, line,
                 c ? "control" : "NUL", c, i - bol + 1);
@@ -1051,7 +1122,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int rc = 0;
     double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
     char *preset = NULL, *dir = NULL;
-    long links, samples, max_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
+    long links, samples, max_steps, max_total_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats;
     int frames, video;
@@ -1099,15 +1170,37 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         NEED(0, KEY_T0, "must be less than tf = %s (%s)", st->keys[KEY_TF].value,
              origin_of(st, KEY_TF));
     }
+    NEED(isfinite(tf - t0), later(st, KEY_T0, KEY_TF),
+         "tf - t0 = %s - (%s) overflows a double", st->keys[KEY_TF].value, st->keys[KEY_T0].value);
     TRY(get_real(st, KEY_RTOL, &rtol, err, errlen));
     NEED(rtol > 0, KEY_RTOL, "must be positive");
+    // Outside these ranges IDA's error test means nothing: below, double
+    // precision cannot deliver it; above, the error is not controlled.
+    NEED(rtol >= PD_MIN_RTOL && rtol <= PD_MAX_RTOL, KEY_RTOL, "must be between %g and %g",
+         PD_MIN_RTOL, PD_MAX_RTOL);
     TRY(get_real(st, KEY_ATOL, &atol, err, errlen));
     NEED(atol > 0, KEY_ATOL, "must be positive");
+    double lmin = length[0];
+    for (long i = 1; i < links; i++) lmin = fmin(lmin, length[i]);
+    NEED(atol >= PD_MIN_ATOL && atol <= PD_MAX_ATOL_REL * lmin, later(st, KEY_ATOL, KEY_LENGTH),
+         "must be between %g and %g x the shortest link (%g m), i.e. at most %g", PD_MIN_ATOL,
+         PD_MAX_ATOL_REL, lmin, PD_MAX_ATOL_REL * lmin);
     TRY(get_int(st, KEY_SAMPLES, &samples, err, errlen));
     NEED(samples >= 2, KEY_SAMPLES, "must be at least 2");
     NEED(samples <= PD_MAX_SAMPLES, KEY_SAMPLES, "exceeds the limit of %d", PD_MAX_SAMPLES);
     TRY(get_int(st, KEY_MAX_STEPS, &max_steps, err, errlen));
     NEED(max_steps >= 1, KEY_MAX_STEPS, "must be at least 1");
+    TRY(get_int(st, KEY_MAX_TOTAL_STEPS, &max_total_steps, err, errlen));
+    NEED(max_total_steps >= 1, KEY_MAX_TOTAL_STEPS, "must be at least 1");
+    // Times near T are spaced DBL_EPSILON * T apart: an output spacing
+    // needs many of those steps to be a time the integrator can reach.
+    double tres = PD_TIME_RESOLUTION * DBL_EPSILON * fmax(fabs(t0), fabs(tf));
+    double dts = (tf - t0) / (double)(samples - 1);
+    NEED(dts >= tres, later(st, later(st, KEY_T0, KEY_TF), KEY_SAMPLES),
+         "sample spacing (tf - t0)/(samples - 1) = %.3g s is below the %.3g s that times near "
+         "%.3g s resolve (t0 = %s, tf = %s, samples = %s): move t0 and tf towards 0, widen them, "
+         "or take fewer samples", dts, tres, fmax(fabs(t0), fabs(tf)), st->keys[KEY_T0].value,
+         st->keys[KEY_TF].value, st->keys[KEY_SAMPLES].value);
 
     /* [animation] */
     TRY(get_int(st, KEY_FPS, &fps, err, errlen));
@@ -1116,6 +1209,12 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int want_frames = 1, want_video = 1;
     TRY(get_bool(st, KEY_FRAMES, &want_frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &want_video, err, errlen));
+    NEED(1.0 / (double)fps >= tres || !(want_frames || want_video),
+         later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
+         "frame spacing 1/fps = %.3g s is below the %.3g s that times near %.3g s resolve "
+         "(t0 = %s, tf = %s, fps = %s): move t0 and tf towards 0 or lower fps",
+         1.0 / (double)fps, tres, fmax(fabs(t0), fabs(tf)), st->keys[KEY_T0].value,
+         st->keys[KEY_TF].value, st->keys[KEY_FPS].value);
     double nframes = (tf - t0) * (double)fps + 1;
     NEED(nframes <= PD_MAX_FRAMES || !(want_frames || want_video), later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
          "(tf - t0) * fps + 1 = %.*g frames exceeds the limit of %d (t0 = %s, tf = %s, fps = %s)",
@@ -1143,13 +1242,17 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     TRY(check_image(st, KEY_FIG_WIDTH, KEY_FIG_HEIGHT, fig_w, fig_h, err, errlen));
     TRY(check_image(st, KEY_FIG_WIDTH, KEY_TORQUE_HEIGHT, fig_w, torque_h, err, errlen));
     TRY(get_real(st, KEY_DPI, &dpi, err, errlen));
-    NEED(dpi > 0 && dpi <= MAX_DPI, KEY_DPI, "must be positive and at most %d", MAX_DPI);
+    NEED(dpi >= MIN_DPI && dpi <= MAX_DPI, KEY_DPI, "must be between %d and %d", MIN_DPI, MAX_DPI);
 
     /* [output] */
     NEED(st->keys[KEY_DIR].value[0], KEY_DIR, "must not be empty");
     TRY(get_formats(st, KEY_FORMATS, &formats, err, errlen));
     TRY(get_bool(st, KEY_FRAMES, &frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &video, err, errlen));
+    double max_memory = 0;
+    NEED(parse_size(st->keys[KEY_MAX_MEMORY].value, &max_memory) == 0, KEY_MAX_MEMORY,
+         "expected auto or a size in bytes with an optional K, M, G or T suffix (powers of 1024), "
+         "at least 1M");
 
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
@@ -1175,6 +1278,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->atol = atol;
     s->samples = (int)samples;
     s->max_steps = max_steps;
+    s->max_total_steps = max_total_steps;
+    s->max_memory = max_memory;
     s->fps = (int)fps;
     s->width = (int)width;
     s->height = (int)height;
@@ -1344,6 +1449,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "atol", jreal(s->atol));
     rc |= put(o, "samples", json_object_new_int(s->samples));
     rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
+    rc |= put(o, "max_total_steps", json_object_new_int64(s->max_total_steps));
     if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
     rc |= put(o, "fps", json_object_new_int(s->fps));
     rc |= put(o, "width", json_object_new_int(s->width));
@@ -1366,5 +1472,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "formats", f);
     rc |= put(o, "frames", json_object_new_boolean(s->frames));
     rc |= put(o, "video", json_object_new_boolean(s->video));
+    if (s->max_memory > 0) rc |= put(o, "max_memory", json_object_new_int64((int64_t)s->max_memory));
+    else rc |= put(o, "max_memory", json_object_new_string("auto"));
     return rc ? PD_ERR_NOMEM : 0;
 }

@@ -37,6 +37,15 @@
 #define PD_MAX_FRAMES   100000
 #define PD_MAX_PIXELS   (8192 * 8192)
 #define PD_MAX_INI_BYTES (1 << 20)
+/* Tolerances where IDA's error test means something; atol's upper bound is
+ * relative to the shortest link. */
+#define PD_MIN_RTOL     1e-14
+#define PD_MAX_RTOL     1e-2
+#define PD_MIN_ATOL     1e-20
+#define PD_MAX_ATOL_REL 1e-2
+/* An output spacing (samples, frames) must be at least this many times
+ * DBL_EPSILON * max(|t0|, |tf|), the spacing of doubles near the times. */
+#define PD_TIME_RESOLUTION 1e4
 
 enum pd_format {
     PD_FMT_PNG = 1 << 0,
@@ -60,6 +69,7 @@ typedef struct pd_scenario {
     double  rtol, atol;
     int     samples;      // output rows on [t0, tf]
     long    max_steps;    // IDA steps allowed per output interval
+    long    max_total_steps;  // IDA steps allowed for the whole run
     /* [animation] */
     int     fps;
     int     width, height;  // px
@@ -76,6 +86,7 @@ typedef struct pd_scenario {
     unsigned formats;     // enum pd_format bits
     int     frames;       // write PNG frames
     int     video;        // write animation.mp4
+    double  max_memory;   // bytes a run may hold; 0 = auto (see budget.h)
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)

@@ -259,9 +259,9 @@ static void test_forms(ctx* c)
     ok(rc == 0 && s.links == 3, "BOM, UTF-8 comment and CRLF line ends (%s)", err);
     pd_scenario_free(&s);
     rc = load_text(c, &s, "forms.ini",
-                   "[solver]\nsamples = 500.0\nrtol = 1e-320\nmax_steps : 7\n"
+                   "[solver]\nsamples = 500.0\nt0 = 1e-320\nmax_steps : 7\n"
                    "[output]\nvideo = TRUE\nframes = 0\nformats = pdf,png,pdf\n", err, sizeof err);
-    ok(rc == 0 && s.samples == 500 && s.rtol > 0 && s.max_steps == 7 && s.video == 1
+    ok(rc == 0 && s.samples == 500 && s.t0 > 0 && s.max_steps == 7 && s.video == 1
        && s.frames == 0 && s.formats == (PD_FMT_PDF | PD_FMT_PNG),
        "500.0 as integer, underflow to a denormal, ':' pairs, bool words (%s)", err);
     pd_scenario_free(&s);
