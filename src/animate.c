@@ -3,6 +3,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,8 +21,10 @@ int pd_frame_times(double t0, double tf, int fps, double** t, int* n)
     *n = 0;
     if (fps < 1 || !isfinite(t0) || !isfinite(tf) || tf < t0) return PD_ERR_INPUT;
     // Grid times t0 + k/fps are computed, not accumulated; tf counts as on
-    // the grid when it is within a few ulps of the magnitudes involved.
-    double tol = 1e-9 * fmax(fabs(t0) + fabs(tf), 1.0 / fps);
+    // the grid when it is within a tiny part of a frame period or a few
+    // ulps of the magnitudes involved -- never more, so that no grid time
+    // lands after tf (the run could never deliver it).
+    double tol = fmax(1e-9 / fps, 8 * DBL_EPSILON * fmax(fabs(t0), fabs(tf)));
     double span = (tf - t0) * fps;
     if (span > PD_MAX_FRAMES) return PD_ERR_INPUT;
     long m = (long)floor(span);
@@ -32,7 +35,7 @@ int pd_frame_times(double t0, double tf, int fps, double** t, int* n)
     if (count > PD_MAX_FRAMES) return PD_ERR_INPUT;
     double* v = malloc(sizeof(double) * (size_t)count);
     if (!v) return PD_ERR_NOMEM;
-    for (long k = 0; k <= m; k++) v[k] = t0 + (double)k / (double)fps;
+    for (long k = 0; k <= m; k++) v[k] = fmin(t0 + (double)k / (double)fps, tf);
     v[count - 1] = tf;
     *t = v;
     *n = (int)count;

@@ -2,12 +2,15 @@
  * animation; `compare` checks images and videos for CI.  Exit codes
  * (DESIGN.md): 0 ok, 1 comparison found a difference, 2 bad input or usage,
  * 3 solver failure (partial result kept), 4 rendering or encoding failure,
- * 130 interrupted. */
+ * 5 output error (disk full, I/O, standard output unwritable), 130
+ * interrupted (SIGINT, SIGTERM, SIGHUP). */
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd_compare.h"
 #include "pd_config.h"
@@ -16,7 +19,8 @@
 #include "scenario.h"
 #include "text.h"
 
-enum { EXIT_DIFF = 1, EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
+enum { EXIT_DIFF = 1, EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_OUTPUT = 5,
+       EXIT_INTERRUPTED = 130 };
 
 /* The one piece of process state: a signal handler can only talk through a
  * static flag.  Everything else is passed down explicitly. */
@@ -26,6 +30,20 @@ static void on_sigint(int sig)
 {
     (void)sig;
     g_interrupted = 1;
+}
+
+/* Whatever a command printed must have reached stdout (`>/dev/full`). */
+static void check_stdout(void)
+{
+    errno = 0;
+    int flush_failed = fflush(stdout) != 0;
+    int e = errno;
+    if (flush_failed || ferror(stdout)) {
+        // An earlier failed write leaves only the error flag, not its cause.
+        fprintf(stderr, "pendulum: cannot write to standard output: %s\n",
+                flush_failed && e ? strerror(e) : "a write failed");
+        _exit(EXIT_OUTPUT);
+    }
 }
 
 static const char usage_main[] =
@@ -44,7 +62,8 @@ static const char usage_main[] =
     "  -V, --version             print the version\n"
     "\n"
     "Exit codes: 0 ok, 1 difference found (compare), 2 bad input or usage,\n"
-    "3 solver failure (partial result kept), 4 rendering/encoding failure, 130 interrupted.\n";
+    "3 solver failure (partial result kept), 4 rendering/encoding failure,\n"
+    "5 output error (disk full, I/O error), 130 interrupted (SIGINT, SIGTERM, SIGHUP).\n";
 
 static const char usage_run[] =
     "Usage: pendulum run [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [-q]\n"
@@ -77,6 +96,7 @@ static int exit_code(int rc)
     case PD_ERR_INPUT:       return EXIT_INPUT;
     case PD_ERR_SOLVER:      return EXIT_SOLVER;
     case PD_ERR_INTERRUPTED: return EXIT_INTERRUPTED;
+    case PD_ERR_OUTPUT:      return EXIT_OUTPUT;
     default:                 return EXIT_RENDER;
     }
 }
@@ -165,6 +185,9 @@ int main(int argc, char** argv)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;
     sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    atexit(check_stdout);
     setvbuf(stdout, NULL, _IOLBF, 0);
     if (argc < 2) {
         fputs(usage_main, stderr);

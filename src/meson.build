@@ -8,6 +8,10 @@ seed_ini_c = custom_target('seed_ini.c',
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
 
 
+# --- reliability: output directory ownership, preflight checks ----------------
+pd_sources += files('outdir.c', 'preflight.c')
+
+
 # --- scenario -----------------------------------------------------------------
 pd_scenario_sources = files('scenario.c')
 # The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the

@@ -1,5 +1,6 @@
 /* pd_error — the negative codes src/ functions return; main maps them to
- * exit codes (DESIGN.md): input 2, solver 3, rendering/encoding 4, SIGINT 130. */
+ * exit codes (DESIGN.md): input 2, solver 3, rendering/encoding 4, output 5,
+ * SIGINT/SIGTERM/SIGHUP 130. */
 #ifndef PD_ERROR_H
 #define PD_ERROR_H
 
@@ -9,6 +10,7 @@ enum pd_error {
     PD_ERR_SOLVER      = -3,    // IDA failed; the partial result is kept
     PD_ERR_RENDER      = -4,    // GL, Cairo, PNG or encoder failure
     PD_ERR_NOMEM       = -5,
+    PD_ERR_OUTPUT      = -6,    // an output could not be written after the checks passed (disk full, I/O)
     PD_ERR_INTERRUPTED = -130,  // SIGINT
 };
 

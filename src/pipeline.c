@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <stdlib.h>
+#include <unistd.h>
 #include <string.h>
 #include <time.h>
 
@@ -9,7 +10,9 @@
 #include "animate.h"
 #include "figures.h"
 #include "files.h"
+#include "outdir.h"
 #include "pd_error.h"
+#include "preflight.h"
 #include "report_page.h"
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s)
@@ -68,7 +71,10 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
             r = pdr_afile_commit(&f);
         }
     }
-    if (r < 0) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
+    if (r < 0) {
+        snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
+        pd_outdir_unstage(err);
+    }
     return r;
 }
 
@@ -107,9 +113,43 @@ void pd_pipeline_result_free(pd_pipeline_result* res)
     memset(res, 0, sizeof *res);
 }
 
+/* After the first write no failure may say "bad input" (exit 2 means
+ * nothing was written): an unwritable place or a full disk found by a
+ * stage is an output error. */
+static int output_code(int r, const char* msg)
+{
+    static const int write_errnos[] = { ENOSPC, EDQUOT, EFBIG, EIO, EROFS, EACCES, EPERM };
+    if (r == PD_ERR_INPUT) return PD_ERR_OUTPUT;
+    if (r == PD_ERR_RENDER)
+        for (size_t i = 0; i < sizeof write_errnos / sizeof write_errnos[0]; i++)
+            if (strstr(msg, strerror(write_errnos[i]))) return PD_ERR_OUTPUT;
+    return r;
+}
+
+/* The integration's progress line on a terminal, ten updates a second. */
+typedef struct progress_line {
+    FILE*  fp;
+    double t0, tf;     // s
+    double start;      // s, monotonic
+    double shown_at;   // s, monotonic
+    int    shown;      // printed at least once
+} progress_line;
+
+static void on_progress(void* user, double t, long steps)
+{
+    progress_line* p = user;
+    double now = now_s();
+    if (now - p->start < 0.2 || now - p->shown_at < 0.1) return;
+    p->shown_at = now;
+    p->shown = 1;
+    fprintf(p->fp, "\rintegrating: t = %.6g of %.6g s (%.0f %%), %ld steps   ", t, p->tf,
+            100.0 * (t - p->t0) / (p->tf - p->t0), steps);
+    fflush(p->fp);
+}
+
 /* The figures stage: both figures and report.pdf.  Returns the stage's code. */
 static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
-                         char* err, size_t errlen)
+                         const char* out, char* err, size_t errlen)
 {
     pd_figures_input fi = { .traj = &res->traj, .friction = sc->friction, .njoint = res->model.njoint,
                             .nswitch = res->digest.nswitch,
@@ -124,8 +164,9 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
     fi.nsection = page.nsection;
     fi.section = page.section;
     char msg[1024] = "";
-    int r = pd_figures_write(&fi, sc, sc->dir, msg, sizeof msg);
+    int r = pd_figures_write(&fi, sc, out, msg, sizeof msg);
     pd_report_page_free(&page);
+    pd_outdir_unstage(msg);
     if (r < 0) {
         snprintf(err, errlen, "figures: %s", msg);
         if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
@@ -149,6 +190,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int want_anim = ps->animation && (sc->frames || sc->video);
     int want_figs = ps->figures && sc->formats;
     int writes = ps->data || want_figs || want_anim;
+    pd_outdir od = { .lock_fd = -1 };
+    const char* out = sc->dir;  // where the stages write: the output directory's stage
+
+    if ((rc = pd_preflight_memory(sc, want_figs, want_anim, err, errlen)) < 0) goto fail;
+    rc = PD_ERR_NOMEM;
 
     if (pd_model_init(m, sc->links, sc->mass, sc->length, sc->gravity, sc->friction, sc->spring) < 0) goto fail;
     y0 = malloc(sizeof(double) * (size_t)m->ny);
@@ -162,7 +208,18 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (ps->log && res->start.projected)
         fprintf(ps->log, "pendulum: initial state projected onto the constraints (position offset %.3g, "
                 "velocity offset %.3g)\n", res->start.pos_offset, res->start.vel_offset);
-    if (writes && (rc = pd_outdir_prepare(sc->dir, err, errlen)) < 0) goto fail;
+    if ((rc = pd_preflight_start(m, sc, y0, yp0, err, errlen)) < 0) goto fail;
+    if (writes) {
+        const char* planned[8];
+        int np = 0;
+        if (ps->data) planned[np++] = "trajectory.csv", planned[np++] = "summary.json";
+        if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
+        if (want_anim && sc->frames) planned[np++] = "frames/";
+        if (want_anim && sc->video) planned[np++] = "animation.mp4";
+        planned[np] = NULL;
+        if ((rc = pd_outdir_open(&od, sc->dir, planned, err, errlen)) < 0) goto fail;
+        out = od.stage;
+    }
 
     // Output times: the samples, and the animation's frame times, both from
     // the one integration.
@@ -190,10 +247,18 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.atol = sc->atol;
     rs.max_steps = sc->max_steps;
     rs.cancel = ps->cancel;
+    rs.max_total_steps = sc->max_total_steps;
+    progress_line pl = { ps->log, sc->t0, sc->tf, now_s(), 0, 0 };
+    if (ps->progress && ps->log && isatty(fileno(ps->log))) {
+        rs.progress = on_progress;
+        rs.progress_user = &pl;
+    }
     t0 = now_s();
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;
-    if (run_rc == PD_ERR_NOMEM) { rc = run_rc; goto fail; }
+    if (pl.shown) fprintf(ps->log, "\n");
+    if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
+    if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
     if (ps->errlog) {
         if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
         if (run_rc == PD_ERR_INTERRUPTED) fprintf(ps->errlog, "pendulum: %s\n", res->run.message);
@@ -214,15 +279,15 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rc = pd_digest_make(&res->digest, m, tr, &res->run);
     if (rc < 0) goto fail;
     if (ps->data) {
-        rc = write_output(sc->dir, "trajectory.csv", csv_writer, tr, err, errlen);
-        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        rc = write_output(out, "trajectory.csv", csv_writer, tr, err, errlen);
+        if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         res->timing[PD_T_OUTPUT] = now_s() - t0;
     }
     int stage_rc = 0;
     int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
     if (want_figs && !stopped) {
         t0 = now_s();
-        stage_rc = figures_stage(sc, ps, res, err, errlen);
+        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen), err);
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
@@ -231,8 +296,9 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
-        int r = pd_animate(&ai, sc, sc->dir, !ps->progress, &as, msg, sizeof msg);
+        int r = output_code(pd_animate(&ai, sc, out, !ps->progress, &as, msg, sizeof msg), msg);
         res->timing[PD_T_ANIMATION] = now_s() - t0;
+        pd_outdir_unstage(msg);
         if (r < 0) {
             if (ps->errlog) fprintf(ps->errlog, "pendulum: animation: %s\n", msg);
             if (!stage_rc || r == PD_ERR_INTERRUPTED) {
@@ -247,19 +313,26 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (ps->data) {
         pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps) };
         memcpy(si.timing, res->timing, sizeof si.timing);
-        rc = write_output(sc->dir, "summary.json", summary_writer, &si, err, errlen);
-        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        rc = write_output(out, "summary.json", summary_writer, &si, err, errlen);
+        if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
     }
+    if (od.stage && (rc = pd_outdir_commit(&od, err, errlen)) < 0) goto fail;
     if (ps->log) print_summary(ps->log, res, sc->dir, writes);
     rc = run_rc ? run_rc : cancelled(ps) ? PD_ERR_INTERRUPTED : stage_rc;
     if (rc == PD_ERR_INTERRUPTED && ps->errlog) fprintf(ps->errlog, "pendulum: interrupted; complete files kept\n");
     if (rc == PD_ERR_SOLVER || rc == PD_ERR_INTERRUPTED) snprintf(err, errlen, "%s", res->run.message);
     goto done;
 fail:
+    // What is complete stays, as after a solver stop; bad input wrote nothing.
+    if (od.stage && rc != PD_ERR_INPUT) {
+        char cerr[512] = "";
+        if (pd_outdir_commit(&od, cerr, sizeof cerr) < 0 && ps->errlog) fprintf(ps->errlog, "pendulum: %s\n", cerr);
+    }
     if (rc == PD_ERR_NOMEM && errlen && !err[0]) snprintf(err, errlen, "out of memory");
     // Stage failures were logged where they happened; this is for the rest.
     if (ps->errlog && errlen && err[0]) fprintf(ps->errlog, "pendulum: %s\n", err);
 done:
+    pd_outdir_close(&od);
     if (!ps->keep_traj) pd_traj_free(tr);
     free(y0);
     free(yp0);

@@ -26,6 +26,10 @@ void pd_run_default_settings(pd_run_settings* s)
     s->analytic_jac = 1;
 }
 
+/* Steps per IDASolve call at most: between calls the driver looks at the
+ * cancel flag, the step bounds and reports progress. */
+enum { RUN_CHUNK_STEPS = 500 };
+
 typedef struct run_ctx {
     const pd_model* m;
     pd_run_data*    rd;
@@ -94,14 +98,23 @@ static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
 static const char* flag_reason(int flag)
 {
     switch (flag) {
-    case IDA_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps)";
-    case IDA_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give";
-    case IDA_ERR_FAIL:      return "the error test failed repeatedly (step size underflow)";
-    case IDA_CONV_FAIL:     return "the Newton iteration failed to converge repeatedly";
-    case IDA_LSETUP_FAIL:   return "the linear solver setup failed (singular iteration matrix)";
-    case IDA_LSOLVE_FAIL:   return "the linear solve failed";
-    case IDA_RES_FAIL:      return "the residual could not be evaluated";
-    default:                return "the integrator stopped";
+    // Each says what to change.
+    case IDA_TOO_MUCH_WORK: return "too many steps for one output interval: raise [solver] max_steps "
+                                   "or samples, or loosen rtol/atol";
+    case IDA_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give: "
+                                   "raise [solver] rtol/atol";
+    case IDA_ERR_FAIL:      return "the error test failed repeatedly (step size underflow): loosen "
+                                   "[solver] rtol/atol or soften the model (spring, friction, gravity, "
+                                   "mass and length ratios)";
+    case IDA_CONV_FAIL:     return "the Newton iteration failed to converge repeatedly: loosen "
+                                   "[solver] rtol/atol or soften the model (spring, friction, gravity)";
+    case IDA_LSETUP_FAIL:
+    case IDA_LSOLVE_FAIL:   return "the linear solver failed (singular iteration matrix): check "
+                                   "[model] length and mass and the [initial] positions";
+    case IDA_RES_FAIL:      return "the residual could not be evaluated: soften the model or "
+                                   "tighten [solver] rtol/atol";
+    default:                return "the integrator stopped: check [solver] t0, tf, rtol, atol and "
+                                   "the [model] scales";
     }
 }
 
@@ -162,6 +175,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
     int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
     int* rootsfound = NULL;
+    char total_why[160];
     if (nroot > 0) {
         IDARootInit(mem, nroot, root_fn);
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
@@ -169,6 +183,19 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     }
 
     double t = s->t0;
+    // Times IDA cannot reach would never be delivered, and the loop below
+    // would wait for them for ever.
+    for (int k = 0; k < nstream; k++)
+        for (int i = 0; i < streams[k].n; i++) {
+            double ti = streams[k].t[i];
+            if (!(ti >= s->t0 && ti <= s->tf) || (i > 0 && ti < streams[k].t[i - 1])) {
+                snprintf(rd->message, sizeof rd->message, "output time %d of stream %d (%.17g) is "
+                         "outside [t0, tf] = [%.17g, %.17g] or out of order", i, k, ti, s->t0, s->tf);
+                rc = PD_ERR_INPUT;
+                goto done;
+            }
+        }
+    long nst_interval = 0;  // steps when the current output interval began
     rc = PD_OK;
     if (ctx.has_spring) {
         // Root finding only sees crossings: a start already past 90 degrees
@@ -196,7 +223,27 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
             break;
         }
         if (tout > t) {
+            // Bounded chunks of steps: progress, SIGINT and the total bound
+            // are looked at between them.
+            long nst = 0, limit = RUN_CHUNK_STEPS;
+            IDAGetNumSteps(mem, &nst);
+            if (s->max_steps - (nst - nst_interval) < limit) limit = s->max_steps - (nst - nst_interval);
+            if (s->max_total_steps > 0 && s->max_total_steps - nst < limit) limit = s->max_total_steps - nst;
+            IDASetMaxNumSteps(mem, limit > 0 ? limit : 1);
             flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
+            const char* why = NULL;
+            if (flag == IDA_TOO_MUCH_WORK) {
+                IDAGetNumSteps(mem, &nst);
+                if (s->max_total_steps > 0 && nst >= s->max_total_steps) {
+                    snprintf(total_why, sizeof total_why, "the run took [solver] max_total_steps = %ld "
+                             "steps in all: raise it, shorten tf - t0, or loosen rtol/atol",
+                             s->max_total_steps);
+                    why = total_why;
+                } else if (nst - nst_interval < s->max_steps) {
+                    if (s->progress) s->progress(s->progress_user, t, nst);
+                    continue;  // a chunk ended, not the interval's allowance
+                }
+            }
             if (flag == IDA_ROOT_RETURN) {
                 IDAGetRootInfo(mem, rootsfound);
                 for (int r = 0; r < nroot; r++) {
@@ -214,11 +261,13 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                 char detail[sizeof rd->message];
                 snprintf(detail, sizeof detail, "%s", rd->message);
                 char* name = IDAGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
+                if (!why) why = flag_reason(flag);
                 snprintf(rd->message, sizeof rd->message,
                          "IDA stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s", tcur, t,
-                         flag_reason(flag), name ? name : "?", detail[0] ? "; " : "", detail);
+                         why, name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
-                snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag));
+                // The caption's few words: the reason without the advice.
+                snprintf(rd->reason, sizeof rd->reason, "%.*s", (int)strcspn(why, ":"), why);
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;
@@ -233,6 +282,8 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                 next[k]++;
             }
         rd->t = t;
+        IDAGetNumSteps(mem, &nst_interval);
+        if (s->progress) s->progress(s->progress_user, t, nst_interval);
     }
 done:
     if (rc == PD_OK) {

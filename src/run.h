@@ -20,10 +20,15 @@ typedef struct pd_run_settings {
     double t0, tf;          // s
     double rtol, atol;
     long   max_steps;       // IDA steps allowed per output interval
+    long   max_total_steps; // IDA steps allowed for the whole run (default 0 = no limit)
     int    errtest_lam;     // keep lam in IDA's error test (default 0)
     int    errtest_nu;      // keep nu in IDA's error test (default 0)
     int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
+    /* Called every few hundred steps and at each output with the time
+     * reached and the steps so far (may be NULL). */
+    void (*progress)(void* user, double t, long steps);
+    void*  progress_user;
 } pd_run_settings;
 
 void pd_run_default_settings(pd_run_settings* s);
@@ -60,7 +65,7 @@ typedef struct pd_run_data {
     int           flag;         // last IDA return flag (0 on success)
     int           interrupted;  // stopped by the cancel flag
     double        t;            // time reached, s
-    char          message[512]; // where and why the run stopped, or "reached tf"
+    char          message[1024]; // where and why the run stopped and what to change, or "reached tf"
     char          reason[160];  // why, in a few words (for figure captions)
     pd_run_stats  stats;
     int           nevent;       // events found
@@ -68,9 +73,11 @@ typedef struct pd_run_data {
     pd_run_event* event;        // (nevent), in time order
 } pd_run_data;
 
-/* Returns 0 if tf was reached, PD_ERR_SOLVER if IDA failed (rd says where and
- * why, outputs up to rd->t were delivered), PD_ERR_INTERRUPTED, or
- * PD_ERR_NOMEM. */
+/* Returns 0 if tf was reached, PD_ERR_SOLVER if IDA failed or a step limit
+ * was hit (rd says where, why and what to change; outputs up to rd->t were
+ * delivered), PD_ERR_INTERRUPTED (checked between outputs and every few
+ * hundred steps), PD_ERR_INPUT (a stream time outside [t0, tf], not finite
+ * or decreasing: nothing is integrated), or PD_ERR_NOMEM. */
 int  pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
             int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
             pd_run_data* rd);

@@ -30,9 +30,19 @@ print(len(fs))
 PY
 }
 # Waits (up to 30 s) until $1 holds a frame_*.png: the run is then inside the animation.
+# A run writes into DIR/.pendulum.stage until it ends (src/outdir.h).
 wait_frames() {
   for _ in $(seq 300); do
     ls "$1"/frame_*.png >/dev/null 2>&1 && return 0
+    sleep 0.1
+  done
+  return 1
+}
+# Waits (up to 30 s) until the run holds its output directory's lock: its
+# signal handlers are then installed (start-up may take a second when loaded).
+wait_started() {
+  for _ in $(seq 300); do
+    [ -e "$1/.pendulum.lock" ] && return 0
     sleep 0.1
   done
   return 1
@@ -58,11 +68,15 @@ if mount -t tmpfs -o size=128k tmpfs "$T/small" 2>/dev/null; then
   mount -t tmpfs -o size=2m tmpfs "$T/small"
   "$PD" run -o "$T/small/out" -q 2>"$T/err5"; rc=$?
   good=0
-  [ $rc = 4 ] || [ $rc = 2 ] || good=1
+  [ $rc = 5 ] || good=1
   grep -q 'No space' "$T/err5" || good=1
-  frames_complete "$T/small/out/frames" >/dev/null || good=1
-  [ ! -e "$T/small/out/animation.mp4" ] && no_temps "$T/small/out" && csv_complete "$T/small/out/trajectory.csv" || good=1
-  ok $good "2 MiB tmpfs filled by the frames: exit $rc, complete frames only, no video, no temporaries ($(grep -o "PNG write failed.*" "$T/err5" | head -c 90))"
+  # Either the complete files were committed, or (no room even for the list
+  # of outputs) nothing is left: never a part, never an empty folder.
+  if [ -e "$T/small/out" ]; then
+    frames_complete "$T/small/out/frames" >/dev/null || good=1
+    [ ! -e "$T/small/out/animation.mp4" ] && no_temps "$T/small/out" && csv_complete "$T/small/out/trajectory.csv" || good=1
+  fi
+  ok $good "2 MiB tmpfs filled by the frames: exit $rc (output error), complete files or none, no video, no temporaries ($(grep -o "PNG write failed.*" "$T/err5" | head -c 90))"
   umount "$T/small"
 else
   skip "128 KiB tmpfs" "mount not permitted here; RLIMIT_FSIZE above covers the full-disk path"
@@ -75,7 +89,8 @@ o="$T/int"
 "$PD" run -o "$o" --no-frames --no-video --no-figures -q --set solver.tf=100000 --set solver.samples=1000 \
   --set model.friction=0.01 2>"$T/err3" &
 pid=$!
-sleep 0.5
+wait_started "$o"
+sleep 0.3
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc = 130 ]; ok $? "SIGINT: exit 130 (got $rc)"
@@ -89,7 +104,7 @@ ok $? "SIGINT: summary says the run was interrupted"
 o="$T/int_anim"
 "$PD" run -o "$o" -q --set animation.fps=60 2>"$T/err4" &
 pid=$!
-wait_frames "$o/frames"
+wait_frames "$o/.pendulum.stage/frames"
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc = 130 ]; ok $? "SIGINT during the animation: exit 130 (got $rc)"
@@ -106,7 +121,7 @@ ok $? "SIGINT during the animation: summary says interrupted"
 o="$T/kill"
 "$PD" run -o "$o" -q --set animation.fps=60 2>/dev/null &
 pid=$!
-wait_frames "$o/frames"
+wait_frames "$o/.pendulum.stage/frames"
 sleep 0.2
 kill -KILL $pid
 wait $pid 2>/dev/null

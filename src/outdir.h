@@ -1,0 +1,55 @@
+/* outdir — a run owns its output directory: a lock, a staging area and a
+ * manifest of the files the run wrote.
+ *
+ * pd_outdir_open() creates DIR if needed, takes an exclusive flock on
+ * DIR/.pendulum.lock (held until pd_outdir_close(); a second run into the
+ * same directory is refused with PD_ERR_INPUT naming the holder's pid),
+ * finishes or discards what a killed run left, checks that each planned
+ * top-level output can go where it goes (a file where a directory must be,
+ * or the other way round, is PD_ERR_INPUT) and makes an empty staging
+ * directory DIR/.pendulum.stage where the run writes everything.
+ *
+ * pd_outdir_commit() makes the staged files the directory's outputs:
+ *   1. the list of staged files is written to DIR/.pendulum.commit
+ *      (temporary + rename: the commit point);
+ *   2. each staged file is renamed onto its place, then each file of the
+ *      previous run's list (DIR/.pendulum.manifest) that the new list does
+ *      not name is removed -- and nothing else (directories only if empty);
+ *   3. .pendulum.commit is renamed onto .pendulum.manifest.
+ * A kill before 1 leaves the previous run's set untouched (the next open
+ * discards the stage); a kill after 1 is rolled forward by the next open.
+ * Either way the directory then holds one run's set, never a mix.
+ * A stage with no complete file is discarded instead (the previous set
+ * stays).  pd_outdir_close() releases the lock and, if this open created
+ * DIR and nothing was committed, removes it again: no empty folders.
+ * Functions return 0 or a PD_* code with one line in err.
+ */
+#ifndef PD_OUTDIR_H
+#define PD_OUTDIR_H
+
+#include <stddef.h>
+
+typedef struct pd_outdir {
+    char* dir;        // the output directory (owned)
+    char* stage;      // DIR/.pendulum.stage: where the run writes (owned)
+    int   lock_fd;    // the lock, -1 when not held
+    int   created;    // this open created DIR
+    int   committed;  // a commit succeeded
+    int   nfile;      // files in the last commit
+} pd_outdir;
+
+/* planned: top-level names the run will write, a trailing '/' for a
+ * directory ("trajectory.csv", "frames/"), NULL-terminated. */
+int  pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, char* err,
+                    size_t errlen);
+/* PD_ERR_OUTPUT when the list cannot be written (the stage is then
+ * discarded and the previous set stays). */
+int  pd_outdir_commit(pd_outdir* od, char* err, size_t errlen);
+/* Discards the stage (if still there), releases the lock, removes DIR if
+ * this open created it and nothing was committed.  Safe on a zeroed od. */
+void pd_outdir_close(pd_outdir* od);
+/* Removes the stage's part from the paths in a message, in place: the user
+ * knows the files by their final names. */
+void pd_outdir_unstage(char* msg);
+
+#endif
