@@ -252,7 +252,28 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     int rc = PD_ERR_NOMEM;
     if (!od->dir || !od->stage || !lock || !commit) goto out;
     rc = PD_ERR_INPUT;
-    od->lock_fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    // Read-only checks first: a refused run leaves no trace.
+    for (int i = 0; planned && planned[i]; i++) {
+        size_t len = strlen(planned[i]);
+        int want_dir = len && planned[i][len - 1] == '/';
+        char name[256];
+        snprintf(name, sizeof name, "%.*s", (int)(len - (size_t)want_dir), planned[i]);
+        char* p = join(dir, name);
+        if (!p) { rc = PD_ERR_NOMEM; goto out; }
+        int bad = lstat(p, &st) == 0 && (want_dir ? !S_ISDIR(st.st_mode) : S_ISDIR(st.st_mode));
+        int noaccess = !bad && want_dir && lstat(p, &st) == 0 && access(p, W_OK | X_OK) != 0;
+        free(p);
+        if (bad || noaccess) {
+            snprintf(err, errlen, "output directory '%.900s': '%s' %s (remove it or choose another "
+                     "[output] dir)", dir, name, noaccess ? "is not writable"
+                     : want_dir ? "is in the way: a directory must go there"
+                     : "is a directory where a file must go");
+            goto out;
+        }
+    }
+    od->lock_fd = open(lock, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (od->lock_fd >= 0) od->created_lock = 1;
+    else if (errno == EEXIST) od->lock_fd = open(lock, O_RDWR | O_CLOEXEC);
     if (od->lock_fd < 0) {
         fail(err, errlen, rc, "output directory '%.900s' is not writable: %s", dir, strerror(errno));
         goto out;
@@ -278,33 +299,20 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     // stage is dropped.
     if (access(commit, F_OK) == 0) roll_forward(dir, od->stage);
     rm_tree(od->stage);
-    for (int i = 0; planned && planned[i]; i++) {
-        size_t len = strlen(planned[i]);
-        int want_dir = len && planned[i][len - 1] == '/';
-        char name[256];
-        snprintf(name, sizeof name, "%.*s", (int)(len - (size_t)want_dir), planned[i]);
-        char* p = join(dir, name);
-        if (!p) { rc = PD_ERR_NOMEM; goto out; }
-        int bad = lstat(p, &st) == 0 && (want_dir ? !S_ISDIR(st.st_mode) : S_ISDIR(st.st_mode));
-        int noaccess = !bad && want_dir && lstat(p, &st) == 0 && access(p, W_OK | X_OK) != 0;
-        free(p);
-        if (bad || noaccess) {
-            snprintf(err, errlen, "output directory '%.900s': '%s' %s (remove it or choose another "
-                     "[output] dir)", dir, name, noaccess ? "is not writable"
-                     : want_dir ? "is in the way: a directory must go there"
-                     : "is a directory where a file must go");
-            goto out;
-        }
-    }
     if (mkdir(od->stage, 0777) != 0) {
         fail(err, errlen, rc, "output directory '%.900s' is not writable: %s", dir, strerror(errno));
         goto out;
     }
     rc = 0;
 out:
-    free(lock);
     free(commit);
-    if (rc < 0) pd_outdir_close(od);
+    if (rc < 0) {
+        // Nobody can wait on the lock (LOCK_NB), so removing a lock file
+        // this open created while holding it is safe.
+        if (od->created_lock && od->lock_fd >= 0 && !od->created) unlink(lock);
+        pd_outdir_close(od);
+    }
+    free(lock);
     return rc;
 }
 
@@ -339,7 +347,7 @@ done:
 
 void pd_outdir_close(pd_outdir* od)
 {
-    if (od->stage) rm_tree(od->stage);
+    if (od->stage && od->lock_fd >= 0) rm_tree(od->stage);  // only a holder of the lock
     if (od->created && !od->committed && od->dir) {
         char* lock = join(od->dir, LOCK_NAME);
         if (lock) unlink(lock);

@@ -34,6 +34,7 @@ typedef struct pd_outdir {
     char* stage;      // DIR/.pendulum.stage: where the run writes (owned)
     int   lock_fd;    // the lock, -1 when not held
     int   created;    // this open created DIR
+    int   created_lock; // this open created the lock file
     int   committed;  // a commit succeeded
     int   nfile;      // files in the last commit
 } pd_outdir;

@@ -60,9 +60,10 @@ void pd_preflight_estimate(const pd_scenario* sc, int figures, int animation, pd
         need->frames = nframe * (2 * n + 1) * d + FRAME_SLOTS * FRAME_BUFFERS * px * sc->msaa;
     }
     if (figures && sc->formats) {
-        // Every plotted column is copied as x and y; a few surfaces.
+        // Series are drawn from the samples, with a column or so per link
+        // of working copies (measured); a few surfaces.
         double px = (double)sc->fig_width * (sc->fig_height + sc->torque_height) * 4;
-        need->figures = samples * (6 * n + 8) * 2 * d + 4 * px;
+        need->figures = samples * (n + 4) * d + 4 * px;
     }
     need->solver = 6 * ny * ny * d + 64 * ny * d;
     need->total = need->traj + need->frames + need->figures + need->solver;

@@ -1367,6 +1367,32 @@ static struct json_object* jreal(double v)
     return json_object_new_double_s(v, buf);
 }
 
+/* A JSON string of text that may not be UTF-8 (a directory name from the
+ * command line): each invalid byte becomes U+FFFD, so the JSON stays valid. */
+static struct json_object* jtext(const char* text)
+{
+    size_t n = strlen(text), o = 0;
+    char* buf = malloc(3 * n + 1);
+    if (!buf) return NULL;
+    const unsigned char* u = (const unsigned char*)text;
+    for (size_t i = 0; i < n;) {
+        size_t k = u[i] < 0x80 ? 1 : utf8_len(u + i, n - i);
+        if (k) {
+            memcpy(buf + o, text + i, k);
+            o += k;
+            i += k;
+        } else {
+            memcpy(buf + o, "\xef\xbf\xbd", 3);
+            o += 3;
+            i++;
+        }
+    }
+    buf[o] = 0;
+    struct json_object* j = json_object_new_string(buf);
+    free(buf);
+    return j;
+}
+
 /* Adds v (which may be NULL after a failed allocation) to o under key. */
 static int put(struct json_object* o, const char* key, struct json_object* v)
 {
@@ -1464,7 +1490,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "torque_height", json_object_new_int(s->torque_height));
     rc |= put(o, "dpi", jreal(s->dpi));
     if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
-    rc |= put(o, "dir", json_object_new_string(s->dir));
+    rc |= put(o, "dir", jtext(s->dir));
     struct json_object* f = json_object_new_array();
     for (size_t i = 0; f && i < COUNT(format_names); i++)
         if (s->formats & format_names[i].bit)
