@@ -46,8 +46,24 @@ static const char* instance(const char* pattern, int link, char* buf, size_t siz
 /* "; meaning [unit], range: range" */
 static void comment_line(FILE* f, const pd_key_info* k)
 {
-    fprintf(f, "; %s%s%s%s, range: %s\n", k->desc, k->unit[0] ? " [" : "", k->unit,
-            k->unit[0] ? "]" : "", k->range);
+    char text[1024];
+    snprintf(text, sizeof text, "%s%s%s%s, range: %s", k->desc, k->unit[0] ? " [" : "", k->unit,
+             k->unit[0] ? "]" : "", k->range);
+    // Wrapped at word boundaries: a scenario line must stay within what the
+    // parser reads, and a printed default must read back.
+    enum { WIDTH = 96 };
+    const char* p = text;
+    while (*p) {
+        size_t n = strlen(p);
+        if (n > WIDTH) {
+            n = WIDTH;
+            while (n > 0 && p[n] != ' ') n--;
+            if (n == 0) n = WIDTH;
+        }
+        fprintf(f, "; %.*s\n", (int)n, p);
+        p += n;
+        while (*p == ' ') p++;
+    }
 }
 
 static int load_default(pd_scenario* s)
