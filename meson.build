@@ -20,6 +20,7 @@ thread_dep  = dependency('threads')
 # nvecserial, the dense matrix and the dense linear solver.
 sundials_dep = declare_dependency(dependencies: [
   cc.find_library('sundials_ida'),
+  cc.find_library('sundials_cvode'),
   cc.find_library('sundials_nvecserial'),
   cc.find_library('sundials_sunmatrixdense'),
   cc.find_library('sundials_sunlinsoldense'),

@@ -10,7 +10,10 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "formulation.h"
+#include "model_dae.h"
 #include "pd_error.h"
+#include "run_cvode.h"
 
 void pd_run_default_settings(pd_run_settings* s)
 {
@@ -23,19 +26,29 @@ void pd_run_default_settings(pd_run_settings* s)
     s->errtest_lam = 0;
     s->errtest_nu = 0;
     s->analytic_jac = 1;
+    s->formulation = PD_FORM_HA_INDEX1;
+    s->method = PD_METHOD_BDF;
 }
+
+#ifndef PD_ALG_ATOL
+#define PD_ALG_ATOL 1e30
+#endif
 
 typedef struct run_ctx {
     const pd_model* m;
     pd_run_data*    rd;
     int             has_spring;
+    int             form;     // enum pd_formulation of the IDA family
+    double*         work;     // model_dae scratch (ny)
+    double*         yo;       // an output state in ha-index1's layout (2 ny)
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
 {
     (void)t;
     const run_ctx* c = user;
-    pd_residual(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
+    pd_dae_residual(c->form, c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp),
+                    N_VGetArrayPointer(rr), c->work);
     return 0;
 }
 
@@ -44,8 +57,8 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vec
 {
     (void)t; (void)rr; (void)t1; (void)t2; (void)t3;
     const run_ctx* c = user;
-    pd_iteration_matrix(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), cj,
-                        SUNDenseMatrix_Data(J));
+    pd_dae_jacobian(c->form, c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), cj,
+                    SUNDenseMatrix_Data(J), c->work);
     return 0;
 }
 
@@ -106,47 +119,61 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
            int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
            pd_run_data* rd)
 {
+    if (pd_formulation_is_ode(s->formulation))
+        return pd_run_cvode(m, s, y0, yp0, nstream, streams, fn, user, rd);
     const int ny = m->ny;
     int rc = PD_ERR_NOMEM, flag;
     SUNContext sunctx = NULL;
-    N_Vector yy = NULL, yp = NULL, id = NULL;
+    N_Vector yy = NULL, yp = NULL, id = NULL, atolv = NULL;
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     void* mem = NULL;
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
-    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0 };
+    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->formulation, NULL, NULL };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
-    if (!next || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
+    ctx.work = malloc(sizeof(double) * (size_t)ny);
+    ctx.yo = malloc(sizeof(double) * 2 * (size_t)ny);
+    if (!next || !ctx.work || !ctx.yo || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
     yy = N_VNew_Serial(ny, sunctx);
     yp = N_VNew_Serial(ny, sunctx);
     id = N_VNew_Serial(ny, sunctx);
+    atolv = N_VNew_Serial(ny, sunctx);
     A = SUNDenseMatrix(ny, ny, sunctx);
-    if (!yy || !yp || !id || !A) goto fail;
+    if (!yy || !yp || !id || !atolv || !A) goto fail;
     N_VEnableFusedOps_Serial(yy, SUNTRUE);
     N_VEnableFusedOps_Serial(yp, SUNTRUE);
     LS = SUNLinSol_Dense(yy, A, sunctx);
     mem = IDACreate(sunctx);
     if (!LS || !mem) goto fail;
-    memcpy(N_VGetArrayPointer(yy), y0, sizeof(double) * (size_t)ny);
-    memcpy(N_VGetArrayPointer(yp), yp0, sizeof(double) * (size_t)ny);
+    pd_dae_initial(ctx.form, m, y0, yp0, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp));
     // lam and nu enter F only through their derivatives; in IDA's error test
     // they make tight tolerances break down (almost every step fails the
     // test), so by default they are marked algebraic and left out of it.
-    double* idv = N_VGetArrayPointer(id);
-    for (int i = 0; i < ny; i++) idv[i] = 1.0;
-    if (!s->errtest_lam) for (int i = 0; i < m->nc; i++) idv[m->ilam + i] = 0.0;
-    if (!s->errtest_nu) for (int i = 0; i < m->nc; i++) idv[m->inu + i] = 0.0;
+    // The other formulations' multipliers are algebraic anyway.
+    pd_dae_id(ctx.form, m, s->errtest_lam, s->errtest_nu, N_VGetArrayPointer(id));
 
     rc = PD_ERR_SOLVER;
     if (IDAInit(mem, res_fn, s->t0, yy, yp) != IDA_SUCCESS) goto fail;
     IDASetErrHandlerFn(mem, err_fn, &ctx);
     IDASetUserData(mem, &ctx);
-    IDASStolerances(mem, s->rtol, s->atol);
+    if (ctx.form == PD_FORM_HA_INDEX1) {
+        IDASStolerances(mem, s->rtol, s->atol);
+    } else {
+        // The multipliers' weights enter only Newton's convergence test
+        // (they are out of the error test); at index 2 and 3 their
+        // corrections are O(1/h) larger than the states', so they are not
+        // allowed to decide it.
+        const double* idv = N_VGetArrayPointer(id);
+        double* av = N_VGetArrayPointer(atolv);
+        for (int i = 0; i < ny; i++) av[i] = idv[i] != 0.0 ? s->atol : PD_ALG_ATOL;
+        IDASVtolerances(mem, s->rtol, atolv);
+    }
     IDASetId(mem, id);
-    IDASetSuppressAlg(mem, (!s->errtest_lam || !s->errtest_nu) ? SUNTRUE : SUNFALSE);
+    IDASetSuppressAlg(mem, (!s->errtest_lam || !s->errtest_nu || ctx.form != PD_FORM_HA_INDEX1)
+                               ? SUNTRUE : SUNFALSE);
     IDASetMaxNumSteps(mem, s->max_steps);
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
@@ -218,6 +245,11 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
         // The interpolated state at tout (or the initial state at t0).
         const double* yv = N_VGetArrayPointer(yy);
         const double* ypv = N_VGetArrayPointer(yp);
+        if (ctx.form != PD_FORM_HA_INDEX1) {
+            pd_dae_output(ctx.form, m, yv, ypv, ctx.yo, ctx.yo + ny);
+            yv = ctx.yo;
+            ypv = ctx.yo + ny;
+        }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
                 fn(user, k, next[k], streams[k].t[next[k]], yv, ypv);
@@ -248,9 +280,12 @@ fail:
     SUNLinSolFree(LS);
     SUNMatDestroy(A);
     N_VDestroy(id);
+    N_VDestroy(atolv);
     N_VDestroy(yp);
     N_VDestroy(yy);
     SUNContext_Free(&sunctx);
     free(next);
+    free(ctx.work);
+    free(ctx.yo);
     return rc;
 }

@@ -9,6 +9,10 @@
  * the times a relative angle reaches 90 degrees (where the example's asin
  * formula stops being the angle).  If IDA fails, the states delivered so far
  * stand, and the run data say where and why it stopped.
+ * settings.formulation picks how the chain is integrated (formulation.h):
+ * the IDA family here, the CVODE family in run_cvode.c; states reach the
+ * output callback in ha-index1's layout whatever the formulation, with NaN
+ * in the slots it does not have.
  */
 #ifndef PD_RUN_H
 #define PD_RUN_H
@@ -23,6 +27,8 @@ typedef struct pd_run_settings {
     int    errtest_lam;     // keep lam in IDA's error test (default 0)
     int    errtest_nu;      // keep nu in IDA's error test (default 0)
     int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
+    int    formulation;     // enum pd_formulation (formulation.h), default ha-index1
+    int    method;          // enum pd_method: bdf (default) or adams (minimal only)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
 } pd_run_settings;
 

@@ -80,3 +80,8 @@ foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- formulations (issue #9) --------------------------------------------------------
+test('test_formulations', executable('test_formulations', 'test_formulations.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 300)

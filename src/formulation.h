@@ -1,0 +1,72 @@
+/* formulation — names of the ways the one chain model can be integrated.
+ *
+ * The same N-link model, loads and outputs, six formulations in two
+ * families: DAEs integrated by IDA (ha-index1, ggl, index1, index3) and
+ * ODEs integrated by CVODE (ode-projection, minimal).  pd_run() dispatches on
+ * pd_run_settings.formulation; every formulation delivers states in the
+ * ha-index1 layout y = (q, u, lam, nu), with NaN in the slots it does not
+ * have (pd_formulation_has_* say which).  Header only: the scenario parser
+ * uses the names without linking the solvers.
+ */
+#ifndef PD_FORMULATION_H
+#define PD_FORMULATION_H
+
+#include <string.h>
+
+enum pd_formulation {
+    PD_FORM_HA_INDEX1,       // Hiller & Anantharaman stabilized index-1 (default)
+    PD_FORM_GGL,             // Gear-Gupta-Leimkuhler stabilized index-2
+    PD_FORM_INDEX1,          // acceleration-level constraint only (drifts)
+    PD_FORM_INDEX3,          // position-level constraint only
+    PD_FORM_ODE_PROJECTION,  // index-1 ODE, CVODE BDF with projection onto g = 0, W^T u = 0
+    PD_FORM_MINIMAL,         // absolute link angles, CVODE
+    PD_NFORM
+};
+
+enum pd_method {
+    PD_METHOD_BDF,           // IDA, or CVODE BDF with Newton
+    PD_METHOD_ADAMS,         // CVODE Adams-Moulton with fixed-point iteration (minimal only)
+    PD_NMETHOD
+};
+
+static const char* const pd_formulation_names[PD_NFORM] = {
+    "ha-index1", "ggl", "index1", "index3", "ode-projection", "minimal",
+};
+
+static const char* const pd_method_names[PD_NMETHOD] = { "bdf", "adams" };
+
+/* Index of name in pd_formulation_names, or -1. */
+static inline int pd_formulation_from_name(const char* name)
+{
+    for (int i = 0; i < PD_NFORM; i++)
+        if (strcmp(name, pd_formulation_names[i]) == 0) return i;
+    return -1;
+}
+
+static inline int pd_method_from_name(const char* name)
+{
+    for (int i = 0; i < PD_NMETHOD; i++)
+        if (strcmp(name, pd_method_names[i]) == 0) return i;
+    return -1;
+}
+
+/* Integrated by CVODE (else IDA). */
+static inline int pd_formulation_is_ode(int f) { return f == PD_FORM_ODE_PROJECTION || f == PD_FORM_MINIMAL; }
+
+/* Which output slots carry values (the rest are NaN):
+ * lam (y[ilam], the integral of the multiplier) and nu only in ha-index1;
+ * lam' (y'[ilam], the multiplier) in every DAE and in ode-projection;
+ * nu' (y'[inu]) in ha-index1 and ggl (ggl's mu, with ha-index1's sign). */
+static inline int pd_formulation_has_lam(int f) { return f == PD_FORM_HA_INDEX1; }
+static inline int pd_formulation_has_nu(int f) { return f == PD_FORM_HA_INDEX1; }
+static inline int pd_formulation_has_lamd(int f) { return f != PD_FORM_MINIMAL; }
+static inline int pd_formulation_has_nud(int f) { return f == PD_FORM_HA_INDEX1 || f == PD_FORM_GGL; }
+
+/* A method the formulation can use: IDA is BDF only, and CVODE's projection
+ * (CVodeSetProjFn) is BDF only, so Adams is for `minimal` alone. */
+static inline int pd_formulation_allows_method(int f, int method)
+{
+    return method == PD_METHOD_BDF || f == PD_FORM_MINIMAL;
+}
+
+#endif

@@ -1,0 +1,320 @@
+#include "run_cvode.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "formulation.h"
+#include "model_minimal.h"
+#include "model_ode.h"
+#include "pd_error.h"
+
+typedef struct cv_ctx {
+    const pd_model* m;
+    pd_run_data*    rd;
+    int             form;        // PD_FORM_ODE_PROJECTION or PD_FORM_MINIMAL
+    int             has_spring;
+    int             accel_fail;  // the saddle-point or mass matrix was singular
+    double*         work;        // model scratch
+    double*         y;           // a cartesian state (ny)
+    double*         yp;          // its derivative (ny)
+} cv_ctx;
+
+static int rhs_fn(sunrealtype t, N_Vector zv, N_Vector zdv, void* user)
+{
+    (void)t;
+    cv_ctx* c = user;
+    const pd_model* m = c->m;
+    const double* z = N_VGetArrayPointer(zv);
+    double* zd = N_VGetArrayPointer(zdv);
+    int n = c->form == PD_FORM_MINIMAL ? m->nlink : m->nq;
+    memcpy(zd, z + n, sizeof(double) * (size_t)n);  // q' = u, theta' = omega
+    int r = c->form == PD_FORM_MINIMAL ? pd_minimal_accel(m, z, z + n, zd + n, c->work)
+                                       : pd_ode_accel(m, z, z + n, zd + n, NULL, c->work);
+    if (r < 0) {
+        c->accel_fail = 1;
+        return 1;  // recoverable: CVODE retries with a smaller step
+    }
+    return 0;
+}
+
+static int proj_fn(sunrealtype t, N_Vector zv, N_Vector corr, sunrealtype eps, N_Vector err, void* user)
+{
+    (void)t; (void)eps;
+    const cv_ctx* c = user;
+    const double* z = N_VGetArrayPointer(zv);
+    pd_ode_project(c->m, z, N_VGetArrayPointer(corr));
+    if (err) pd_ode_project_tangent(c->m, z, N_VGetArrayPointer(err));
+    return 0;
+}
+
+/* q of state z (nq), in c->y for minimal. */
+static const double* state_q(cv_ctx* c, const double* z)
+{
+    if (c->form != PD_FORM_MINIMAL) return z;
+    const pd_model* m = c->m;
+    for (int i = 0; i < m->nlink; i++) {
+        c->y[m->iq + 2 * i] = m->length[i] * cos(z[i]);
+        c->y[m->iq + 2 * i + 1] = m->length[i] * sin(z[i]);
+    }
+    return c->y + m->iq;
+}
+
+static int root_fn(sunrealtype t, N_Vector zv, sunrealtype* g, void* user)
+{
+    (void)t;
+    cv_ctx* c = user;
+    const double* q = state_q(c, N_VGetArrayPointer(zv));
+    pd_joint_hz(c->m, q, g);
+    if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    return 0;
+}
+
+static void err_fn(int code, const char* module, const char* function, char* msg, void* user)
+{
+    cv_ctx* c = user;
+    (void)module;
+    if (code < 0 || c->rd->message[0] == 0)
+        snprintf(c->rd->message, sizeof c->rd->message, "%s: %s", function, msg);
+}
+
+static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
+{
+    if (rd->nevent == rd->cap_event) {
+        int cap = rd->cap_event ? 2 * rd->cap_event : 16;
+        pd_run_event* e = realloc(rd->event, sizeof(*e) * (size_t)cap);
+        if (!e) return PD_ERR_NOMEM;
+        rd->event = e;
+        rd->cap_event = cap;
+    }
+    rd->event[rd->nevent++] = (pd_run_event){ t, joint, kind, dir };
+    return 0;
+}
+
+static const char* flag_reason(int flag, const cv_ctx* c)
+{
+    switch (flag) {
+    case CV_TOO_MUCH_WORK:  return "too many steps for one output interval ([solver] max_steps)";
+    case CV_TOO_MUCH_ACC:   return "the requested accuracy is below what double precision can give";
+    case CV_ERR_FAILURE:    return "the error test failed repeatedly (step size underflow)";
+    case CV_CONV_FAILURE:   return "the nonlinear iteration failed to converge repeatedly";
+    case CV_LSETUP_FAIL:    return "the linear solver setup failed (singular iteration matrix)";
+    case CV_LSOLVE_FAIL:    return "the linear solve failed";
+    case CV_PROJFUNC_FAIL:
+    case CV_REPTD_PROJFUNC_ERR: return "the projection onto the constraints failed";
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR:
+    case CV_RHSFUNC_FAIL:
+        return c->accel_fail ? "the acceleration system became singular" : "the right-hand side failed";
+    default:                return "the integrator stopped";
+    }
+}
+
+/* The state at z in ha-index1's layout, into c->y, c->yp. */
+static void to_output(cv_ctx* c, const double* z)
+{
+    const pd_model* m = c->m;
+    if (c->form == PD_FORM_MINIMAL) {
+        const int N = m->nlink;
+        double alpha[64];
+        double* a = N <= 64 ? alpha : NULL;
+        if (a && pd_minimal_accel(m, z, z + N, a, c->work) < 0) a = NULL;
+        pd_minimal_to_cartesian(m, z, z + N, a, c->y, c->yp);
+        return;
+    }
+    const int nq = m->nq;
+    memcpy(c->y + m->iq, z, sizeof(double) * (size_t)nq);
+    memcpy(c->y + m->iu, z + nq, sizeof(double) * (size_t)nq);
+    memcpy(c->yp + m->iq, z + nq, sizeof(double) * (size_t)nq);
+    for (int i = 0; i < m->nc; i++) c->y[m->ilam + i] = c->y[m->inu + i] = c->yp[m->inu + i] = NAN;
+    if (pd_ode_accel(m, z, z + nq, c->yp + m->iu, c->yp + m->ilam, c->work) < 0)
+        for (int i = 0; i < nq + m->nc; i++) c->yp[i < nq ? m->iu + i : m->ilam + i - nq] = NAN;
+}
+
+int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
+                 int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
+                 pd_run_data* rd)
+{
+    (void)yp0;
+    const int form = s->formulation;
+    const int n = form == PD_FORM_MINIMAL ? 2 * m->nlink : 2 * m->nq;
+    const int adams = s->method == PD_METHOD_ADAMS;
+    int rc = PD_ERR_NOMEM, flag;
+    SUNContext sunctx = NULL;
+    N_Vector z = NULL;
+    SUNMatrix A = NULL;
+    SUNLinearSolver LS = NULL;
+    SUNNonlinearSolver NLS = NULL;
+    void* mem = NULL;
+    int* next = NULL;
+    int* rootsfound = NULL;
+    memset(rd, 0, sizeof(*rd));
+    cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, 0, NULL, NULL, NULL };
+    rd->t = s->t0;
+    if (form == PD_FORM_MINIMAL && m->nlink > 64) {
+        snprintf(rd->message, sizeof rd->message, "minimal coordinates: at most 64 links");
+        snprintf(rd->reason, sizeof rd->reason, "too many links");
+        return PD_ERR_SOLVER;
+    }
+    if (adams && form != PD_FORM_MINIMAL) {
+        // CVodeSetProjFn refuses Adams (CV_ILL_INPUT); the scenario check
+        // stops this earlier, this is for direct callers.
+        snprintf(rd->message, sizeof rd->message,
+                 "%s: CVODE's projection is BDF only; use [solver] method = bdf",
+                 pd_formulation_names[form]);
+        snprintf(rd->reason, sizeof rd->reason, "Adams with projection is not supported");
+        return PD_ERR_SOLVER;
+    }
+
+    int nwork = form == PD_FORM_MINIMAL ? pd_minimal_work_size(m) : pd_ode_work_size(m);
+    ctx.work = malloc(sizeof(double) * (size_t)nwork);
+    ctx.y = malloc(sizeof(double) * (size_t)m->ny);
+    ctx.yp = malloc(sizeof(double) * (size_t)m->ny);
+    next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
+    if (!ctx.work || !ctx.y || !ctx.yp || !next || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
+    z = N_VNew_Serial(n, sunctx);
+    if (!z) goto fail;
+    double* zv = N_VGetArrayPointer(z);
+    if (form == PD_FORM_MINIMAL) {
+        pd_minimal_from_cartesian(m, y0, zv, zv + m->nlink);
+    } else {
+        memcpy(zv, y0 + m->iq, sizeof(double) * (size_t)m->nq);
+        memcpy(zv + m->nq, y0 + m->iu, sizeof(double) * (size_t)m->nq);
+    }
+    mem = CVodeCreate(adams ? CV_ADAMS : CV_BDF, sunctx);
+    if (!mem) goto fail;
+    if (adams) {
+        NLS = SUNNonlinSol_FixedPoint(z, 0, sunctx);
+        if (!NLS) goto fail;
+    } else {
+        A = SUNDenseMatrix(n, n, sunctx);
+        if (!A) goto fail;
+        LS = SUNLinSol_Dense(z, A, sunctx);
+        if (!LS) goto fail;
+    }
+    rc = PD_ERR_SOLVER;
+    if (CVodeInit(mem, rhs_fn, s->t0, z) != CV_SUCCESS) goto fail;
+    CVodeSetErrHandlerFn(mem, err_fn, &ctx);
+    CVodeSetUserData(mem, &ctx);
+    CVodeSStolerances(mem, s->rtol, s->atol);
+    CVodeSetMaxNumSteps(mem, s->max_steps);
+    CVodeSetStopTime(mem, s->tf);
+    if (adams) {
+        if (CVodeSetNonlinearSolver(mem, NLS) != CV_SUCCESS) goto fail;
+    } else if (CVodeSetLinearSolver(mem, LS, A) != CV_SUCCESS) {
+        goto fail;
+    }
+    if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
+    int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    if (nroot > 0) {
+        rc = PD_ERR_NOMEM;
+        rootsfound = malloc(sizeof(int) * (size_t)nroot);
+        if (!rootsfound) goto fail;
+        rc = PD_ERR_SOLVER;
+        if (CVodeRootInit(mem, nroot, root_fn) != CV_SUCCESS) goto fail;
+    }
+
+    double t = s->t0;
+    rc = PD_OK;
+    if (ctx.has_spring) {
+        for (int j = 0; j < m->njoint; j++) {
+            const double* q = y0 + m->iq + 2 * j;
+            if (q[0] * q[2] + q[1] * q[3] < 0 && add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
+                rc = PD_ERR_NOMEM;
+                goto done;
+            }
+        }
+    }
+    to_output(&ctx, zv);  // the start, for outputs at t0
+    for (;;) {
+        double tout = INFINITY;
+        for (int k = 0; k < nstream; k++)
+            if (next[k] < streams[k].n) tout = fmin(tout, streams[k].t[next[k]]);
+        if (tout == INFINITY) break;
+        if (tout > s->tf) tout = s->tf;
+        if (s->cancel && *s->cancel) {
+            rc = PD_ERR_INTERRUPTED;
+            rd->interrupted = 1;
+            snprintf(rd->message, sizeof rd->message, "interrupted at t = %.17g", t);
+            snprintf(rd->reason, sizeof rd->reason, "interrupted");
+            break;
+        }
+        if (tout > t) {
+            flag = CVode(mem, tout, z, &t, CV_NORMAL);
+            if (flag == CV_ROOT_RETURN) {
+                CVodeGetRootInfo(mem, rootsfound);
+                for (int r = 0; r < nroot; r++) {
+                    if (!rootsfound[r]) continue;
+                    int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
+                    if (add_event(rd, t, r % m->njoint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                }
+                continue;
+            }
+            if (flag < 0) {
+                rd->flag = flag;
+                double tcur = t;
+                CVodeGetCurrentTime(mem, &tcur);
+                char detail[sizeof rd->message];
+                snprintf(detail, sizeof detail, "%s", rd->message);
+                char* name = CVodeGetReturnFlagName(flag);
+                snprintf(rd->message, sizeof rd->message,
+                         "CVODE (%s) stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s",
+                         pd_formulation_names[form], tcur, t, flag_reason(flag, &ctx), name ? name : "?",
+                         detail[0] ? "; " : "", detail);
+                free(name);
+                snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag, &ctx));
+                rd->t = t;
+                rc = PD_ERR_SOLVER;
+                break;
+            }
+            to_output(&ctx, N_VGetArrayPointer(z));
+        }
+        for (int k = 0; k < nstream; k++)
+            while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
+                fn(user, k, next[k], streams[k].t[next[k]], ctx.y, ctx.yp);
+                next[k]++;
+            }
+        rd->t = t;
+    }
+done:
+    if (rc == PD_OK) {
+        rd->success = 1;
+        snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
+    }
+    {
+        long v = 0;
+        CVodeGetNumSteps(mem, &v); rd->stats.steps = v;
+        CVodeGetNumRhsEvals(mem, &v); rd->stats.residual_evals = v;
+        v = 0;
+        if (!adams) CVodeGetNumJacEvals(mem, &v);
+        rd->stats.jacobian_evals = v;
+        CVodeGetNumLinSolvSetups(mem, &v); rd->stats.linear_setups = v;
+        CVodeGetNumErrTestFails(mem, &v); rd->stats.error_test_failures = v;
+        CVodeGetNumNonlinSolvIters(mem, &v); rd->stats.nonlinear_iterations = v;
+        CVodeGetNumNonlinSolvConvFails(mem, &v); rd->stats.nonlinear_convergence_failures = v;
+    }
+fail:
+    if (rc == PD_ERR_SOLVER && !rd->message[0])
+        snprintf(rd->message, sizeof rd->message, "CVODE setup failed");
+    if (rc == PD_ERR_SOLVER && !rd->reason[0]) snprintf(rd->reason, sizeof rd->reason, "CVODE setup failed");
+    CVodeFree(&mem);
+    SUNNonlinSolFree(NLS);
+    SUNLinSolFree(LS);
+    SUNMatDestroy(A);
+    N_VDestroy(z);
+    SUNContext_Free(&sunctx);
+    free(rootsfound);
+    free(next);
+    free(ctx.work);
+    free(ctx.y);
+    free(ctx.yp);
+    return rc;
+}

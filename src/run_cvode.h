@@ -1,0 +1,19 @@
+/* run_cvode — pd_run() for the CVODE family (ode-projection, minimal).
+ *
+ * Same contract as pd_run() (run.h): consistent start in ha-index1's layout
+ * in, states at every requested time out in that layout (NaN where the
+ * formulation has nothing), torque-switch and right-angle events, partial
+ * data and where/why on failure.  ode-projection integrates z = (q, u) with
+ * BDF and CVodeSetProjFn; minimal integrates (theta, omega) with BDF
+ * (Newton, dense difference Jacobian) or Adams (fixed-point iteration).
+ */
+#ifndef PD_RUN_CVODE_H
+#define PD_RUN_CVODE_H
+
+#include "run.h"
+
+int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
+                 int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
+                 pd_run_data* rd);
+
+#endif

@@ -1,0 +1,245 @@
+/* Formulations (issue #9): every formulation on the example's run against
+ * the high-accuracy reference; minimal coordinates as the independent
+ * cross-check of the DAE model for 1, 2 and 4 links with friction and
+ * springs; which output slots each formulation fills; index-3 ends cleanly
+ * whether or not IDA can integrate it; Adams with projection is refused. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csv.h"
+#include "formulation.h"
+#include "model.h"
+#include "pd_error.h"
+#include "run.h"
+#include "start.h"
+#include "tap.h"
+
+typedef struct collect {
+    const pd_model* m;
+    int             n, cap;
+    double*         y;      // (cap x ny)
+    double*         yp;     // (cap x ny)
+} collect;
+
+static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)stream; (void)t;
+    collect* c = user;
+    if (k >= c->cap) return;
+    memcpy(c->y + (size_t)k * c->m->ny, y, sizeof(double) * c->m->ny);
+    memcpy(c->yp + (size_t)k * c->m->ny, yp, sizeof(double) * c->m->ny);
+    c->n = k + 1;
+}
+
+static void collect_init(collect* c, const pd_model* m, int cap)
+{
+    c->m = m;
+    c->n = 0;
+    c->cap = cap;
+    c->y = calloc((size_t)cap * m->ny, sizeof(double));
+    c->yp = calloc((size_t)cap * m->ny, sizeof(double));
+}
+
+static void collect_free(collect* c)
+{
+    free(c->y);
+    free(c->yp);
+}
+
+/* One run of formulation form; returns pd_run's code. */
+static int run_form(const pd_model* m, const double* pos, const double* vel, int form, int method,
+                    double tol, double tf, const double* t, int n, collect* c, pd_run_data* rd)
+{
+    double* y0 = malloc(sizeof(double) * m->ny);
+    double* yp0 = malloc(sizeof(double) * m->ny);
+    pd_start_report rep;
+    char err[256];
+    pd_start(m, pos, vel, y0, yp0, &rep, err, sizeof err);
+    pd_run_settings s;
+    pd_run_default_settings(&s);
+    s.formulation = form;
+    s.method = method;
+    s.rtol = s.atol = tol;
+    s.tf = tf;
+    s.max_steps = 20000;
+    pd_run_stream st = { t, n };
+    c->n = 0;
+    int rc = pd_run(m, &s, y0, yp0, 1, &st, on_output, c, rd);
+    free(y0);
+    free(yp0);
+    return rc;
+}
+
+static double max_pos_diff(const pd_model* m, const collect* a, const collect* b)
+{
+    double e = 0;
+    int n = a->n < b->n ? a->n : b->n;
+    for (int k = 0; k < n; k++)
+        for (int i = 0; i < m->nq; i++)
+            e = fmax(e, fabs(a->y[(size_t)k * m->ny + m->iq + i] - b->y[(size_t)k * m->ny + m->iq + i]));
+    return e;
+}
+
+static int finite_slot(const pd_model* m, const collect* c, int k, int off, int prime)
+{
+    const double* v = (prime ? c->yp : c->y) + (size_t)k * m->ny + off;
+    int n = 0;
+    for (int i = 0; i < m->nc; i++) n += isfinite(v[i]) ? 1 : 0;
+    return n == m->nc ? 1 : n == 0 ? 0 : -1;
+}
+
+static double max_constraint(const pd_model* m, const collect* c, int vel)
+{
+    double e = 0;
+    for (int k = 0; k < c->n; k++) {
+        const double* y = c->y + (size_t)k * m->ny;
+        for (int j = 0; j < m->nlink; j++) {
+            const double* r = y + m->iq + 2 * j;
+            const double* w = y + m->iu + 2 * j;
+            double v = vel ? 2 * (r[0] * w[0] + r[1] * w[1])
+                           : r[0] * r[0] + r[1] * r[1] - m->length[j] * m->length[j];
+            e = fmax(e, fabs(v));
+        }
+    }
+    return e;
+}
+
+/* The example's run, every formulation at the scenario's default tolerance
+ * (rtol = atol = 1e-10) against the reference. */
+static void seed_runs(void)
+{
+    char path[512];
+    csv_table ref;
+    if (!ok(csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) == 0, "read reference"))
+        return;
+    double mass[2] = { 1, 1 }, len[2] = { 2, 2 };
+    pd_model m;
+    pd_model_init(&m, 2, mass, len, 9.81, 0.0, 17.5);
+    double s2 = 1.4142135623730951, pos[4] = { s2, s2, s2, s2 }, vel[4] = { 1, -1, 1, -1 };
+    double* tref = malloc(sizeof(double) * ref.nrow);
+    for (int r = 0; r < ref.nrow; r++) tref[r] = csv_at(&ref, r, 0);
+    collect c;
+    collect_init(&c, &m, ref.nrow);
+    double gmax[PD_NFORM];
+    for (int f = 0; f < PD_NFORM; f++) {
+        pd_run_data rd;
+        int rc = run_form(&m, pos, vel, f, PD_METHOD_BDF, 1e-10, 10.0, tref, ref.nrow, &c, &rd);
+        double perr = 0;
+        for (int k = 0; k < c.n; k++)
+            for (int i = 0; i < 4; i++) perr = fmax(perr, fabs(c.y[(size_t)k * m.ny + i] - csv_at(&ref, k, 1 + i)));
+        gmax[f] = max_constraint(&m, &c, 0);
+        printf("# %s: rc %d, %d rows, steps %ld, max |dq| %.3g, max |g| %.3g, max |W^T u| %.3g: %s\n",
+               pd_formulation_names[f], rc, c.n, rd.stats.steps, perr, gmax[f], max_constraint(&m, &c, 1),
+               rd.message);
+        if (f == PD_FORM_INDEX3 && rc != 0) {
+            // A result, not a crash: the partial data and where/why.
+            ok(rc == PD_ERR_SOLVER && c.n >= 1 && c.n < ref.nrow && rd.t < 10.0 && strstr(rd.message, "IDA stopped at t ="),
+               "index3: IDA cannot integrate it; it stops with partial data (%d rows) and says where and why", c.n);
+        } else {
+            ok(rc == 0 && c.n == ref.nrow, "%s reaches tf with every output", pd_formulation_names[f]);
+            ok(perr <= 1e-6, "%s: max position error %.3g <= 1e-6 at rtol = atol = 1e-10", pd_formulation_names[f], perr);
+        }
+        // Slots: what each formulation has is finite, what it has not is NaN.
+        int k = c.n > 1 ? c.n - 1 : 0;
+        ok(finite_slot(&m, &c, k, m.ilam, 0) == pd_formulation_has_lam(f)
+               && finite_slot(&m, &c, k, m.inu, 0) == pd_formulation_has_nu(f)
+               && finite_slot(&m, &c, k, m.ilam, 1) == pd_formulation_has_lamd(f)
+               && finite_slot(&m, &c, k, m.inu, 1) == pd_formulation_has_nud(f),
+           "%s fills exactly its lam, nu, lam', nu' slots", pd_formulation_names[f]);
+        pd_run_data_free(&rd);
+    }
+    ok(gmax[PD_FORM_INDEX1] > 100 * gmax[PD_FORM_HA_INDEX1] && gmax[PD_FORM_INDEX1] > 1e-12,
+       "index1 drifts off g = 0 (max |g| %.3g against ha-index1's %.3g)", gmax[PD_FORM_INDEX1], gmax[PD_FORM_HA_INDEX1]);
+    ok(gmax[PD_FORM_GGL] <= 1e-9 && gmax[PD_FORM_ODE_PROJECTION] <= 1e-8 && gmax[PD_FORM_MINIMAL] <= 1e-12,
+       "ggl, ode-projection and minimal stay on g = 0 (%.3g, %.3g, %.3g)", gmax[PD_FORM_GGL],
+       gmax[PD_FORM_ODE_PROJECTION], gmax[PD_FORM_MINIMAL]);
+    // The ODE formulations at tight tolerance.
+    for (int f = PD_FORM_ODE_PROJECTION; f <= PD_FORM_MINIMAL; f++)
+        for (int meth = 0; meth < (f == PD_FORM_MINIMAL ? 2 : 1); meth++) {
+            const double tol = 1e-12;
+            pd_run_data rd;
+            int rc = run_form(&m, pos, vel, f, meth, tol, 10.0, tref, ref.nrow, &c, &rd);
+            double perr = 0;
+            for (int k = 0; k < c.n; k++)
+                for (int i = 0; i < 4; i++) perr = fmax(perr, fabs(c.y[(size_t)k * m.ny + i] - csv_at(&ref, k, 1 + i)));
+            ok(rc == 0 && perr <= 1e-8, "%s (%s) at rtol = atol = %g: max position error %.3g <= 1e-8 (%ld steps)",
+               pd_formulation_names[f], pd_method_names[meth], tol, perr, rd.stats.steps);
+            pd_run_data_free(&rd);
+        }
+    collect_free(&c);
+    free(tref);
+    csv_free(&ref);
+    pd_model_free(&m);
+}
+
+/* minimal coordinates against the DAE model: 1, 2 and 4 links with
+ * friction and springs, every formulation against minimal at tight
+ * tolerance. */
+static void chains(void)
+{
+    for (int N = 1; N <= 4; N *= 2) {
+        double mass[4] = { 1.0, 0.7, 1.3, 0.5 }, len[4] = { 1.5, 1.0, 0.8, 1.2 };
+        double ang[4] = { -0.4, 0.3, 0.9, 0.5 }, rate[4] = { 0.5, -1.0, 0.8, 0.3 };
+        pd_model m;
+        pd_model_init(&m, N, mass, len, 9.81, 0.3, 6.0);
+        double pos[8], vel[8];
+        for (int i = 0; i < N; i++) {
+            pos[2 * i] = len[i] * cos(ang[i]);
+            pos[2 * i + 1] = len[i] * sin(ang[i]);
+            vel[2 * i] = -len[i] * sin(ang[i]) * rate[i];
+            vel[2 * i + 1] = len[i] * cos(ang[i]) * rate[i];
+        }
+        const int n = 201;
+        const double tf = 2.0;
+        double t[201];
+        for (int k = 0; k < n; k++) t[k] = tf * k / (n - 1);
+        collect ref, c;
+        collect_init(&ref, &m, n);
+        collect_init(&c, &m, n);
+        pd_run_data rd;
+        int rc = run_form(&m, pos, vel, PD_FORM_MINIMAL, PD_METHOD_BDF, 1e-13, tf, t, n, &ref, &rd);
+        pd_run_data_free(&rd);
+        ok(rc == 0 && ref.n == n, "N = %d: minimal reference run", N);
+        for (int f = 0; f < PD_NFORM; f++) {
+            double tol = f == PD_FORM_MINIMAL ? 1e-10 : 1e-12;
+            rc = run_form(&m, pos, vel, f, PD_METHOD_BDF, tol, tf, t, n, &c, &rd);
+            double d = max_pos_diff(&m, &c, &ref);
+            double bound = f == PD_FORM_MINIMAL ? 1e-7 : 1e-9;
+            if (f == PD_FORM_INDEX3 && rc != 0)
+                ok(rc == PD_ERR_SOLVER && rd.message[0], "N = %d: index3 stops cleanly (%d rows): %.80s", N, c.n, rd.message);
+            else
+                ok(rc == 0 && c.n == n && d <= bound, "N = %d: %s at rtol = atol = %g agrees with minimal to %.3g (<= %g)",
+                   N, pd_formulation_names[f], tol, d, bound);
+            pd_run_data_free(&rd);
+        }
+        collect_free(&ref);
+        collect_free(&c);
+        pd_model_free(&m);
+    }
+}
+
+/* CVODE's projection is BDF only: Adams with ode-projection is refused. */
+static void adams_projection(void)
+{
+    double mass[1] = { 1 }, len[1] = { 1 };
+    pd_model m;
+    pd_model_init(&m, 1, mass, len, 9.81, 0.0, 0.0);
+    double pos[2] = { 1, 0 }, vel[2] = { 0, 0 }, t[2] = { 0, 1 };
+    collect c;
+    collect_init(&c, &m, 2);
+    pd_run_data rd;
+    int rc = run_form(&m, pos, vel, PD_FORM_ODE_PROJECTION, PD_METHOD_ADAMS, 1e-8, 1.0, t, 2, &c, &rd);
+    ok(rc == PD_ERR_SOLVER && c.n == 0 && strstr(rd.message, "BDF"), "Adams with projection refused: %s", rd.message);
+    pd_run_data_free(&rd);
+    collect_free(&c);
+    pd_model_free(&m);
+}
+
+int main(void)
+{
+    seed_runs();
+    chains();
+    adams_projection();
+    return tap_done();
+}
