@@ -54,6 +54,15 @@ static double column_max_dev(const double* v, int n)
     return lo <= hi ? hi - lo : NAN;
 }
 
+/* A column the run's formulation does not have is NaN throughout
+ * (trajectory.h); its panel says so instead of counting NaNs. */
+static int absent(const double* v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isnan(v[i])) return 0;
+    return n > 0;
+}
+
 static void settings(const fig_ctx* c, pdp_figure_settings* fs, double height)
 {
     pdp_figure_default_settings(fs);
@@ -92,8 +101,9 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
         pdp_panel_set_ylabel(p, "d\xce\xbb/dt");
         for (int i = 0; i < N; i++) {
             snprintf(label, sizeof label, "d\xce\xbb<sub>%d</sub>/dt", i + 1);
-            pdp_panel_line(p, t, tr->col[tr->c_lamd + i], n, label, NULL);
+            if (!absent(tr->col[tr->c_lamd + i], n)) pdp_panel_line(p, t, tr->col[tr->c_lamd + i], n, label, NULL);
         }
+        if (absent(tr->col[tr->c_lamd], n)) pdp_panel_add_note(p, "not part of this formulation");
     }
     p = pdp_figure_add_panel(f);
     double* a = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
@@ -105,7 +115,8 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
         pdp_panel_set_title(p, "Time derivatives of multipliers \xce\xbd (absolute, log scale)");
         pdp_panel_set_ylabel(p, "|d\xce\xbd/dt|");
         pdp_panel_set_yscale(p, PDP_SCALE_LOG);
-        for (int i = 0; i < N; i++) {
+        if (absent(tr->col[tr->c_nud], n)) pdp_panel_add_note(p, "not part of this formulation");
+        for (int i = 0; i < N && !absent(tr->col[tr->c_nud], n); i++) {
             const double* v = tr->col[tr->c_nud + i];
             for (int k = 0; k < n; k++) a[k] = fabs(v[k]);
             snprintf(label, sizeof label, "|d\xce\xbd<sub>%d</sub>/dt|", i + 1);

@@ -114,3 +114,11 @@ void pd_dae_output(int form, const pd_model* m, const double* y, const double* y
         ypo[m->inu + i] = form == PD_FORM_GGL ? y[m->inu + i] : NAN;
     }
 }
+
+const char* pd_dae_failure_note(int form)
+{
+    if (form != PD_FORM_INDEX3) return NULL;
+    return "index-3 DAE (g = 0 only): IDA's BDF cannot integrate it, its Newton and error tests "
+           "break down as the step size collapses; that is the result, not a bug "
+           "(ggl and ha-index1 stabilise the same constraints)";
+}

@@ -33,4 +33,8 @@ void pd_dae_initial(int form, const pd_model* m, const double* y0, const double*
 void pd_dae_output(int form, const pd_model* m, const double* y, const double* yp, double* yo,
                    double* ypo);
 
+/* What a solver failure of the formulation means, or NULL: index3's is
+ * the expected result, not a bug. */
+const char* pd_dae_failure_note(int form);
+
 #endif

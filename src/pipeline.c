@@ -189,6 +189,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.rtol = sc->rtol;
     rs.atol = sc->atol;
     rs.max_steps = sc->max_steps;
+    rs.formulation = sc->formulation;
+    rs.method = sc->method;
     rs.cancel = ps->cancel;
     t0 = now_s();
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);

@@ -237,6 +237,12 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                          flag_reason(flag), name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
                 snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag));
+                const char* note = pd_dae_failure_note(ctx.form);
+                if (note) {
+                    snprintf(detail, sizeof detail, "%s", rd->message);
+                    snprintf(rd->message, sizeof rd->message, "%s: %.200s", note, detail);
+                    snprintf(rd->reason, sizeof rd->reason, "index-3: IDA cannot integrate it");
+                }
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;

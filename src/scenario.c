@@ -29,6 +29,7 @@
 #include <ini.h>
 #include <json-c/json.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 
 #define ORIGIN_DEFAULT  "<default>"
@@ -46,6 +47,7 @@ enum key_id {
     KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
+    KEY_FORMULATION, KEY_METHOD,
     N_FIXED,
     /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
     KEY_INITIAL = N_FIXED,
@@ -85,6 +87,8 @@ static const struct key_def {
     [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
     [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
     [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
+    [KEY_FORMULATION]   = {"solver", "formulation", T_TEXT, "ha-index1"},
+    [KEY_METHOD]        = {"solver", "method", T_TEXT, "bdf"},
 };
 
 static const char* const section_names[] = {
@@ -1108,6 +1112,21 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     NEED(samples <= PD_MAX_SAMPLES, KEY_SAMPLES, "exceeds the limit of %d", PD_MAX_SAMPLES);
     TRY(get_int(st, KEY_MAX_STEPS, &max_steps, err, errlen));
     NEED(max_steps >= 1, KEY_MAX_STEPS, "must be at least 1");
+    int formulation = pd_formulation_from_name(st->keys[KEY_FORMULATION].value);
+    NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
+         "ode-projection, minimal)");
+    int method = pd_method_from_name(st->keys[KEY_METHOD].value);
+    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams)");
+    if (!pd_formulation_allows_method(formulation, method)) {
+        const char* why = pd_formulation_is_ode(formulation)
+            ? "CVODE's projection (CVodeSetProjFn) is BDF only"
+            : "IDA is a BDF code";
+        if (later(st, KEY_FORMULATION, KEY_METHOD) == KEY_METHOD)
+            NEED(0, KEY_METHOD, "is not available with formulation = %s (%s): %s; adams is for minimal",
+                 st->keys[KEY_FORMULATION].value, origin_of(st, KEY_FORMULATION), why);
+        NEED(0, KEY_FORMULATION, "cannot use method = %s (%s): %s; adams is for minimal",
+             st->keys[KEY_METHOD].value, origin_of(st, KEY_METHOD), why);
+    }
 
     /* [animation] */
     TRY(get_int(st, KEY_FPS, &fps, err, errlen));
@@ -1175,6 +1194,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->atol = atol;
     s->samples = (int)samples;
     s->max_steps = max_steps;
+    s->formulation = formulation;
+    s->method = method;
     s->fps = (int)fps;
     s->width = (int)width;
     s->height = (int)height;
@@ -1344,6 +1365,8 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "atol", jreal(s->atol));
     rc |= put(o, "samples", json_object_new_int(s->samples));
     rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
+    rc |= put(o, "formulation", json_object_new_string(pd_formulation_names[s->formulation]));
+    rc |= put(o, "method", json_object_new_string(pd_method_names[s->method]));
     if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
     rc |= put(o, "fps", json_object_new_int(s->fps));
     rc |= put(o, "width", json_object_new_int(s->width));

@@ -60,6 +60,8 @@ typedef struct pd_scenario {
     double  rtol, atol;
     int     samples;      // output rows on [t0, tf]
     long    max_steps;    // IDA steps allowed per output interval
+    int     formulation;  // enum pd_formulation (formulation.h)
+    int     method;       // enum pd_method: bdf or adams (minimal only)
     /* [animation] */
     int     fps;
     int     width, height;  // px

@@ -1,6 +1,7 @@
 #include "trajectory.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -111,7 +112,11 @@ int pd_traj_write_csv(const pd_traj* tr, FILE* fp)
     for (int c = 0; c < tr->ncol; c++) fprintf(fp, "%s%s", c ? "," : "", tr->name[c]);
     fputc('\n', fp);
     for (int r = 0; r < tr->nrow; r++) {
-        for (int c = 0; c < tr->ncol; c++) fprintf(fp, c ? ",%.17g" : "%.17g", tr->col[c][r]);
+        for (int c = 0; c < tr->ncol; c++) {
+            if (c) fputc(',', fp);
+            // NaN = a value the formulation does not have: an empty field.
+            if (!isnan(tr->col[c][r])) fprintf(fp, "%.17g", tr->col[c][r]);
+        }
         fputc('\n', fp);
     }
     return ferror(fp) || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;

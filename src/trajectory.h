@@ -3,7 +3,10 @@
  * Columns, for N links (index i = 1..N, joint j = 1..N-1):
  *   t, x_i y_i, x_id y_id, lam_i, nu_i, lam_id, nu_id, constraint_i,
  *   kinetic potential spring total, torque_dir_j
- * Column data are contiguous arrays (one per column) so plots take them
+ * A NaN is a value the run's formulation does not have (formulation.h):
+ * lam_i, nu_i for all but ha-index1; nu_id for index1, index3 and
+ * ode-projection; lam_id, nu_id for minimal.  The CSV writes it as an empty
+ * field.  Column data are contiguous arrays (one per column) so plots take them
  * directly.  Rows are appended in time order; `nrow` may stay below `cap`
  * when the solver stopped early.
  */
@@ -38,7 +41,7 @@ int  pd_traj_find(const pd_traj* tr, const char* name);
  * (constraints, energies, torque direction) are computed here.  Returns
  * -ENOSPC when the table is full. */
 int  pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp);
-/* Header line and one row per sample, "%.17g". */
+/* Header line and one row per sample, "%.17g"; NaN as an empty field. */
 int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
 
 #endif

@@ -14,6 +14,7 @@
 #include "run.h"
 #include "start.h"
 #include "tap.h"
+#include "trajectory.h"
 
 typedef struct collect {
     const pd_model* m;
@@ -236,8 +237,50 @@ static void adams_projection(void)
     pd_model_free(&m);
 }
 
+/* trajectory.csv: a value a formulation does not have is an empty field. */
+static void csv_empty_fields(void)
+{
+    double mass[2] = { 1, 1 }, len[2] = { 2, 2 };
+    pd_model m;
+    pd_model_init(&m, 2, mass, len, 9.81, 0.0, 17.5);
+    double s2 = 1.4142135623730951, pos[4] = { s2, s2, s2, s2 }, vel[4] = { 1, -1, 1, -1 }, t[3] = { 0, 0.5, 1 };
+    for (int f = PD_FORM_GGL; f < PD_NFORM; f += PD_FORM_MINIMAL - PD_FORM_GGL) {
+        collect c;
+        collect_init(&c, &m, 3);
+        pd_run_data rd;
+        run_form(&m, pos, vel, f, PD_METHOD_BDF, 1e-8, 1.0, t, 3, &c, &rd);
+        pd_run_data_free(&rd);
+        pd_traj tr;
+        pd_traj_init(&tr, 2, 3);
+        for (int k = 0; k < c.n; k++) pd_traj_append(&tr, &m, t[k], c.y + k * m.ny, c.yp + k * m.ny);
+        char* buf = NULL;
+        size_t len_buf = 0;
+        FILE* fp = open_memstream(&buf, &len_buf);
+        int rc = pd_traj_write_csv(&tr, fp);
+        fclose(fp);
+        // Row 2, fields after the 8 state columns: lam1,lam2,nu1,nu2,lam1d,lam2d,nu1d,nu2d.
+        const char* row = buf ? strchr(buf, '\n') : NULL;
+        row = row ? strchr(row + 1, '\n') : NULL;
+        int field = 0, empty = 0, nonempty = 0;
+        for (const char* p = row ? row + 1 : ""; *p && *p != '\n'; p++) {
+            if (*p != ',') continue;
+            field++;
+            if (field >= 9 && field <= 16) (p[1] == ',' ? empty++ : nonempty++);
+        }
+        int want_empty = f == PD_FORM_MINIMAL ? 8 : 4;
+        ok(rc == 0 && buf && !strstr(buf, "nan") && empty == want_empty && nonempty == 8 - want_empty,
+           "%s: trajectory.csv leaves its %d absent multiplier columns empty (%d empty)", pd_formulation_names[f],
+           want_empty, empty);
+        free(buf);
+        pd_traj_free(&tr);
+        collect_free(&c);
+    }
+    pd_model_free(&m);
+}
+
 int main(void)
 {
+    csv_empty_fields();
     seed_runs();
     chains();
     adams_projection();

@@ -11,6 +11,7 @@
 
 #include <json-c/json.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 #include "scenario.h"
 #include "tap.h"
@@ -360,6 +361,15 @@ static const bad_case bad_cases[] = {
     {"zero rtol", TXT("[solver]\nrtol = 0\n"), {0}, {"@:2", "rtol", "'0'", "positive"}},
     {"negative atol", TXT("[solver]\natol = -1e-10\n"), {0}, {"@:2", "atol", "'-1e-10'"}},
     {"zero max_steps", TXT("[solver]\nmax_steps = 0\n"), {0}, {"@:2", "max_steps", "'0'"}},
+    {"unknown formulation", TXT("[solver]\nformulation = index2\n"), {0},
+     {"@:2", "formulation", "'index2'", "ggl"}},
+    {"unknown method", TXT("[solver]\nmethod = rk4\n"), {0}, {"@:2", "method", "'rk4'", "adams"}},
+    {"adams with projection", TXT("[solver]\nformulation = ode-projection\nmethod = adams\n"), {0},
+     {"@:3", "method", "'adams'", "BDF only"}},
+    {"--set adams on an IDA formulation", TXT("[solver]\nformulation = ggl\n"), {"solver.method=adams"},
+     {"--set solver.method=adams", "method", "'adams'", "IDA"}},
+    {"--set formulation after adams", TXT("[solver]\nmethod = adams\n"), {"solver.formulation=index1"},
+     {"--set solver.formulation=index1", "formulation", "'index1'", "@:2"}},
     {"zero fps", TXT("[animation]\nfps = 0\n"), {0}, {"@:2", "fps", "'0'"}},
     {"narrow frame", TXT("[animation]\nwidth = 8\n"), {0}, {"@:2", "width", "'8'", "16"}},
     {"100000x100000 frames", TXT("[animation]\nwidth = 100000\nheight = 100000\n"), {0},
@@ -538,6 +548,35 @@ static void test_bad_files(ctx* c)
     pd_scenario_free(&s);
 }
 
+/* [solver] formulation and method (issue #9). */
+static void test_formulation_keys(void)
+{
+    pd_scenario s;
+    char err[512] = "";
+    pd_scenario_default(&s);
+    ok(s.formulation == PD_FORM_HA_INDEX1 && s.method == PD_METHOD_BDF, "default formulation ha-index1, method bdf");
+    int rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.formulation == PD_FORM_MINIMAL && s.method == PD_METHOD_ADAMS, "minimal with adams: %s", err);
+    struct json_object* o = json_object_new_object();
+    struct json_object *sv, *v;
+    pd_scenario_to_json(&s, o);
+    ok(json_object_object_get_ex(o, "solver", &sv) && json_object_object_get_ex(sv, "formulation", &v)
+       && strcmp(json_object_get_string(v), "minimal") == 0 && json_object_object_get_ex(sv, "method", &v)
+       && strcmp(json_object_get_string(v), "adams") == 0, "summary JSON names formulation and method");
+    json_object_put(o);
+    for (int f = 0; f < PD_NFORM; f++) {
+        char set[64];
+        snprintf(set, sizeof set, "solver.formulation=%s", pd_formulation_names[f]);
+        rc = pd_scenario_set(&s, set, err, sizeof err);
+        if (rc == 0) rc = pd_scenario_set(&s, "solver.method=bdf", err, sizeof err);
+        if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+        ok(rc == 0 && s.formulation == f, "formulation %s with bdf", pd_formulation_names[f]);
+    }
+    pd_scenario_free(&s);
+}
+
 int main(void)
 {
     ctx c = {.n = 0};
@@ -552,6 +591,7 @@ int main(void)
     test_links(&c);
     test_forms(&c);
     test_json();
+    test_formulation_keys();
     test_bad_cases(&c);
     test_bad_files(&c);
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
