@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cmd_compare.h"
+#include "cmd_study.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline.h"
@@ -38,6 +39,7 @@ static const char usage_main[] =
     "  run [SCENARIO.ini]        simulate; write trajectory.csv, summary.json,\n"
     "                            figures, report.pdf, frames and animation.mp4\n"
     "  compare EXPECTED ACTUAL   compare PNG images, directories or videos (CI)\n"
+    "  study KIND [SCENARIO.ini] formulations side by side, work-precision (see study --help)\n"
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
@@ -185,6 +187,11 @@ int main(int argc, char** argv)
         return rc;
     }
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
+    if (!strcmp(cmd, "study")) {
+        int rc = pd_cmd_study(argc - 1, argv + 1, &g_interrupted);
+        pdr_text_release_globals();
+        return rc;
+    }
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

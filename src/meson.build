@@ -30,13 +30,17 @@ pd_figure_sources = files('figures.c', 'report_page.c')
 pd_anim_sources = files('animate.c')
 
 
+# --- study command (issue #9) ----------------------------------------------------
+pd_study_sources = files('study.c', 'study_figures.c', 'cmd_study.c')
+
+
 # --- compare command ---------------------------------------------------------------
 pd_compare_cmd_sources = files('cmd_compare.c')
 
 
 pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
-    + pd_compare_cmd_sources + [seed_ini_c],
+    + pd_compare_cmd_sources + pd_study_sources + [seed_ini_c],
   include_directories: config_inc,
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 pd_dep = declare_dependency(link_with: pd_lib,
