@@ -29,7 +29,7 @@ static void entry_name(int i, char* buf, size_t n)
 
 /* The scenario's own [solver] values, to put back afterwards. */
 typedef struct saved {
-    char form[32], method[16], rtol[40], atol[40];
+    char form[32], method[16], rtol[40], atol[40], max_steps[32];
 } saved;
 
 static int set_kv(pd_scenario* sc, const char* key, const char* val, char* err, size_t errlen)
@@ -56,13 +56,26 @@ static void save(const pd_scenario* sc, saved* s)
     snprintf(s->method, sizeof s->method, "%s", pd_method_names[sc->method]);
     snprintf(s->rtol, sizeof s->rtol, "%.17g", sc->rtol);
     snprintf(s->atol, sizeof s->atol, "%.17g", sc->atol);
+    snprintf(s->max_steps, sizeof s->max_steps, "%ld", sc->max_steps);
 }
 
 static void restore(pd_scenario* sc, const saved* s)
 {
     char e[256];
     int form = pd_formulation_from_name(s->form), method = pd_method_from_name(s->method);
+    set_kv(sc, "max_steps", s->max_steps, e, sizeof e);
     configure(sc, form, method, s->rtol, s->atol, e, sizeof e);
+}
+
+/* The study's step budget per output interval: PD_STUDY_MAX_STEPS, or the
+ * scenario's if smaller.  It keeps a formulation that crawls (index3 at loose
+ * tolerances takes millions of steps) from holding up the comparison. */
+static int budget(pd_scenario* sc, const saved* s, char* err, size_t errlen)
+{
+    char v[32];
+    long own = atol(s->max_steps);
+    snprintf(v, sizeof v, "%ld", own < PD_STUDY_MAX_STEPS ? own : (long)PD_STUDY_MAX_STEPS);
+    return set_kv(sc, "max_steps", v, err, errlen);
 }
 
 /* One run without files, samples kept. */
@@ -93,7 +106,7 @@ static int reference(pd_scenario* sc, const volatile sig_atomic_t* cancel, pd_pi
     char tol[40];
     snprintf(tol, sizeof tol, "%.17g", PD_STUDY_REF_TOL);
     int rc = run_one(sc, PD_FORM_MINIMAL, PD_METHOD_ADAMS, tol, tol, cancel, ref, err, errlen);
-    snprintf(desc, desclen, "minimal coordinates, CVODE Adams, rtol = atol = %.0e, computed in process", PD_STUDY_REF_TOL);
+    snprintf(desc, desclen, "minimal coordinates, CVODE Adams, rtol = atol = %.0e (in process)", PD_STUDY_REF_TOL);
     if (rc == PD_ERR_SOLVER) {
         char why[512];
         snprintf(why, sizeof why, "%s", err);
@@ -187,11 +200,13 @@ int pd_study_formulations(pd_scenario* sc, const volatile sig_atomic_t* cancel, 
     memset(st, 0, sizeof *st);
     saved sv;
     save(sc, &sv);
+    int rc = budget(sc, &sv, err, errlen);
+    if (rc < 0) return rc;
     st->rtol = sc->rtol;
     st->atol = sc->atol;
     st->friction = sc->friction;
     pd_pipeline_result ref, res;
-    int rc = reference(sc, cancel, &ref, st->reference, sizeof st->reference, err, errlen);
+    rc = reference(sc, cancel, &ref, st->reference, sizeof st->reference, err, errlen);
     if (rc < 0) goto done;
     rc = PD_ERR_NOMEM;
     st->nsample = ref.traj.nrow;
@@ -341,8 +356,10 @@ int pd_study_tolerances(pd_scenario* sc, const double* rtol, int ntol, int repea
     if (ntol < 1 || ntol > PD_STUDY_MAX_TOLS || repeats < 1) return PD_ERR_INPUT;
     saved sv;
     save(sc, &sv);
+    int rc = budget(sc, &sv, err, errlen);
+    if (rc < 0) return rc;
     pd_pipeline_result ref, res;
-    int rc = reference(sc, cancel, &ref, wp->reference, sizeof wp->reference, err, errlen);
+    rc = reference(sc, cancel, &ref, wp->reference, sizeof wp->reference, err, errlen);
     if (rc < 0) goto done;
     rc = PD_ERR_NOMEM;
     size_t n = (size_t)NENTRY * (size_t)ntol;
@@ -388,7 +405,8 @@ int pd_study_tolerances(pd_scenario* sc, const double* rtol, int ntol, int repea
                 }
                 int failed = !res.run.success;
                 pd_pipeline_result_free(&res);
-                if (failed) break;  // a failure is not worth timing again
+                // A failure, or a run of seconds, is not worth timing again.
+                if (failed || tm[nrep - 1] > 1.0) break;
             }
             qsort(tm, (size_t)nrep, sizeof *tm, cmp_double);
             wp->time_s[at] = tm[nrep / 2];

@@ -12,7 +12,8 @@
  * pd_study_tolerances() is the work-precision sweep: each formulation at
  * rtol = atol over a list, max position error against the same reference,
  * steps and the median integration time of `repeats` runs.  Everything but
- * the times is deterministic.  Both take the scenario mutable: they set
+ * the times is deterministic.  Every run gets at most PD_STUDY_MAX_STEPS
+ * steps per output interval (or the scenario's max_steps if smaller).  Both take the scenario mutable: they set
  * [solver] formulation, method, rtol and atol per run and put the given
  * values back before returning.
  */
@@ -27,6 +28,7 @@
 
 #define PD_STUDY_REF_TOL 1e-13
 #define PD_STUDY_MAX_TOLS 64
+#define PD_STUDY_MAX_STEPS 2000   // steps per output interval, for every run of a study
 
 typedef struct pd_study_entry {
     int          formulation;   // enum pd_formulation

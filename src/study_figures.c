@@ -70,7 +70,8 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
     while (o > 0 && o < sizeof title && title[o - 1] == '\n') title[--o] = 0;
     escape(st->reference, ref, sizeof ref);
     char xlabel[600];
-    snprintf(xlabel, sizeof xlabel, "t [s]      (reference: %s)", ref);
+    snprintf(xlabel, sizeof xlabel, "t [s]      (reference: %s; at most %d steps per output interval)", ref,
+             PD_STUDY_MAX_STEPS);
     pdp_figure_settings fs;
     fig_settings(sc, &fs, sc->fig_width, sc->fig_height * 1.25);
     fs.title = title;
@@ -128,7 +129,8 @@ static int build_wp(const pd_study_wp* wp, const pd_scenario* sc, pdr_text* text
     if (!p) return pdp_figure_status(*out);
     char pt[600], ref[400];
     escape(wp->reference, ref, sizeof ref);
-    snprintf(pt, sizeof pt, "max position error over the samples, rtol = atol from %s to %s\nreference: %s", lo, hi, ref);
+    snprintf(pt, sizeof pt, "max position error over the samples, rtol = atol from %s to %s\nreference: %s\n"
+             "at most %d steps per output interval", lo, hi, ref, PD_STUDY_MAX_STEPS);
     pdp_panel_set_title(p, pt);
     pdp_panel_set_ylabel(p, "max |q \xe2\x88\x92 q<sub>ref</sub>| [m]");
     pdp_panel_set_yscale(p, PDP_SCALE_LOG);

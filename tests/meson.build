@@ -85,3 +85,5 @@ endforeach
 # --- formulations (issue #9) --------------------------------------------------------
 test('test_formulations', executable('test_formulations', 'test_formulations.c', dependencies: pd_dep),
      protocol: 'tap', env: test_env, timeout: 300)
+test('test_study', find_program('test_study.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)

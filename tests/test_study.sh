@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# `pendulum study` end to end (issue #9): formulations side by side and the
+# work-precision sweep on a short run; files, their contents, determinism
+# apart from the timing column, the energy balance with friction, and bad
+# input (exit 2, nothing written).  TAP output.
+set -u
+PD=${PD_PENDULUM:?PD_PENDULUM not set}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+n=0; failed=0
+ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+
+SHORT="--set solver.tf=2 --set solver.samples=201 --set output.formats=png,pdf"
+
+"$PD" study --help | grep -q 'formulations'; ok $? "study --help"
+
+out="$T/f"
+"$PD" study formulations -q -o "$out" $SHORT >"$T/stdout" 2>"$T/stderr"; rc=$?
+ok $rc "study formulations exits 0 (a failed formulation is a result): $(head -c 300 "$T/stderr")"
+for f in formulations.png formulations.pdf formulations.csv formulations.json report.pdf; do
+    [ -s "$out/study/$f" ]; ok $? "study/$f written"
+done
+[ ! -e "$out/study/formulations.svg" ]; ok $? "no SVG when [output] formats leaves it out"
+python3 - "$out/study/formulations.json" "$out/study/formulations.csv" <<'PY'; ok $? "formulations.json and .csv: every formulation, index3 failed with where and why, the others within 1e-6"
+import json, sys, csv
+j = json.load(open(sys.argv[1]))
+rows = {(r["formulation"], r["method"]): r for r in j["formulations"]}
+want = [("ha-index1","bdf"),("ggl","bdf"),("index1","bdf"),("index3","bdf"),("ode-projection","bdf"),("minimal","bdf"),("minimal","adams")]
+assert sorted(rows) == sorted(want), rows.keys()
+for k, r in rows.items():
+    for key in ["steps", "residual_evals", "integration_s", "max_g", "max_wtu", "energy_error", "position_error"]:
+        assert key in r, (k, key)
+    if k[0] == "index3":
+        assert r["success"] is False and "cannot integrate" in r["message"], r["message"]
+        continue
+    assert r["success"] is True, (k, r["message"])
+    assert r["position_error"] <= 1e-6, (k, r["position_error"])
+    assert r["energy_error"] <= 1e-5, (k, r["energy_error"])
+assert rows[("index1","bdf")]["max_g"] > 100 * rows[("ha-index1","bdf")]["max_g"]
+assert rows[("minimal","bdf")]["max_g"] < 1e-12
+assert "minimal" in j["reference"] and j["scenario"]["solver"]["tf"] == 2
+c = list(csv.DictReader(open(sys.argv[2])))
+assert len(c) == 7 and c[3]["formulation"] == "index3" and c[3]["success"] == "0"
+PY
+
+# Friction: the energy balance E + W - E(0) (W from Simpson's rule on the samples) stays small.
+out="$T/fr"
+"$PD" study formulations -q -o "$out" $SHORT --set model.friction=0.5 >/dev/null 2>"$T/stderr"; rc=$?
+ok $rc "study formulations with friction exits 0"
+python3 - "$out/study/formulations.json" <<'PY'; ok $? "with friction 0.5 the energy balance closes to 1e-5 J"
+import json, sys
+j = json.load(open(sys.argv[1]))
+for r in j["formulations"]:
+    if r["success"]:
+        assert r["energy_error"] <= 1e-5, (r["formulation"], r["energy_error"])
+PY
+
+# Work-precision: deterministic apart from the timing column.
+for k in 1 2; do
+    "$PD" study tolerances -q -o "$T/t$k" $SHORT --rtol 1e-4:1e-6 >/dev/null 2>"$T/stderr$k"; rc=$?
+    ok $rc "study tolerances run $k exits 0"
+done
+[ -s "$T/t1/study/work_precision.png" ] && [ -s "$T/t1/study/work_precision.csv" ] && [ -s "$T/t1/study/report.pdf" ]
+ok $? "work_precision.png, .csv and report.pdf written"
+[ "$(wc -l < "$T/t1/study/work_precision.csv")" = 22 ]; ok $? "work_precision.csv: 7 formulations x 3 tolerances"
+cmp -s <(cut -d, -f1-5 "$T/t1/study/work_precision.csv") <(cut -d, -f1-5 "$T/t2/study/work_precision.csv")
+ok $? "work_precision.csv identical apart from time_ms"
+python3 - "$T/t1/study/work_precision.csv" <<'PY'; ok $? "work-precision: ha-index1's error falls as the tolerance tightens"
+import csv, sys
+r = [x for x in csv.DictReader(open(sys.argv[1])) if x["formulation"] == "ha-index1"]
+e = [float(x["position_error"]) for x in r]
+assert len(e) == 3 and e[2] < e[0], e
+assert all(float(x["time_ms"]) > 0 for x in r)
+PY
+"$PD" study all -q -o "$T/a" $SHORT --rtol 1e-5 >/dev/null 2>&1; rc=$?
+ok $rc "study all exits 0"
+python3 -c "import sys; d=open(sys.argv[1],'rb').read(); sys.exit(0 if d.count(b'/Type /Page') - d.count(b'/Type /Pages') == 2 else 1)" "$T/a/study/report.pdf"
+ok $? "study all: report.pdf has a page per study"
+
+# Bad input: exit 2, nothing written.
+bad() {
+    local what=$1; shift
+    rm -rf "$T/bad"
+    "$PD" study "$@" -o "$T/bad" >/dev/null 2>"$T/err"; rc=$?
+    [ $rc = 2 ] && [ ! -e "$T/bad" ] && [ "$(wc -l < "$T/err")" = 1 ]; ok $? "$what: exit 2, one line, nothing written ($(head -c 120 "$T/err"))"
+}
+bad "unknown study" speed
+bad "no study" 
+bad "bad --rtol" tolerances --rtol 1e-3:abc
+bad "--rtol above 1" tolerances --rtol 10:1e-3
+bad "--repeats 1" tolerances --repeats 1
+bad "bad scenario value" formulations --set solver.formulation=index2
+bad "missing scenario" formulations "$T/nope.ini"
+echo "1..$n"
+exit $((failed > 0))
