@@ -21,6 +21,7 @@ thread_dep  = dependency('threads')
 sundials_dep = declare_dependency(dependencies: [
   cc.find_library('sundials_ida'),
   cc.find_library('sundials_cvode'),
+  cc.find_library('sundials_arkode'),
   cc.find_library('sundials_nvecserial'),
   cc.find_library('sundials_sunmatrixdense'),
   cc.find_library('sundials_sunlinsoldense'),

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "../tests/csv.h"
+#include "formulation.h"
 #include "model.h"
 #include "run.h"
 #include "start.h"
@@ -48,6 +49,7 @@ static int cmp(const void* a, const void* b)
 int main(int argc, char** argv)
 {
     int repeats = argc > 1 ? atoi(argv[1]) : 15;
+    int only_forms = argc > 2 && strcmp(argv[2], "formulations") == 0;
     char path[512];
     csv_table ref;
     if (csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) != 0) {
@@ -68,7 +70,7 @@ int main(int argc, char** argv)
     printf("# default scenario, output at the reference's %d times, median of %d runs\n", ref.nrow, repeats);
     printf("%-18s %-8s %8s %8s %7s %7s %10s %12s %10s\n", "error test", "rtol", "steps", "res", "jac",
            "etf", "median ms", "us/step", "max |dq|");
-    for (int mode = 0; mode < 3; mode++) {
+    for (int mode = 0; mode < (only_forms ? 0 : 3); mode++) {
         for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
             pd_run_settings s;
             pd_run_default_settings(&s);
@@ -99,7 +101,7 @@ int main(int argc, char** argv)
     }
     // The default run exactly as `pendulum run` does it: 500 samples and the
     // 151 frame times as two streams of the one integration.
-    {
+    if (!only_forms) {
         double ts[500], tfr[151];
         for (int k = 0; k < 500; k++) ts[k] = 10.0 * k / 499;
         for (int k = 0; k < 151; k++) tfr[k] = k / 15.0;
@@ -122,7 +124,7 @@ int main(int argc, char** argv)
         pd_run_data_free(&rd);
     }
     // Whether lam and nu belong in IDA's error test, on more scenarios.
-    {
+    if (!only_forms) {
         typedef struct { const char* name; int n; double m, l, g, c, k, ang[3]; } case_t;
         static const case_t cases[] = {
             { "seed, friction 0.3", 2, 1.0, 2.0, 9.81, 0.3, 17.5, { M_PI / 4, M_PI / 4, 0 } },
@@ -170,6 +172,46 @@ int main(int argc, char** argv)
             printf("\n");
             pd_model_free(&mc);
         }
+    }
+    // Every formulation (issue #9): steps, median ms and max position error
+    // against the reference, rtol = atol over the range; index3 is tried
+    // once (IDA cannot integrate it).
+    {
+        static const double ftols[] = { 1e-4, 1e-6, 1e-8, 1e-10, 1e-12 };
+        printf("# formulations: default scenario, %d outputs, median of %d runs (start + integration)\n", ref.nrow, repeats);
+        printf("%-22s %-8s %8s %8s %10s %12s %10s\n", "formulation", "rtol", "steps", "rhs/res", "median ms",
+               "us/step", "max |dq|");
+        for (int f = 0; f < PD_NFORM; f++)
+            for (int meth = 0; meth < PD_NMETHOD; meth++)
+                for (size_t k = 0; pd_formulation_allows_method(f, meth) && k < sizeof ftols / sizeof ftols[0]; k++) {
+                    pd_run_settings s;
+                    pd_run_default_settings(&s);
+                    s.formulation = f;
+                    s.method = meth;
+                    s.rtol = s.atol = ftols[k];
+                    s.max_steps = f == PD_FORM_INDEX3 ? 5000 : 500000;
+                    pd_run_data rd;
+                    sink sk = { &m, &ref, 0 };
+                    int nrep = f == PD_FORM_INDEX3 ? 1 : repeats;
+                    for (int r = 0; r < nrep; r++) {
+                        sk.perr = 0;
+                        double t0 = now_s();
+                        pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
+                        pd_run_stream st = { tref, ref.nrow };
+                        pd_run(&m, &s, y0, yp0, 1, &st, on_output, &sk, &rd);
+                        tm[r] = now_s() - t0;
+                        if (r + 1 < nrep) pd_run_data_free(&rd);
+                    }
+                    qsort(tm, (size_t)nrep, sizeof(double), cmp);
+                    double med = tm[nrep / 2];
+                    char name[32];
+                    snprintf(name, sizeof name, "%s (%s)", pd_formulation_names[f], pd_method_names[meth]);
+                    printf("%-22s %-8.0e %8ld %8ld %10.2f %12.2f %10.2e%s\n", name, ftols[k], rd.stats.steps,
+                           rd.stats.residual_evals, 1e3 * med, 1e6 * med / (double)(rd.stats.steps ? rd.stats.steps : 1),
+                           sk.perr, rd.success ? "" : "  (failed)");
+                    pd_run_data_free(&rd);
+                    if (f == PD_FORM_INDEX3) break;
+                }
     }
     // Cost of one residual and one iteration matrix.
     double J[144], F[12];

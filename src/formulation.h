@@ -5,7 +5,9 @@
  * ODEs integrated by CVODE (ode-projection, minimal).  pd_run() dispatches on
  * pd_run_settings.formulation; every formulation delivers states in the
  * ha-index1 layout y = (q, u, lam, nu), with NaN in the slots it does not
- * have (pd_formulation_has_* say which).  Header only: the scenario parser
+ * have (pd_formulation_has_* say which).  [solver] method picks the
+ * integrator of the ODE family: bdf (CVODE), adams (CVODE, minimal only) or
+ * erk (ARKODE explicit Dormand-Prince 5(4)).  Header only: the scenario parser
  * uses the names without linking the solvers.
  */
 #ifndef PD_FORMULATION_H
@@ -26,6 +28,7 @@ enum pd_formulation {
 enum pd_method {
     PD_METHOD_BDF,           // IDA, or CVODE BDF with Newton
     PD_METHOD_ADAMS,         // CVODE Adams-Moulton with fixed-point iteration (minimal only)
+    PD_METHOD_ERK,           // ARKODE explicit Dormand-Prince 5(4) (ode-projection: projected after each step)
     PD_NMETHOD
 };
 
@@ -33,7 +36,7 @@ static const char* const pd_formulation_names[PD_NFORM] = {
     "ha-index1", "ggl", "index1", "index3", "ode-projection", "minimal",
 };
 
-static const char* const pd_method_names[PD_NMETHOD] = { "bdf", "adams" };
+static const char* const pd_method_names[PD_NMETHOD] = { "bdf", "adams", "erk" };
 
 /* Index of name in pd_formulation_names, or -1. */
 static inline int pd_formulation_from_name(const char* name)
@@ -62,11 +65,15 @@ static inline int pd_formulation_has_nu(int f) { return f == PD_FORM_HA_INDEX1; 
 static inline int pd_formulation_has_lamd(int f) { return f != PD_FORM_MINIMAL; }
 static inline int pd_formulation_has_nud(int f) { return f == PD_FORM_HA_INDEX1 || f == PD_FORM_GGL; }
 
-/* A method the formulation can use: IDA is BDF only, and CVODE's projection
- * (CVodeSetProjFn) is BDF only, so Adams is for `minimal` alone. */
+/* A method the formulation can use: IDA is BDF only; CVODE's projection
+ * (CVodeSetProjFn) is BDF only, so Adams is for `minimal` alone; the explicit
+ * Runge-Kutta method (projection through ARKODE's post-step hook) serves
+ * both ODE formulations. */
 static inline int pd_formulation_allows_method(int f, int method)
 {
-    return method == PD_METHOD_BDF || f == PD_FORM_MINIMAL;
+    if (method == PD_METHOD_BDF) return 1;
+    if (method == PD_METHOD_ADAMS) return f == PD_FORM_MINIMAL;
+    return pd_formulation_is_ode(f);
 }
 
 #endif

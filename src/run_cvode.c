@@ -1,5 +1,6 @@
 #include "run_cvode.h"
 
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <cvode/cvode_proj.h>
 #include <math.h>
@@ -53,6 +54,19 @@ static int proj_fn(sunrealtype t, N_Vector zv, N_Vector corr, sunrealtype eps, N
     const double* z = N_VGetArrayPointer(zv);
     pd_ode_project(c->m, z, N_VGetArrayPointer(corr));
     if (err) pd_ode_project_tangent(c->m, z, N_VGetArrayPointer(err));
+    return 0;
+}
+
+/* After each explicit Runge-Kutta step (ARKODE's post-process hook): the
+ * same projection as CVODE's, applied to the accepted solution. */
+static int erk_project(sunrealtype t, N_Vector zv, void* user)
+{
+    (void)t;
+    cv_ctx* c = user;
+    double* z = N_VGetArrayPointer(zv);
+    const int n = 2 * c->m->nq;
+    pd_ode_project(c->m, z, c->yp);  // yp as scratch (ny >= 2 nq)
+    for (int i = 0; i < n; i++) z[i] += c->yp[i];
     return 0;
 }
 
@@ -118,6 +132,21 @@ static const char* flag_reason(int flag, const cv_ctx* c)
     }
 }
 
+static const char* flag_reason_erk(int flag, const cv_ctx* c)
+{
+    switch (flag) {
+    case ARK_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps)";
+    case ARK_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give";
+    case ARK_ERR_FAILURE:   return "the error test failed repeatedly (step size underflow)";
+    case ARK_POSTPROCESS_STEP_FAIL: return "the projection onto the constraints failed";
+    case ARK_RHSFUNC_FAIL:
+    case ARK_REPTD_RHSFUNC_ERR:
+    case ARK_UNREC_RHSFUNC_ERR:
+        return c->accel_fail ? "the acceleration system became singular" : "the right-hand side failed";
+    default:                return "the integrator stopped";
+    }
+}
+
 /* The state at z in ha-index1's layout, into c->y, c->yp. */
 static void to_output(cv_ctx* c, const double* z)
 {
@@ -147,6 +176,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     const int form = s->formulation;
     const int n = form == PD_FORM_MINIMAL ? 2 * m->nlink : 2 * m->nq;
     const int adams = s->method == PD_METHOD_ADAMS;
+    const int erk = s->method == PD_METHOD_ERK;
     int rc = PD_ERR_NOMEM, flag;
     SUNContext sunctx = NULL;
     N_Vector z = NULL;
@@ -164,7 +194,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         snprintf(rd->reason, sizeof rd->reason, "too many links");
         return PD_ERR_SOLVER;
     }
-    if (adams && form != PD_FORM_MINIMAL) {
+    if (s->method == PD_METHOD_ADAMS && form != PD_FORM_MINIMAL) {
         // CVodeSetProjFn refuses Adams (CV_ILL_INPUT); the scenario check
         // stops this earlier, this is for direct callers.
         snprintf(rd->message, sizeof rd->message,
@@ -189,37 +219,52 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         memcpy(zv, y0 + m->iq, sizeof(double) * (size_t)m->nq);
         memcpy(zv + m->nq, y0 + m->iu, sizeof(double) * (size_t)m->nq);
     }
-    mem = CVodeCreate(adams ? CV_ADAMS : CV_BDF, sunctx);
-    if (!mem) goto fail;
-    if (adams) {
-        NLS = SUNNonlinSol_FixedPoint(z, 0, sunctx);
-        if (!NLS) goto fail;
+    if (erk) {
+        // Explicit Dormand-Prince 5(4) (ARKODE); for ode-projection the
+        // accepted solution is projected after every step.
+        rc = PD_ERR_SOLVER;
+        mem = ERKStepCreate(rhs_fn, s->t0, z, sunctx);
+        if (!mem) goto fail;
+        ERKStepSetErrHandlerFn(mem, err_fn, &ctx);
+        if (ERKStepSetTableNum(mem, ARKODE_DORMAND_PRINCE_7_4_5) != ARK_SUCCESS) goto fail;
+        ERKStepSetUserData(mem, &ctx);
+        ERKStepSStolerances(mem, s->rtol, s->atol);
+        ERKStepSetMaxNumSteps(mem, s->max_steps);
+        ERKStepSetStopTime(mem, s->tf);
+        if (form == PD_FORM_ODE_PROJECTION && ERKStepSetPostprocessStepFn(mem, erk_project) != ARK_SUCCESS) goto fail;
     } else {
-        A = SUNDenseMatrix(n, n, sunctx);
-        if (!A) goto fail;
-        LS = SUNLinSol_Dense(z, A, sunctx);
-        if (!LS) goto fail;
+        mem = CVodeCreate(adams ? CV_ADAMS : CV_BDF, sunctx);
+        if (!mem) goto fail;
+        if (adams) {
+            NLS = SUNNonlinSol_FixedPoint(z, 0, sunctx);
+            if (!NLS) goto fail;
+        } else {
+            A = SUNDenseMatrix(n, n, sunctx);
+            if (!A) goto fail;
+            LS = SUNLinSol_Dense(z, A, sunctx);
+            if (!LS) goto fail;
+        }
+        rc = PD_ERR_SOLVER;
+        if (CVodeInit(mem, rhs_fn, s->t0, z) != CV_SUCCESS) goto fail;
+        CVodeSetErrHandlerFn(mem, err_fn, &ctx);
+        CVodeSetUserData(mem, &ctx);
+        CVodeSStolerances(mem, s->rtol, s->atol);
+        CVodeSetMaxNumSteps(mem, s->max_steps);
+        CVodeSetStopTime(mem, s->tf);
+        if (adams) {
+            if (CVodeSetNonlinearSolver(mem, NLS) != CV_SUCCESS) goto fail;
+        } else if (CVodeSetLinearSolver(mem, LS, A) != CV_SUCCESS) {
+            goto fail;
+        }
+        if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
     }
-    rc = PD_ERR_SOLVER;
-    if (CVodeInit(mem, rhs_fn, s->t0, z) != CV_SUCCESS) goto fail;
-    CVodeSetErrHandlerFn(mem, err_fn, &ctx);
-    CVodeSetUserData(mem, &ctx);
-    CVodeSStolerances(mem, s->rtol, s->atol);
-    CVodeSetMaxNumSteps(mem, s->max_steps);
-    CVodeSetStopTime(mem, s->tf);
-    if (adams) {
-        if (CVodeSetNonlinearSolver(mem, NLS) != CV_SUCCESS) goto fail;
-    } else if (CVodeSetLinearSolver(mem, LS, A) != CV_SUCCESS) {
-        goto fail;
-    }
-    if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
     int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
     if (nroot > 0) {
         rc = PD_ERR_NOMEM;
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
         if (!rootsfound) goto fail;
         rc = PD_ERR_SOLVER;
-        if (CVodeRootInit(mem, nroot, root_fn) != CV_SUCCESS) goto fail;
+        if ((erk ? ERKStepRootInit(mem, nroot, root_fn) : CVodeRootInit(mem, nroot, root_fn)) != 0) goto fail;
     }
 
     double t = s->t0;
@@ -248,9 +293,10 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             break;
         }
         if (tout > t) {
-            flag = CVode(mem, tout, z, &t, CV_NORMAL);
-            if (flag == CV_ROOT_RETURN) {
-                CVodeGetRootInfo(mem, rootsfound);
+            flag = erk ? ERKStepEvolve(mem, tout, z, &t, ARK_NORMAL) : CVode(mem, tout, z, &t, CV_NORMAL);
+            if (flag == (erk ? ARK_ROOT_RETURN : CV_ROOT_RETURN)) {
+                if (erk) ERKStepGetRootInfo(mem, rootsfound);
+                else CVodeGetRootInfo(mem, rootsfound);
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
@@ -261,16 +307,18 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             if (flag < 0) {
                 rd->flag = flag;
                 double tcur = t;
-                CVodeGetCurrentTime(mem, &tcur);
+                if (erk) ERKStepGetCurrentTime(mem, &tcur);
+                else CVodeGetCurrentTime(mem, &tcur);
                 char detail[sizeof rd->message];
                 snprintf(detail, sizeof detail, "%s", rd->message);
-                char* name = CVodeGetReturnFlagName(flag);
+                char* name = erk ? ERKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
+                const char* why = erk ? flag_reason_erk(flag, &ctx) : flag_reason(flag, &ctx);
                 snprintf(rd->message, sizeof rd->message,
-                         "CVODE (%s) stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s",
-                         pd_formulation_names[form], tcur, t, flag_reason(flag, &ctx), name ? name : "?",
-                         detail[0] ? "; " : "", detail);
+                         "%s (%s) stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s",
+                         erk ? "ARKODE ERKStep" : "CVODE", pd_formulation_names[form], tcur, t, why,
+                         name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
-                snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag, &ctx));
+                snprintf(rd->reason, sizeof rd->reason, "%s", why);
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;
@@ -289,7 +337,12 @@ done:
         rd->success = 1;
         snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
     }
-    {
+    if (erk) {
+        long v = 0, v2 = 0;
+        ERKStepGetNumSteps(mem, &v); rd->stats.steps = v;
+        ERKStepGetNumRhsEvals(mem, &v); rd->stats.residual_evals = v;
+        ERKStepGetNumErrTestFails(mem, &v2); rd->stats.error_test_failures = v2;
+    } else {
         long v = 0;
         CVodeGetNumSteps(mem, &v); rd->stats.steps = v;
         CVodeGetNumRhsEvals(mem, &v); rd->stats.residual_evals = v;
@@ -305,7 +358,8 @@ fail:
     if (rc == PD_ERR_SOLVER && !rd->message[0])
         snprintf(rd->message, sizeof rd->message, "CVODE setup failed");
     if (rc == PD_ERR_SOLVER && !rd->reason[0]) snprintf(rd->reason, sizeof rd->reason, "CVODE setup failed");
-    CVodeFree(&mem);
+    if (erk) ERKStepFree(&mem);
+    else CVodeFree(&mem);
     SUNNonlinSolFree(NLS);
     SUNLinSolFree(LS);
     SUNMatDestroy(A);

@@ -1116,15 +1116,15 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
          "ode-projection, minimal)");
     int method = pd_method_from_name(st->keys[KEY_METHOD].value);
-    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams)");
+    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams, erk)");
     if (!pd_formulation_allows_method(formulation, method)) {
         const char* why = pd_formulation_is_ode(formulation)
-            ? "CVODE's projection (CVodeSetProjFn) is BDF only"
-            : "IDA is a BDF code";
+            ? "CVODE's projection (CVodeSetProjFn) is BDF only; adams is for minimal"
+            : "IDA is a BDF code; adams and erk are for ode-projection and minimal";
         if (later(st, KEY_FORMULATION, KEY_METHOD) == KEY_METHOD)
-            NEED(0, KEY_METHOD, "is not available with formulation = %s (%s): %s; adams is for minimal",
+            NEED(0, KEY_METHOD, "is not available with formulation = %s (%s): %s",
                  st->keys[KEY_FORMULATION].value, origin_of(st, KEY_FORMULATION), why);
-        NEED(0, KEY_FORMULATION, "cannot use method = %s (%s): %s; adams is for minimal",
+        NEED(0, KEY_FORMULATION, "cannot use method = %s (%s): %s",
              st->keys[KEY_METHOD].value, origin_of(st, KEY_METHOD), why);
     }
 

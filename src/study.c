@@ -11,20 +11,23 @@
 #include "pd_error.h"
 #include "pipeline.h"
 
-/* The entries of both studies: every formulation with its default method,
- * and minimal with Adams as well. */
+/* The entries of both studies: every formulation with every method it can
+ * use. */
 static const struct { int form, method; } entries[] = {
     { PD_FORM_HA_INDEX1, PD_METHOD_BDF },      { PD_FORM_GGL, PD_METHOD_BDF },
     { PD_FORM_INDEX1, PD_METHOD_BDF },         { PD_FORM_INDEX3, PD_METHOD_BDF },
-    { PD_FORM_ODE_PROJECTION, PD_METHOD_BDF }, { PD_FORM_MINIMAL, PD_METHOD_BDF },
-    { PD_FORM_MINIMAL, PD_METHOD_ADAMS },
+    { PD_FORM_ODE_PROJECTION, PD_METHOD_BDF }, { PD_FORM_ODE_PROJECTION, PD_METHOD_ERK },
+    { PD_FORM_MINIMAL, PD_METHOD_BDF },        { PD_FORM_MINIMAL, PD_METHOD_ADAMS },
+    { PD_FORM_MINIMAL, PD_METHOD_ERK },
 };
 #define NENTRY ((int)(sizeof entries / sizeof entries[0]))
 
 static void entry_name(int i, char* buf, size_t n)
 {
-    snprintf(buf, n, "%s%s", pd_formulation_names[entries[i].form],
-             entries[i].form == PD_FORM_MINIMAL ? (entries[i].method == PD_METHOD_ADAMS ? " (adams)" : " (bdf)") : "");
+    if (pd_formulation_is_ode(entries[i].form))
+        snprintf(buf, n, "%s (%s)", pd_formulation_names[entries[i].form], pd_method_names[entries[i].method]);
+    else
+        snprintf(buf, n, "%s", pd_formulation_names[entries[i].form]);
 }
 
 /* The scenario's own [solver] values, to put back afterwards. */

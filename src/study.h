@@ -1,7 +1,7 @@
 /* study — formulations side by side, in process, on one scenario.
  *
- * pd_study_formulations() runs every formulation (and minimal with both
- * CVODE methods) at the scenario's tolerance through the one-run pipeline
+ * pd_study_formulations() runs every formulation with every method it can
+ * use (formulation.h) at the scenario's tolerance through the one-run pipeline
  * (no files), and measures along the samples: |g| (position constraint),
  * |W^T u| (velocity constraint), the energy balance error
  * |E(t) + W(t) - E(0)| (W = work dissipated by friction so far, the

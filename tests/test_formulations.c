@@ -155,10 +155,12 @@ static void seed_runs(void)
     ok(gmax[PD_FORM_GGL] <= 1e-9 && gmax[PD_FORM_ODE_PROJECTION] <= 1e-8 && gmax[PD_FORM_MINIMAL] <= 1e-12,
        "ggl, ode-projection and minimal stay on g = 0 (%.3g, %.3g, %.3g)", gmax[PD_FORM_GGL],
        gmax[PD_FORM_ODE_PROJECTION], gmax[PD_FORM_MINIMAL]);
-    // The ODE formulations at tight tolerance.
+    // The ODE formulations: the explicit Runge-Kutta route at the default
+    // tolerance, the multistep methods at a tighter one.
     for (int f = PD_FORM_ODE_PROJECTION; f <= PD_FORM_MINIMAL; f++)
-        for (int meth = 0; meth < (f == PD_FORM_MINIMAL ? 2 : 1); meth++) {
-            const double tol = 1e-12;
+        for (int meth = 0; meth < PD_NMETHOD; meth++) {
+            if (!pd_formulation_allows_method(f, meth)) continue;
+            const double tol = meth == PD_METHOD_ERK ? 1e-10 : 1e-12;
             pd_run_data rd;
             int rc = run_form(&m, pos, vel, f, meth, tol, 10.0, tref, ref.nrow, &c, &rd);
             double perr = 0;
@@ -166,6 +168,10 @@ static void seed_runs(void)
                 for (int i = 0; i < 4; i++) perr = fmax(perr, fabs(c.y[(size_t)k * m.ny + i] - csv_at(&ref, k, 1 + i)));
             ok(rc == 0 && perr <= 1e-8, "%s (%s) at rtol = atol = %g: max position error %.3g <= 1e-8 (%ld steps)",
                pd_formulation_names[f], pd_method_names[meth], tol, perr, rd.stats.steps);
+            if (f == PD_FORM_ODE_PROJECTION)
+                ok(max_constraint(&m, &c, 0) <= 1e-8 && max_constraint(&m, &c, 1) <= 1e-7,
+                   "ode-projection (%s) stays on g = 0 and W^T u = 0 at the (interpolated) outputs (%.3g <= 1e-8, %.3g <= 1e-7)", pd_method_names[meth],
+                   max_constraint(&m, &c, 0), max_constraint(&m, &c, 1));
             pd_run_data_free(&rd);
         }
     collect_free(&c);
@@ -175,8 +181,8 @@ static void seed_runs(void)
 }
 
 /* minimal coordinates against the DAE model: 1, 2 and 4 links with
- * friction and springs, every formulation against minimal at tight
- * tolerance. */
+ * friction and springs, every formulation and method against minimal (BDF,
+ * rtol = atol = 1e-13) at rtol = atol = 1e-12. */
 static void chains(void)
 {
     for (int N = 1; N <= 4; N *= 2) {
@@ -202,18 +208,19 @@ static void chains(void)
         int rc = run_form(&m, pos, vel, PD_FORM_MINIMAL, PD_METHOD_BDF, 1e-13, tf, t, n, &ref, &rd);
         pd_run_data_free(&rd);
         ok(rc == 0 && ref.n == n, "N = %d: minimal reference run", N);
-        for (int f = 0; f < PD_NFORM; f++) {
-            double tol = f == PD_FORM_MINIMAL ? 1e-10 : 1e-12;
-            rc = run_form(&m, pos, vel, f, PD_METHOD_BDF, tol, tf, t, n, &c, &rd);
-            double d = max_pos_diff(&m, &c, &ref);
-            double bound = f == PD_FORM_MINIMAL ? 1e-7 : 1e-9;
-            if (f == PD_FORM_INDEX3 && rc != 0)
-                ok(rc == PD_ERR_SOLVER && rd.message[0], "N = %d: index3 stops cleanly (%d rows): %.80s", N, c.n, rd.message);
-            else
-                ok(rc == 0 && c.n == n && d <= bound, "N = %d: %s at rtol = atol = %g agrees with minimal to %.3g (<= %g)",
-                   N, pd_formulation_names[f], tol, d, bound);
-            pd_run_data_free(&rd);
-        }
+        for (int f = 0; f < PD_NFORM; f++)
+            for (int meth = 0; meth < PD_NMETHOD; meth++) {
+                if (!pd_formulation_allows_method(f, meth) || (f == PD_FORM_MINIMAL && meth == PD_METHOD_BDF)) continue;
+                const double tol = 1e-12;
+                rc = run_form(&m, pos, vel, f, meth, tol, tf, t, n, &c, &rd);
+                double d = max_pos_diff(&m, &c, &ref);
+                if (f == PD_FORM_INDEX3 && rc != 0)
+                    ok(rc == PD_ERR_SOLVER && rd.message[0], "N = %d: index3 stops cleanly (%d rows): %.80s", N, c.n, rd.message);
+                else
+                    ok(rc == 0 && c.n == n && d <= 1e-9, "N = %d: %s (%s) at rtol = atol = %g agrees with minimal to %.3g (<= 1e-9)",
+                       N, pd_formulation_names[f], pd_method_names[meth], tol, d);
+                pd_run_data_free(&rd);
+            }
         collect_free(&ref);
         collect_free(&c);
         pd_model_free(&m);

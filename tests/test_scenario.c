@@ -368,6 +368,8 @@ static const bad_case bad_cases[] = {
      {"@:3", "method", "'adams'", "BDF only"}},
     {"--set adams on an IDA formulation", TXT("[solver]\nformulation = ggl\n"), {"solver.method=adams"},
      {"--set solver.method=adams", "method", "'adams'", "IDA"}},
+    {"erk on an IDA formulation", TXT("[solver]\nformulation = index1\nmethod = erk\n"), {0},
+     {"@:3", "method", "'erk'", "IDA"}},
     {"--set formulation after adams", TXT("[solver]\nmethod = adams\n"), {"solver.formulation=index1"},
      {"--set solver.formulation=index1", "formulation", "'index1'", "@:2"}},
     {"zero fps", TXT("[animation]\nfps = 0\n"), {0}, {"@:2", "fps", "'0'"}},
@@ -559,6 +561,13 @@ static void test_formulation_keys(void)
     if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
     ok(rc == 0 && s.formulation == PD_FORM_MINIMAL && s.method == PD_METHOD_ADAMS, "minimal with adams: %s", err);
+    rc = pd_scenario_set(&s, "solver.formulation=ode-projection", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=erk", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.formulation == PD_FORM_ODE_PROJECTION && s.method == PD_METHOD_ERK, "ode-projection with erk: %s", err);
+    rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
     struct json_object* o = json_object_new_object();
     struct json_object *sv, *v;
     pd_scenario_to_json(&s, o);

@@ -25,7 +25,7 @@ python3 - "$out/study/formulations.json" "$out/study/formulations.csv" <<'PY'; o
 import json, sys, csv
 j = json.load(open(sys.argv[1]))
 rows = {(r["formulation"], r["method"]): r for r in j["formulations"]}
-want = [("ha-index1","bdf"),("ggl","bdf"),("index1","bdf"),("index3","bdf"),("ode-projection","bdf"),("minimal","bdf"),("minimal","adams")]
+want = [("ha-index1","bdf"),("ggl","bdf"),("index1","bdf"),("index3","bdf"),("ode-projection","bdf"),("ode-projection","erk"),("minimal","bdf"),("minimal","adams"),("minimal","erk")]
 assert sorted(rows) == sorted(want), rows.keys()
 for k, r in rows.items():
     for key in ["steps", "residual_evals", "integration_s", "max_g", "max_wtu", "energy_error", "position_error"]:
@@ -40,7 +40,7 @@ assert rows[("index1","bdf")]["max_g"] > 100 * rows[("ha-index1","bdf")]["max_g"
 assert rows[("minimal","bdf")]["max_g"] < 1e-12
 assert "minimal" in j["reference"] and j["scenario"]["solver"]["tf"] == 2
 c = list(csv.DictReader(open(sys.argv[2])))
-assert len(c) == 7 and c[3]["formulation"] == "index3" and c[3]["success"] == "0"
+assert len(c) == 9 and c[3]["formulation"] == "index3" and c[3]["success"] == "0"
 PY
 
 # Friction: the energy balance E + W - E(0) (W from Simpson's rule on the samples) stays small.
@@ -62,7 +62,7 @@ for k in 1 2; do
 done
 [ -s "$T/t1/study/work_precision.png" ] && [ -s "$T/t1/study/work_precision.csv" ] && [ -s "$T/t1/study/report.pdf" ]
 ok $? "work_precision.png, .csv and report.pdf written"
-[ "$(wc -l < "$T/t1/study/work_precision.csv")" = 22 ]; ok $? "work_precision.csv: 7 formulations x 3 tolerances"
+[ "$(wc -l < "$T/t1/study/work_precision.csv")" = 28 ]; ok $? "work_precision.csv: 9 formulations and methods x 3 tolerances"
 cmp -s <(cut -d, -f1-5 "$T/t1/study/work_precision.csv") <(cut -d, -f1-5 "$T/t2/study/work_precision.csv")
 ok $? "work_precision.csv identical apart from time_ms"
 python3 - "$T/t1/study/work_precision.csv" <<'PY'; ok $? "work-precision: ha-index1's error falls as the tolerance tightens"
