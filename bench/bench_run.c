@@ -35,6 +35,25 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
     for (int i = 0; i < s->m->nq; i++) s->perr = fmax(s->perr, fabs(y[i] - csv_at(s->ref, k, 1 + i)));
 }
 
+/* Stores the positions (ref != NULL: compares them with ref instead). */
+typedef struct store {
+    const pd_model* m;
+    double*         q;     // (n x nq) to fill, or NULL
+    const double*   ref;   // (n x nq) to compare with, or NULL
+    double          err;   // max |q - ref|
+} store;
+
+static void on_store(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)stream; (void)t; (void)yp;
+    store* s = user;
+    const int nq = s->m->nq;
+    for (int i = 0; i < nq; i++) {
+        if (s->q) s->q[(size_t)k * nq + i] = y[s->m->iq + i];
+        if (s->ref) s->err = fmax(s->err, fabs(y[s->m->iq + i] - s->ref[(size_t)k * nq + i]));
+    }
+}
+
 static void on_nothing(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
     (void)user; (void)stream; (void)k; (void)t; (void)y; (void)yp;
@@ -212,6 +231,81 @@ int main(int argc, char** argv)
                     pd_run_data_free(&rd);
                     if (f == PD_FORM_INDEX3) break;
                 }
+    }
+    // IDASetNonlinConvCoef: IDA's default 0.33 against 0.01, ha-index1 on the
+    // default scenario and four more, error against minimal coordinates
+    // (CVODE Adams, rtol = atol = 1e-13) at 1001 outputs over [0, 10].
+    {
+        typedef struct { const char* name; int n; double m, l, g, c, k, ang[3]; } case_t;
+        static const case_t cases[] = {
+            { "default (seed)", 2, 1.0, 2.0, 9.81, 0.0, 17.5, { M_PI / 4, M_PI / 4, 0 } },
+            { "seed, friction 0.3", 2, 1.0, 2.0, 9.81, 0.3, 17.5, { M_PI / 4, M_PI / 4, 0 } },
+            { "stiff spring 60", 2, 2.5, 0.75, 3.71, 0.05, 60.0, { 0.3, 1.2, 0 } },
+            { "no spring", 2, 1.0, 1.0, 9.81, 0.0, 0.0, { 0.0, 1.0, 0 } },
+            { "three links", 3, 1.0, 1.0, 9.81, 0.0, 6.0, { 0.3, 0.7, 1.1 } },
+        };
+        static const double ctols[] = { 1e-6, 1e-8, 1e-10 };
+        static const double coefs[] = { 0.0, 0.01 };
+        printf("# IDASetNonlinConvCoef: 0.33 (IDA's default) vs 0.01, ha-index1 (steps, Newton conv. fails, max |dq|, median ms of %d)\n", repeats);
+        printf("%-20s %-7s %34s %34s %7s\n", "scenario", "rtol", "coef 0.33", "coef 0.01", "steps");
+        for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
+            const case_t* c = &cases[ci];
+            double ms[3] = { c->m, c->m, c->m }, ls[3] = { c->l, c->l, c->l };
+            pd_model mc;
+            pd_model_init(&mc, c->n, ms, ls, c->g, c->c, c->k);
+            double p[6], v[6], yc[18], ypc[18];
+            for (int i = 0; i < c->n; i++) {
+                p[2 * i] = c->l * cos(c->ang[i]);
+                p[2 * i + 1] = c->l * sin(c->ang[i]);
+                v[2 * i] = ci == 0 ? (i == 0 ? 1.0 : 1.0) : -sin(c->ang[i]);
+                v[2 * i + 1] = ci == 0 ? -1.0 : cos(c->ang[i]);
+            }
+            if (ci <= 1) for (int i = 0; i < 4; i++) { p[i] = 1.4142135623730951; v[i] = i % 2 ? -1.0 : 1.0; }
+            // The reference: minimal coordinates, Adams, tight.
+            double* refq = malloc(sizeof(double) * (size_t)ref.nrow * (size_t)mc.nq);
+            store st_ref = { &mc, refq, NULL, 0 };
+            pd_run_settings s;
+            pd_run_default_settings(&s);
+            s.formulation = PD_FORM_MINIMAL;
+            s.method = PD_METHOD_ADAMS;
+            s.rtol = s.atol = 1e-13;
+            s.max_steps = 1000000;
+            pd_run_stream stream = { tref, ref.nrow };
+            pd_run_data rd;
+            pd_start(&mc, p, v, yc, ypc, &rep, err, sizeof err);
+            pd_run(&mc, &s, yc, ypc, 1, &stream, on_store, &st_ref, &rd);
+            pd_run_data_free(&rd);
+            for (size_t k = 0; k < sizeof ctols / sizeof ctols[0]; k++) {
+                long steps[2] = { 0, 0 };
+                printf("%-20s %-7.0e", c->name, ctols[k]);
+                for (int ic = 0; ic < 2; ic++) {
+                    pd_run_default_settings(&s);
+                    s.rtol = s.atol = ctols[k];
+                    s.nonlin_conv_coef = coefs[ic];
+                    s.max_steps = 1000000;
+                    store sk = { &mc, NULL, refq, 0 };
+                    for (int r = 0; r < repeats; r++) {
+                        sk.err = 0;
+                        double t0 = now_s();
+                        pd_start(&mc, p, v, yc, ypc, &rep, err, sizeof err);
+                        pd_run(&mc, &s, yc, ypc, 1, &stream, on_store, &sk, &rd);
+                        tm[r] = now_s() - t0;
+                        if (r + 1 < repeats) pd_run_data_free(&rd);
+                    }
+                    qsort(tm, (size_t)repeats, sizeof(double), cmp);
+                    char cell[64];
+                    snprintf(cell, sizeof cell, "%ld, %ld, %.2e, %.2f%s", rd.stats.steps,
+                             rd.stats.nonlinear_convergence_failures, sk.err, 1e3 * tm[repeats / 2],
+                             rd.success ? "" : " FAILED");
+                    printf(" %34s", cell);
+                    steps[ic] = rd.stats.steps;
+                    pd_run_data_free(&rd);
+                }
+                printf(" %+6.0f%%\n", 100.0 * (double)(steps[1] - steps[0]) / (double)steps[0]);
+            }
+            free(refq);
+            pd_model_free(&mc);
+        }
     }
     // Cost of one residual and one iteration matrix.
     double J[144], F[12];

@@ -26,6 +26,11 @@ void pd_run_default_settings(pd_run_settings* s)
     s->errtest_lam = 0;
     s->errtest_nu = 0;
     s->analytic_jac = 1;
+    // IDA's own 0.33.  0.01 gives 30-48 % fewer steps on the five bench
+    // scenarios, but errors up to 4x larger, and at rtol 1e-12 / atol 1e-14
+    // Newton cannot reach 0.01 x the tolerance in double precision and IDA
+    // fails (bench_run, README): not the default.
+    s->nonlin_conv_coef = 0.0;
     s->formulation = PD_FORM_HA_INDEX1;
     s->method = PD_METHOD_BDF;
 }
@@ -175,6 +180,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     IDASetSuppressAlg(mem, (!s->errtest_lam || !s->errtest_nu || ctx.form != PD_FORM_HA_INDEX1)
                                ? SUNTRUE : SUNFALSE);
     IDASetMaxNumSteps(mem, s->max_steps);
+    if (s->nonlin_conv_coef > 0) IDASetNonlinConvCoef(mem, s->nonlin_conv_coef);
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);

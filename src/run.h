@@ -28,7 +28,8 @@ typedef struct pd_run_settings {
     int    errtest_nu;      // keep nu in IDA's error test (default 0)
     int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
     int    formulation;     // enum pd_formulation (formulation.h), default ha-index1
-    int    method;          // enum pd_method: bdf (default) or adams (minimal only)
+    int    method;          // enum pd_method: bdf (default), adams or erk (ODE family)
+    double nonlin_conv_coef;  // IDA's Newton convergence coefficient; 0 = IDA's default (0.33)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
 } pd_run_settings;
 
