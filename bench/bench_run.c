@@ -196,10 +196,10 @@ int main(int argc, char** argv)
     // against the reference, rtol = atol over the range; index3 is tried
     // once (IDA cannot integrate it).
     {
-        static const double ftols[] = { 1e-4, 1e-6, 1e-8, 1e-10, 1e-12 };
+        static const double ftols[] = { 1e-4, 1e-6, 1e-8, 1e-9, 1e-10, 1e-12 };
         printf("# formulations: default scenario, %d outputs, median of %d runs (start + integration)\n", ref.nrow, repeats);
-        printf("%-22s %-8s %8s %8s %10s %12s %10s\n", "formulation", "rtol", "steps", "rhs/res", "median ms",
-               "us/step", "max |dq|");
+        printf("%-22s %-8s %8s %8s %10s %8s %12s %10s\n", "formulation", "rtol", "steps", "rhs/res", "median ms",
+               "min ms", "us/step", "max |dq|");
         for (int f = 0; f < PD_NFORM; f++)
             for (int meth = 0; meth < PD_NMETHOD; meth++)
                 for (size_t k = 0; pd_formulation_allows_method(f, meth) && k < sizeof ftols / sizeof ftols[0]; k++) {
@@ -225,8 +225,8 @@ int main(int argc, char** argv)
                     double med = tm[nrep / 2];
                     char name[32];
                     snprintf(name, sizeof name, "%s (%s)", pd_formulation_names[f], pd_method_names[meth]);
-                    printf("%-22s %-8.0e %8ld %8ld %10.2f %12.2f %10.2e%s\n", name, ftols[k], rd.stats.steps,
-                           rd.stats.residual_evals, 1e3 * med, 1e6 * med / (double)(rd.stats.steps ? rd.stats.steps : 1),
+                    printf("%-22s %-8.0e %8ld %8ld %10.2f %8.2f %12.2f %10.2e%s\n", name, ftols[k], rd.stats.steps,
+                           rd.stats.residual_evals, 1e3 * med, 1e3 * tm[0], 1e6 * med / (double)(rd.stats.steps ? rd.stats.steps : 1),
                            sk.perr, rd.success ? "" : "  (failed)");
                     pd_run_data_free(&rd);
                     if (f == PD_FORM_INDEX3) break;
