@@ -5,84 +5,104 @@
 
 int pd_ode_work_size(const pd_model* m)
 {
-    int n = m->nq + m->nc;
-    return n * n + n + 3 * m->ny;
+    const int nq = m->nq, nc = m->nc;
+    return nq * nq + nq * (nc + 1) + nc * nc + nc + 3 * m->ny;
 }
 
-/* Gaussian elimination with partial pivoting, A column-major n x n,
- * overwritten; b -> x.  The saddle-point matrix is small (3N). */
-static int solve(double* A, double* b, int n)
+/* In-place Cholesky A = L L^T of the SPD n x n matrix (row-major, lower
+ * triangle).  -1 if A is not positive definite. */
+static int cholesky(double* A, int n)
 {
-    for (int k = 0; k < n; k++) {
-        int p = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(A[k * n + i]) > fabs(A[k * n + p])) p = i;
-        if (A[k * n + p] == 0.0) return -1;
-        if (p != k) {
-            for (int j = k; j < n; j++) {
-                double t = A[j * n + k];
-                A[j * n + k] = A[j * n + p];
-                A[j * n + p] = t;
-            }
-            double t = b[k];
-            b[k] = b[p];
-            b[p] = t;
+    for (int j = 0; j < n; j++) {
+        double d = A[j * n + j];
+        for (int k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
+        if (!(d > 0)) return -1;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        double inv = 1.0 / d;
+        for (int i = j + 1; i < n; i++) {
+            double v = A[i * n + j];
+            for (int k = 0; k < j; k++) v -= A[i * n + k] * A[j * n + k];
+            A[i * n + j] = v * inv;
         }
-        double inv = 1.0 / A[k * n + k];
-        for (int i = k + 1; i < n; i++) {
-            double f = A[k * n + i] * inv;
-            if (f == 0.0) continue;
-            for (int j = k + 1; j < n; j++) A[j * n + i] -= f * A[j * n + k];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < n; j++) s -= A[j * n + k] * b[j];
-        b[k] = s / A[k * n + k];
     }
     return 0;
 }
 
+/* x <- (L L^T)^-1 x. */
+static void cholesky_solve(const double* L, int n, double* x)
+{
+    for (int i = 0; i < n; i++) {
+        double v = x[i];
+        for (int k = 0; k < i; k++) v -= L[i * n + k] * x[k];
+        x[i] = v / L[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double v = x[i];
+        for (int k = i + 1; k < n; k++) v -= L[k * n + i] * x[k];
+        x[i] = v / L[i * n + i];
+    }
+}
+
+/* The saddle-point system by its Schur complement: M is SPD and each
+ * constraint touches one link, so with X = M^-1 [h, W] the multipliers solve
+ * (W^T M^-1 W) lam = W^T M^-1 h - b (nc x nc, SPD) and u' = M^-1 h - M^-1 W lam.
+ * Two small Cholesky factorisations instead of an LU of the (nq + nc) matrix. */
 int pd_ode_accel(const pd_model* m, const double* q, const double* u, double* ud, double* lam,
                  double* work)
 {
-    const int nq = m->nq, nc = m->nc, n = nq + nc, N = m->nlink;
-    double* A = work;            // saddle-point matrix (n x n)
-    double* b = A + n * n;       // right-hand side, then (u', lam) (n)
-    double* y = b + n;           // (q, u, 0, 0) (ny)
-    double* yp = y + m->ny;      // zeros (ny)
-    double* F = yp + m->ny;      // residual (ny)
+    const int nq = m->nq, nc = m->nc, N = m->nlink;
+    double* M = work;                 // (nq x nq)
+    double* X = M + nq * nq;          // columns M^-1 h, M^-1 W_j ((nc + 1) x nq)
+    double* S = X + nq * (nc + 1);    // W^T M^-1 W (nc x nc)
+    double* r = S + nc * nc;          // (nc)
+    double* y = r + nc;               // (q, u, 0, 0) (ny)
+    double* yp = y + m->ny;           // zeros (ny)
+    double* F = yp + m->ny;           // residual (ny)
     // h from the residual at zero accelerations and multipliers: F_u = -h.
-    memset(y, 0, sizeof(double) * (size_t)m->ny);
+    memset(y, 0, sizeof(double) * 2 * (size_t)m->ny);
     memcpy(y + m->iq, q, sizeof(double) * (size_t)nq);
     memcpy(y + m->iu, u, sizeof(double) * (size_t)nq);
-    memset(yp, 0, sizeof(double) * (size_t)m->ny);
-    memset(A, 0, sizeof(double) * (size_t)n * (size_t)n);
-    // M: translational coupling mtail[max(j,k)] plus I a a^T on the diagonal blocks.
+    pd_residual(m, y, yp, F);
+    // M: translational coupling mtail[max(j,k)] plus I a a^T on the diagonal
+    // blocks (lower triangle only).
+    memset(M, 0, sizeof(double) * (size_t)nq * (size_t)nq);
+    memset(X, 0, sizeof(double) * (size_t)nq * (size_t)(nc + 1));
     for (int j = 0; j < N; j++) {
-        const double* r = q + 2 * j;
-        double rho = r[0] * r[0] + r[1] * r[1];
-        double a[2] = { -r[1] / rho, r[0] / rho };
-        for (int k = 0; k < N; k++) {
-            double mt = m->mtail[j > k ? j : k];
-            A[(2 * k) * n + 2 * j] = mt;
-            A[(2 * k + 1) * n + 2 * j + 1] = mt;
+        const double* rj = q + 2 * j;
+        double rho = rj[0] * rj[0] + rj[1] * rj[1];
+        double a[2] = { -rj[1] / rho, rj[0] / rho };
+        for (int k = 0; k <= j; k++) {
+            M[(2 * j) * nq + 2 * k] = m->mtail[j];
+            M[(2 * j + 1) * nq + 2 * k + 1] = m->mtail[j];
         }
         for (int d = 0; d < 2; d++)
-            for (int e = 0; e < 2; e++) A[(2 * j + e) * n + 2 * j + d] += m->inertia[j] * a[d] * a[e];
-        // W (column nq + j) and W^T (row nq + j).
-        for (int d = 0; d < 2; d++) {
-            A[(nq + j) * n + 2 * j + d] = 2 * r[d];
-            A[(2 * j + d) * n + nq + j] = 2 * r[d];
-        }
-        b[nq + j] = -2 * (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]);
+            for (int e = 0; e <= d; e++) M[(2 * j + d) * nq + 2 * j + e] += m->inertia[j] * a[d] * a[e];
+        X[2 * j] = -F[m->iu + 2 * j];
+        X[2 * j + 1] = -F[m->iu + 2 * j + 1];
+        X[(1 + j) * nq + 2 * j] = 2 * rj[0];
+        X[(1 + j) * nq + 2 * j + 1] = 2 * rj[1];
     }
-    pd_residual(m, y, yp, F);
-    for (int i = 0; i < nq; i++) b[i] = -F[m->iu + i];
-    if (solve(A, b, n) != 0) return -1;
-    memcpy(ud, b, sizeof(double) * (size_t)nq);
-    if (lam) memcpy(lam, b + nq, sizeof(double) * (size_t)nc);
+    if (cholesky(M, nq) < 0) return -1;
+    for (int c = 0; c <= nc; c++) cholesky_solve(M, nq, X + c * nq);
+    // S_jk = W_j^T X_k and r_j = W_j^T X_h - b_j, with b_j = -2 |u_j|^2.
+    for (int j = 0; j < nc; j++) {
+        const double* rj = q + 2 * j;
+        for (int k = 0; k <= j; k++) {
+            const double* xk = X + (1 + k) * nq + 2 * j;
+            S[j * nc + k] = 2 * (rj[0] * xk[0] + rj[1] * xk[1]);
+        }
+        const double* xh = X + 2 * j;
+        r[j] = 2 * (rj[0] * xh[0] + rj[1] * xh[1]) + 2 * (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]);
+    }
+    if (cholesky(S, nc) < 0) return -1;
+    cholesky_solve(S, nc, r);
+    for (int i = 0; i < nq; i++) {
+        double v = X[i];
+        for (int k = 0; k < nc; k++) v -= X[(1 + k) * nq + i] * r[k];
+        ud[i] = v;
+    }
+    if (lam) memcpy(lam, r, sizeof(double) * (size_t)nc);
     return 0;
 }
 
