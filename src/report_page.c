@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 
 #define NSECTION 4
@@ -101,6 +102,7 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
 
     p->first[2] = p->nline;
     r |= line(p, "time span", "[%g, %g] s, %d samples", s->t0, s->tf, s->samples);
+    r |= line(p, "formulation", "%s, %s", pd_formulation_names[s->formulation], pd_method_names[s->method]);
     r |= line(p, "tolerances", "rtol %g, atol %g (λ, ν outside the error test)", s->rtol, s->atol);
     r |= line(p, "result", "%s", rd->success ? "reached tf" : rd->message);
     r |= line(p, "steps", "%ld", rd->stats.steps);

@@ -77,6 +77,36 @@ ok $rc "study all exits 0"
 python3 -c "import sys; d=open(sys.argv[1],'rb').read(); sys.exit(0 if d.count(b'/Type /Page') - d.count(b'/Type /Pages') == 2 else 1)" "$T/a/study/report.pdf"
 ok $? "study all: report.pdf has a page per study"
 
+# `pendulum run` with each formulation: same files, absent columns empty.
+for f in ggl index1 ode-projection minimal; do
+    "$PD" run -q --no-frames --no-video -f png -o "$T/run_$f" --set solver.formulation=$f --set solver.tf=2 >/dev/null 2>"$T/err"; rc=$?
+    ok $rc "run --set solver.formulation=$f exits 0 ($(head -c 200 "$T/err"))"
+done
+python3 - "$T" <<'PY'; ok $? "trajectory.csv: same columns, absent multipliers empty, summary.json names the formulation"
+import csv, json, sys
+T = sys.argv[1]
+empty = {"ggl": ["lam1", "nu1"], "index1": ["lam1", "nu1", "nu1d"], "ode-projection": ["lam1", "nu1", "nu1d"],
+         "minimal": ["lam1", "nu1", "lam1d", "nu1d"]}
+for f, cols in empty.items():
+    rows = list(csv.DictReader(open(f"{T}/run_{f}/trajectory.csv")))
+    assert len(rows) == 500, (f, len(rows))
+    for c in ["lam1", "nu1", "lam1d", "nu1d"]:
+        vals = [r[c] for r in rows[1:]]
+        if c in cols:
+            assert all(v == "" for v in vals), (f, c, vals[:3])
+        else:
+            assert all(v != "" for v in vals), (f, c)
+    assert all(r["x1"] != "" and r["constraint1"] != "" and r["total"] != "" for r in rows)
+    s = json.load(open(f"{T}/run_{f}/summary.json"))
+    assert s["success"] is True and s["scenario"]["solver"]["formulation"] == f, f
+PY
+[ -s "$T/run_minimal/figures/diagnostics.png" ] && [ -s "$T/run_minimal/report.pdf" ]; ok $? "figures and report.pdf for minimal"
+"$PD" run -q --no-frames --no-video -f png -o "$T/run_i3" --set solver.formulation=index3 --set solver.max_steps=2000 >/dev/null 2>"$T/err"; rc=$?
+[ $rc = 3 ] && grep -q "index-3" "$T/err" && [ "$(wc -l < "$T/run_i3/trajectory.csv")" -ge 2 ] && grep -q '"success": *false' "$T/run_i3/summary.json"
+ok $? "run index3: exit 3, says why, partial trajectory and summary kept"
+"$PD" run -q --no-frames --no-video -o "$T/run_bad" --set solver.formulation=ode-projection --set solver.method=adams >/dev/null 2>"$T/err"; rc=$?
+[ $rc = 2 ] && [ ! -e "$T/run_bad" ] && grep -q "BDF only" "$T/err"; ok $? "run ode-projection with adams: exit 2, nothing written"
+
 # Bad input: exit 2, nothing written.
 bad() {
     local what=$1; shift
