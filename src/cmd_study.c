@@ -103,6 +103,7 @@ static void print_study(const pd_study* st)
                e->stats.steps, 1e3 * e->time_s, e->max_g, e->max_wu, e->energy_err, e->pos_err);
         if (!e->success) printf("    %s\n", e->message);
     }
+    if (st->energy_note[0]) printf("  energy: %s\n", st->energy_note);
 }
 
 static void print_wp(const pd_study_wp* wp)

@@ -217,6 +217,15 @@ int pd_study_formulations(pd_scenario* sc, const volatile sig_atomic_t* cancel, 
     st->entry = calloc(NENTRY, sizeof *st->entry);
     if (!st->t || !st->entry) goto done;
     memcpy(st->t, ref.traj.col[ref.traj.c_t], sizeof(double) * (size_t)st->nsample);
+    // Past a right angle the example's spring law k asin(h/l^2) is no longer
+    // the derivative of its energy: no formulation can close the balance.
+    for (int i = 0; i < ref.run.nevent; i++)
+        if (ref.run.event[i].kind == PD_EVENT_RIGHT_ANGLE) {
+            snprintf(st->energy_note, sizeof st->energy_note,
+                     "joint %d reaches 90\xc2\xb0 at t = %.3g s: beyond it the spring law is not conservative",
+                     ref.run.event[i].joint + 1, ref.run.event[i].t);
+            break;
+        }
     for (int i = 0; i < NENTRY; i++) {
         pd_study_entry* e = &st->entry[i];
         st->nentry = i + 1;
@@ -303,6 +312,7 @@ int pd_study_write_json(const pd_study* st, const pd_scenario* sc, FILE* fp)
     json_object_object_add(o, "rtol", jd(st->rtol));
     json_object_object_add(o, "atol", jd(st->atol));
     json_object_object_add(o, "reference", json_object_new_string(st->reference));
+    if (st->energy_note[0]) json_object_object_add(o, "energy_note", json_object_new_string(st->energy_note));
     json_object_object_add(o, "energy_error",
                            json_object_new_string("max |E(t) + W(t) - E(0)|, W = friction work so far "
                                                   "(Simpson's rule on the samples)"));

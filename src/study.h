@@ -58,6 +58,7 @@ typedef struct pd_study {
     int             nsample;
     double*         t;              // sample times (nsample)
     char            reference[256]; // how the reference was computed
+    char            energy_note[200]; // why the energy balance cannot close, or ""
     int             nentry;
     pd_study_entry* entry;          // (nentry)
 } pd_study;

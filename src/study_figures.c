@@ -69,9 +69,10 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
     }
     while (o > 0 && o < sizeof title && title[o - 1] == '\n') title[--o] = 0;
     escape(st->reference, ref, sizeof ref);
-    char xlabel[600];
-    snprintf(xlabel, sizeof xlabel, "t [s]      (reference: %s; at most %d steps per output interval)", ref,
-             PD_STUDY_MAX_STEPS);
+    char xlabel[] = "t [s]";
+    char dpos_title[700];
+    snprintf(dpos_title, sizeof dpos_title, "Position difference to the reference, max over coordinates\n"
+             "reference: %s", ref);
     pdp_figure_settings fs;
     fig_settings(sc, &fs, sc->fig_width, sc->fig_height * 1.25);
     fs.title = title;
@@ -81,13 +82,13 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
     pdp_figure* f = *out;
     pdp_figure_set_xlimits(f, st->t[0], st->t[st->nsample - 1]);
     static const char* const ylabel[4] = { "|g| [m<sup>2</sup>]", "|W<sup>T</sup>u| [m<sup>2</sup>/s]", "[J]", "[m]" };
-    const char* ptitle[4] = {
+    const char* const ptitle[4] = {
         "Position constraint |g|, max over links",
         "Velocity constraint |W<sup>T</sup>u|, max over links",
-        st->friction > 0 ? "Energy balance error |E(t) + W(t) \xe2\x88\x92 E(0)|, W = friction work so far "
-                           "(Simpson's rule on the samples)"
+        st->friction > 0 ? "Energy balance error |E(t) + W(t) \xe2\x88\x92 E(0)|\n"
+                           "W = friction work so far, Simpson's rule on the samples"
                          : "Energy error |E(t) \xe2\x88\x92 E(0)| (no friction)",
-        "Position difference to the reference, max over coordinates",
+        dpos_title,
     };
     for (int k = 0; k < 4; k++) {
         pdp_panel* p = pdp_figure_add_panel(f);
@@ -96,6 +97,11 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
         pdp_panel_set_ylabel(p, ylabel[k]);
         pdp_panel_set_yscale(p, PDP_SCALE_LOG);
         pdp_panel_set_legend(p, PDP_LEGEND_NONE);
+        if (k == 2 && st->energy_note[0]) {
+            char note[300];
+            escape(st->energy_note, note, sizeof note);
+            pdp_panel_add_note(p, note);
+        }
         for (int i = 0; i < st->nentry; i++) {
             const pd_study_entry* e = &st->entry[i];
             const double* v = k == 0 ? e->g : k == 1 ? e->wu : k == 2 ? e->energy : e->dpos;
