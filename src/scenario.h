@@ -71,6 +71,8 @@ typedef struct pd_scenario {
     int     samples;      // output rows on [t0, tf]
     long    max_steps;    // IDA steps allowed per output interval
     long    max_total_steps;  // IDA steps allowed for the whole run
+    int     formulation;  // enum pd_formulation (formulation.h)
+    int     method;       // enum pd_method: bdf or adams (minimal only)
     /* [animation] */
     int     fps;
     int     width, height;  // px

@@ -115,3 +115,8 @@ test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: 
 # A real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch.
 test('test_slurm', find_program('test_slurm.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe, is_parallel: false)
+# --- formulations (issue #9) --------------------------------------------------------
+test('test_formulations', executable('test_formulations', 'test_formulations.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 300)
+test('test_study', find_program('test_study.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
