@@ -17,9 +17,10 @@ add_project_arguments(cc.get_supported_arguments([
 m_dep       = cc.find_library('m')
 thread_dep  = dependency('threads')
 # Debian's SUNDIALS 6 ships no pkg-config files; the ida library bundles
-# nvecserial, the dense matrix and the dense linear solver.
+# nvecserial, the dense matrix and the dense linear solver.  IDAS (IDA with
+# quadratures) integrates the dissipated work.
 sundials_dep = declare_dependency(dependencies: [
-  cc.find_library('sundials_ida'),
+  cc.find_library('sundials_idas'),
   cc.find_library('sundials_nvecserial'),
   cc.find_library('sundials_sunmatrixdense'),
   cc.find_library('sundials_sunlinsoldense'),

@@ -28,6 +28,8 @@ struct pdr_canvas {
     double           width, height;  // px, current page
     membuf           svg;    // SVG text, rewritten before it is stored
     int              write_failed;
+    double           dpi;    // px per inch (PNG pHYs)
+    char             software[128];  // PNG Software / PDF Creator, "" = none
 };
 
 const char* pdr_format_ext(pdr_format fmt)
@@ -108,6 +110,7 @@ int pdr_canvas_open(pdr_canvas** out, const char* path, pdr_format fmt, double w
         return r;
     }
     c->scale = 72.0 / dpi;
+    c->dpi = dpi;
     switch (fmt) {
     case PDR_FORMAT_PNG:
         c->scale = 1;
@@ -138,6 +141,14 @@ int pdr_canvas_open(pdr_canvas** out, const char* path, pdr_format fmt, double w
 }
 
 cairo_t* pdr_canvas_cairo(pdr_canvas* c) { return c->cr; }
+
+int pdr_canvas_set_software(pdr_canvas* c, const char* software)
+{
+    snprintf(c->software, sizeof c->software, "%s", software ? software : "");
+    if (c->fmt == PDR_FORMAT_PDF && c->software[0])
+        cairo_pdf_surface_set_metadata(c->surf, CAIRO_PDF_METADATA_CREATOR, c->software);
+    return 0;
+}
 
 int pdr_canvas_new_page(pdr_canvas* c, double width, double height)
 {
@@ -207,11 +218,12 @@ int pdr_canvas_close(pdr_canvas* c, char* err, size_t errlen)
         cairo_surface_flush(c->surf);
         // libpng directly: cairo's own writer uses zlib's default level,
         // which made PNG figures the slowest output by far.
-        if (pdr_png_write_stream(c->file.fp, c->file.path, cairo_image_surface_get_data(c->surf),
-                                 cairo_image_surface_get_width(c->surf),
-                                 cairo_image_surface_get_height(c->surf),
-                                 cairo_image_surface_get_stride(c->surf), PDR_PNG_FAST | PDR_PNG_CAIRO,
-                                 err, errlen) < 0) {
+        pdr_png_meta meta = { c->software[0] ? c->software : NULL, c->dpi };
+        if (pdr_png_write_stream_meta(c->file.fp, c->file.path, cairo_image_surface_get_data(c->surf),
+                                      cairo_image_surface_get_width(c->surf),
+                                      cairo_image_surface_get_height(c->surf),
+                                      cairo_image_surface_get_stride(c->surf),
+                                      PDR_PNG_FAST | PDR_PNG_CAIRO, &meta, err, errlen) < 0) {
             c->write_failed = 1;
             st = CAIRO_STATUS_WRITE_ERROR;
         }

@@ -26,6 +26,9 @@ const char* pdr_format_ext(pdr_format fmt);
  * from creating the file; err names the path. */
 int  pdr_canvas_open(pdr_canvas** c, const char* path, pdr_format fmt, double width,
                      double height, double dpi, char* err, size_t errlen);
+/* Names the program in the file: PNG tEXt "Software", PDF /Creator (SVG
+ * has no such field).  Call before drawing; the text is copied. */
+int  pdr_canvas_set_software(pdr_canvas* c, const char* software);
 /* The page's context, user units = px.  Valid until the next page or close. */
 cairo_t* pdr_canvas_cairo(pdr_canvas* c);
 /* Ends the page and starts a white one of the given size (PDF only: -ENOTSUP). */

@@ -143,6 +143,7 @@ int pdp_figure_create(pdp_figure** out, pdr_text* text, const pdp_figure_setting
     f->s.title = dup_or_null(f, s->title);
     f->s.alert = dup_or_null(f, s->alert);
     f->s.xlabel = dup_or_null(f, s->xlabel);
+    f->s.software = dup_or_null(f, s->software);
     if (f->status) {
         pdp_figure_destroy(f);
         return -ENOMEM;
@@ -177,6 +178,7 @@ void pdp_figure_destroy(pdp_figure* f)
     free((char*)f->s.title);
     free((char*)f->s.alert);
     free((char*)f->s.xlabel);
+    free((char*)f->s.software);
     free(f);
 }
 
@@ -1125,6 +1127,7 @@ int pdp_figure_write(pdp_figure* f, const char* path, pdr_format fmt, char* err,
     pdr_canvas* c;
     int r = pdr_canvas_open(&c, path, fmt, f->s.width, f->s.height, f->s.dpi, err, errlen);
     if (r < 0) return r;
+    if (f->s.software) pdr_canvas_set_software(c, f->s.software);
     r = pdp_figure_draw(f, pdr_canvas_cairo(c));
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s: drawing failed: %s", path, strerror(-r));

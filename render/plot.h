@@ -44,6 +44,7 @@ typedef struct pdp_figure_settings {
     const char* title;          // above all panels (markup), may be NULL
     const char* alert;          // red line under the title (markup), may be NULL
     const char* xlabel;         // under the bottom panel (markup), may be NULL
+    const char* software;       // PNG Software / PDF Creator of written files, may be NULL
 } pdp_figure_settings;
 
 /* 800 x 600 px at 100 dpi, 10 pt text, 12 pt titles, 1.5 pt lines. */

@@ -64,6 +64,13 @@ static int cairo_bytes_are_bgra(void)
 int pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int width, int height,
                          int stride, unsigned flags, char* err, size_t errlen)
 {
+    return pdr_png_write_stream_meta(fp, name, px, width, height, stride, flags, NULL, err, errlen);
+}
+
+int pdr_png_write_stream_meta(FILE* fp, const char* name, const uint8_t* px, int width, int height,
+                              int stride, unsigned flags, const pdr_png_meta* meta, char* err,
+                              size_t errlen)
+{
     png_err_ctx ectx = { err, errlen };
     const int cairo = (flags & PDR_PNG_CAIRO) != 0;
     const int bgra = cairo && cairo_bytes_are_bgra();
@@ -103,6 +110,17 @@ int pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int widt
     const int fast = (flags & PDR_PNG_FAST) != 0;
     png_set_compression_level(png, fast ? 1 : 6);
     png_set_filter(png, 0, fast ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
+    png_text text;
+    if (meta && meta->software && *meta->software) {
+        memset(&text, 0, sizeof text);
+        text.compression = PNG_TEXT_COMPRESSION_NONE;
+        text.key = (png_charp) "Software";
+        text.text = (png_charp)meta->software;
+        png_set_text(png, info, &text, 1);
+    }
+    if (meta && meta->dpi > 0)  // pHYs counts pixels per metre
+        png_set_pHYs(png, info, (png_uint_32)(meta->dpi / 0.0254 + 0.5),
+                     (png_uint_32)(meta->dpi / 0.0254 + 0.5), PNG_RESOLUTION_METER);
     png_write_info(png, info);
     if (opaque) {
         png_set_filler(png, 0, cairo && !bgra ? PNG_FILLER_BEFORE : PNG_FILLER_AFTER);
@@ -138,14 +156,20 @@ int pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int widt
 int pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                   int stride, int fast, char* err, size_t errlen)
 {
+    return pdr_png_write_meta(path, rgba, width, height, stride, fast, NULL, err, errlen);
+}
+
+int pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int height, int stride,
+                       int fast, const pdr_png_meta* meta, char* err, size_t errlen)
+{
     pdr_afile f;
     int r = pdr_afile_open(&f, path);
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s: cannot create: %s", path, strerror(-r));
         return r;
     }
-    r = pdr_png_write_stream(f.fp, path, rgba, width, height, stride, fast ? PDR_PNG_FAST : 0,
-                             err, errlen);
+    r = pdr_png_write_stream_meta(f.fp, path, rgba, width, height, stride, fast ? PDR_PNG_FAST : 0,
+                                  meta, err, errlen);
     if (r < 0) {
         pdr_afile_abort(&f);
         return r;

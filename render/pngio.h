@@ -24,13 +24,24 @@ enum pdr_png_flags {
     PDR_PNG_CAIRO = 1 << 1,  // pixels are cairo ARGB32: native-endian, premultiplied
 };
 
+/* Optional metadata: a tEXt "Software" chunk and the pHYs resolution. */
+typedef struct pdr_png_meta {
+    const char* software;  // e.g. "pendulum 1.0", NULL = none
+    double      dpi;       // px per inch, <= 0 = no pHYs
+} pdr_png_meta;
+
 /* Writes a PNG to an open stream (name is for messages).  Fully opaque
- * images are stored as RGB. */
+ * images are stored as RGB.  meta may be NULL. */
 int  pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int width, int height,
                           int stride, unsigned flags, char* err, size_t errlen);
+int  pdr_png_write_stream_meta(FILE* fp, const char* name, const uint8_t* px, int width, int height,
+                               int stride, unsigned flags, const pdr_png_meta* meta, char* err,
+                               size_t errlen);
 /* fast != 0: PDR_PNG_FAST. */
 int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                    int stride, int fast, char* err, size_t errlen);
+int  pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int height, int stride,
+                        int fast, const pdr_png_meta* meta, char* err, size_t errlen);
 /* Reads any PNG into RGBA8. */
 int  pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen);
 /* Allocates a zeroed width x height image. */

@@ -62,6 +62,7 @@ static void settings(const fig_ctx* c, pdp_figure_settings* fs, double height)
     fs->dpi = c->s->dpi;
     fs->alert = c->alert;
     fs->xlabel = "Time [s]";
+    fs->software = "pendulum " PD_VERSION;
 }
 
 static int build_diagnostics(fig_ctx* c, pdp_figure** out)
@@ -115,19 +116,38 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
     free(a);
     p = pdp_figure_add_panel(f);
     if (p) {
-        char fr[64], dev[64], title[256];
+        char fr[64], dev[64], title[320];
         pdp_format_shortest(c->in->friction, fr, sizeof fr);
-        double d = column_max_dev(tr->col[tr->c_energy + 3], n);
+        const double* E = tr->col[tr->c_energy + 3];
+        const double* W = tr->col[tr->c_dissipated];
+        double* bal = NULL;
+        int balance = c->in->friction > 0 && (bal = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1)));
+        if (balance) for (int k = 0; k < n; k++) bal[k] = E[k] + W[k];
+        double d = column_max_dev(balance ? bal : E, n);
         if (isfinite(d)) pdp_format_sci(d, 2, dev, sizeof dev);
         else snprintf(dev, sizeof dev, "n/a");
-        snprintf(title, sizeof title,
-                 "Energies over time, friction = %s\n"
-                 "max. deviation of total energy from being constant = %s", fr, dev);
+        if (balance)
+            // Friction removes energy; the balance E + W_diss is what must stay constant.
+            snprintf(title, sizeof title,
+                     "Energies over time, friction = %s\n"
+                     "max. deviation of E + W<sub>diss</sub> from being constant = %s J", fr, dev);
+        else
+            snprintf(title, sizeof title,
+                     "Energies over time, friction = %s\n"
+                     "max. deviation of total energy from being constant = %s", fr, dev);
         pdp_panel_set_title(p, title);
         pdp_panel_set_ylabel(p, "[J]");
         static const char* const name[4] = { "kinetic", "potential", "spring", "total" };
         for (int i = 0; i < 4; i++)
             pdp_panel_line(p, t, tr->col[tr->c_energy + i], n, name[i], NULL);
+        if (balance) {
+            pdp_style bs;
+            pdp_style_default(&bs);
+            bs.color = pdp_cycle_color(4);
+            bs.dashed = 1;
+            pdp_panel_line(p, t, bal, n, "total + dissipated", &bs);
+        }
+        free(bal);
     }
     *out = f;
     return 0;
@@ -291,6 +311,7 @@ static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, const 
     pdr_canvas* cv;
     int r = pdr_canvas_open(&cv, path, PDR_FORMAT_PDF, w, h, dpi, c->err, c->errlen);
     if (r < 0) return map_err(r);
+    pdr_canvas_set_software(cv, "pendulum " PD_VERSION);
     r = pdp_figure_draw(diag, pdr_canvas_cairo(cv));
     if (r == 0) r = pdr_canvas_new_page(cv, tw, th);
     if (r == 0) r = pdp_figure_draw(torque, pdr_canvas_cairo(cv));

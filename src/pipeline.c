@@ -39,13 +39,14 @@ typedef struct sink {
     pd_traj*        traj;
     double*         frame_q;     // (nframe * nq)
     int             nframe_got;
+    const pd_run_data* rd;       // the run's dissipated work at the output being delivered
 } sink;
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
     sink* s = user;
     if (stream == 0) {
-        pd_traj_append(s->traj, s->m, t, y, yp);
+        pd_traj_append_w(s->traj, s->m, t, y, yp, s->rd->dissipated);
     } else {
         memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
         s->nframe_got = k + 1;
@@ -75,6 +76,19 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 
+/* switches.csv: one row per torque switch found by root finding, in time
+ * order: joint (1-based), time (s), direction (the sign of h_z after it). */
+static int switches_writer(const void* arg, FILE* fp)
+{
+    const pd_run_data* rd = arg;
+    fputs("joint,time,direction\n", fp);
+    for (int k = 0; k < rd->nevent; k++) {
+        const pd_run_event* e = &rd->event[k];
+        if (e->kind == PD_EVENT_TORQUE_SWITCH) fprintf(fp, "%d,%.17g,%d\n", e->joint + 1, e->t, e->dir > 0 ? 1 : -1);
+    }
+    return ferror(fp) || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;
+}
+
 static void print_summary(FILE* log, const pd_pipeline_result* res, const char* dir, int wrote)
 {
     const pd_run_data* rd = &res->run;
@@ -87,6 +101,9 @@ static void print_summary(FILE* log, const pd_pipeline_result* res, const char* 
     fprintf(log, "  max |constraint|");
     for (int i = 0; i < d->nc; i++) fprintf(log, " %.3g", d->max_abs_constraint[i]);
     fprintf(log, " m^2\n  total energy deviation %.3g J\n", d->energy_deviation);
+    if (d->friction)
+        fprintf(log, "  dissipated by friction %.6g J; energy balance error (max - min of E + W_diss) %.3g J\n",
+                d->dissipated, d->balance_error);
     for (int j = 0; j < d->njoint; j++) fprintf(log, "  joint %d: %d torque switches\n", j + 1, d->nswitch[j]);
     for (int i = 0; i < d->nwarning; i++) fprintf(log, "  warning: %s\n", d->warning[i]);
     fprintf(log, "  wall time %.3f s (start %.4f, integration %.4f, output %.4f", timing[PD_T_TOTAL],
@@ -181,7 +198,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-    sink sk = { m, tr, frame_q, 0 };
+    sink sk = { m, tr, frame_q, 0, &res->run };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sc->t0;
@@ -215,6 +232,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (rc < 0) goto fail;
     if (ps->data) {
         rc = write_output(sc->dir, "trajectory.csv", csv_writer, tr, err, errlen);
+        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        rc = write_output(sc->dir, "switches.csv", switches_writer, &res->run, err, errlen);
         if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
         res->timing[PD_T_OUTPUT] = now_s() - t0;
     }

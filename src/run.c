@@ -1,6 +1,6 @@
 #include "run.h"
 
-#include <ida/ida.h>
+#include <idas/idas.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -36,6 +36,16 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* us
     (void)t;
     const run_ctx* c = user;
     pd_residual(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
+    return 0;
+}
+
+/* The friction's dissipated power, integrated by IDAS as a quadrature under
+ * its own error control: W_diss(t), so that E + W_diss stays constant. */
+static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void* user)
+{
+    (void)t; (void)yp;
+    const run_ctx* c = user;
+    N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy));
     return 0;
 }
 
@@ -109,7 +119,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     const int ny = m->ny;
     int rc = PD_ERR_NOMEM, flag;
     SUNContext sunctx = NULL;
-    N_Vector yy = NULL, yp = NULL, id = NULL;
+    N_Vector yy = NULL, yp = NULL, id = NULL, yq = NULL;
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     void* mem = NULL;
@@ -123,8 +133,9 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     yy = N_VNew_Serial(ny, sunctx);
     yp = N_VNew_Serial(ny, sunctx);
     id = N_VNew_Serial(ny, sunctx);
+    yq = N_VNew_Serial(1, sunctx);
     A = SUNDenseMatrix(ny, ny, sunctx);
-    if (!yy || !yp || !id || !A) goto fail;
+    if (!yy || !yp || !id || !yq || !A) goto fail;
     N_VEnableFusedOps_Serial(yy, SUNTRUE);
     N_VEnableFusedOps_Serial(yp, SUNTRUE);
     LS = SUNLinSol_Dense(yy, A, sunctx);
@@ -151,6 +162,12 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
+    N_VGetArrayPointer(yq)[0] = 0.0;
+    if (IDAQuadInit(mem, quad_fn, yq) != IDA_SUCCESS) goto fail;
+    IDASetQuadErrCon(mem, SUNTRUE);
+    // The work is a sum of positive terms: relative control, with an
+    // absolute floor in joules at the state's atol.
+    IDAQuadSStolerances(mem, s->rtol, s->atol);
     int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
     int* rootsfound = NULL;
     if (nroot > 0) {
@@ -218,6 +235,10 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
         // The interpolated state at tout (or the initial state at t0).
         const double* yv = N_VGetArrayPointer(yy);
         const double* ypv = N_VGetArrayPointer(yp);
+        if (tout > s->t0) {
+            double tq;
+            if (IDAGetQuad(mem, &tq, yq) == IDA_SUCCESS) rd->dissipated = N_VGetArrayPointer(yq)[0];
+        }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
                 fn(user, k, next[k], streams[k].t[next[k]], yv, ypv);
@@ -248,6 +269,7 @@ fail:
     SUNLinSolFree(LS);
     SUNMatDestroy(A);
     N_VDestroy(id);
+    N_VDestroy(yq);
     N_VDestroy(yp);
     N_VDestroy(yy);
     SUNContext_Free(&sunctx);

@@ -8,7 +8,9 @@
  * joint's h changes sign (the spring torque's direction) and, with a spring,
  * the times a relative angle reaches 90 degrees (where the example's asin
  * formula stops being the angle).  If IDA fails, the states delivered so far
- * stand, and the run data say where and why it stopped.
+ * stand, and the run data say where and why it stopped.  IDAS integrates
+ * the work done by friction as an error-controlled quadrature; its value at
+ * the time being delivered is rd->dissipated while the output callback runs.
  */
 #ifndef PD_RUN_H
 #define PD_RUN_H
@@ -60,6 +62,7 @@ typedef struct pd_run_data {
     int           flag;         // last IDA return flag (0 on success)
     int           interrupted;  // stopped by the cancel flag
     double        t;            // time reached, s
+    double        dissipated;   // work done against friction from t0 to the output being delivered, J
     char          message[512]; // where and why the run stopped, or "reached tf"
     char          reason[160];  // why, in a few words (for figure captions)
     pd_run_stats  stats;

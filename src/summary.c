@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pd_config.h"
 #include "pd_error.h"
 
 void pd_digest_free(pd_digest* d)
@@ -39,6 +40,16 @@ int pd_digest_make(pd_digest* d, const pd_model* m, const pd_traj* tr, const pd_
         emax = fmax(emax, e);
     }
     d->energy_deviation = tr->nrow ? emax - emin : 0.0;
+    // Friction should remove energy: what stays constant is E + W_diss.
+    d->friction = m->friction > 0;
+    double bmin = INFINITY, bmax = -INFINITY;
+    for (int r = 0; r < tr->nrow; r++) {
+        double b = tr->col[tr->c_energy + 3][r] + tr->col[tr->c_dissipated][r];
+        bmin = fmin(bmin, b);
+        bmax = fmax(bmax, b);
+    }
+    d->dissipated = tr->nrow ? tr->col[tr->c_dissipated][tr->nrow - 1] : 0.0;
+    d->balance_error = tr->nrow && bmin <= bmax ? bmax - bmin : NAN;
     for (int j = 0; j < m->njoint; j++) {
         d->switch_t[j] = malloc(sizeof(double) * (size_t)(rd->nevent + 1));
         if (!d->switch_t[j]) goto fail;
@@ -75,6 +86,7 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     const pd_run_data* rd = in->run;
     const pd_digest* d = in->digest;
     json_object* o = json_object_new_object();
+    json_object_object_add(o, "software", json_object_new_string("pendulum " PD_VERSION));
     json_object_object_add(o, "success", json_object_new_boolean(rd->success));
     json_object_object_add(o, "message", json_object_new_string(rd->message));
     json_object_object_add(o, "t_end", json_object_new_double(rd->t));
@@ -93,6 +105,16 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
 
     json_object_object_add(o, "max_abs_constraint", darray(d->max_abs_constraint, d->nc));
     json_object_object_add(o, "energy_deviation", json_object_new_double(d->energy_deviation));
+    json_object* eb = json_object_new_object();
+    json_object_object_add(eb, "friction", json_object_new_boolean(d->friction));
+    json_object_object_add(eb, "dissipated_J", json_object_new_double(d->dissipated));
+    json_object_object_add(eb, "total_energy_deviation_J", json_object_new_double(d->energy_deviation));
+    // E + W_diss: with friction the conserved quantity; NaN would not be JSON.
+    if (isfinite(d->balance_error))
+        json_object_object_add(eb, "balance_error_J", json_object_new_double(d->balance_error));
+    else
+        json_object_object_add(eb, "balance_error_J", NULL);
+    json_object_object_add(o, "energy_balance", eb);
     json_object* sw = json_object_new_array();
     for (int j = 0; j < d->njoint; j++) json_object_array_add(sw, darray(d->switch_t[j], d->nswitch[j]));
     json_object_object_add(o, "torque_switch_times", sw);
@@ -115,6 +137,21 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     for (int k = 0; k < PD_NTIMING; k++)
         if (in->timing[k] >= 0) json_object_object_add(tm, tname[k], json_object_new_double(in->timing[k]));
     json_object_object_add(o, "timings_s", tm);
+
+    // Units of everything above and of the data files' columns.
+    static const char* const units[][2] = {
+        { "t", "s" }, { "t_end", "s" }, { "x_i, y_i", "m (link i's end relative to the end of link i-1)" },
+        { "x_id, y_id", "m/s" }, { "X_i, Y_i", "m (mass i, pivot at the origin, y up)" },
+        { "theta_i", "deg (link i from the downward vertical, counter-clockwise positive, continuous)" },
+        { "omega_i", "deg/s" }, { "lam_i, nu_i", "integrated multipliers (see README)" },
+        { "constraint_i", "m^2" }, { "kinetic, potential, spring, total, dissipated", "J" },
+        { "max_abs_constraint", "m^2" }, { "energy_deviation", "J" }, { "torque_switch_times", "s" },
+        { "timings_s", "s" },
+    };
+    json_object* un = json_object_new_object();
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
+        json_object_object_add(un, units[i][0], json_object_new_string(units[i][1]));
+    json_object_object_add(o, "units", un);
 
     json_object* sc = json_object_new_object();
     pd_scenario_to_json(in->scenario, sc);

@@ -16,7 +16,10 @@
 typedef struct pd_digest {
     int      nc, njoint;
     double*  max_abs_constraint;  // over the samples (nc)
-    double   energy_deviation;    // max - min of the total energy
+    double   energy_deviation;    // max - min of the total energy, J
+    int      friction;            // the model has friction (the balance below applies)
+    double   dissipated;          // work done against friction, t0 to the last sample, J
+    double   balance_error;       // max - min of total + dissipated, J (NaN if unknown)
     int*     nswitch;             // torque switches per joint (njoint)
     double** switch_t;            // switch times per joint (njoint)[nswitch]
     int      nwarning;

@@ -2,7 +2,15 @@
  *
  * Columns, for N links (index i = 1..N, joint j = 1..N-1):
  *   t, x_i y_i, x_id y_id, lam_i, nu_i, lam_id, nu_id, constraint_i,
- *   kinetic potential spring total, torque_dir_j
+ *   kinetic potential spring total dissipated, torque_dir_j,
+ *   X_i Y_i, theta_i, omega_i
+ * x_i, y_i are link i's end relative to the end of link i-1 (m); X_i, Y_i
+ * the absolute position of mass i, the pivot at (0, 0) (m).  theta_i is link
+ * i's absolute angle from the downward vertical, counter-clockwise positive,
+ * in degrees, continuous over time (it starts in (-180, 180] and is not
+ * wrapped back); omega_i its rate, deg/s.  dissipated is the work done
+ * against friction since t0 (J, from the run's quadrature), so
+ * total + dissipated is constant up to the integration error.
  * Column data are contiguous arrays (one per column) so plots take them
  * directly.  Rows are appended in time order; `nrow` may stay below `cap`
  * when the solver stopped early.
@@ -26,7 +34,11 @@ typedef struct pd_traj {
     int      c_t, c_q, c_u, c_lam, c_nu, c_lamd, c_nud;
     int      c_constraint;  // N columns
     int      c_energy;      // 4 columns: kinetic, potential, spring, total
+    int      c_dissipated;  // 1 column: work done by friction since t0, J
     int      c_torque;      // njoint columns: sign of h_z (+1 / -1)
+    int      c_abs;         // 2N columns: X_1 Y_1 ... absolute mass positions, m
+    int      c_theta;       // N columns: absolute link angles, degrees
+    int      c_omega;       // N columns: their rates, deg/s
     double*  scratch;       // one row's constraints or h values (nlink)
 } pd_traj;
 
@@ -38,6 +50,10 @@ int  pd_traj_find(const pd_traj* tr, const char* name);
  * (constraints, energies, torque direction) are computed here.  Returns
  * -ENOSPC when the table is full. */
 int  pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp);
+/* The same, with the dissipated work (J) the run integrated up to t;
+ * pd_traj_append() leaves that column NaN (unknown). */
+int  pd_traj_append_w(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp,
+                      double dissipated);
 /* Header line and one row per sample, "%.17g". */
 int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
 

@@ -80,3 +80,10 @@ foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- energy balance and data columns (issue #12) -------------------------------
+test('test_energy_balance', executable('test_energy_balance', 'test_energy_balance.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_run_outputs', find_program('test_run_outputs.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)

@@ -25,7 +25,7 @@ ok $rc "default run exits 0"
 grep -q 'success' "$T/stdout" && grep -q 'steps' "$T/stdout" && grep -q 'energy deviation' "$T/stdout" && grep -q 'wall time' "$T/stdout"
 ok $? "human summary: success, steps, energy deviation, wall time"
 [ "$(wc -l < "$out/trajectory.csv")" = 501 ]; ok $? "trajectory.csv: header + 500 samples"
-head -1 "$out/trajectory.csv" | grep -qx 't,x1,y1,x2,y2,x1d,y1d,x2d,y2d,lam1,lam2,nu1,nu2,lam1d,lam2d,nu1d,nu2d,constraint1,constraint2,kinetic,potential,spring,total,torque_dir1'
+head -1 "$out/trajectory.csv" | grep -qx 't,x1,y1,x2,y2,x1d,y1d,x2d,y2d,lam1,lam2,nu1,nu2,lam1d,lam2d,nu1d,nu2d,constraint1,constraint2,kinetic,potential,spring,total,dissipated,torque_dir1,X1,Y1,X2,Y2,theta1,theta2,omega1,omega2'
 ok $? "trajectory.csv columns"
 python3 - "$out/summary.json" "$out/trajectory.csv" <<'PY'
 import json, sys, csv
