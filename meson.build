@@ -38,6 +38,7 @@ avcodec_dep  = dependency('libavcodec')
 avformat_dep = dependency('libavformat')
 avutil_dep   = dependency('libavutil')
 swscale_dep  = dependency('libswscale')
+avfilter_dep = dependency('libavfilter')   # GIF palette (palettegen/paletteuse)
 xml_dep     = dependency('libxml-2.0', required: false)
 
 conf = configuration_data()

@@ -23,7 +23,7 @@ typedef struct ring {
     int             nframe;
     int             produced;    // frames published
     int             png_done;    // frames written as PNG (nframe when PNG is off)
-    int             video_done;  // frames encoded (nframe when video is off)
+    int             video_done[PDR_MAX_VIDEO];  // frames encoded per file (nframe when unused)
     int             stop;        // a stage failed
     int             failed;      // enum pdr_stage of the first failure
     char            err[512];    // its message
@@ -33,6 +33,7 @@ typedef struct stage {
     ring*                      rg;
     const pdr_frames_settings* s;
     pdv_encoder*               enc;     // video stage: the encoder, NULL once closed
+    int                        index;   // video stage: which file (video_done slot)
     double                     busy;    // s spent working
     pthread_t                  thread;
     int                        started;
@@ -64,7 +65,10 @@ static void fail(ring* rg, int stage_id, const char* msg)
 
 static int min_done(const ring* rg)
 {
-    return rg->png_done < rg->video_done ? rg->png_done : rg->video_done;
+    int m = rg->png_done;
+    for (int i = 0; i < PDR_MAX_VIDEO; i++)
+        if (rg->video_done[i] < m) m = rg->video_done[i];
+    return m;
 }
 
 /* Waits for frame `next` to be published; -1 when the run stopped. */
@@ -128,7 +132,7 @@ static void* video_main(void* arg)
         if (r < 0) {
             fail_locked(rg, PDR_STAGE_VIDEO, msg);
         } else {
-            rg->video_done = k + 1;
+            rg->video_done[sg->index] = k + 1;
             pthread_cond_broadcast(&rg->cv);
         }
         pthread_mutex_unlock(&rg->mu);
@@ -194,10 +198,13 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
     ring rg = { .nframe = s->nframe, .stride = s->width * 4 };
     rg.nslot = s->slots < 2 ? 2 : s->slots;
     rg.png_done = s->png_pattern ? 0 : s->nframe;
-    rg.video_done = s->video_path ? 0 : s->nframe;
+    const char* vpath[PDR_MAX_VIDEO] = { s->video_path };
+    for (int i = 1; i < PDR_MAX_VIDEO; i++) vpath[i] = s->more_video[i - 1];
+    for (int i = 0; i < PDR_MAX_VIDEO; i++) rg.video_done[i] = vpath[i] ? 0 : s->nframe;
     pthread_mutex_init(&rg.mu, NULL);
     pthread_cond_init(&rg.cv, NULL);
-    stage png = { .rg = &rg, .s = s }, vid = { .rg = &rg, .s = s };
+    stage png = { .rg = &rg, .s = s }, vids[PDR_MAX_VIDEO];
+    for (int i = 0; i < PDR_MAX_VIDEO; i++) vids[i] = (stage){ .rg = &rg, .s = s, .index = i };
     pdr_gl* gl = NULL;
     pdr_scene* sc = NULL;
     pdr_overlay* ov = NULL;
@@ -229,22 +236,26 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
     pdr_overlay_box(ov, &bx, &by, &bw, &bh);
     pdr_scene_set_view(sc, s->xmin, s->xmax, s->ymin, s->ymax, bx, by, bw, bh);
 
-    if (s->video_path) {
+    for (int i = 0; i < PDR_MAX_VIDEO; i++) {
+        if (!vpath[i]) continue;
+        stage* vid = &vids[i];
         pdv_settings vs = s->video;
         vs.width = s->width;
         vs.height = s->height;
-        r = pdv_encoder_open(&vid.enc, s->video_path, &vs, msg, sizeof msg);
+        r = pdv_encoder_open(&vid->enc, vpath[i], &vs, msg, sizeof msg);
         if (r < 0) {
             fail(&rg, PDR_STAGE_VIDEO, msg);
             goto done;
         }
-        snprintf(st->codec, sizeof st->codec, "%s", pdv_encoder_codec(vid.enc));
-        snprintf(st->note, sizeof st->note, "%s", pdv_encoder_note(vid.enc));
-        if (pthread_create(&vid.thread, NULL, video_main, &vid) != 0) {
+        if (!st->codec[0]) {
+            snprintf(st->codec, sizeof st->codec, "%s", pdv_encoder_codec(vid->enc));
+            snprintf(st->note, sizeof st->note, "%s", pdv_encoder_note(vid->enc));
+        }
+        if (pthread_create(&vid->thread, NULL, video_main, vid) != 0) {
             fail(&rg, PDR_STAGE_VIDEO, "frames: cannot start the encoder thread");
             goto done;
         }
-        vid.started = 1;
+        vid->started = 1;
     }
     if (s->png_pattern) {
         if (pthread_create(&png.thread, NULL, png_main, &png) != 0) {
@@ -291,11 +302,14 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
 
 done:
     if (png.started) pthread_join(png.thread, NULL);
-    if (vid.started) pthread_join(vid.thread, NULL);
-    pdv_encoder_abort(vid.enc);   // only still open when the run stopped early
+    for (int i = 0; i < PDR_MAX_VIDEO; i++) {
+        if (vids[i].started) pthread_join(vids[i].thread, NULL);
+        pdv_encoder_abort(vids[i].enc);   // only still open when the run stopped early
+    }
     st->frames = min_done(&rg) < rg.produced ? min_done(&rg) : rg.produced;
     st->png = png.busy;
-    st->encode = vid.busy;
+    st->encode = 0;
+    for (int i = 0; i < PDR_MAX_VIDEO; i++) st->encode += vids[i].busy;
     if (rg.stop) {
         st->failed = rg.failed;
         if (err) snprintf(err, errlen, "%s", rg.err);

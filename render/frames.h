@@ -2,8 +2,9 @@
  *
  * The calling thread owns the GL context and the overlay; it asks the source
  * for frame k (k = 0, 1, ... in order), draws it into a free slot of a small
- * ring and publishes it.  A PNG thread and an encoder thread each take the
- * published frames in order; a slot is reused once both are done with it.
+ * ring and publishes it.  A PNG thread and one encoder thread per video file
+ * each take the published frames in order; a slot is reused once all are
+ * done with it.
  * So at most `slots` frames are in memory whatever the frame count, the
  * three stages overlap on two cores, and every output byte depends only on
  * the frame's content, never on thread timing.  The first failure stops all
@@ -18,6 +19,8 @@
 
 #include "scene.h"
 #include "video.h"
+
+#define PDR_MAX_VIDEO 4  // video files of one frame run
 
 typedef struct pdr_frame {
     pdr_chain   chain;   // the chain and its trail
@@ -47,6 +50,9 @@ typedef struct pdr_frames_settings {
     const char*     png_pattern;             // one %d conversion for k, NULL = no PNG
     int             png_fast;                // pngio's fast mode (zlib level 1, Sub filter)
     const char*     video_path;              // NULL = no video
+    const char*     more_video[PDR_MAX_VIDEO - 1];  // further files of the same frames
+                                             // (.webm, .gif, .apng; NULL = none), encoded
+                                             // with `video` on threads of their own
     pdv_settings    video;                   // encoder; its size is taken from width/height
     int             samples;                 // GL MSAA samples; default 1: the scene's
                                              // own antialiasing makes 4x identical, 7x slower

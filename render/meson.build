@@ -16,7 +16,7 @@ pdr_deps += [dependency('pangoft2')]
 # The GL context provider behind gl_backend.h: OSMesa, or EGL surfaceless
 # (-Dgl_backend=egl) once OSMesa is gone (Mesa >= 25.1).  overlay.c is in
 # the plots block.
-pdr_media_sources = files('gl.c', 'scene.c', 'video.c', 'frames.c')
+pdr_media_sources = files('gl.c', 'scene.c', 'video.c', 'video_gif.c', 'frames.c')
 if get_option('gl_backend') == 'egl'
   pdr_media_sources += files('gl_egl.c')
   pdr_deps += [dependency('egl')]
@@ -34,8 +34,8 @@ pdr_lib = static_library('pdr',
   pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources,
   include_directories: config_inc,
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
-                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_dep])
 pdr_dep = declare_dependency(link_with: pdr_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
-                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_dep])

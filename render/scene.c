@@ -313,20 +313,22 @@ static double fade(double age, double len)
 /* Trail segments into sc->buf; returns the count or a negative code. */
 static int build_trail(pdr_scene* sc, const pdr_chain* c, double side)
 {
-    int nseg = c->ntrail - 1, sub = sc->st.trail_smooth;
+    int nseg = c->ntrail - 1, sub = sc->st.trail_smooth, ntr = c->ntrails > 1 ? c->ntrails : 1;
     if (nseg < 1 || !(c->trail_fade > 0)) return 0;
-    if (nseg > (1 << 30) / sub) return -EINVAL;
-    int r = reserve(sc, nseg * sub);
+    if (nseg > (1 << 30) / sub / ntr) return -EINVAL;
+    int r = reserve(sc, nseg * sub * ntr);
     if (r < 0) return r;
     const pdr_scene_style* st = &sc->st;
     double radius = 0.5 * st->trail_width * side;
     int n = 0;
+    for (int tr = 0; tr < ntr; tr++)
     for (int i = 0; i < nseg; i++) {
+        const double* xy = c->trail_xy + 2 * (size_t)tr * (size_t)c->ntrail;
         double p[4][2];
         for (int j = 0; j < 4; j++) {
             int k = i - 1 + j;
             k = k < 0 ? 0 : k > nseg ? nseg : k;
-            to_px(sc, c->trail_xy[2 * k], c->trail_xy[2 * k + 1], &p[j][0], &p[j][1]);
+            to_px(sc, xy[2 * k], xy[2 * k + 1], &p[j][0], &p[j][1]);
         }
         double age0 = c->trail_age[i], age1 = c->trail_age[i + 1];
         double prev[2] = { p[1][0], p[1][1] };
@@ -373,9 +375,11 @@ static int build_chain(pdr_scene* sc, const pdr_chain* c, double side)
     // The pivot ring: its outline is the ring, its fill the hole.
     put(&sc->buf[n++], pt[0][0], pt[0][1], pt[0][0], pt[0][1], piv_r, 0.45 * piv_r, 1, 1,
         st->pivot_hole, st->pivot);
-    for (int i = 1; i < np; i++)
-        put(&sc->buf[n++], pt[i][0], pt[i][1], pt[i][0], pt[i][1], mass_r, edge, 1, 1,
-            st->mass, st->mass_edge);
+    for (int i = 1; i < np; i++) {
+        double ri = c->radius ? mass_r * c->radius[i - 1] : mass_r;
+        put(&sc->buf[n++], pt[i][0], pt[i][1], pt[i][0], pt[i][1], ri, edge < 0.5 * ri ? edge : 0.5 * ri,
+            1, 1, st->mass, st->mass_edge);
+    }
     return n;
 }
 

@@ -1,8 +1,9 @@
 /* scene — a planar chain of points drawn with OpenGL (render/gl.h).
  *
  * A chain is a pivot P0 and points P1..Pn joined by bars; every Pi (i >= 1)
- * carries a disc, P0 a ring marker.  Optionally a trail of past positions of
- * the last point fades out over `fade` seconds of age.  All shapes are
+ * carries a disc (each its own radius factor), P0 a ring marker.  Optionally
+ * trails of past positions (of the last point, or of several) fade out over
+ * `fade` seconds of age.  All shapes are
  * capsules and discs shaded by their signed distance in pixels, so edges are
  * antialiased analytically at any MSAA setting, and a trail never doubles up
  * where it overlaps itself.  The view maps a data window onto a pixel box
@@ -43,6 +44,10 @@ typedef struct pdr_chain {
     const double* trail_xy;    // data coordinates (2*ntrail)
     const double* trail_age;   // age of each trail point, s (ntrail)
     double        trail_fade;  // age at which the trail has faded out, s (> 0)
+    int           ntrails;     // polylines in trail_xy, ntrail points each, one after
+                               // another (all share trail_age); 0 counts as 1
+    const double* radius;      // disc radius of P1.. as a factor of mass_radius
+                               // (npoint - 1), NULL = all 1
 } pdr_chain;
 
 void pdr_scene_default_style(pdr_scene_style* st);

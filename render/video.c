@@ -1,5 +1,6 @@
 #include "video.h"
 #include "afile.h"
+#include "video_gif.h"
 
 #include <errno.h>
 #include <libavcodec/avcodec.h>
@@ -10,9 +11,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
+enum kind { K_MP4, K_WEBM, K_GIF, K_APNG };
+
 struct pdv_encoder {
+    int                kind;           // enum kind
+    pdv_gif*           gif;            // K_GIF: the palette encoder (no oc/cc/sws here)
     AVFormatContext*   oc;             // muxer, writing tmp
     AVCodecContext*    cc;             // encoder
     AVStream*          st;             // the video stream
@@ -39,6 +45,8 @@ void pdv_default_settings(pdv_settings* s)
     s->preset = "veryfast";
     s->codec = NULL;
     s->quiet = 1;
+    s->out_width = 0;
+    s->comment = NULL;
 }
 
 int pdv_preset_known(const char* name)
@@ -73,7 +81,7 @@ static int open_codec(pdv_encoder* e, const char* name, const pdv_settings* s)
     if (!cc) return AVERROR(ENOMEM);
     cc->width = e->pw;
     cc->height = e->ph;
-    cc->pix_fmt = AV_PIX_FMT_YUV420P;
+    cc->pix_fmt = e->kind == K_APNG ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_YUV420P;
     cc->time_base = (AVRational){ 1, s->fps };
     cc->framerate = (AVRational){ s->fps, 1 };
     cc->sample_aspect_ratio = (AVRational){ 1, 1 };
@@ -86,7 +94,20 @@ static int open_codec(pdv_encoder* e, const char* name, const pdv_settings* s)
     cc->flags |= AV_CODEC_FLAG_BITEXACT;
     if (e->oc->oformat->flags & AVFMT_GLOBALHEADER) cc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     AVDictionary* opt = NULL;
-    if (strcmp(codec->name, "libx264") == 0) {
+    if (e->kind == K_APNG) {
+        cc->color_range = AVCOL_RANGE_JPEG;
+        cc->colorspace = AVCOL_SPC_RGB;
+    } else if (strcmp(codec->name, "libvpx-vp9") == 0) {
+        // Constant quality.  "realtime" at cpu-used 6 encodes 150 frames of
+        // 700x700 in ~2 s against ~9 s for "good" at 4, for 15 % more bytes;
+        // one thread and no row-mt keep the output exact.
+        av_dict_set(&opt, "crf", "32", 0);
+        av_dict_set(&opt, "b", "0", 0);
+        av_dict_set(&opt, "deadline", "realtime", 0);
+        av_dict_set(&opt, "cpu-used", "6", 0);
+        av_dict_set(&opt, "row-mt", "0", 0);
+        av_dict_set(&opt, "tile-columns", "0", 0);
+    } else if (strcmp(codec->name, "libx264") == 0) {
         char crf[16];
         snprintf(crf, sizeof crf, "%d", s->crf);
         av_dict_set(&opt, "crf", crf, 0);
@@ -111,6 +132,7 @@ static int open_codec(pdv_encoder* e, const char* name, const pdv_settings* s)
 
 static void release(pdv_encoder* e)
 {
+    pdv_gif_free(e->gif);
     if (e->oc && e->oc->pb) avio_closep(&e->oc->pb);
     avformat_free_context(e->oc);
     avcodec_free_context(&e->cc);
@@ -154,10 +176,25 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     pdv_encoder* e = calloc(1, sizeof(*e));
     if (!e) return AVERROR(ENOMEM);
     int r = AVERROR(ENOMEM);
+    const char* dot = strrchr(path, '.');
+    const char* slash = strrchr(path, '/');
+    if (dot && (!slash || dot > slash)) {
+        if (strcasecmp(dot, ".webm") == 0) e->kind = K_WEBM;
+        else if (strcasecmp(dot, ".gif") == 0) e->kind = K_GIF;
+        else if (strcasecmp(dot, ".apng") == 0) e->kind = K_APNG;
+    }
     e->width = s->width;
     e->height = s->height;
-    e->pw = s->width + (s->width & 1);
-    e->ph = s->height + (s->height & 1);
+    if (e->kind == K_GIF || e->kind == K_APNG) {
+        // README sizes: scaled to out_width, the aspect kept; no padding.
+        int ow = s->out_width > 0 ? s->out_width : s->width;
+        e->pw = ow;
+        e->ph = (int)(((long)s->height * ow + s->width / 2) / s->width);
+        if (e->ph < 1) e->ph = 1;
+    } else {
+        e->pw = s->width + (s->width & 1);
+        e->ph = s->height + (s->height & 1);
+    }
     size_t tmplen = strlen(path) + 64;
     e->path = strdup(path);
     e->tmp = malloc(tmplen);
@@ -167,10 +204,17 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
         set_err(err, errlen, "cannot name the temporary file", path, r);
         goto fail;
     }
+    if (e->kind == K_GIF) {
+        r = pdv_gif_open(&e->gif, path, e->tmp, e->width, e->height, e->pw, e->ph, s->fps, s->comment,
+                         err, errlen);
+        if (r < 0) goto fail;
+        snprintf(e->codec, sizeof e->codec, "gif");
+        *out = e;
+        return 0;
+    }
     // The temporary name has no extension, so the container comes from path.
-    const AVOutputFormat* fmt = av_guess_format(NULL, path, NULL);
-    if (!fmt || !fmt->video_codec || fmt->video_codec == AV_CODEC_ID_NONE)
-        fmt = av_guess_format("mp4", NULL, NULL);
+    static const char* const muxer[] = { "mp4", "webm", "gif", "apng" };
+    const AVOutputFormat* fmt = av_guess_format(muxer[e->kind], NULL, NULL);
     r = avformat_alloc_output_context2(&e->oc, fmt, NULL, e->tmp);
     if (r < 0) {
         set_err(err, errlen, "cannot set up the container", path, r);
@@ -178,14 +222,20 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     }
     e->oc->flags |= AVFMT_FLAG_BITEXACT;
 
-    if (e->pw != e->width || e->ph != e->height) {
+    if (e->kind != K_APNG && (e->pw != e->width || e->ph != e->height)) {
         char msg[96];
         snprintf(msg, sizeof msg, "%dx%d padded to %dx%d for yuv420p", e->width, e->height,
                  e->pw, e->ph);
         add_note(e, msg);
     }
-    const char* want = s->codec && *s->codec ? s->codec : "libx264";
+    static const char* const default_codec[] = { "libx264", "libvpx-vp9", "gif", "apng" };
+    const char* want = s->codec && *s->codec ? s->codec : default_codec[e->kind];
     r = open_codec(e, want, s);
+    if (r < 0 && e->kind != K_MP4) {
+        set_err(err, errlen, e->kind == K_WEBM ? "VP9 encoder (libvpx-vp9) unusable" : "APNG encoder unusable",
+                path, r);
+        goto fail;
+    }
     if (r < 0) {
         char why[AV_ERROR_MAX_STRING_SIZE] = "", msg[160];
         av_strerror(r, why, sizeof why);
@@ -212,7 +262,7 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     e->frame = av_frame_alloc();
     e->pkt = av_packet_alloc();
     if (!e->frame || !e->pkt) goto fail_nomem;
-    e->frame->format = AV_PIX_FMT_YUV420P;
+    e->frame->format = e->cc->pix_fmt;
     e->frame->width = e->pw;
     e->frame->height = e->ph;
     e->frame->color_range = e->cc->color_range;
@@ -221,13 +271,19 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     e->frame->color_trc = e->cc->color_trc;
     r = av_frame_get_buffer(e->frame, 0);
     if (r < 0) goto fail_nomem;
-    e->sws = sws_getContext(e->pw, e->ph, AV_PIX_FMT_RGBA, e->pw, e->ph, AV_PIX_FMT_YUV420P,
-                            SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
-    if (!e->sws) goto fail_nomem;
-    // BT.709 matrix into limited range, matching the stream's colour tags.
-    const int* k709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(e->sws, k709, 1, k709, 0, 0, 1 << 16, 1 << 16);
-    if (e->pw != e->width || e->ph != e->height) {
+    if (e->kind == K_APNG) {
+        e->sws = sws_getContext(e->width, e->height, AV_PIX_FMT_RGBA, e->pw, e->ph, AV_PIX_FMT_RGB24,
+                                SWS_LANCZOS | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
+        if (!e->sws) goto fail_nomem;
+    } else {
+        e->sws = sws_getContext(e->pw, e->ph, AV_PIX_FMT_RGBA, e->pw, e->ph, AV_PIX_FMT_YUV420P,
+                                SWS_BILINEAR | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
+        if (!e->sws) goto fail_nomem;
+        // BT.709 matrix into limited range, matching the stream's colour tags.
+        const int* k709 = sws_getCoefficients(SWS_CS_ITU709);
+        sws_setColorspaceDetails(e->sws, k709, 1, k709, 0, 0, 1 << 16, 1 << 16);
+    }
+    if (e->kind != K_APNG && (e->pw != e->width || e->ph != e->height)) {
         e->pad = malloc((size_t)e->pw * (size_t)e->ph * 4);
         if (!e->pad) goto fail_nomem;
     }
@@ -238,8 +294,10 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
         goto fail;
     }
     e->created = 1;
+    if (s->comment && *s->comment) av_dict_set(&e->oc->metadata, "comment", s->comment, 0);
     AVDictionary* mopt = NULL;
-    av_dict_set(&mopt, "movflags", "+faststart", 0);
+    if (e->kind == K_MP4) av_dict_set(&mopt, "movflags", "+faststart", 0);
+    if (e->kind == K_APNG) av_dict_set(&mopt, "plays", "0", 0);  // loop forever
     av_dict_set(&mopt, "fflags", "+bitexact", 0);
     r = avformat_write_header(e->oc, &mopt);
     av_dict_free(&mopt);
@@ -282,6 +340,11 @@ static int drain(pdv_encoder* e, char* err, size_t errlen)
 int pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride, char* err,
                       size_t errlen)
 {
+    if (e->gif) {
+        int r = pdv_gif_write(e->gif, rgba, stride, err, errlen);
+        if (r == 0) e->nframe++;
+        return r;
+    }
     const uint8_t* src = rgba;
     int src_stride = stride;
     if (e->pad) {
@@ -302,7 +365,8 @@ int pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride, char* err
         set_err(err, errlen, "out of frame buffers", e->path, r);
         return r;
     }
-    sws_scale(e->sws, &src, &src_stride, 0, e->ph, e->frame->data, e->frame->linesize);
+    sws_scale(e->sws, &src, &src_stride, 0, e->kind == K_APNG ? e->height : e->ph, e->frame->data,
+              e->frame->linesize);
     e->frame->pts = e->nframe;
     r = avcodec_send_frame(e->cc, e->frame);
     if (r < 0) {
@@ -315,6 +379,17 @@ int pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride, char* err
 
 int pdv_encoder_close(pdv_encoder* e, char* err, size_t errlen)
 {
+    if (e->gif) {
+        int r = pdv_gif_finish(e->gif, &e->created, err, errlen);
+        if (r < 0) {
+            pdv_encoder_abort(e);
+            return r;
+        }
+        r = pdr_afile_rename(e->tmp, e->path);
+        if (r < 0) set_err(err, errlen, "cannot rename into place", e->path, r);
+        release(e);
+        return r;
+    }
     int r = avcodec_send_frame(e->cc, NULL);
     if (r < 0) set_err(err, errlen, "flushing the encoder failed", e->path, r);
     if (r >= 0) r = drain(e, err, errlen);

@@ -1,4 +1,13 @@
-/* video — an H.264 (MP4) encoder for RGBA8 frames through libavcodec.
+/* video — MP4 (H.264), WebM (VP9), GIF and APNG encoders for RGBA8 frames
+ * through libavcodec, chosen by the file's extension (.mp4, .webm, .gif,
+ * .apng; anything else is MP4).
+ *
+ * WebM: libvpx-vp9 at constant quality (crf 32, no bitrate cap), one
+ * thread, no row multithreading.  GIF: one palette for the whole animation
+ * from libavfilter's palettegen/paletteuse (video_gif.h), scaled to
+ * out_width.  APNG: RGB24, lossless, scaled to out_width, looping forever.
+ * Everything below on H.264 holds for WebM likewise (yuv420p, even sizes,
+ * one thread, bit-exact muxer).
  *
  * Frames stream through: pdv_encoder_write() converts one frame to yuv420p
  * (BT.709, limited range) and hands it to libx264, which keeps only its small
@@ -28,6 +37,8 @@ typedef struct pdv_settings {
     const char* preset;         // x264 preset, e.g. "veryfast", "medium"
     const char* codec;          // encoder name, NULL = "libx264"
     int         quiet;          // lower libav's (process-wide) log level to errors
+    int         out_width;      // GIF/APNG width, px (height keeps the aspect); 0 = frame width
+    const char* comment;        // MP4/WebM "comment" metadata (e.g. the program), may be NULL
 } pdv_settings;
 
 void pdv_default_settings(pdv_settings* s);

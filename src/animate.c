@@ -13,26 +13,38 @@
 
 #include "afile.h"
 #include "frames.h"
+#include "pd_config.h"
+
+/* The lightest disc keeps at least this share of the heaviest one's radius
+ * (an area ratio of 1:8), so a 0.01 kg mass stays visible. */
+#define MIN_DISC 0.35
 
 int pd_frame_times(double t0, double tf, int fps, double** t, int* n)
 {
+    return pd_frame_times_speed(t0, tf, fps, 1.0, t, n);
+}
+
+int pd_frame_times_speed(double t0, double tf, int fps, double speed, double** t, int* n)
+{
     *t = NULL;
     *n = 0;
-    if (fps < 1 || !isfinite(t0) || !isfinite(tf) || tf < t0) return PD_ERR_INPUT;
-    // Grid times t0 + k/fps are computed, not accumulated; tf counts as on
-    // the grid when it is within a few ulps of the magnitudes involved.
-    double tol = 1e-9 * fmax(fabs(t0) + fabs(tf), 1.0 / fps);
-    double span = (tf - t0) * fps;
+    if (fps < 1 || !isfinite(t0) || !isfinite(tf) || tf < t0 || !(speed > 0) || !isfinite(speed))
+        return PD_ERR_INPUT;
+    // Grid times t0 + k*s/fps are computed, not accumulated (k*1.0 is k, so
+    // speed 1 gives t0 + k/fps exactly); tf counts as on the grid when it is
+    // within a few ulps of the magnitudes involved.
+    double tol = 1e-9 * fmax(fabs(t0) + fabs(tf), speed / fps);
+    double span = (tf - t0) * fps / speed;
     if (span > PD_MAX_FRAMES) return PD_ERR_INPUT;
     long m = (long)floor(span);
-    while (t0 + (double)(m + 1) / (double)fps <= tf + tol) m++;
-    while (m > 0 && t0 + (double)m / (double)fps > tf + tol) m--;
-    int on_grid = fabs(t0 + (double)m / (double)fps - tf) <= tol;
+    while (t0 + (double)(m + 1) * speed / (double)fps <= tf + tol) m++;
+    while (m > 0 && t0 + (double)m * speed / (double)fps > tf + tol) m--;
+    int on_grid = fabs(t0 + (double)m * speed / (double)fps - tf) <= tol;
     long count = m + 1 + !on_grid;
     if (count > PD_MAX_FRAMES) return PD_ERR_INPUT;
     double* v = malloc(sizeof(double) * (size_t)count);
     if (!v) return PD_ERR_NOMEM;
-    for (long k = 0; k <= m; k++) v[k] = t0 + (double)k / (double)fps;
+    for (long k = 0; k <= m; k++) v[k] = t0 + (double)k * speed / (double)fps;
     v[count - 1] = tf;
     *t = v;
     *n = (int)count;
@@ -45,18 +57,22 @@ typedef struct anim_src {
     const pd_anim_input* in;
     double   trail;      // s of trail, 0 = off
     double*  pts;        // chain points P0..PN (2*(nlink+1))
-    double*  trail_xy;   // last-mass positions (2*trail_cap)
+    double*  trail_xy;   // trailed-mass positions (ntrails polylines of 2*trail_cap)
+    int      ntrails;    // masses with a trail: 1 (the last) or nlink
     double*  trail_age;  // their ages, s (trail_cap)
     int      trail_cap;  // most frames inside one trail window
     int      first;      // oldest frame inside the current trail window
-    char     title[64];
+    double*  radius;     // disc radius factors (nlink)
+    double   speed;      // for the title
+    char     title[96];
 } anim_src;
 
-static void last_mass(const pd_anim_input* in, int k, double* x, double* y)
+/* Position of mass `upto` (0-based) at frame k. */
+static void mass_at(const pd_anim_input* in, int k, int upto, double* x, double* y)
 {
     const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
     double sx = 0, sy = 0;
-    for (int i = 0; i < in->nlink; i++) {
+    for (int i = 0; i <= upto; i++) {
         sx += q[2 * i];
         sy += q[2 * i + 1];
     }
@@ -95,16 +111,25 @@ static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
     if (a->trail > 0) {
         while (a->first < k && !in_window(in, a->first, k, a->trail)) a->first++;
         int n = 0;
-        for (int j = a->first; j <= k && n < a->trail_cap; j++, n++) {
-            last_mass(in, j, &a->trail_xy[2 * n], &a->trail_xy[2 * n + 1]);
-            a->trail_age[n] = in->t[k] - in->t[j];
+        for (int j = a->first; j <= k && n < a->trail_cap; j++, n++) a->trail_age[n] = in->t[k] - in->t[j];
+        // One polyline per trailed mass, each n points, packed one after another.
+        for (int m = 0; m < a->ntrails; m++) {
+            int who = a->ntrails == 1 ? in->nlink - 1 : m;
+            double* xy = a->trail_xy + 2 * (size_t)m * (size_t)n;
+            for (int p = 0; p < n; p++) mass_at(in, a->first + p, who, &xy[2 * p], &xy[2 * p + 1]);
         }
         f->chain.ntrail = n;
+        f->chain.ntrails = a->ntrails;
         f->chain.trail_xy = a->trail_xy;
         f->chain.trail_age = a->trail_age;
         f->chain.trail_fade = a->trail;
     }
-    snprintf(a->title, sizeof a->title, "Running time: %.2f sec", in->t[k]);
+    f->chain.radius = a->radius;
+    // The example's title at normal speed; simulated time said outright otherwise.
+    if (a->speed == 1.0)
+        snprintf(a->title, sizeof a->title, "Running time: %.2f sec", in->t[k]);
+    else
+        snprintf(a->title, sizeof a->title, "Simulated time: %.2f s  (%g\xc3\x97 speed)", in->t[k], a->speed);
     f->title = a->title;
     return 0;
 }
@@ -214,10 +239,22 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     }
     int r = 0, code = PD_ERR_INPUT;
     char frames_dir[4096], video_path[4096], probe[4096 + 32], esc[4096], pattern[4096];
-    anim_src a = { .in = in, .trail = s->trail > 0 ? s->trail : 0 };
+    char more_path[PDR_MAX_VIDEO - 1][4096];
+    anim_src a = { .in = in, .trail = s->trail > 0 ? s->trail : 0, .speed = s->speed > 0 ? s->speed : 1.0,
+                   .ntrails = s->trail_all ? in->nlink : 1 };
+    static const struct { unsigned bit; const char* ext; } vfmt[4] = {
+        { PD_ANIM_MP4, "mp4" }, { PD_ANIM_WEBM, "webm" }, { PD_ANIM_GIF, "gif" }, { PD_ANIM_APNG, "apng" },
+    };
+    unsigned afmt = s->anim_formats ? s->anim_formats : PD_ANIM_MP4;
+    int nvideo = 0, toolong = 0;
+    for (int i = 0; i < 4; i++) {
+        if (!(afmt & vfmt[i].bit)) continue;
+        char* dst = nvideo == 0 ? video_path : more_path[nvideo - 1];
+        toolong |= snprintf(dst, 4096, "%s/animation.%s", outdir, vfmt[i].ext) >= 4096;
+        nvideo++;
+    }
     if (snprintf(frames_dir, sizeof frames_dir, "%s/frames", outdir) >= (int)sizeof frames_dir
-        || snprintf(video_path, sizeof video_path, "%s/animation.mp4", outdir)
-               >= (int)sizeof video_path
+        || toolong
         || escape_percent(outdir, esc, sizeof esc) < 0
         || snprintf(pattern, sizeof pattern, "%s/frames/frame_%%04d.png", esc)
                >= (int)sizeof pattern) {
@@ -242,7 +279,14 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     if (s->video) {
         snprintf(probe, sizeof probe, "%s", outdir);
         r = pdr_mkdirs(probe);
-        if (r == 0) r = probe_writable(video_path);
+        for (int i = 0; i < nvideo && r == 0; i++) {
+            const char* vp = i == 0 ? video_path : more_path[i - 1];
+            r = probe_writable(vp);
+            if (r < 0) {
+                if (err) snprintf(err, errlen, "%s: cannot write the video: %s", vp, strerror(-r));
+                return PD_ERR_INPUT;
+            }
+        }
         if (r < 0) {
             if (err) snprintf(err, errlen, "%s: cannot write the video: %s", video_path,
                               strerror(-r));
@@ -262,11 +306,19 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
         }
     }
     a.pts = malloc(sizeof(double) * 2 * (size_t)(in->nlink + 1));
+    a.radius = malloc(sizeof(double) * (size_t)in->nlink);
     if (a.trail_cap > 0) {
-        a.trail_xy = malloc(sizeof(double) * 2 * (size_t)a.trail_cap);
+        a.trail_xy = malloc(sizeof(double) * 2 * (size_t)a.trail_cap * (size_t)a.ntrails);
         a.trail_age = malloc(sizeof(double) * (size_t)a.trail_cap);
     }
-    if (!a.pts || (a.trail_cap > 0 && (!a.trail_xy || !a.trail_age))) {
+    if (a.radius) {
+        // Disc area proportional to mass, the heaviest at the style's radius.
+        double mmax = 0;
+        for (int i = 0; in->mass && i < in->nlink; i++) mmax = fmax(mmax, in->mass[i]);
+        for (int i = 0; i < in->nlink; i++)
+            a.radius[i] = in->mass && mmax > 0 ? fmax(MIN_DISC, sqrt(in->mass[i] / mmax)) : 1.0;
+    }
+    if (!a.pts || !a.radius || (a.trail_cap > 0 && (!a.trail_xy || !a.trail_age))) {
         if (err) snprintf(err, errlen, "animate: out of memory");
         code = PD_ERR_NOMEM;
         goto fail;
@@ -285,6 +337,9 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.ylabel = "<i>y</i> (m)";
     fs.png_pattern = s->frames ? pattern : NULL;
     fs.video_path = s->video ? video_path : NULL;
+    for (int i = 1; i < nvideo; i++) fs.more_video[i - 1] = s->video ? more_path[i - 1] : NULL;
+    fs.video.out_width = s->gif_width;
+    fs.video.comment = "pendulum " PD_VERSION;
     fs.video.fps = s->fps;
     fs.video.crf = s->crf;
     fs.samples = s->msaa > 1 ? s->msaa : 1;
@@ -312,12 +367,14 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     }
     if (s->frames) remove_stale_frames(frames_dir, in->nframe);
     free(a.pts);
+    free(a.radius);
     free(a.trail_xy);
     free(a.trail_age);
     st->seconds = mono_s() - t_start;
     return 0;
 fail:
     free(a.pts);
+    free(a.radius);
     free(a.trail_xy);
     free(a.trail_age);
     st->seconds = mono_s() - t_start;

@@ -192,7 +192,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
-        if (pd_frame_times(sc->t0, sc->tf, sc->fps, &tf_frames, &nframe) < 0) goto fail;
+        if (pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe) < 0) goto fail;
         frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
         if (!frame_q) goto fail;
         streams[1] = (pd_run_stream){ tf_frames, nframe };
@@ -245,7 +245,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
-        pd_anim_input ai = { m->nlink, m->length, sk.nframe_got, tf_frames, frame_q, ps->cancel };
+        pd_anim_input ai = { .nlink = m->nlink, .length = m->length, .nframe = sk.nframe_got, .t = tf_frames,
+                             .q = frame_q, .mass = m->mass, .cancel = ps->cancel };
         pd_anim_stats as;
         memset(&as, 0, sizeof as);
         char msg[1024] = "";

@@ -46,6 +46,8 @@ enum key_id {
     KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
+    /* issue #12: animation formats, time, scene; data files */
+    KEY_ANIM_FORMATS, KEY_GIF_WIDTH, KEY_SPEED, KEY_T_START, KEY_T_END, KEY_TRAIL_MASSES, KEY_DATA,
     N_FIXED,
     /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
     KEY_INITIAL = N_FIXED,
@@ -85,6 +87,13 @@ static const struct key_def {
     [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
     [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
     [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
+    [KEY_ANIM_FORMATS]  = {"animation", "formats", T_TEXT, "mp4"},
+    [KEY_GIF_WIDTH]     = {"animation", "gif_width", T_INT, "400"},
+    [KEY_SPEED]         = {"animation", "speed", T_REAL, "1"},
+    [KEY_T_START]       = {"animation", "t_start", T_TEXT, ""},
+    [KEY_T_END]         = {"animation", "t_end", T_TEXT, ""},
+    [KEY_TRAIL_MASSES]  = {"animation", "trail_masses", T_TEXT, "last"},
+    [KEY_DATA]          = {"output", "data", T_TEXT, "csv"},
 };
 
 static const char* const section_names[] = {
@@ -1041,6 +1050,61 @@ static int check_image(const state* st, int kw, int kh, long w, long h, char* er
     return 0;
 }
 
+static const struct format_name anim_format_names[] = {
+    {"mp4", PD_ANIM_MP4}, {"webm", PD_ANIM_WEBM}, {"gif", PD_ANIM_GIF}, {"apng", PD_ANIM_APNG},
+};
+
+static int anim_format_entry(const char* b, size_t n, int index, void* ctx, char* why, size_t size)
+{
+    unsigned* bits = ctx;
+    for (size_t i = 0; i < COUNT(anim_format_names); i++) {
+        if (n == strlen(anim_format_names[i].name) && strncasecmp(b, anim_format_names[i].name, n) == 0) {
+            *bits |= anim_format_names[i].bit;
+            return 0;
+        }
+    }
+    snprintf(why, size, "entry %d '%.*s' is not an animation format (expected mp4, webm, gif, apng)",
+             index + 1, (int)(n < QUOTE_KEY ? n : QUOTE_KEY), b);
+    return -1;
+}
+
+static int get_anim_formats(const state* st, int k, unsigned* out, char* err, size_t errlen)
+{
+    char why[256];
+    *out = 0;
+    if (for_entries(st->keys[k].value ? st->keys[k].value : "", anim_format_entry, out, why, sizeof why) < 0)
+        return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+/* An optional time: empty = `dflt`. */
+static int get_opt_time(const state* st, int k, double dflt, double* v, char* err, size_t errlen)
+{
+    const char* t = st->keys[k].value;
+    if (!t || !*t) {
+        *v = dflt;
+        return 0;
+    }
+    char why[256];
+    if (parse_real(t, v, why, sizeof why) < 0) return report_slot(st, k, err, errlen, "%s", why);
+    return 0;
+}
+
+/* One of the words in `choices` (NULL-terminated); its index in *v. */
+static int get_choice(const state* st, int k, const char* const* choices, int* v, char* err, size_t errlen)
+{
+    const char* t = st->keys[k].value ? st->keys[k].value : "";
+    char words[128] = "";
+    for (int i = 0; choices[i]; i++) {
+        if (strcasecmp(t, choices[i]) == 0) {
+            *v = i;
+            return 0;
+        }
+        snprintf(words + strlen(words), sizeof words - strlen(words), "%s%s", i ? ", " : "", choices[i]);
+    }
+    return report_slot(st, k, err, errlen, "must be one of %s", words);
+}
+
 int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
 {
     state* st = s ? s->priv : NULL;
@@ -1053,8 +1117,10 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     char *preset = NULL, *dir = NULL;
     long links, samples, max_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
-    unsigned formats;
-    int frames, video;
+    unsigned formats, anim_formats;
+    int frames, video, trail_all, data_files;
+    long gif_width;
+    double speed, t_start, t_end;
 
     /* [model] */
     TRY(get_int(st, KEY_LINKS, &links, err, errlen));
@@ -1116,11 +1182,29 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int want_frames = 1, want_video = 1;
     TRY(get_bool(st, KEY_FRAMES, &want_frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &want_video, err, errlen));
-    double nframes = (tf - t0) * (double)fps + 1;
-    NEED(nframes <= PD_MAX_FRAMES || !(want_frames || want_video), later(st, later(st, KEY_T0, KEY_TF), KEY_FPS),
-         "(tf - t0) * fps + 1 = %.*g frames exceeds the limit of %d (t0 = %s, tf = %s, fps = %s)",
+    TRY(get_real(st, KEY_SPEED, &speed, err, errlen));
+    NEED(speed > 0 && speed <= 1e6, KEY_SPEED, "must be positive (0.25 = four times slower) and at most 1e6");
+    TRY(get_opt_time(st, KEY_T_START, t0, &t_start, err, errlen));
+    TRY(get_opt_time(st, KEY_T_END, tf, &t_end, err, errlen));
+    NEED(t_start >= t0 && t_start < tf, KEY_T_START, "must be within [t0, tf) = [%.17g, %.17g)", t0, tf);
+    NEED(t_end > t0 && t_end <= tf, KEY_T_END, "must be within (t0, tf] = (%.17g, %.17g]", t0, tf);
+    if (!(t_end > t_start)) {
+        if (later(st, KEY_T_START, KEY_T_END) == KEY_T_END)
+            NEED(0, KEY_T_END, "must be greater than animation.t_start = %.17g", t_start);
+        NEED(0, KEY_T_START, "must be less than animation.t_end = %.17g", t_end);
+    }
+    double nframes = (t_end - t_start) * (double)fps / speed + 1;
+    NEED(nframes <= PD_MAX_FRAMES || !(want_frames || want_video),
+         later(st, later(st, later(st, KEY_T0, KEY_TF), KEY_FPS), KEY_SPEED),
+         "(t_end - t_start) * fps / speed + 1 = %.*g frames exceeds the limit of %d (t0 = %s, tf = %s, fps = %s, speed = %s)",
          nframes < 1e15 ? 15 : 3, nframes, PD_MAX_FRAMES, st->keys[KEY_T0].value, st->keys[KEY_TF].value,
-         st->keys[KEY_FPS].value);
+         st->keys[KEY_FPS].value, st->keys[KEY_SPEED].value);
+    TRY(get_anim_formats(st, KEY_ANIM_FORMATS, &anim_formats, err, errlen));
+    NEED(anim_formats, KEY_ANIM_FORMATS, "names no format (mp4, webm, gif, apng)");
+    TRY(get_int(st, KEY_GIF_WIDTH, &gif_width, err, errlen));
+    NEED(gif_width >= MIN_SIDE && gif_width <= 8192, KEY_GIF_WIDTH, "must be between %d and 8192", MIN_SIDE);
+    static const char* const trail_choice[] = { "last", "all", NULL };
+    TRY(get_choice(st, KEY_TRAIL_MASSES, trail_choice, &trail_all, err, errlen));
     TRY(get_int(st, KEY_WIDTH, &width, err, errlen));
     TRY(get_int(st, KEY_HEIGHT, &height, err, errlen));
     TRY(check_image(st, KEY_WIDTH, KEY_HEIGHT, width, height, err, errlen));
@@ -1150,6 +1234,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     TRY(get_formats(st, KEY_FORMATS, &formats, err, errlen));
     TRY(get_bool(st, KEY_FRAMES, &frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &video, err, errlen));
+    static const char* const data_choice[] = { "csv", "npz", "both", NULL };
+    TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
@@ -1190,6 +1276,13 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->formats = formats;
     s->frames = frames;
     s->video = video;
+    s->anim_formats = anim_formats;
+    s->gif_width = (int)gif_width;
+    s->speed = speed;
+    s->t_start = t_start;
+    s->t_end = t_end;
+    s->trail_all = trail_all;
+    s->data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
     return 0;
 
 nomem:
@@ -1352,6 +1445,16 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "crf", json_object_new_int(s->crf));
     rc |= put(o, "msaa", json_object_new_int(s->msaa));
     rc |= put(o, "preset", json_object_new_string(s->preset));
+    struct json_object* af = json_object_new_array();
+    for (size_t i = 0; af && i < COUNT(anim_format_names); i++)
+        if (s->anim_formats & anim_format_names[i].bit)
+            rc |= push(af, json_object_new_string(anim_format_names[i].name));
+    rc |= put(o, "formats", af);
+    rc |= put(o, "gif_width", json_object_new_int(s->gif_width));
+    rc |= put(o, "speed", jreal(s->speed));
+    rc |= put(o, "t_start", jreal(s->t_start));
+    rc |= put(o, "t_end", jreal(s->t_end));
+    rc |= put(o, "trail_masses", json_object_new_string(s->trail_all ? "all" : "last"));
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
     rc |= put(o, "width", json_object_new_int(s->fig_width));
     rc |= put(o, "height", json_object_new_int(s->fig_height));
@@ -1366,5 +1469,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "formats", f);
     rc |= put(o, "frames", json_object_new_boolean(s->frames));
     rc |= put(o, "video", json_object_new_boolean(s->video));
+    rc |= put(o, "data", json_object_new_string(s->data_files == PD_DATA_CSV ? "csv"
+                                                : s->data_files == PD_DATA_NPZ ? "npz" : "both"));
     return rc ? PD_ERR_NOMEM : 0;
 }

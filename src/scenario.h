@@ -44,6 +44,18 @@ enum pd_format {
     PD_FMT_PDF = 1 << 2,
 };
 
+enum pd_anim_format {
+    PD_ANIM_MP4  = 1 << 0,
+    PD_ANIM_WEBM = 1 << 1,
+    PD_ANIM_GIF  = 1 << 2,
+    PD_ANIM_APNG = 1 << 3,
+};
+
+enum pd_data_file {
+    PD_DATA_CSV = 1 << 0,   // trajectory.csv
+    PD_DATA_NPZ = 1 << 1,   // trajectory.npz
+};
+
 typedef struct pd_scenario {
     /* [model] */
     int     links;        // number of links N
@@ -67,6 +79,11 @@ typedef struct pd_scenario {
     int     crf;          // x264 constant rate factor
     char*   preset;       // x264 preset name
     int     msaa;         // GL samples per pixel: 1 (shapes antialias themselves), 2 or 4
+    unsigned anim_formats; // enum pd_anim_format bits (video files when `video`)
+    int     gif_width;    // px of the GIF and APNG (height keeps the aspect)
+    double  speed;        // simulated s per played s (0.25 = four times slower)
+    double  t_start, t_end;  // s, the simulated range shown (default t0, tf)
+    int     trail_all;    // trail behind every mass (1) or the last only (0)
     /* [figures] */
     int     fig_width, fig_height;  // px of the diagnostics figure
     int     torque_height;          // px of the torque-direction figure
@@ -75,7 +92,8 @@ typedef struct pd_scenario {
     char*   dir;
     unsigned formats;     // enum pd_format bits
     int     frames;       // write PNG frames
-    int     video;        // write animation.mp4
+    int     video;        // write the animation files of anim_formats
+    unsigned data_files;  // enum pd_data_file bits
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)
