@@ -87,3 +87,7 @@ test('test_energy_balance', executable('test_energy_balance', 'test_energy_balan
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_run_outputs', find_program('test_run_outputs.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+test('test_anim_formats', executable('test_anim_formats', 'test_anim_formats.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 300, depends: pendulum_exe)
+test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', dependencies: [pdr_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
