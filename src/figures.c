@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "canvas.h"
+#include "figure_path.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "plot.h"
@@ -303,7 +304,24 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
     return r;
 }
 
-static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, const char* path)
+/* figures/path: every mass's absolute path, equal aspect, coloured by time. */
+static int build_path(fig_ctx* c, pdp_figure** out)
+{
+    const pd_traj* tr = c->in->traj;
+    const double* X[PD_MAX_LINKS];
+    const double* Y[PD_MAX_LINKS];
+    for (int i = 0; i < tr->nlink && i < PD_MAX_LINKS; i++) {
+        X[i] = tr->col[tr->c_abs + 2 * i];
+        Y[i] = tr->col[tr->c_abs + 2 * i + 1];
+    }
+    pd_path_run run = { NULL, tr->nrow, tr->nlink, tr->col[tr->c_t], X, Y };
+    pdp_figure_settings fs;
+    settings(c, &fs, c->s->fig_width);
+    return pd_path_figure(out, c->text, &fs, &run, 1);
+}
+
+static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, pdp_figure* pathf,
+                        const char* path)
 {
     double w, h, dpi, tw, th;
     pdp_figure_size(diag, &w, &h, &dpi);
@@ -315,6 +333,12 @@ static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, const 
     r = pdp_figure_draw(diag, pdr_canvas_cairo(cv));
     if (r == 0) r = pdr_canvas_new_page(cv, tw, th);
     if (r == 0) r = pdp_figure_draw(torque, pdr_canvas_cairo(cv));
+    if (pathf) {
+        double pw, ph;
+        pdp_figure_size(pathf, &pw, &ph, NULL);
+        if (r == 0) r = pdr_canvas_new_page(cv, pw, ph);
+        if (r == 0) r = pdp_figure_draw(pathf, pdr_canvas_cairo(cv));
+    }
     if (r == 0) r = draw_summary(c, cv, w, h);
     if (r < 0) {
         pdr_canvas_abort(cv);
@@ -360,7 +384,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
         return PD_ERR_RENDER;
     }
     fig_ctx c = { in, s, NULL, NULL, err, errlen };
-    pdp_figure *diag = NULL, *torque = NULL;
+    pdp_figure *diag = NULL, *torque = NULL, *pathf = NULL;
     int r = 0, e;
     snprintf(path, plen, "%s/figures", outdir);
     // One level only: the output directory itself was checked by the caller.
@@ -392,6 +416,12 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
                  strerror(-e), s->fig_width, s->torque_height, s->dpi);
         goto done;
     }
+    if ((e = build_path(&c, &pathf)) < 0 || (e = pdp_figure_status(pathf)) < 0) {
+        r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
+        snprintf(err, errlen, "figures: path: %s (figure %dx%d px at %g dpi)", strerror(-e), s->fig_width,
+                 s->fig_width, s->dpi);
+        goto done;
+    }
     static const struct { unsigned bit; pdr_format fmt; } fmts[3] = {
         { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
     };
@@ -408,9 +438,14 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
             r = map_err(e);
             goto done;
         }
+        snprintf(path, plen, "%s/figures/path.%s", outdir, ext);
+        if ((e = pdp_figure_write(pathf, path, fmts[i].fmt, err, errlen)) < 0) {
+            r = map_err(e);
+            goto done;
+        }
     }
     snprintf(path, plen, "%s/report.pdf", outdir);
-    r = write_report(&c, diag, torque, path);
+    r = write_report(&c, diag, torque, pathf, path);
     if (r == 0) {
         // Success may still carry a warning for the caller to print.
         long bad = pdp_figure_nonfinite(diag) + pdp_figure_nonfinite(torque);
@@ -421,6 +456,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
 done:
     pdp_figure_destroy(diag);
     pdp_figure_destroy(torque);
+    pdp_figure_destroy(pathf);
     pdr_text_destroy(c.text);
     free(c.alert);
     free(path);

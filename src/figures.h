@@ -1,5 +1,6 @@
 /* figures — the report figures of a run, built on render/plot:
- * figures/diagnostics.{png,svg,pdf}, figures/torque_direction.{png,svg,pdf}
+ * figures/diagnostics.{png,svg,pdf}, figures/torque_direction.{png,svg,pdf},
+ * figures/path.{png,svg,pdf} (figure_path.h)
  * and report.pdf (both figures as vectors plus a summary page).
  */
 #ifndef PD_FIGURES_H

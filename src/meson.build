@@ -21,7 +21,7 @@ pd_scenario_dep = declare_dependency(link_with: pd_scenario_lib,
 
 
 # --- figures --------------------------------------------------------------------
-pd_figure_sources = files('figures.c', 'report_page.c')
+pd_figure_sources = files('figures.c', 'figure_path.c', 'report_page.c')
 
 
 # --- animation -------------------------------------------------------------------

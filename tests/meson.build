@@ -95,3 +95,5 @@ test('test_anim_formats', executable('test_anim_formats', 'test_anim_formats.c',
      protocol: 'tap', env: test_env, timeout: 300, depends: pendulum_exe)
 test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', dependencies: [pdr_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
+test('test_figure_path', executable('test_figure_path', 'test_figure_path.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)

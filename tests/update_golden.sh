@@ -8,7 +8,7 @@ pd=$1 golden=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$pd" run -o "$tmp/out" -q --no-video
-for f in figures/diagnostics.png figures/torque_direction.png \
+for f in figures/diagnostics.png figures/torque_direction.png figures/path.png \
          frames/frame_0000.png frames/frame_0075.png frames/frame_0150.png; do
   mkdir -p "$golden/$(dirname "$f")"
   cp "$tmp/out/$f" "$golden/$f"
