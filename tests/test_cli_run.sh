@@ -94,9 +94,9 @@ python3 -c "
 import re, sys
 d = open(sys.argv[1], 'rb').read()
 n = len(re.findall(rb'/Type\s*/Page[^s]', d))
-assert n == 3, n
+assert n == 4, n
 " "$T/fail2/report.pdf"
-ok $? "report.pdf: diagnostics, torque direction and the summary page"
+ok $? "report.pdf: diagnostics, torque direction, path and the summary page"
 n_rows=$(($(wc -l < "$T/fail2/trajectory.csv") - 1))
 [ "$n_rows" -gt 1 ] && [ "$n_rows" -lt 100 ]; ok $? "partial trajectory has $n_rows of 100 rows"
 

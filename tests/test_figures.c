@@ -185,7 +185,7 @@ int main(void)
        "diagnostics.svg is 576x648 pt (800x900 px at 100 dpi)");
     free(svg);
     snprintf(a, sizeof a, "%s/report.pdf", dir1);
-    ok(ft_pdf_pages(a) == 3, "report.pdf: two figures and one summary page (%d)", ft_pdf_pages(a));
+    ok(ft_pdf_pages(a) == 4, "report.pdf: three figures (diagnostics, torque direction, path) and one summary page (%d)", ft_pdf_pages(a));
 
     r = write_to(&in, &s, dir2, err);
     int same = r == 0;
