@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cmd_compare.h"
+#include "cmd_plot.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline.h"
@@ -38,6 +39,7 @@ static const char usage_main[] =
     "  run [SCENARIO.ini]        simulate; write trajectory.csv, summary.json,\n"
     "                            figures, report.pdf, frames and animation.mp4\n"
     "  compare EXPECTED ACTUAL   compare PNG images, directories or videos (CI)\n"
+    "  plot DIR1 DIR2 ...        finished runs overlaid: diagnostics, energy, path\n"
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
@@ -185,6 +187,7 @@ int main(int argc, char** argv)
         return rc;
     }
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
+    if (!strcmp(cmd, "plot")) { int rc = pd_cmd_plot(argc - 1, argv + 1); pdr_text_release_globals(); return rc; }
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

@@ -32,6 +32,10 @@ pd_anim_sources = files('animate.c')
 pd_compare_cmd_sources = files('cmd_compare.c')
 
 
+# --- plot command (runs overlaid, read back from their directories) -------------------
+pd_compare_cmd_sources += files('cmd_plot.c', 'run_read.c')
+
+
 pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
     + pd_compare_cmd_sources + [seed_ini_c],

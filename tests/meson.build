@@ -97,3 +97,5 @@ test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', depen
      protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
 test('test_figure_path', executable('test_figure_path', 'test_figure_path.c', dependencies: [pd_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120)
+test('test_cmd_plot', find_program('test_cmd_plot.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
