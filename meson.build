@@ -32,6 +32,7 @@ pango_dep   = dependency('pangocairo')
 fc_dep      = dependency('fontconfig')
 ft_dep      = dependency('freetype2')
 png_dep     = dependency('libpng')
+zlib_dep    = dependency('zlib')    # CRC-32 of the .npz entries
 osmesa_dep  = dependency('osmesa')
 gl_dep      = dependency('gl', required: false)
 avcodec_dep  = dependency('libavcodec')

@@ -20,3 +20,8 @@ benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', depend
 benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
                                      dependencies: [pdr_dep, m_dep]),
           timeout: 300)
+
+
+# --- data files (issue #12) ------------------------------------------------------------
+benchmark('bench_data', executable('bench_data', 'bench_data.c', dependencies: [pd_dep, m_dep]),
+          timeout: 300)

@@ -6,6 +6,8 @@ seed_ini_c = custom_target('seed_ini.c',
 
 # --- model, start, run, data -------------------------------------------------
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
+# issue #12: exact fast %.17g for trajectory.csv, numpy .npz
+pd_sources += files('fmt17.c', 'npz.c')
 
 
 # --- scenario -----------------------------------------------------------------
@@ -40,9 +42,9 @@ pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
     + pd_compare_cmd_sources + [seed_ini_c],
   include_directories: config_inc,
-  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep, zlib_dep])
 pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
-  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep, zlib_dep])
 
 pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)

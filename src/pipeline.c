@@ -9,6 +9,7 @@
 #include "animate.h"
 #include "figures.h"
 #include "files.h"
+#include "npz.h"
 #include "pd_error.h"
 #include "report_page.h"
 
@@ -74,6 +75,11 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 }
 
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+static int npz_writer(const void* arg, FILE* fp)
+{
+    const pd_traj* tr = arg;
+    return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
+}
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 
 /* switches.csv: one row per torque switch found by root finding, in time
@@ -231,8 +237,14 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rc = pd_digest_make(&res->digest, m, tr, &res->run);
     if (rc < 0) goto fail;
     if (ps->data) {
-        rc = write_output(sc->dir, "trajectory.csv", csv_writer, tr, err, errlen);
-        if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        if (sc->data_files & PD_DATA_CSV) {
+            rc = write_output(sc->dir, "trajectory.csv", csv_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        }
+        if (sc->data_files & PD_DATA_NPZ) {
+            rc = write_output(sc->dir, "trajectory.npz", npz_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
+        }
         rc = write_output(sc->dir, "switches.csv", switches_writer, &res->run, err, errlen);
         if (rc < 0) { rc = PD_ERR_INPUT; goto fail; }
         res->timing[PD_T_OUTPUT] = now_s() - t0;

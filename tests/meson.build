@@ -99,3 +99,7 @@ test('test_figure_path', executable('test_figure_path', 'test_figure_path.c', de
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_cmd_plot', find_program('test_cmd_plot.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+test('test_fmt17', executable('test_fmt17', 'test_fmt17.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_data_files', find_program('test_data_files.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
