@@ -17,9 +17,10 @@ add_project_arguments(cc.get_supported_arguments([
 m_dep       = cc.find_library('m')
 thread_dep  = dependency('threads')
 # Debian's SUNDIALS 6 ships no pkg-config files; the ida library bundles
-# nvecserial, the dense matrix and the dense linear solver.
+# nvecserial, the dense matrix and the dense linear solver.  IDAS (IDA with
+# quadratures) integrates the dissipated work.
 sundials_dep = declare_dependency(dependencies: [
-  cc.find_library('sundials_ida'),
+  cc.find_library('sundials_idas'),
   cc.find_library('sundials_cvode'),
   cc.find_library('sundials_arkode'),
   cc.find_library('sundials_nvecserial'),
@@ -33,12 +34,14 @@ pango_dep   = dependency('pangocairo')
 fc_dep      = dependency('fontconfig')
 ft_dep      = dependency('freetype2')
 png_dep     = dependency('libpng')
+zlib_dep    = dependency('zlib')    # CRC-32 of the .npz entries
 osmesa_dep  = dependency('osmesa')
 gl_dep      = dependency('gl', required: false)
 avcodec_dep  = dependency('libavcodec')
 avformat_dep = dependency('libavformat')
 avutil_dep   = dependency('libavutil')
 swscale_dep  = dependency('libswscale')
+avfilter_dep = dependency('libavfilter')   # GIF palette (palettegen/paletteuse)
 xml_dep     = dependency('libxml-2.0', required: false)
 
 conf = configuration_data()

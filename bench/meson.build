@@ -25,3 +25,6 @@ benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
 # --- sweep (the 100 x 100 flip map) ---------------------------------------------------
 benchmark('bench_sweep', executable('bench_sweep', 'bench_sweep.c', dependencies: pd_dep),
           env: test_env, timeout: 900)
+# --- data files (issue #12) ------------------------------------------------------------
+benchmark('bench_data', executable('bench_data', 'bench_data.c', dependencies: [pd_dep, m_dep]),
+          timeout: 300)

@@ -16,6 +16,7 @@
 #include "cmd_scenario.h"
 #include "cmd_sweep.h"
 #include "cmd_study.h"
+#include "cmd_plot.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline.h"
@@ -62,6 +63,7 @@ static const char usage_main[] =
     "  scenario [NAME|--keys]    print the default scenario with every key, or an example\n"
     "  sweep SWEEP.ini           many runs with keys varied, on all cores or sharded\n"
     "  study KIND [SCENARIO.ini] formulations side by side, work-precision (see study --help)\n"
+    "  plot DIR1 DIR2 ...        finished runs overlaid: diagnostics, energy, path\n"
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
@@ -245,6 +247,7 @@ int main(int argc, char** argv)
         pdr_text_release_globals();
         return rc;
     }
+    if (!strcmp(cmd, "plot")) { int rc = pd_cmd_plot(argc - 1, argv + 1); pdr_text_release_globals(); return rc; }
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;
 }

@@ -12,6 +12,8 @@ pd_sources += files('model_dae.c', 'model_ode.c', 'model_minimal.c', 'run_cvode.
 
 # --- reliability: output directory ownership, preflight checks ----------------
 pd_sources += files('outdir.c', 'preflight.c')
+# issue #12: exact fast %.17g for trajectory.csv, numpy .npz
+pd_sources += files('fmt17.c', 'npz.c')
 
 
 # --- scenario -----------------------------------------------------------------
@@ -27,7 +29,7 @@ pd_scenario_dep = declare_dependency(link_with: pd_scenario_lib,
 
 
 # --- figures --------------------------------------------------------------------
-pd_figure_sources = files('figures.c', 'report_page.c')
+pd_figure_sources = files('figures.c', 'figure_path.c', 'report_page.c')
 
 
 # --- animation -------------------------------------------------------------------
@@ -48,6 +50,8 @@ pd_scenario_cmd_sources = files('cmd_scenario.c')
 # --- sweeps -----------------------------------------------------------------------
 # definition and expansion, worker pool, journals/table, figures; the command
 pd_sweep_sources = files('sweep_def.c', 'sweep_pool.c', 'sweep_table.c', 'sweep_fig.c', 'cmd_sweep.c')
+# --- plot command (runs overlaid, read back from their directories) -------------------
+pd_compare_cmd_sources += files('cmd_plot.c', 'run_read.c')
 
 
 pd_lib = static_library('pd',
@@ -55,9 +59,9 @@ pd_lib = static_library('pd',
     + pd_compare_cmd_sources + pd_scenario_cmd_sources + pd_sweep_sources + pd_study_sources
     + [seed_ini_c],
   include_directories: config_inc,
-  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep, zlib_dep])
 pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
-  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
+  dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep, zlib_dep])
 
 pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)

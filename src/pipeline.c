@@ -12,6 +12,7 @@
 #include "files.h"
 #include "pd_config.h"
 #include "outdir.h"
+#include "npz.h"
 #include "pd_error.h"
 #include "preflight.h"
 #include "report_page.h"
@@ -44,13 +45,14 @@ typedef struct sink {
     pd_traj*        traj;
     double*         frame_q;     // (nframe * nq)
     int             nframe_got;
+    const pd_run_data* rd;       // the run's dissipated work at the output being delivered
 } sink;
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
     sink* s = user;
     if (stream == 0) {
-        pd_traj_append(s->traj, s->m, t, y, yp);
+        pd_traj_append_w(s->traj, s->m, t, y, yp, s->rd->dissipated);
     } else {
         memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
         s->nframe_got = k + 1;
@@ -81,7 +83,25 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 }
 
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+static int npz_writer(const void* arg, FILE* fp)
+{
+    const pd_traj* tr = arg;
+    return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
+}
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
+
+/* switches.csv: one row per torque switch found by root finding, in time
+ * order: joint (1-based), time (s), direction (the sign of h_z after it). */
+static int switches_writer(const void* arg, FILE* fp)
+{
+    const pd_run_data* rd = arg;
+    fputs("joint,time,direction\n", fp);
+    for (int k = 0; k < rd->nevent; k++) {
+        const pd_run_event* e = &rd->event[k];
+        if (e->kind == PD_EVENT_TORQUE_SWITCH) fprintf(fp, "%d,%.17g,%d\n", e->joint + 1, e->t, e->dir > 0 ? 1 : -1);
+    }
+    return ferror(fp) || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;
+}
 
 /* failed: the figures' or the animation's message when that stage failed
  * (the run then is no success, whatever the solver did), else NULL. */
@@ -101,6 +121,9 @@ static void print_summary(FILE* log, const pd_pipeline_result* res, const char* 
     fprintf(log, "  max |constraint|");
     for (int i = 0; i < d->nc; i++) fprintf(log, " %.3g", d->max_abs_constraint[i]);
     fprintf(log, " m^2\n  total energy deviation %.3g J\n", d->energy_deviation);
+    if (d->friction)
+        fprintf(log, "  dissipated by friction %.6g J; energy balance error (max - min of E + W_diss) %.3g J\n",
+                d->dissipated, d->balance_error);
     for (int j = 0; j < d->njoint; j++) fprintf(log, "  joint %d: %d torque switches\n", j + 1, d->nswitch[j]);
     for (int i = 0; i < d->nwarning; i++) fprintf(log, "  warning: %s\n", d->warning[i]);
     fprintf(log, "  wall time %.3f s (start %.4f, integration %.4f, output %.4f", timing[PD_T_TOTAL],
@@ -237,12 +260,23 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     }
     if ((rc = pd_preflight_start(m, sc, y0, yp0, err, errlen)) < 0) goto fail;
     if (writes) {
-        const char* planned[8];
+        const char* planned[16];
         int np = 0;
-        if (ps->data) planned[np++] = "trajectory.csv", planned[np++] = "summary.json";
+        if (ps->data) {
+            if (sc->data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
+            if (sc->data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
+            planned[np++] = "switches.csv";
+            planned[np++] = "summary.json";
+        }
         if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
         if (want_anim && sc->frames) planned[np++] = "frames/";
-        if (want_anim && sc->video) planned[np++] = "animation.mp4";
+        if (want_anim && sc->video) {
+            unsigned af = sc->anim_formats ? sc->anim_formats : PD_ANIM_MP4;
+            if (af & PD_ANIM_MP4) planned[np++] = "animation.mp4";
+            if (af & PD_ANIM_WEBM) planned[np++] = "animation.webm";
+            if (af & PD_ANIM_GIF) planned[np++] = "animation.gif";
+            if (af & PD_ANIM_APNG) planned[np++] = "animation.apng";
+        }
         planned[np] = NULL;
         if ((rc = pd_outdir_open(&od, sc->dir, planned, err, errlen)) < 0) goto fail;
         out = od.stage;
@@ -259,13 +293,13 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
-        if (pd_frame_times(sc->t0, sc->tf, sc->fps, &tf_frames, &nframe) < 0) goto fail;
+        if (pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe) < 0) goto fail;
         frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
         if (!frame_q) goto fail;
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-    sink sk = { m, tr, frame_q, 0 };
+    sink sk = { m, tr, frame_q, 0, &res->run };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sc->t0;
@@ -310,7 +344,15 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rc = pd_digest_make(&res->digest, m, tr, &res->run);
     if (rc < 0) goto fail;
     if (ps->data) {
-        rc = write_output(out, "trajectory.csv", csv_writer, tr, err, errlen);
+        if (sc->data_files & PD_DATA_CSV) {
+            rc = write_output(out, "trajectory.csv", csv_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        if (sc->data_files & PD_DATA_NPZ) {
+            rc = write_output(out, "trajectory.npz", npz_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
         if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         res->timing[PD_T_OUTPUT] = now_s() - t0;
     }
@@ -322,8 +364,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
-        pd_anim_input ai = { m->nlink, m->length, sk.nframe_got, tf_frames, frame_q, ps->cancel,
-                             res->font_used };
+        pd_anim_input ai = { .nlink = m->nlink, .length = m->length, .nframe = sk.nframe_got, .t = tf_frames,
+                             .q = frame_q, .mass = m->mass, .cancel = ps->cancel, .font_file = res->font_used };
         pd_anim_stats as;
         memset(&as, 0, sizeof as);
         char msg[1024] = "";

@@ -1,7 +1,7 @@
 #include "run.h"
 
 #include <float.h>
-#include <ida/ida.h>
+#include <idas/idas.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -60,6 +60,16 @@ static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* us
     const run_ctx* c = user;
     pd_dae_residual(c->form, c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp),
                     N_VGetArrayPointer(rr), c->work);
+    return 0;
+}
+
+/* The friction's dissipated power, integrated by IDAS as a quadrature under
+ * its own error control: W_diss(t), so that E + W_diss stays constant. */
+static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void* user)
+{
+    (void)t; (void)yp;
+    const run_ctx* c = user;
+    N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy));
     return 0;
 }
 
@@ -159,7 +169,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     const int ny = m->ny;
     int rc = PD_ERR_NOMEM, flag;
     SUNContext sunctx = NULL;
-    N_Vector yy = NULL, yp = NULL, id = NULL, atolv = NULL;
+    N_Vector yy = NULL, yp = NULL, id = NULL, atolv = NULL, yq = NULL;
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     void* mem = NULL;
@@ -177,8 +187,9 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     yp = N_VNew_Serial(ny, sunctx);
     id = N_VNew_Serial(ny, sunctx);
     atolv = N_VNew_Serial(ny, sunctx);
+    yq = N_VNew_Serial(1, sunctx);
     A = SUNDenseMatrix(ny, ny, sunctx);
-    if (!yy || !yp || !id || !atolv || !A) goto fail;
+    if (!yy || !yp || !id || !atolv || !yq || !A) goto fail;
     N_VEnableFusedOps_Serial(yy, SUNTRUE);
     N_VEnableFusedOps_Serial(yp, SUNTRUE);
     LS = SUNLinSol_Dense(yy, A, sunctx);
@@ -215,6 +226,12 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
+    N_VGetArrayPointer(yq)[0] = 0.0;
+    if (IDAQuadInit(mem, quad_fn, yq) != IDA_SUCCESS) goto fail;
+    IDASetQuadErrCon(mem, SUNTRUE);
+    // The work is a sum of positive terms: relative control, with an
+    // absolute floor in joules at the state's atol.
+    IDAQuadSStolerances(mem, s->rtol, s->atol);
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
     int nroot = njroot + (ctx.flips ? m->nlink : 0);
     int* rootsfound = NULL;
@@ -337,6 +354,10 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
         // The interpolated state at tout (or the initial state at t0).
         const double* yv = N_VGetArrayPointer(yy);
         const double* ypv = N_VGetArrayPointer(yp);
+        if (tout > s->t0) {
+            double tq;
+            if (IDAGetQuad(mem, &tq, yq) == IDA_SUCCESS) rd->dissipated = N_VGetArrayPointer(yq)[0];
+        }
         if (ctx.form != PD_FORM_HA_INDEX1) {
             pd_dae_output(ctx.form, m, yv, ypv, ctx.yo, ctx.yo + ny);
             yv = ctx.yo;
@@ -381,6 +402,7 @@ fail:
     SUNMatDestroy(A);
     N_VDestroy(id);
     N_VDestroy(atolv);
+    N_VDestroy(yq);
     N_VDestroy(yp);
     N_VDestroy(yy);
     SUNContext_Free(&sunctx);

@@ -16,6 +16,9 @@
  * the IDA family here, the CVODE family in run_cvode.c; states reach the
  * output callback in ha-index1's layout whatever the formulation, with NaN
  * in the slots it does not have.
+ * IDAS integrates the work done by friction as an error-controlled
+ * quadrature (IDA family; the CVODE family leaves it NaN); its value at the
+ * time being delivered is rd->dissipated while the output callback runs.
  */
 #ifndef PD_RUN_H
 #define PD_RUN_H
@@ -78,6 +81,7 @@ typedef struct pd_run_data {
     int           flag;         // last IDA return flag (0 on success)
     int           interrupted;  // stopped by the cancel flag
     double        t;            // time reached, s
+    double        dissipated;   // work done against friction from t0 to the output being delivered, J
     char          message[1024]; // where and why the run stopped and what to change, or "reached tf"
     char          reason[160];  // why, in a few words (for figure captions)
     pd_run_stats  stats;

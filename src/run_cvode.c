@@ -189,6 +189,9 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     memset(rd, 0, sizeof(*rd));
     cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, 0, NULL, NULL, NULL };
     rd->t = s->t0;
+    // CVODE has no quadratures (CVODES would): without friction the work is
+    // 0, with it unknown here, and the data say so with an empty field.
+    rd->dissipated = m->friction == 0.0 ? 0.0 : NAN;
     if (form == PD_FORM_MINIMAL && m->nlink > 64) {
         snprintf(rd->message, sizeof rd->message, "minimal coordinates: at most 64 links");
         snprintf(rd->reason, sizeof rd->reason, "too many links");

@@ -120,3 +120,20 @@ test('test_formulations', executable('test_formulations', 'test_formulations.c',
      protocol: 'tap', env: test_env, timeout: 300)
 test('test_study', find_program('test_study.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+# --- energy balance and data columns (issue #12) -------------------------------
+test('test_energy_balance', executable('test_energy_balance', 'test_energy_balance.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_run_outputs', find_program('test_run_outputs.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
+test('test_anim_formats', executable('test_anim_formats', 'test_anim_formats.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 300, depends: pendulum_exe)
+test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', dependencies: [pdr_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
+test('test_figure_path', executable('test_figure_path', 'test_figure_path.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_cmd_plot', find_program('test_cmd_plot.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
+test('test_fmt17', executable('test_fmt17', 'test_fmt17.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_data_files', find_program('test_data_files.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)

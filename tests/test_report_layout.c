@@ -58,8 +58,9 @@ int main(void)
     snprintf(uri, sizeof uri, "file://%s/out/report.pdf", dir);
     PopplerDocument* doc = poppler_document_new_from_file(uri, NULL, NULL);
     int pages = doc ? poppler_document_get_n_pages(doc) : -1;
-    ok(pages == 3, "report.pdf: two figures and ONE summary page (%d pages)", pages);
-    PopplerPage* page = pages >= 3 ? poppler_document_get_page(doc, 2) : NULL;
+    // diagnostics, torque direction, path, then the summary on one page
+    ok(pages == 4, "report.pdf: three figures and ONE summary page (%d pages)", pages);
+    PopplerPage* page = pages >= 4 ? poppler_document_get_page(doc, 3) : NULL;
     if (page) {
         double pw, ph;
         poppler_page_get_size(page, &pw, &ph);
