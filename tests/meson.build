@@ -80,3 +80,10 @@ foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- reliability (issue #14, #12: directory ownership) ---------------------------
+test('test_reliability', find_program('test_reliability.sh'), protocol: 'tap', env: test_env,
+     timeout: 600, depends: pendulum_exe, is_parallel: false)
+test('test_outdir', executable('test_outdir', 'test_outdir.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 60)
