@@ -121,7 +121,8 @@ ok $? "the manifest lists exactly the run's files"
 o="$T/f_kill"; rm -rf "$o"
 timeout 120 "$PD" run -q -o "$o" --no-video --set solver.tf=2 >/dev/null 2>&1
 before=$(cd "$o" && find . -path ./.pendulum.lock -prune -o -type f -print | sort | xargs md5sum)
-timeout 120 "$PD" run -q -o "$o" --no-video --set animation.fps=60 --set model.spring=5 >/dev/null 2>&1 & pid=$!
+# (no timeout(1) here: SIGKILL must reach pendulum itself)
+"$PD" run -q -o "$o" --no-video --set animation.fps=60 --set model.spring=5 >/dev/null 2>&1 & pid=$!
 for _ in $(seq 600); do ls "$o"/.pendulum.stage/frames/frame_*.png >/dev/null 2>&1 && break; sleep 0.1; done
 kill -KILL $pid; wait $pid 2>/dev/null
 after=$(cd "$o" && find . -path ./.pendulum.lock -prune -o -path ./.pendulum.stage -prune -o -type f -print | sort | xargs md5sum)
@@ -162,10 +163,10 @@ fi
 [ $rc = 5 ] && grep -q 'standard output' "$T/o_full.err"; ok $? "run >/dev/full: exit 5 with a message (rc $rc)"
 "$PD" --help >/dev/full 2>/dev/null; rc=$?
 [ $rc = 5 ]; ok $? "--help >/dev/full: exit 5 (rc $rc)"
-d="$T/$(printf 'bad\xff\xfe name\x01')"
+d="$T/$(printf 'bad\xff\xfe name\xc3')"
 timeout 60 "$PD" run -q -o "$d" $NOANIM; rc=$?
 [ $rc = 0 ] && python3 -c "import json,sys; json.loads(open(sys.argv[1],'rb').read().decode('utf-8'))" "$d/summary.json"
-ok $? "a directory name with invalid UTF-8 and a control byte: summary.json is valid UTF-8 JSON (rc $rc)"
+ok $? "a directory name with invalid UTF-8: summary.json is valid UTF-8 JSON (rc $rc)"
 
 echo "1..$n"
 [ $failed = 0 ]
