@@ -267,6 +267,12 @@ static void test_forms(ctx* c)
     pd_scenario_free(&s);
     pd_scenario_free(&d);
 
+    rc = load_text(c, &s, "sizes.ini", "[output]\nmax_memory = 1.5GiB\n[solver]\nmax_total_steps = 1e3\n"
+                   "[model] ; a comment after a section\nlinks = 3\n", err, sizeof err);
+    ok(rc == 0 && s.max_memory == 1.5 * 1024 * 1024 * 1024 && s.max_total_steps == 1000 && s.links == 3,
+       "max_memory 1.5GiB, max_total_steps 1e3, a comment after [section] (%s)", err);
+    pd_scenario_free(&s);
+
     pd_scenario_default(&s);
     rc = pd_scenario_load_string(&s, "[model]\nlinks=5\n", "text", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
@@ -410,6 +416,23 @@ static const bad_case bad_cases[] = {
     {"--set t0 past tf", NULL, 0, {"solver.t0=20"}, {"--set solver.t0=20", "t0", "'20'", "tf = 10.0"}},
     {"--set fps past the frame limit", NULL, 0, {"animation.fps=1000", "solver.tf=200"},
      {"--set solver.tf=200", "tf", "'200'", "frames"}},
+    /* reliability (issue #14) */
+    {"tf - t0 overflows", TXT("[solver]\nt0 = -1e308\ntf = 1e308\n"), {0}, {"@:3", "tf", "'1e308'", "overflows"}},
+    {"samples finer than times near 1e15 resolve", TXT("[solver]\nt0 = 1e15\ntf = 1000000000000010\n"), {0},
+     {"@:3", "tf", "sample spacing", "resolve"}},
+    {"frames finer than times near 1e10 resolve", TXT("[solver]\nt0 = 1e10\ntf = 10000000100\nsamples = 100\n"
+     "[animation]\nfps = 100\n"), {0}, {"@:6", "fps", "frame spacing"}},
+    {"rtol below what doubles give", TXT("[solver]\nrtol = 1e-300\n"), {0}, {"@:2", "rtol", "'1e-300'", "between"}},
+    {"rtol above control", TXT("[solver]\nrtol = 1e300\n"), {0}, {"@:2", "rtol", "'1e300'", "between"}},
+    {"atol against the shortest link", TXT("[model]\nlength = 2,0.1\n[solver]\natol = 0.01\n"), {0},
+     {"@:4", "atol", "'0.01'", "shortest link"}},
+    {"dpi below 1", TXT("[figures]\ndpi = 0.01\n"), {0}, {"@:2", "dpi", "'0.01'", "between 1"}},
+    {"zero max_total_steps", TXT("[solver]\nmax_total_steps = 0\n"), {0}, {"@:2", "max_total_steps", "'0'"}},
+    {"max_memory not a size", TXT("[output]\nmax_memory = lots\n"), {0}, {"@:2", "max_memory", "'lots'", "auto"}},
+    {"max_memory below 1M", TXT("[output]\nmax_memory = 1000\n"), {0}, {"@:2", "max_memory", "'1000'", "1M"}},
+    {"lone CR line ends", BIN("[model]\rlinks = 3\r"), {0}, {"@:1", "carriage return", "column 8"}},
+    {"text after a section header", TXT("[model]\nlinks = 2\n[solver] tf = 5\n"), {0},
+     {"@:3", "'[solver] tf = 5'", "after the section"}},
 };
 
 static int check_message(const char* what, int rc, const char* err, const char* const* expect,
