@@ -260,8 +260,8 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
         snprintf(name, sizeof name, "%.*s", (int)(len - (size_t)want_dir), planned[i]);
         char* p = join(dir, name);
         if (!p) { rc = PD_ERR_NOMEM; goto out; }
-        int bad = lstat(p, &st) == 0 && (want_dir ? !S_ISDIR(st.st_mode) : S_ISDIR(st.st_mode));
-        int noaccess = !bad && want_dir && lstat(p, &st) == 0 && access(p, W_OK | X_OK) != 0;
+        int bad = stat(p, &st) == 0 && (want_dir ? !S_ISDIR(st.st_mode) : S_ISDIR(st.st_mode));
+        int noaccess = !bad && want_dir && stat(p, &st) == 0 && access(p, W_OK | X_OK) != 0;
         free(p);
         if (bad || noaccess) {
             snprintf(err, errlen, "output directory '%.900s': '%s' %s (remove it or choose another "

@@ -232,7 +232,13 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
-        if (pd_frame_times(sc->t0, sc->tf, sc->fps, &tf_frames, &nframe) < 0) goto fail;
+        if ((rc = pd_frame_times(sc->t0, sc->tf, sc->fps, &tf_frames, &nframe)) < 0) {
+            if (rc == PD_ERR_INPUT)
+                snprintf(err, errlen, "frame times: t0 = %.17g, tf = %.17g at fps = %d give no usable "
+                         "frames (at most %d)", sc->t0, sc->tf, sc->fps, PD_MAX_FRAMES);
+            goto fail;
+        }
+        rc = PD_ERR_NOMEM;
         frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
         if (!frame_q) goto fail;
         streams[1] = (pd_run_stream){ tf_frames, nframe };

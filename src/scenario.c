@@ -1172,6 +1172,11 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     }
     NEED(isfinite(tf - t0), later(st, KEY_T0, KEY_TF),
          "tf - t0 = %s - (%s) overflows a double", st->keys[KEY_TF].value, st->keys[KEY_T0].value);
+    // IDA multiplies time differences (e.g. (tstop - t) * h): below this
+    // they underflow to zero and it refuses to step.
+    NEED(tf - t0 >= PD_MIN_SPAN, later(st, KEY_T0, KEY_TF),
+         "tf - t0 = %.3g s is below %g s, where the integrator's time arithmetic underflows",
+         tf - t0, PD_MIN_SPAN);
     TRY(get_real(st, KEY_RTOL, &rtol, err, errlen));
     NEED(rtol > 0, KEY_RTOL, "must be positive");
     // Outside these ranges IDA's error test means nothing: below, double

@@ -46,6 +46,8 @@
 /* An output spacing (samples, frames) must be at least this many times
  * DBL_EPSILON * max(|t0|, |tf|), the spacing of doubles near the times. */
 #define PD_TIME_RESOLUTION 1e4
+/* Shortest tf - t0, s. */
+#define PD_MIN_SPAN     1e-100
 
 enum pd_format {
     PD_FMT_PNG = 1 << 0,

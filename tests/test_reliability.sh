@@ -36,6 +36,9 @@ run t_neg --set solver.t0=-5e9 --set solver.tf=-4999999990 --no-video --no-figur
 ok $? "t0 = -5e9, span 10 s with frames: runs, 151 frames (rc $rc)"
 bad t_1e15 "sample spacing" --set solver.t0=1e15 --set solver.tf=1000000000000010
 bad t_huge "overflows" --set solver.t0=-1e308 --set solver.tf=1e308 $NOANIM
+bad t_tiny "underflows" --set solver.tf=1e-200 $NOANIM
+run t_small --set solver.tf=1e-100 $NOANIM
+[ $rc = 0 ]; ok $? "tf = 1e-100: runs (rc $rc: $(msg t_small))"
 bad t_fps "frame spacing" --set solver.t0=1e10 --set solver.tf=10000000100 --set solver.samples=100 --set animation.fps=100
 run t_far --set solver.t0=-1e300 --set solver.tf=1e300 $NOANIM
 [ $rc = 3 ] && grep -q 'max_steps' "$T/t_far.err"

@@ -422,6 +422,7 @@ static const bad_case bad_cases[] = {
      {"@:3", "tf", "sample spacing", "resolve"}},
     {"frames finer than times near 1e10 resolve", TXT("[solver]\nt0 = 1e10\ntf = 10000000100\nsamples = 100\n"
      "[animation]\nfps = 100\n"), {0}, {"@:6", "fps", "frame spacing"}},
+    {"tf - t0 below the integrator's arithmetic", TXT("[solver]\ntf = 1e-200\n"), {0}, {"@:2", "tf", "'1e-200'", "underflows"}},
     {"rtol below what doubles give", TXT("[solver]\nrtol = 1e-300\n"), {0}, {"@:2", "rtol", "'1e-300'", "between"}},
     {"rtol above control", TXT("[solver]\nrtol = 1e300\n"), {0}, {"@:2", "rtol", "'1e300'", "between"}},
     {"atol against the shortest link", TXT("[model]\nlength = 2,0.1\n[solver]\natol = 0.01\n"), {0},
