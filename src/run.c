@@ -252,6 +252,10 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                     int joint = r % m->njoint;
                     if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
                 }
+                if (s->progress) {
+                    IDAGetNumSteps(mem, &nst);
+                    s->progress(s->progress_user, t, nst);
+                }
                 continue;  // resume towards the same tout
             }
             if (flag < 0) {

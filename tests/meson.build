@@ -87,3 +87,5 @@ test('test_reliability', find_program('test_reliability.sh'), protocol: 'tap', e
      timeout: 600, depends: pendulum_exe, is_parallel: false)
 test('test_outdir', executable('test_outdir', 'test_outdir.c', dependencies: pd_dep),
      protocol: 'tap', env: test_env, timeout: 60)
+test('test_run_bounds', executable('test_run_bounds', 'test_run_bounds.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
