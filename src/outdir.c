@@ -223,6 +223,13 @@ done:
     return rc;
 }
 
+/* A full disk or an I/O error is an output error even before the first
+ * write (exit 5); anything else about the place is the user's input. */
+static int io_code(int e)
+{
+    return e == ENOSPC || e == EDQUOT || e == EIO ? PD_ERR_OUTPUT : PD_ERR_INPUT;
+}
+
 static int fail(char* err, size_t errlen, int rc, const char* fmt, const char* dir, const char* what)
 {
     snprintf(err, errlen, fmt, dir, what);
@@ -242,7 +249,7 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     } else {
         int r = pdr_mkdirs(dir);
         if (r < 0)
-            return fail(err, errlen, PD_ERR_INPUT, "output directory '%.900s' cannot be created: %s", dir, strerror(-r));
+            return fail(err, errlen, io_code(-r), "output directory '%.900s' cannot be created: %s", dir, strerror(-r));
         od->created = 1;
     }
     od->dir = strdup(dir);
@@ -275,7 +282,7 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     if (od->lock_fd >= 0) od->created_lock = 1;
     else if (errno == EEXIST) od->lock_fd = open(lock, O_RDWR | O_CLOEXEC);
     if (od->lock_fd < 0) {
-        fail(err, errlen, rc, "output directory '%.900s' is not writable: %s", dir, strerror(errno));
+        rc = fail(err, errlen, io_code(errno), "output directory '%.900s' is not writable: %s", dir, strerror(errno));
         goto out;
     }
     if (flock(od->lock_fd, LOCK_EX | LOCK_NB) != 0) {
@@ -292,7 +299,7 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     char pid[32];
     int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
     if (ftruncate(od->lock_fd, 0) != 0 || pwrite(od->lock_fd, pid, (size_t)n, 0) != n) {
-        fail(err, errlen, rc, "output directory '%.900s' is not writable: %s", dir, strerror(errno));
+        rc = fail(err, errlen, io_code(errno), "output directory '%.900s' is not writable: %s", dir, strerror(errno));
         goto out;
     }
     // A killed run: past its commit point it is finished, before it its
@@ -300,7 +307,7 @@ int pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, c
     if (access(commit, F_OK) == 0) roll_forward(dir, od->stage);
     rm_tree(od->stage);
     if (mkdir(od->stage, 0777) != 0) {
-        fail(err, errlen, rc, "output directory '%.900s' is not writable: %s", dir, strerror(errno));
+        rc = fail(err, errlen, io_code(errno), "output directory '%.900s' is not writable: %s", dir, strerror(errno));
         goto out;
     }
     rc = 0;
