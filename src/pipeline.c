@@ -293,7 +293,14 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
-        if (pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe) < 0) goto fail;
+        if ((rc = pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe)) < 0) {
+            if (rc == PD_ERR_INPUT)
+                snprintf(err, errlen, "frame times: t_start = %.17g, t_end = %.17g at fps = %d, speed = %g"
+                         " give no usable frames (at most %d)", sc->t_start, sc->t_end, sc->fps, sc->speed,
+                         PD_MAX_FRAMES);
+            goto fail;
+        }
+        rc = PD_ERR_NOMEM;
         frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
         if (!frame_q) goto fail;
         streams[1] = (pd_run_stream){ tf_frames, nframe };

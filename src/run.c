@@ -324,6 +324,10 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                     rd->t = t;
                     break;
                 }
+                if (s->progress) {
+                    IDAGetNumSteps(mem, &nst);
+                    s->progress(s->progress_user, t, nst);
+                }
                 continue;  // resume towards the same tout
             }
             if (flag < 0) {

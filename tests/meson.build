@@ -137,3 +137,10 @@ test('test_fmt17', executable('test_fmt17', 'test_fmt17.c', dependencies: [pd_de
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_data_files', find_program('test_data_files.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+# --- reliability (issue #14, #12: directory ownership) ---------------------------
+test('test_reliability', find_program('test_reliability.sh'), protocol: 'tap', env: test_env,
+     timeout: 600, depends: pendulum_exe, is_parallel: false)
+test('test_outdir', executable('test_outdir', 'test_outdir.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env, timeout: 60)
+test('test_run_bounds', executable('test_run_bounds', 'test_run_bounds.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
