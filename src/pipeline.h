@@ -43,6 +43,8 @@ typedef struct pd_pipeline_settings {
     const char* font_file;  // figures' and frames' font; NULL = PD_FONT_FILE.  If it
                             // cannot be loaded, fontconfig's DejaVu Sans is used with
                             // a warning (output then not byte-reproducible)
+    int   flips;          // record link flips as run events (default 0)
+    int   stop_at_flip;   // end each run at its first flip (default 0)
 } pd_pipeline_settings;
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s);

@@ -44,6 +44,10 @@ foreach t : ['test_plot', 'test_overlay']
   test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+# heatmaps, coloured lines, colorbars, colour maps (render/plot_image.c, colormap.c)
+test('test_plot_image', executable('test_plot_image', 'test_plot_image.c',
+                                   dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+     protocol: 'tap', env: test_env, timeout: 120)
 test('test_figures', executable('test_figures', 'test_figures.c', dependencies: [pd_dep, xml_dep],
                                 c_args: plot_test_args),
      protocol: 'tap', env: test_env, timeout: 120)
@@ -103,3 +107,8 @@ foreach t : ['test_scenario_cli', 'test_cli_edges']
   test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 300,
        depends: pendulum_exe)
 endforeach
+# --- sweeps (src/sweep*.c, cmd_sweep.c) --------------------------------------------
+test('test_sweep', executable('test_sweep', 'test_sweep.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)

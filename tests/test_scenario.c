@@ -562,7 +562,13 @@ static void test_key_table(void)
         } else {
             snprintf(a, sizeof a, "%s.%s=%s", k.section, k.name, k.def);
         }
-        int rc = pd_scenario_set(&s, a, err, sizeof err);
+        // theta/omega stand instead of x/y of a link: set them on a scenario of their own.
+        int alt = lt && (!strncmp(k.name, "theta", 5) || !strncmp(k.name, "omega", 5));
+        pd_scenario s2;
+        pd_scenario_default(&s2);
+        int rc = pd_scenario_set(alt ? &s2 : &s, a, err, sizeof err);
+        if (alt && rc == 0) rc = pd_scenario_finish(&s2, err, sizeof err);
+        pd_scenario_free(&s2);
         ok(rc == 0, "--set %s accepted (%s)", a, rc ? err : "");
         if (!lt) {
             const char* v = pd_scenario_value(&s, k.section, k.name);
@@ -573,7 +579,7 @@ static void test_key_table(void)
     ok(pd_scenario_finish(&s, err, sizeof err) == 0, "the table's defaults finish (%s)", err);
     pd_scenario_free(&s);
     ok(n >= 31, "%d keys documented", n);
-    ok(patterns == 4, "4 [initial] patterns (%d)", patterns);
+    ok(patterns == 6, "6 [initial] patterns (%d)", patterns);
     ok(prev_changes == 6, "6 sections, each contiguous (%d runs)", prev_changes);
     ok(pd_scenario_key_info(n, &k) < 0 && pd_scenario_key_info(-1, &k) < 0,
        "indices outside the table are refused");

@@ -29,7 +29,7 @@ sec, seen, prev = None, {}, ""
 for l in lines:
     m = re.match(r"^\[(\w+)\]$", l)
     if m: sec = m.group(1)
-    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = default": left unset
+    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = value": left unset (theta/omega too)
     if m:
         assert prev.startswith("; ") or re.match(r"^(\w+) = ", prev), (l, prev)
         seen.setdefault((sec, m.group(1)), prev)
@@ -76,7 +76,7 @@ printf '; A tiny test example\n[solver]\ntf = 1\n' > "$T/data/scenarios/tiny.ini
 "$PD" scenario tiny | cmp -s - "$T/data/scenarios/tiny.ini"; ok $? "scenario NAME prints the example"
 "$PD" scenario tiny.ini | cmp -s - "$T/data/scenarios/tiny.ini"; ok $? "scenario NAME.ini too"
 "$PD" scenario --list > "$T/list"
-grep -qx 'tiny  A tiny test example' "$T/list" && grep -q '^seed  ' "$T/list"
+grep -Eqx 'tiny +A tiny test example' "$T/list" && grep -q '^seed  ' "$T/list"
 ok $? "--list: names with their first comment, sorted: $(tr '\n' '|' < "$T/list")"
 bad() {  # name expected-text -- args
   local name=$1 want=$2; shift 3
