@@ -4,7 +4,6 @@
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,18 +112,6 @@ static int print_default(void)
         for (int link = 1; link <= links; link++) {
             instance(k.name, link, name, sizeof name);
             const char* v = pd_scenario_value(&s, k.section, name);
-            if (angle) {
-                // The alternative to x/y: shown commented out, with the value
-                // the coordinates above amount to, since a link takes one or
-                // the other.
-                const double* q = s.pos + 2 * (link - 1);
-                const double* u = s.vel + 2 * (link - 1);
-                double deg = 180 / M_PI;
-                double a = k.name[0] == 't' ? atan2(q[0], -q[1]) * deg
-                                            : (q[0] * u[1] - q[1] * u[0]) / (q[0] * q[0] + q[1] * q[1]) * deg;
-                printf("; %s = %.17g\n", name, v ? atof(v) : a);
-                continue;
-            }
             if (v) printf("%s = %s\n", name, v);
             else printf("; %s = %s\n", name, k.def);
         }
@@ -297,8 +284,7 @@ static const char man_head[] =
     "value; *pendulum* then exits with status 2 and writes nothing.\n\n"
     "# KEYS\n\n"
     "Each key is shown as _key_ = _default_, with its type, unit and accepted range. "
-    "N is the number of links. *\\[initial\\]* holds four keys per link i = 1..N "
-    "(or, instead, the two angle keys *theta<i>* and *omega<i>*), "
+    "N is the number of links. *\\[initial\\]* holds four keys per link i = 1..N, "
     "written as patterns: *x<i>* stands for x1, x2, ... A position or rate a file "
     "does not give keeps its default; keys of links beyond N are an error in a "
     "file or *--set*, while the embedded default's extra links are dropped when "

@@ -29,7 +29,7 @@ sec, seen, prev = None, {}, ""
 for l in lines:
     m = re.match(r"^\[(\w+)\]$", l)
     if m: sec = m.group(1)
-    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = value": left unset (theta/omega too)
+    m = re.match(r"^(?:; )?(\w+) = (.*)$", l)   # "; key = default": left unset
     if m:
         assert prev.startswith("; ") or re.match(r"^(\w+) = ", prev), (l, prev)
         seen.setdefault((sec, m.group(1)), prev)
