@@ -108,7 +108,6 @@ static int print_default(void)
         // A key the embedded default leaves unset is shown commented out,
         // with the default that then applies.
         int links = strstr(k.name, "<i>") ? s.links : 1;
-        int angle = !strncmp(k.name, "theta", 5) || !strncmp(k.name, "omega", 5);
         for (int link = 1; link <= links; link++) {
             instance(k.name, link, name, sizeof name);
             const char* v = pd_scenario_value(&s, k.section, name);
