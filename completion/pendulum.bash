@@ -7,7 +7,7 @@ _pendulum()
 
     local cmd=${words[1]}
     if ((cword == 1)); then
-        COMPREPLY=($(compgen -W 'run compare scenario --help --version' -- "$cur"))
+        COMPREPLY=($(compgen -W 'run compare sweep scenario --help --version' -- "$cur"))
         return
     fi
 
@@ -36,6 +36,30 @@ _pendulum()
         if [[ $cur == -* ]]; then
             COMPREPLY=($(compgen -W '--output --set --format --no-frames --no-video
                 --no-figures --quiet --help' -- "$cur"))
+            return
+        fi
+        _filedir ini
+        ;;
+    sweep)
+        case $prev in
+        -o | --output | --merge)
+            _filedir -d
+            return
+            ;;
+        -j | --jobs | --shard)
+            return
+            ;;
+        -s | --set)
+            local keys
+            keys=$("${words[0]}" scenario --keys 2>/dev/null | awk '$1 !~ /</ {print $1 "="}')
+            COMPREPLY=($(compgen -W "$keys" -- "$cur"))
+            compopt -o nospace
+            return
+            ;;
+        esac
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--output --jobs --shard --merge --set --quiet
+                --help' -- "$cur"))
             return
         fi
         _filedir ini

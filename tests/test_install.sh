@@ -66,7 +66,10 @@ help_options() {  # the long options a command's --help lists, one per line
 }
 MANWIDTH=200 man -l "$R/share/man/man1/pendulum.1" 2>/dev/null | col -b > "$T/pd1.txt"
 missing=0
-for cmd in run compare scenario; do
+# the commands `pendulum --help` lists
+commands=$("$PD" --help | sed -n '/^Commands:/,/^$/p' | grep -oE '^  [a-z]+' | tr -d ' ')
+[ "$(echo $commands | wc -w)" -ge 3 ]; ok $? "pendulum --help lists commands: $(echo $commands)"
+for cmd in $commands; do
   for opt in $(help_options $cmd); do
     grep -qE -- "(^|[^a-z-])$opt([^a-z-]|$)" "$T/pd1.txt" || { missing=$((missing+1)); echo "# pendulum(1) lacks $cmd $opt"; }
   done
@@ -113,15 +116,18 @@ if [ -f /usr/share/bash-completion/bash_completion ]; then
       printf "%s\n" "${COMPREPLY[@]}"' _ "$C" "$@" 2>/dev/null
   }
   complete_words pendulum "" > "$T/c1"
-  grep -qx run "$T/c1" && grep -qx compare "$T/c1" && grep -qx scenario "$T/c1"
-  ok $? "completion: subcommands ($(tr '\n' ' ' < "$T/c1"))"
-  complete_words pendulum run -- > "$T/c2"
   missing=0
-  for opt in $(help_options run); do
-    grep -qx -- "$opt" "$T/c2" || { missing=$((missing+1)); echo "# completion lacks run $opt"; }
+  for cmd in $commands; do grep -qx "$cmd" "$T/c1" || { missing=$((missing+1)); echo "# completion lacks $cmd"; }; done
+  [ $missing = 0 ]; ok $? "completion: every command of pendulum --help ($(tr '\n' ' ' < "$T/c1"))"
+  for cmd in $commands; do
+    complete_words pendulum $cmd -- > "$T/c2"
+    missing=0
+    for opt in $(help_options $cmd); do
+      grep -qx -- "$opt" "$T/c2" || { missing=$((missing+1)); echo "# completion lacks $cmd $opt"; }
+    done
+    nopt=$(help_options $cmd | wc -l)
+    [ $missing = 0 ] && [ "$nopt" -ge 2 ]; ok $? "completion: all $nopt options of $cmd --help ($missing missing)"
   done
-  nopt=$(help_options run | wc -l)
-  [ $missing = 0 ] && [ "$nopt" -ge 8 ]; ok $? "completion: all $nopt options of run --help ($missing missing)"
   complete_words pendulum run --set "" > "$T/c3"
   fixed=$(grep -vc '<' "$T/keys.txt")
   [ "$(grep -c '=$' "$T/c3")" = "$fixed" ] && grep -qx 'model.links=' "$T/c3" && grep -qx 'solver.tf=' "$T/c3"
