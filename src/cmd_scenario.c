@@ -281,6 +281,8 @@ static const char man_head[] =
     "A file is at most 1 MiB; a line at most 197 characters.\n\n"
     "Any error is one line naming the file and line (or the *--set* option), the key and the "
     "value; *pendulum* then exits with status 2 and writes nothing.\n\n"
+    "A file for *pendulum sweep* is a scenario with one more section, *\\[sweep\\]*, naming "
+    "the keys that vary from run to run (see *pendulum*(1)); *pendulum run* refuses it.\n\n"
     "# KEYS\n\n"
     "Each key is shown as _key_ = _default_, with its type, unit and accepted range. "
     "N is the number of links. *\\[initial\\]* holds four keys per link i = 1..N, "
