@@ -20,6 +20,8 @@
  * counts them for the caller's warnings.  Builder calls record the first
  * error in a sticky status (Cairo style), reported by pdp_figure_status()
  * and by drawing.
+ *
+ * Heatmaps, lines coloured by a value and colorbars: render/plot_image.h.
  */
 #ifndef PDP_PLOT_H
 #define PDP_PLOT_H
