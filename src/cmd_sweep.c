@@ -213,6 +213,7 @@ static int run_sweep(const options* o)
     if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "pendulum sweep: %s\n", err);
+        pd_sweep_def_free(&d);
         return rc == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;
     }
     int code = EXIT_INPUT;
