@@ -1388,6 +1388,18 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "position", jreal_array(s->pos, 2 * n));
     rc |= put(o, "velocity_keys", jinitial_keys(n, 2));
     rc |= put(o, "velocity", jreal_array(s->vel, 2 * n));
+    /* The same start as theta<i>/omega<i> would give it: each link's
+     * absolute angle from the downward vertical and its rate, degrees. */
+    double* ang = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1));
+    if (!ang) return PD_ERR_NOMEM;
+    for (int i = 0; i < n; i++) {
+        double x = s->pos[2 * i], y = s->pos[2 * i + 1], r2 = x * x + y * y;
+        ang[i] = atan2(x, -y) * 180 / M_PI;
+        ang[n + i] = r2 > 0 ? (x * s->vel[2 * i + 1] - y * s->vel[2 * i]) / r2 * 180 / M_PI : 0;
+    }
+    rc |= put(o, "theta_deg", jreal_array(ang, n));
+    rc |= put(o, "omega_deg_s", jreal_array(ang + n, n));
+    free(ang);
     if (!(o = section(obj, "solver"))) return PD_ERR_NOMEM;
     rc |= put(o, "t0", jreal(s->t0));
     rc |= put(o, "tf", jreal(s->tf));

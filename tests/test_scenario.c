@@ -568,6 +568,19 @@ static void test_angles(void)
     ok(r == PD_ERR_INPUT && strstr(err, "sweep"), "[sweep] is an unknown section unless passed over");
     ok(pd_scenario_ignore_section(&s, "model") == PD_ERR_INPUT, "a scenario section cannot be passed over");
     pd_scenario_free(&s);
+    pd_scenario_default(&s);
+    r = pd_scenario_load_string(&s, "[initial]\ntheta1 = 30\nomega1 = -20\n", "d.ini", err, sizeof err);
+    if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
+    struct json_object* o = json_object_new_object();
+    struct json_object *sec, *th, *om;
+    int got = r == 0 && pd_scenario_to_json(&s, o) == 0 && json_object_object_get_ex(o, "initial", &sec) &&
+              json_object_object_get_ex(sec, "theta_deg", &th) && json_object_object_get_ex(sec, "omega_deg_s", &om);
+    ok(got && fabs(json_object_get_double(json_object_array_get_idx(th, 0)) - 30) < 1e-12 &&
+       fabs(json_object_get_double(json_object_array_get_idx(om, 0)) + 20) < 1e-12 &&
+       fabs(json_object_get_double(json_object_array_get_idx(th, 1)) - 135) < 1e-12,
+       "summary JSON: initial.theta_deg (30, 135 by default) and omega_deg_s (-20)");
+    json_object_put(o);
+    pd_scenario_free(&s);
 }
 
 int main(void)
