@@ -96,8 +96,8 @@ static json_object* meta_json(const pd_sweep_def* d, const part_meta* pm)
     json_object_object_add(o, "hash", json_object_new_string(h));
     json_object_object_add(o, "ini", json_object_new_string_len(d->ini, (int)d->ini_len));
     json_object* set = json_object_new_array();
-    for (int i = 0; i < d->nset; i++) json_object_array_add(set, json_object_new_string(d->set[i]));
-    // sweep.* overrides are part of the definition: the text keeps them.
+    for (int i = 0; i < d->nargset; i++) json_object_array_add(set, json_object_new_string(d->argset[i]));
+    // Every --set as given (sweep.* change the definition itself).
     json_object_object_add(o, "set", set);
     json_object_object_add(o, "count", json_object_new_int64(d->count));
     json_object_object_add(o, "max_links", json_object_new_int(d->max_links));

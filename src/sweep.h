@@ -50,6 +50,8 @@ typedef struct pd_sweep_def {
     size_t        ini_len;
     int           nset;        // scenario overrides from the command line
     char**        set;         // "section.key=value" (nset)
+    int           nargset;     // every --set as given, sweep.* included
+    char**        argset;      // (nargset): what a merge needs to rebuild the definition
     int           nkey;
     pd_sweep_key  key[PD_SWEEP_MAX_KEYS];
     int           mode;        // enum pd_sweep_mode

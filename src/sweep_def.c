@@ -273,6 +273,8 @@ void pd_sweep_def_free(pd_sweep_def* d)
     for (int k = 0; k < d->nkey; k++) key_free(&d->key[k]);
     for (int i = 0; i < d->nset; i++) free(d->set[i]);
     free(d->set);
+    for (int i = 0; i < d->nargset; i++) free(d->argset[i]);
+    free(d->argset);
     free(d->ini);
     free(d->path);
     memset(d, 0, sizeof *d);
@@ -295,7 +297,10 @@ int pd_sweep_def_parse(pd_sweep_def* d, const char* path, const char* ini, size_
     d->path = strdup(path);
     d->ini = malloc(len + 1);
     d->set = calloc((size_t)(nset > 0 ? nset : 1), sizeof(char*));
-    if (!d->path || !d->ini || !d->set) goto nomem;
+    d->argset = calloc((size_t)(nset > 0 ? nset : 1), sizeof(char*));
+    if (!d->path || !d->ini || !d->set || !d->argset) goto nomem;
+    for (; d->nargset < nset; d->nargset++)
+        if (!(d->argset[d->nargset] = strdup(set[d->nargset]))) goto nomem;
     memcpy(d->ini, ini, len);
     d->ini[len] = 0;
     d->ini_len = len;

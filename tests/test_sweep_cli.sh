@@ -26,6 +26,9 @@ model.spring = 0:55:12
 model.gravity = 9.81, 3.7
 INI
 
+"$PD" sweep --help | grep -q -- '--shard K/N'; ok $? "sweep --help"
+"$PD" sweep -q 2>/dev/null; [ $? = 2 ]; ok $? "no sweep file: exit 2"
+
 # --- bad input up front -----------------------------------------------------
 sed 's/0:55:12/5, 10, -1, 20/' "$T/s.ini" > "$T/bad.ini"
 "$PD" sweep "$T/bad.ini" -o "$T/bad" -q 2>"$T/err"; rc=$?
@@ -78,6 +81,10 @@ for k in 0 1 2; do "$PD" sweep "$T/s.ini" -o "$T/sh" --shard $k/3 -j 1 -q || ech
 ok $? "shard 1 of 3 holds the runs i with i mod 3 = 1"
 "$PD" sweep --merge "$T/sh" -q; ok $? "--merge exits 0"
 cmp -s "$T/j1/sweep.csv" "$T/sh/sweep.csv"; ok $? "merged sweep.csv byte-identical to the single-process run"
+for k in 0 1; do "$PD" sweep "$T/s.ini" -o "$T/shs" --shard $k/2 -q --set sweep.model.spring=1,2,3 --set solver.tf=0.5 || echo fail; done > "$T/shout"
+"$PD" sweep "$T/s.ini" -o "$T/ones" -q --set sweep.model.spring=1,2,3 --set solver.tf=0.5
+[ ! -s "$T/shout" ] && "$PD" sweep --merge "$T/shs" -q && cmp -s "$T/ones/sweep.csv" "$T/shs/sweep.csv" && [ "$(wc -l < "$T/shs/sweep.csv")" = 7 ]
+ok $? "shards run with --set sweep.KEY and --set: the merge rebuilds the same definition"
 cp -r "$T/sh" "$T/miss"; rm -rf "$T/miss/shards/1-of-3" "$T/miss/sweep.csv"
 "$PD" sweep --merge "$T/miss" -q 2>"$T/err"; rc=$?
 [ $rc = 2 ] && grep -q 'shard 1-of-3 missing' "$T/err" && [ ! -e "$T/miss/sweep.csv" ]
