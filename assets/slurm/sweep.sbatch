@@ -26,7 +26,9 @@ pendulum=${PENDULUM:-pendulum}
 k=$SLURM_ARRAY_TASK_ID
 n=${SLURM_ARRAY_TASK_COUNT:?}
 # The merge, submitted once, waits for the whole array.
-if [ "$k" = "${SLURM_ARRAY_TASK_MIN:-0}" ] && [ "${PD_NO_MERGE_JOB:-0}" != 1 ]; then
+# (Not again when Slurm requeues the task: SLURM_RESTART_COUNT > 0.)
+if [ "$k" = "${SLURM_ARRAY_TASK_MIN:-0}" ] && [ "${PD_NO_MERGE_JOB:-0}" != 1 ] &&
+   [ "${SLURM_RESTART_COUNT:-0}" = 0 ]; then
     sbatch --parsable --job-name=pendulum-merge --dependency="afterok:${SLURM_ARRAY_JOB_ID}" \
         --ntasks=1 --cpus-per-task=1 --output="${dir}/merge-%j.log" \
         --wrap="'$pendulum' sweep --merge '$dir'" >/dev/null
