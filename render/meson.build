@@ -1,8 +1,8 @@
 # render/: a drawing and media toolkit that knows nothing of pendulums.
 # It never includes a src/ header.
 
-pdr_sources = files('afile.c', 'pngio.c')
-pdr_deps = [png_dep, m_dep]
+pdr_sources = files('afile.c', 'pngio.c', 'png_fast.c')
+pdr_deps = [png_dep, m_dep, zlib_dep]
 
 # --- plots (plot.c) ---------------------------------------------------------
 # text: one font by file (pangoft2 for the private fontconfig set-up);
@@ -32,12 +32,16 @@ pdr_compare_sources = files('video_read.c', 'compare.c', 'compare_report.c')
 pdr_deps += [jsonc_dep]   # report.json / --json
 
 
+# libavfilter's headers only: video_gif.c dlopen()s the library for GIFs.
+avfilter_headers = avfilter_dep.partial_dependency(compile_args: true)
+pdr_deps += [cc.find_library('dl', required: false)]
+
 pdr_lib = static_library('pdr',
   pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources,
   include_directories: config_inc,
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
-                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_dep])
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_headers])
 pdr_dep = declare_dependency(link_with: pdr_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
-                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_dep])
+                            avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_headers])

@@ -1,5 +1,6 @@
 #include "pngio.h"
 #include "afile.h"
+#include "png_fast.h"
 
 #include <errno.h>
 #include <png.h>
@@ -168,8 +169,14 @@ int pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int hei
         if (err) snprintf(err, errlen, "%s: cannot create: %s", path, strerror(-r));
         return r;
     }
-    r = pdr_png_write_stream_meta(f.fp, path, rgba, width, height, stride, fast ? PDR_PNG_FAST : 0,
-                                  meta, err, errlen);
+    if (fast && !meta) {
+        // Frames: the run-length deflater (png_fast.h), no libpng.
+        r = pdr_png_fast_write(f.fp, rgba, width, height, stride);
+        if (r < 0 && err) snprintf(err, errlen, "%s: PNG write failed: %s", path, strerror(-r));
+    } else {
+        r = pdr_png_write_stream_meta(f.fp, path, rgba, width, height, stride, fast ? PDR_PNG_FAST : 0,
+                                      meta, err, errlen);
+    }
     if (r < 0) {
         pdr_afile_abort(&f);
         return r;

@@ -37,7 +37,8 @@ int  pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int wid
 int  pdr_png_write_stream_meta(FILE* fp, const char* name, const uint8_t* px, int width, int height,
                                int stride, unsigned flags, const pdr_png_meta* meta, char* err,
                                size_t errlen);
-/* fast != 0: PDR_PNG_FAST. */
+/* fast != 0 (and no meta): png_fast.h's run-length deflater, for frames;
+ * else libpng (PDR_PNG_FAST for pdr_png_write_stream). */
 int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                    int stride, int fast, char* err, size_t errlen);
 int  pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int height, int stride,

@@ -1,5 +1,6 @@
 #include "video_gif.h"
 
+#include <dlfcn.h>
 #include <errno.h>
 #include <libavcodec/avcodec.h>
 #include <libavfilter/avfilter.h>
@@ -12,7 +13,49 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* libavfilter is opened when a GIF is made: linked into the program it
+ * brings some 80 more shared libraries (rubberband, zimg, vidstab, ...)
+ * and ~0.1 s CPU to every start, GIF or not. */
+typedef struct avf_fns {
+    void* so;
+    const AVFilter* (*get_by_name)(const char*);
+    int (*create_filter)(AVFilterContext**, const AVFilter*, const char*, const char*, void*, AVFilterGraph*);
+    int (*link)(AVFilterContext*, unsigned, AVFilterContext*, unsigned);
+    int (*config)(AVFilterGraph*, void*);
+    AVFilterGraph* (*graph_alloc)(void);
+    void (*graph_free)(AVFilterGraph**);
+    int (*src_add)(AVFilterContext*, AVFrame*, int);
+    int (*sink_get)(AVFilterContext*, AVFrame*);
+} avf_fns;
+
+static int avf_open(avf_fns* f)
+{
+    memset(f, 0, sizeof *f);
+    char name[64];
+    snprintf(name, sizeof name, "libavfilter.so.%d", LIBAVFILTER_VERSION_MAJOR);
+    f->so = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    if (!f->so) return AVERROR_FILTER_NOT_FOUND;
+#define SYM(field, sym) *(void**)&f->field = dlsym(f->so, sym)
+    SYM(get_by_name, "avfilter_get_by_name");
+    SYM(create_filter, "avfilter_graph_create_filter");
+    SYM(link, "avfilter_link");
+    SYM(config, "avfilter_graph_config");
+    SYM(graph_alloc, "avfilter_graph_alloc");
+    SYM(graph_free, "avfilter_graph_free");
+    SYM(src_add, "av_buffersrc_add_frame_flags");
+    SYM(sink_get, "av_buffersink_get_frame");
+#undef SYM
+    if (!f->get_by_name || !f->create_filter || !f->link || !f->config || !f->graph_alloc || !f->graph_free
+        || !f->src_add || !f->sink_get) {
+        dlclose(f->so);
+        f->so = NULL;
+        return AVERROR_FILTER_NOT_FOUND;
+    }
+    return 0;
+}
+
 struct pdv_gif {
+    avf_fns            avf;      // libavfilter, opened for this encoder
     struct SwsContext* sws;      // RGBA w x h -> RGB24 ow x oh
     AVFrame*           frame;    // RGB24 ow x oh, reused
     FILE*              spool;    // scaled frames (nframe * ow*oh*3 bytes)
@@ -33,17 +76,17 @@ static void say(char* err, size_t errlen, const char* path, const char* what, in
     if (err) snprintf(err, errlen, "%s: %s: %s", path, what, msg);
 }
 
-static int add_filter(AVFilterGraph* g, AVFilterContext** out, const char* name, const char* inst,
-                      const char* args)
+static int add_filter(const avf_fns* a, AVFilterGraph* g, AVFilterContext** out, const char* name,
+                      const char* inst, const char* args)
 {
-    const AVFilter* f = avfilter_get_by_name(name);
+    const AVFilter* f = a->get_by_name(name);
     if (!f) return AVERROR_FILTER_NOT_FOUND;
-    return avfilter_graph_create_filter(out, f, inst, args, NULL, g);
+    return a->create_filter(out, f, inst, args, NULL, g);
 }
 
-static AVFilterGraph* new_graph(void)
+static AVFilterGraph* new_graph(const avf_fns* a)
 {
-    AVFilterGraph* g = avfilter_graph_alloc();
+    AVFilterGraph* g = a->graph_alloc();
     // One thread: the same frames give the same palette and indices.
     if (g) g->nb_threads = 1;
     return g;
@@ -55,7 +98,10 @@ void pdv_gif_free(pdv_gif* g)
     sws_freeContext(g->sws);
     av_frame_free(&g->frame);
     if (g->spool) fclose(g->spool);
-    avfilter_graph_free(&g->pg);
+    if (g->avf.so) {
+        g->avf.graph_free(&g->pg);
+        dlclose(g->avf.so);
+    }
     free(g->path);
     free(g->tmp);
     free(g);
@@ -75,6 +121,11 @@ int pdv_gif_open(pdv_gif** out, const char* path, const char* tmp, int w, int h,
     g->fps = fps;
     g->path = strdup(path);
     g->tmp = strdup(tmp);
+    if ((r = avf_open(&g->avf)) < 0) {
+        say(err, errlen, path, "cannot load libavfilter (GIF palette)", r);
+        goto fail_said;
+    }
+    r = AVERROR(ENOMEM);
     g->frame = av_frame_alloc();
     g->sws = sws_getContext(w, h, AV_PIX_FMT_RGBA, ow, oh, AV_PIX_FMT_RGB24,
                             SWS_LANCZOS | SWS_ACCURATE_RND | SWS_BITEXACT, NULL, NULL, NULL);
@@ -90,17 +141,18 @@ int pdv_gif_open(pdv_gif** out, const char* path, const char* tmp, int w, int h,
         goto fail_said;
     }
     r = AVERROR(ENOMEM);
-    if (!(g->pg = new_graph())) goto fail;
+    if (!(g->pg = new_graph(&g->avf))) goto fail;
     char args[160];
     snprintf(args, sizeof args, "video_size=%dx%d:pix_fmt=%d:time_base=1/%d:pixel_aspect=1/1", ow, oh,
              AV_PIX_FMT_RGB24, fps);
     AVFilterContext* pgen = NULL;
-    if ((r = add_filter(g->pg, &g->pg_src, "buffer", "in", args)) < 0
-        || (r = add_filter(g->pg, &pgen, "palettegen", "palettegen", "stats_mode=full")) < 0
-        || (r = add_filter(g->pg, &g->pg_sink, "buffersink", "out", NULL)) < 0
-        || (r = avfilter_link(g->pg_src, 0, pgen, 0)) < 0
-        || (r = avfilter_link(pgen, 0, g->pg_sink, 0)) < 0
-        || (r = avfilter_graph_config(g->pg, NULL)) < 0) {
+    const avf_fns* a = &g->avf;
+    if ((r = add_filter(a, g->pg, &g->pg_src, "buffer", "in", args)) < 0
+        || (r = add_filter(a, g->pg, &pgen, "palettegen", "palettegen", "stats_mode=full")) < 0
+        || (r = add_filter(a, g->pg, &g->pg_sink, "buffersink", "out", NULL)) < 0
+        || (r = a->link(g->pg_src, 0, pgen, 0)) < 0
+        || (r = a->link(pgen, 0, g->pg_sink, 0)) < 0
+        || (r = a->config(g->pg, NULL)) < 0) {
         say(err, errlen, path, "cannot set up palettegen (libavfilter)", r);
         goto fail_said;
     }
@@ -130,7 +182,7 @@ int pdv_gif_write(pdv_gif* g, const uint8_t* rgba, int stride, char* err, size_t
         }
     g->frame->pts = g->nframe++;
     // PUSH: palettegen only counts colours, so no frame waits in the graph.
-    r = av_buffersrc_add_frame_flags(g->pg_src, g->frame, AV_BUFFERSRC_FLAG_KEEP_REF | AV_BUFFERSRC_FLAG_PUSH);
+    r = g->avf.src_add(g->pg_src, g->frame, AV_BUFFERSRC_FLAG_KEEP_REF | AV_BUFFERSRC_FLAG_PUSH);
     if (r < 0) say(err, errlen, g->path, "palettegen failed", r);
     return r;
 }
@@ -156,10 +208,10 @@ static int drain_packets(gif_out* o)
 }
 
 /* Every frame paletteuse has ready goes to the encoder. */
-static int drain_frames(AVFilterContext* sink, AVFrame* f, gif_out* o)
+static int drain_frames(const avf_fns* a, AVFilterContext* sink, AVFrame* f, gif_out* o)
 {
     for (;;) {
-        int r = av_buffersink_get_frame(sink, f);
+        int r = a->sink_get(sink, f);
         if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return 0;
         if (r < 0) return r;
         f->pict_type = AV_PICTURE_TYPE_NONE;
@@ -178,32 +230,33 @@ int pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen)
     gif_out o = { 0 };
     const char* what = "out of memory";
     int r = AVERROR(ENOMEM);
+    const avf_fns* a = &g->avf;
     if (!pal || !f) goto fail;
     what = "palettegen failed";
-    if ((r = av_buffersrc_add_frame_flags(g->pg_src, NULL, 0)) < 0) goto fail;
-    if ((r = av_buffersink_get_frame(g->pg_sink, pal)) < 0) goto fail;
+    if ((r = a->src_add(g->pg_src, NULL, 0)) < 0) goto fail;
+    if ((r = a->sink_get(g->pg_sink, pal)) < 0) goto fail;
 
     // paletteuse: the spooled frames on input 0, the palette on input 1.
     what = "cannot set up paletteuse (libavfilter)";
     r = AVERROR(ENOMEM);
-    if (!(ug = new_graph())) goto fail;
+    if (!(ug = new_graph(a))) goto fail;
     AVFilterContext *in = NULL, *pin = NULL, *use = NULL, *sink = NULL;
     char args[160], pargs[160];
     snprintf(args, sizeof args, "video_size=%dx%d:pix_fmt=%d:time_base=1/%d:pixel_aspect=1/1", g->ow,
              g->oh, AV_PIX_FMT_RGB24, g->fps);
     snprintf(pargs, sizeof pargs, "video_size=%dx%d:pix_fmt=%d:time_base=1/%d:pixel_aspect=1/1",
              pal->width, pal->height, pal->format, g->fps);
-    if ((r = add_filter(ug, &in, "buffer", "in", args)) < 0
-        || (r = add_filter(ug, &pin, "buffer", "pal", pargs)) < 0
-        || (r = add_filter(ug, &use, "paletteuse", "paletteuse", NULL)) < 0
-        || (r = add_filter(ug, &sink, "buffersink", "out", NULL)) < 0
-        || (r = avfilter_link(in, 0, use, 0)) < 0 || (r = avfilter_link(pin, 0, use, 1)) < 0
-        || (r = avfilter_link(use, 0, sink, 0)) < 0 || (r = avfilter_graph_config(ug, NULL)) < 0)
+    if ((r = add_filter(a, ug, &in, "buffer", "in", args)) < 0
+        || (r = add_filter(a, ug, &pin, "buffer", "pal", pargs)) < 0
+        || (r = add_filter(a, ug, &use, "paletteuse", "paletteuse", NULL)) < 0
+        || (r = add_filter(a, ug, &sink, "buffersink", "out", NULL)) < 0
+        || (r = a->link(in, 0, use, 0)) < 0 || (r = a->link(pin, 0, use, 1)) < 0
+        || (r = a->link(use, 0, sink, 0)) < 0 || (r = a->config(ug, NULL)) < 0)
         goto fail;
     pal->pts = 0;
-    if ((r = av_buffersrc_add_frame_flags(pin, pal, 0)) < 0) goto fail;
+    if ((r = a->src_add(pin, pal, 0)) < 0) goto fail;
     // One palette for the whole animation: it stays in use after its input ends.
-    if ((r = av_buffersrc_add_frame_flags(pin, NULL, 0)) < 0) goto fail;
+    if ((r = a->src_add(pin, NULL, 0)) < 0) goto fail;
 
     what = "cannot set up the GIF encoder";
     const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
@@ -250,10 +303,10 @@ int pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen)
                 goto fail;
             }
         g->frame->pts = k;
-        if ((r = av_buffersrc_add_frame_flags(in, g->frame, AV_BUFFERSRC_FLAG_KEEP_REF)) < 0) goto fail;
-        if ((r = drain_frames(sink, f, &o)) < 0) goto fail;
+        if ((r = a->src_add(in, g->frame, AV_BUFFERSRC_FLAG_KEEP_REF)) < 0) goto fail;
+        if ((r = drain_frames(a, sink, f, &o)) < 0) goto fail;
     }
-    if ((r = av_buffersrc_add_frame_flags(in, NULL, 0)) < 0 || (r = drain_frames(sink, f, &o)) < 0) goto fail;
+    if ((r = a->src_add(in, NULL, 0)) < 0 || (r = drain_frames(a, sink, f, &o)) < 0) goto fail;
     if ((r = avcodec_send_frame(o.cc, NULL)) < 0 || (r = drain_packets(&o)) < 0) goto fail;
     what = "cannot finish the file";
     if ((r = av_write_trailer(o.oc)) < 0) goto fail;
@@ -265,7 +318,7 @@ fail:
     avformat_free_context(o.oc);
     avcodec_free_context(&o.cc);
     av_packet_free(&o.pkt);
-    avfilter_graph_free(&ug);
+    if (ug) a->graph_free(&ug);
     av_frame_free(&pal);
     av_frame_free(&f);
     return r < 0 ? r : 0;

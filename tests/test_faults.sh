@@ -75,7 +75,14 @@ o="$T/int"
 "$PD" run -o "$o" --no-frames --no-video --no-figures -q --set solver.tf=100000 --set solver.samples=1000 \
   --set model.friction=0.01 2>"$T/err3" &
 pid=$!
-sleep 0.5
+# A background job starts with SIGINT ignored until the program's handler is
+# in (SigCgt bit 1); a signal sent before that is lost on a loaded machine.
+for _ in $(seq 200); do
+  cgt=$(awk '/^SigCgt:/{print $2}' /proc/$pid/status 2>/dev/null)
+  [ -n "$cgt" ] && [ $(( 0x$cgt & 2 )) != 0 ] && break
+  sleep 0.05
+done
+sleep 0.3
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc = 130 ]; ok $? "SIGINT: exit 130 (got $rc)"
