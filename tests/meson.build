@@ -103,3 +103,5 @@ test('test_fmt17', executable('test_fmt17', 'test_fmt17.c', dependencies: [pd_de
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_data_files', find_program('test_data_files.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
+test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencies: [pdr_dep]),
+     protocol: 'tap', env: test_env)
