@@ -315,6 +315,69 @@ fail:
     return r;
 }
 
+/* RGBA -> yuv420p, BT.709 limited range (the stream's tags), rounded fixed
+ * point; chroma from the mean of each 2x2 block.  Frames are mostly flat
+ * colour, so a block of four equal pixels repeating the last such block
+ * reuses its values: swscale (accurate rounding, bit-exact) took 12 % of
+ * the default run, this a fraction of it.  w, h even. */
+#define K16(x) ((int32_t)((x) * 65536.0 + 0.5))
+static const int32_t YR = K16(0.2126 * 219 / 255), YG = K16(0.7152 * 219 / 255), YB = K16(0.0722 * 219 / 255);
+static const int32_t UR = K16(0.2126 / 1.8556 * 224 / 255), UG = K16(0.7152 / 1.8556 * 224 / 255),
+                     UB = K16(0.5 * 224 / 255);
+static const int32_t VR = K16(0.5 * 224 / 255), VG = K16(0.7152 / 1.5748 * 224 / 255),
+                     VB = K16(0.0722 / 1.5748 * 224 / 255);
+#undef K16
+
+static inline uint8_t luma(const uint8_t* p)
+{
+    return (uint8_t)((YR * p[0] + YG * p[1] + YB * p[2] + (16 << 16) + (1 << 15)) >> 16);
+}
+
+static void rgba_to_yuv420(const uint8_t* src, int stride, int w, int h, uint8_t* const dst[3],
+                           const int ls[3])
+{
+    uint32_t last = 0;  // RGBA of the last flat block
+    int have = 0;
+    uint8_t ly = 0, lu = 0, lv = 0;
+    for (int y = 0; y < h; y += 2) {
+        const uint8_t* r0 = src + (size_t)y * (size_t)stride;
+        const uint8_t* r1 = r0 + stride;
+        uint8_t* y0 = dst[0] + (size_t)y * (size_t)ls[0];
+        uint8_t* y1 = y0 + ls[0];
+        uint8_t* u = dst[1] + (size_t)(y / 2) * (size_t)ls[1];
+        uint8_t* v = dst[2] + (size_t)(y / 2) * (size_t)ls[2];
+        for (int x = 0; x < w; x += 2) {
+            const uint8_t *a = r0 + 4 * x, *b = a + 4, *c = r1 + 4 * x, *d = c + 4;
+            uint32_t pa, pb, pc, pd;
+            memcpy(&pa, a, 4);
+            memcpy(&pb, b, 4);
+            memcpy(&pc, c, 4);
+            memcpy(&pd, d, 4);
+            if (pa == pb && pa == pc && pa == pd) {
+                if (!have || pa != last) {
+                    last = pa;
+                    have = 1;
+                    ly = luma(a);
+                    lu = (uint8_t)((-UR * a[0] - UG * a[1] + UB * a[2] + (128 << 16) + (1 << 15)) >> 16);
+                    lv = (uint8_t)((VR * a[0] - VG * a[1] - VB * a[2] + (128 << 16) + (1 << 15)) >> 16);
+                }
+                y0[x] = y0[x + 1] = y1[x] = y1[x + 1] = ly;
+                u[x / 2] = lu;
+                v[x / 2] = lv;
+                continue;
+            }
+            y0[x] = luma(a);
+            y0[x + 1] = luma(b);
+            y1[x] = luma(c);
+            y1[x + 1] = luma(d);
+            int R = a[0] + b[0] + c[0] + d[0], G = a[1] + b[1] + c[1] + d[1], B = a[2] + b[2] + c[2] + d[2];
+            // Sums of four: the >> 18 divides by 4 as well.
+            u[x / 2] = (uint8_t)((-UR * R - UG * G + UB * B + (128 << 18) + (1 << 17)) >> 18);
+            v[x / 2] = (uint8_t)((VR * R - VG * G - VB * B + (128 << 18) + (1 << 17)) >> 18);
+        }
+    }
+}
+
 /* Moves every finished packet into the file. */
 static int drain(pdv_encoder* e, char* err, size_t errlen)
 {
@@ -365,8 +428,10 @@ int pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride, char* err
         set_err(err, errlen, "out of frame buffers", e->path, r);
         return r;
     }
-    sws_scale(e->sws, &src, &src_stride, 0, e->kind == K_APNG ? e->height : e->ph, e->frame->data,
-              e->frame->linesize);
+    if (e->kind == K_APNG)
+        sws_scale(e->sws, &src, &src_stride, 0, e->height, e->frame->data, e->frame->linesize);
+    else
+        rgba_to_yuv420(src, src_stride, e->pw, e->ph, e->frame->data, e->frame->linesize);
     e->frame->pts = e->nframe;
     r = avcodec_send_frame(e->cc, e->frame);
     if (r < 0) {

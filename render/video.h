@@ -10,7 +10,8 @@
  * one thread, bit-exact muxer).
  *
  * Frames stream through: pdv_encoder_write() converts one frame to yuv420p
- * (BT.709, limited range) and hands it to libx264, which keeps only its small
+ * (BT.709, limited range; own fixed-point code with a flat-block shortcut)
+ * and hands it to libx264, which keeps only its small
  * look-ahead, so memory does not grow with the frame count.  The file is
  * written under a temporary name (afile.h) and renamed by
  * pdv_encoder_close(); pdv_encoder_abort() removes it.  Output is
