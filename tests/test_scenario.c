@@ -410,6 +410,18 @@ static const bad_case bad_cases[] = {
     {"--set t0 past tf", NULL, 0, {"solver.t0=20"}, {"--set solver.t0=20", "t0", "'20'", "tf = 10.0"}},
     {"--set fps past the frame limit", NULL, 0, {"animation.fps=1000", "solver.tf=200"},
      {"--set solver.tf=200", "tf", "'200'", "frames"}},
+    /* issue #12 keys */
+    {"animation formats: unknown entry", NULL, 0, {"animation.formats=mp4,avi"},
+     {"--set animation.formats=mp4,avi", "formats", "'avi'", "mp4, webm, gif, apng"}},
+    {"animation formats: empty", NULL, 0, {"animation.formats="}, {"formats", "names no format"}},
+    {"speed 0", NULL, 0, {"animation.speed=0"}, {"--set animation.speed=0", "speed", "'0'", "positive"}},
+    {"t_start past tf", NULL, 0, {"animation.t_start=11"}, {"t_start", "'11'", "[t0, tf)"}},
+    {"t_end before t_start", NULL, 0, {"animation.t_start=5", "animation.t_end=4"},
+     {"--set animation.t_end=4", "t_end", "'4'", "t_start = 5"}},
+    {"slow motion past the frame limit", NULL, 0, {"animation.speed=0.0001"}, {"speed", "frames", "limit"}},
+    {"gif_width too small", NULL, 0, {"animation.gif_width=3"}, {"gif_width", "'3'", "between 16"}},
+    {"trail_masses unknown", NULL, 0, {"animation.trail_masses=some"}, {"trail_masses", "'some'", "last, all"}},
+    {"output data unknown", NULL, 0, {"output.data=hdf5"}, {"--set output.data=hdf5", "data", "csv, npz, both"}},
 };
 
 static int check_message(const char* what, int rc, const char* err, const char* const* expect,
@@ -428,6 +440,33 @@ static int check_message(const char* what, int rc, const char* err, const char* 
     }
     return ok(good, "%s fails (rc %d) with a one-line message: %s%s%s", what, rc, err,
               missing ? " -- MISSING " : "", missing ? missing : "");
+}
+
+/* The issue #12 keys resolve and reach the JSON. */
+static void test_media_keys(void)
+{
+    pd_scenario s;
+    char err[512] = "";
+    int rc = pd_scenario_default(&s);
+    ok(rc == 0 && s.anim_formats == PD_ANIM_MP4 && s.gif_width == 400 && s.speed == 1.0 && s.t_start == 0.0
+           && s.t_end == 10.0 && !s.trail_all && s.data_files == PD_DATA_CSV,
+       "defaults: formats mp4, gif_width 400, speed 1, t_start/t_end = t0/tf, trail last, data csv");
+    const char* set[] = { "animation.formats=GIF, webm ,apng", "animation.speed=0.25", "animation.t_start=2",
+                          "animation.t_end=4.5", "animation.trail_masses=all", "output.data=both",
+                          "animation.gif_width=320" };
+    for (size_t i = 0; rc == 0 && i < sizeof set / sizeof *set; i++) rc = pd_scenario_set(&s, set[i], err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.anim_formats == (PD_ANIM_GIF | PD_ANIM_WEBM | PD_ANIM_APNG) && s.speed == 0.25 && s.t_start == 2
+           && s.t_end == 4.5 && s.trail_all && s.data_files == (PD_DATA_CSV | PD_DATA_NPZ) && s.gif_width == 320,
+       "formats (any case, spaces), speed, range, trail_masses, data, gif_width resolve (%s)", err);
+    json_object* o = json_object_new_object();
+    pd_scenario_to_json(&s, o);
+    const char* txt = json_object_to_json_string(o);
+    ok(strstr(txt, "\"formats\": [ \"webm\", \"gif\", \"apng\" ]") && strstr(txt, "\"speed\": 0.25")
+           && strstr(txt, "\"data\": \"both\"") && strstr(txt, "\"trail_masses\": \"all\""),
+       "the JSON holds them: %.300s", strstr(txt, "\"animation\"") ? strstr(txt, "\"animation\"") : txt);
+    json_object_put(o);
+    pd_scenario_free(&s);
 }
 
 static void test_bad_cases(ctx* c)
@@ -553,6 +592,7 @@ int main(void)
     test_forms(&c);
     test_json();
     test_bad_cases(&c);
+    test_media_keys();
     test_bad_files(&c);
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
     rmdir(c.dir);
