@@ -232,6 +232,15 @@ static int read_csv(pd_run_files* rf, const char* path, char* err, size_t errlen
     for (long r = 0; r < nrow; r++) {
         int line = (int)(r + 2);
         for (int c = 0; c < rf->ncol; c++) {
+            // An empty field is a value the run did not have (NaN), as the
+            // writer leaves it; a missing one is an error.
+            int last = c + 1 == rf->ncol;
+            if ((!last && *q == ',') || (last && (*q == '\n' || *q == 0 || (*q == '\r' && q[1] == '\n')))) {
+                rf->col[c][r] = NAN;
+                if (*q == '\r') q++;
+                if (*q) q++;
+                continue;
+            }
             char* end;
             errno = 0;
             double v = strtod(q, &end);

@@ -5,7 +5,8 @@
  * Everything is validated before anything is returned: the CSV header must
  * name t, total, X_i Y_i, constraint_i, lam_id, nu_id for the summary's
  * links (and dissipated when it says friction > 0); every row has as many
- * fields as the header, each a complete number; t never decreases; the JSON
+ * fields as the header, each a complete number or empty (NaN: a value the
+ * run's formulation does not have); t never decreases; the JSON
  * parses and holds scenario.model.links (1..64) and scenario.model.friction
  * (>= 0).  A failure returns PD_ERR_INPUT (or PD_ERR_NOMEM) with one line
  * "file:line: what is wrong" in err.

@@ -52,6 +52,9 @@ cp -r "$T/f0" "$T/col"; sed -i '1s/,X1,/,Q1,/' "$T/col/trajectory.csv"
 bad "a missing column" "col/trajectory.csv:1: no column 'X1'" "$T/col"
 cp -r "$T/f0" "$T/time"; sed -i '20s/^[^,]*,/0.5,/' "$T/time/trajectory.csv"
 bad "time going back" "time/trajectory.csv:21: t = 0.38076152304609218 is before the previous row.s 0.5" "$T/time"
+cp -r "$T/f0" "$T/empty"; sed -i '2,$s/^\([^,]*\),\([^,]*\),\([^,]*\),[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,[^,]*,/\1,\2,\3,,,,,,,,,,,/' "$T/empty/trajectory.csv"
+"$PD" plot "$T/empty" "$T/f5" -o "$T/pl3" -f png 2>"$T/msg"
+ok $? "empty fields (values a formulation does not have) are NaN, not errors ($(head -1 "$T/msg"))"
 bad "a missing directory" "nowhere/summary.json: cannot read" "$T/nowhere"
 bad "labels and runs" "1 labels for 2 runs" "$T/f0" "$T/f5" --label one
 cp -r "$T/f5" "$T/nodiss"; python3 - "$T/nodiss/trajectory.csv" <<'PY'
