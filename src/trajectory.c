@@ -160,7 +160,8 @@ int pd_traj_write_csv(const pd_traj* tr, FILE* fp)
                 n = 0;
             }
             if (c) buf[n++] = ',';
-            n += (size_t)pd_fmt17(tr->col[c][r], buf + n);
+            // NaN = a value the run does not have: an empty field.
+            if (!isnan(tr->col[c][r])) n += (size_t)pd_fmt17(tr->col[c][r], buf + n);
         }
         buf[n++] = '\n';
     }

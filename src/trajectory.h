@@ -54,7 +54,8 @@ int  pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, c
  * pd_traj_append() leaves that column NaN (unknown). */
 int  pd_traj_append_w(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp,
                       double dissipated);
-/* Header line and one row per sample, "%.17g" (src/fmt17.h). */
+/* Header line and one row per sample, "%.17g" (src/fmt17.h); NaN as an
+ * empty field. */
 int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
 
 #endif
