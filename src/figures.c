@@ -40,7 +40,7 @@ static int map_err(int r)
 
 static int render_fail(fig_ctx* c, const char* what, int r)
 {
-    snprintf(c->err, c->errlen, "figures: %s: %s", what, strerror(-r));
+    snprintf(c->err, c->errlen, "%s: %s", what, strerror(-r));
     return PD_ERR_RENDER;
 }
 
@@ -53,6 +53,15 @@ static double column_max_dev(const double* v, int n)
             hi = fmax(hi, v[i]);
         }
     return lo <= hi ? hi - lo : NAN;
+}
+
+/* A column the run's formulation does not have is NaN throughout
+ * (trajectory.h); its panel says so instead of counting NaNs. */
+static int absent(const double* v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isnan(v[i])) return 0;
+    return n > 0;
 }
 
 static void settings(const fig_ctx* c, pdp_figure_settings* fs, double height)
@@ -94,8 +103,9 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
         pdp_panel_set_ylabel(p, "d\xce\xbb/dt");
         for (int i = 0; i < N; i++) {
             snprintf(label, sizeof label, "d\xce\xbb<sub>%d</sub>/dt", i + 1);
-            pdp_panel_line(p, t, tr->col[tr->c_lamd + i], n, label, NULL);
+            if (!absent(tr->col[tr->c_lamd + i], n)) pdp_panel_line(p, t, tr->col[tr->c_lamd + i], n, label, NULL);
         }
+        if (absent(tr->col[tr->c_lamd], n)) pdp_panel_add_note(p, "not part of this formulation");
     }
     p = pdp_figure_add_panel(f);
     double* a = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
@@ -107,7 +117,8 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
         pdp_panel_set_title(p, "Time derivatives of multipliers \xce\xbd (absolute, log scale)");
         pdp_panel_set_ylabel(p, "|d\xce\xbd/dt|");
         pdp_panel_set_yscale(p, PDP_SCALE_LOG);
-        for (int i = 0; i < N; i++) {
+        if (absent(tr->col[tr->c_nud], n)) pdp_panel_add_note(p, "not part of this formulation");
+        for (int i = 0; i < N && !absent(tr->col[tr->c_nud], n); i++) {
             const double* v = tr->col[tr->c_nud + i];
             for (int k = 0; k < n; k++) a[k] = fabs(v[k]);
             snprintf(label, sizeof label, "|d\xce\xbd<sub>%d</sub>/dt|", i + 1);
@@ -244,6 +255,22 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
         cairo_set_source_rgb(pg.cr, 0, 0, 0);
         pg.y += hh + 0.6 * font;
     }
+    // One key column for every section, as wide as the widest key (at most
+    // 40 % of the line), so the values line up down the whole page.
+    double kw = 0;
+    for (int si = 0; si < c->in->nsection; si++) {
+        const pd_report_section* sec = &c->in->section[si];
+        for (int i = 0; i < sec->n; i++) {
+            char* k = pdr_text_escape(sec->key[i]);
+            if (!k) return -ENOMEM;
+            pdr_text_box tb;
+            pdr_text_measure(c->text, k, font, &tb);
+            kw = fmax(kw, tb.w);
+            free(k);
+        }
+    }
+    kw = fmin(kw, 0.4 * width);
+    double gap = 1.5 * font;
     for (int si = 0; si < c->in->nsection && r == 0; si++) {
         const pd_report_section* sec = &c->in->section[si];
         char* title = pdr_text_escape(sec->title ? sec->title : "");
@@ -265,17 +292,6 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
             pg.y += hh + 0.4 * font;
         }
         free(mk);
-        // Key column as wide as the widest key, at most 40 % of the line.
-        double kw = 0;
-        for (int i = 0; i < sec->n; i++) {
-            char* k = pdr_text_escape(sec->key[i]);
-            if (!k) return -ENOMEM;
-            pdr_text_measure(c->text, k, font, &tb);
-            kw = fmax(kw, tb.w);
-            free(k);
-        }
-        kw = fmin(kw, 0.4 * width);
-        double gap = 1.5 * font;
         for (int i = 0; i < sec->n && r == 0; i++) {
             char* k = pdr_text_escape(sec->key[i]);
             char* v = pdr_text_escape(sec->value[i]);
@@ -284,17 +300,26 @@ static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
                 free(v);
                 return -ENOMEM;
             }
-            pdr_text_box kb, vb;
+            pdr_text_box kb, vb, one;
             pdr_text_measure_wrap(c->text, k, font, kw, &kb);
-            pdr_text_measure_wrap(c->text, v, font, width - kw - gap, &vb);
+            double vx = pg.margin + kw + gap, vw = width - kw - gap;
+            pdr_text_measure_wrap(c->text, v, font, vw, &vb);
+            pdr_text_measure(c->text, "X", font, &one);
+            // A value without a key that needs more than one line of the
+            // value column (a warning) takes the whole line, indented, and
+            // wraps there rather than running down the page.
+            if (!sec->key[i][0] && vb.h > 1.5 * one.h) {
+                vx = pg.margin + 2 * font;
+                vw = width - 2 * font;
+                pdr_text_measure_wrap(c->text, v, font, vw, &vb);
+            }
             double rh = fmax(kb.h, vb.h);
             r = summary_break(c, &pg, rh, font);
             if (r == 0) {
                 cairo_set_source_rgb(pg.cr, 0.33, 0.33, 0.33);
                 pdr_text_draw_wrap(c->text, pg.cr, k, font, pg.margin, pg.y, kw, NULL);
                 cairo_set_source_rgb(pg.cr, 0, 0, 0);
-                pdr_text_draw_wrap(c->text, pg.cr, v, font, pg.margin + kw + gap, pg.y,
-                                   width - kw - gap, NULL);
+                pdr_text_draw_wrap(c->text, pg.cr, v, font, vx, pg.y, vw, NULL);
                 pg.y += rh + 0.25 * font;
             }
             free(k);
@@ -374,30 +399,31 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     }
     err[0] = 0;
     if (!in || !in->traj || !s || !outdir) {
-        snprintf(err, errlen, "figures: missing input");
+        snprintf(err, errlen, "missing input");
         return PD_ERR_INPUT;
     }
     size_t plen = strlen(outdir) + 64;
     char* path = malloc(plen);
     if (!path) {
-        snprintf(err, errlen, "figures: out of memory");
+        snprintf(err, errlen, "out of memory");
         return PD_ERR_RENDER;
     }
     fig_ctx c = { in, s, NULL, NULL, err, errlen };
     pdp_figure *diag = NULL, *torque = NULL, *pathf = NULL;
     int r = 0, e;
+    // The font first: a run that cannot draw leaves no empty figures/.
+    char terr[256];
+    e = pdr_text_create(&c.text, in->font_file ? in->font_file : PD_FONT_FILE, terr, sizeof terr);
+    if (e < 0) {
+        snprintf(err, errlen, "%s", terr);
+        r = PD_ERR_RENDER;
+        goto done;
+    }
     snprintf(path, plen, "%s/figures", outdir);
     // One level only: the output directory itself was checked by the caller.
     if (mkdir(path, 0777) != 0 && errno != EEXIST) {
         snprintf(err, errlen, "%s: cannot create directory: %s", path, strerror(errno));
         r = PD_ERR_INPUT;
-        goto done;
-    }
-    char terr[256];
-    e = pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr);
-    if (e < 0) {
-        snprintf(err, errlen, "figures: %s", terr);
-        r = PD_ERR_RENDER;
         goto done;
     }
     if (in->stopped_early && !(c.alert = make_alert(in))) {
@@ -406,13 +432,13 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     }
     if ((e = build_diagnostics(&c, &diag)) < 0 || (e = pdp_figure_status(diag)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
-        snprintf(err, errlen, "figures: diagnostics: %s (figure %dx%d px at %g dpi)",
+        snprintf(err, errlen, "diagnostics: %s (figure %dx%d px at %g dpi)",
                  strerror(-e), s->fig_width, s->fig_height, s->dpi);
         goto done;
     }
     if ((e = build_torque(&c, &torque)) < 0 || (e = pdp_figure_status(torque)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
-        snprintf(err, errlen, "figures: torque direction: %s (figure %dx%d px at %g dpi)",
+        snprintf(err, errlen, "torque direction: %s (figure %dx%d px at %g dpi)",
                  strerror(-e), s->fig_width, s->torque_height, s->dpi);
         goto done;
     }
@@ -450,7 +476,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
         // Success may still carry a warning for the caller to print.
         long bad = pdp_figure_nonfinite(diag) + pdp_figure_nonfinite(torque);
         if (bad > 0)
-            snprintf(err, errlen, "figures: warning: %ld non-finite sample%s left out of the plots",
+            snprintf(err, errlen, "warning: %ld non-finite sample%s left out of the plots",
                      bad, bad == 1 ? "" : "s");
     }
 done:

@@ -2,14 +2,20 @@
  * animation; `compare` checks images and videos for CI.  Exit codes
  * (DESIGN.md): 0 ok, 1 comparison found a difference, 2 bad input or usage,
  * 3 solver failure (partial result kept), 4 rendering or encoding failure,
- * 130 interrupted. */
+ * 5 output error (disk full, I/O, standard output unwritable), 130
+ * interrupted (SIGINT, SIGTERM, SIGHUP). */
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd_compare.h"
+#include "cmd_scenario.h"
+#include "cmd_sweep.h"
+#include "cmd_study.h"
 #include "cmd_plot.h"
 #include "pd_config.h"
 #include "pd_error.h"
@@ -17,7 +23,8 @@
 #include "scenario.h"
 #include "text.h"
 
-enum { EXIT_DIFF = 1, EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
+enum { EXIT_DIFF = 1, EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_OUTPUT = 5,
+       EXIT_INTERRUPTED = 130 };
 
 /* The one piece of process state: a signal handler can only talk through a
  * static flag.  Everything else is passed down explicitly. */
@@ -27,6 +34,20 @@ static void on_sigint(int sig)
 {
     (void)sig;
     g_interrupted = 1;
+}
+
+/* Whatever a command printed must have reached stdout (`>/dev/full`). */
+static void check_stdout(void)
+{
+    errno = 0;
+    int flush_failed = fflush(stdout) != 0;
+    int e = errno;
+    if (flush_failed || ferror(stdout)) {
+        // An earlier failed write leaves only the error flag, not its cause.
+        fprintf(stderr, "pendulum: cannot write to standard output: %s\n",
+                flush_failed && e ? strerror(e) : "a write failed");
+        _exit(EXIT_OUTPUT);
+    }
 }
 
 static const char usage_main[] =
@@ -39,6 +60,9 @@ static const char usage_main[] =
     "  run [SCENARIO.ini]        simulate; write trajectory.csv, summary.json,\n"
     "                            figures, report.pdf, frames and animation.mp4\n"
     "  compare EXPECTED ACTUAL   compare PNG images, directories or videos (CI)\n"
+    "  scenario [NAME|--keys]    print the default scenario with every key, or an example\n"
+    "  sweep SWEEP.ini           many runs with keys varied, on all cores or sharded\n"
+    "  study KIND [SCENARIO.ini] formulations side by side, work-precision (see study --help)\n"
     "  plot DIR1 DIR2 ...        finished runs overlaid: diagnostics, energy, path\n"
     "\n"
     "Options:\n"
@@ -46,23 +70,46 @@ static const char usage_main[] =
     "  -V, --version             print the version\n"
     "\n"
     "Exit codes: 0 ok, 1 difference found (compare), 2 bad input or usage,\n"
-    "3 solver failure (partial result kept), 4 rendering/encoding failure, 130 interrupted.\n";
+    "3 solver failure (partial result kept), 4 rendering/encoding failure,\n"
+    "5 output error (disk full, I/O error), 130 interrupted (SIGINT, SIGTERM, SIGHUP).\n";
 
 static const char usage_run[] =
-    "Usage: pendulum run [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [-q]\n"
+    "Usage: pendulum run [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [-f LIST]\n"
+    "                    [--no-frames] [--no-video] [--no-figures] [-q]\n"
     "\n"
     "Without SCENARIO.ini the embedded default runs (the published example;\n"
-    "the same as assets/scenarios/seed.ini).\n"
+    "`pendulum scenario` prints it with every key, `pendulum scenario --list`\n"
+    "names the installed examples, in " PD_DATADIR "/scenarios).\n"
     "\n"
     "  -o, --output DIR          output directory (default [output] dir = out)\n"
     "  -s, --set S.K=V           override one scenario value, e.g. --set solver.tf=5;\n"
     "                            applied in order after the file\n"
+    "                            (`pendulum scenario --keys` lists the keys)\n"
     "  -f, --format LIST         figure formats, comma list of png,svg,pdf (or none)\n"
     "      --no-frames           do not write PNG frames\n"
     "      --no-video            do not write animation.mp4\n"
     "      --no-figures          do not draw figures or report.pdf\n"
     "  -q, --quiet               print nothing but errors\n"
-    "  -h, --help                this text\n";
+    "  -h, --help                this text\n"
+    "\n"
+    "Environment: PENDULUM_FONT_FILE replaces the configured font file\n"
+    "(" PD_FONT_FILE ").\n";
+
+/* The option getopt_long() stopped at, named: c is ':' for a missing value
+ * (optstring starts with ':'), '?' for an unknown option. */
+static void bad_option(const char* cmd, int c, char** argv)
+{
+    const char* arg = argv[optind - 1];
+    if (c == ':')
+        fprintf(stderr, "pendulum %s: option '%s' needs a value (see pendulum %s --help)\n", cmd,
+                arg, cmd);
+    else if (optopt && strncmp(arg, "--", 2) != 0)
+        fprintf(stderr, "pendulum %s: unknown option '-%c' (see pendulum %s --help)\n", cmd,
+                optopt, cmd);
+    else
+        fprintf(stderr, "pendulum %s: unknown option '%.*s' (see pendulum %s --help)\n", cmd,
+                (int)strcspn(arg, "="), arg, cmd);
+}
 
 typedef struct run_options {
     const char*  scenario_path;  // NULL = embedded default
@@ -79,6 +126,7 @@ static int exit_code(int rc)
     case PD_ERR_INPUT:       return EXIT_INPUT;
     case PD_ERR_SOLVER:      return EXIT_SOLVER;
     case PD_ERR_INTERRUPTED: return EXIT_INTERRUPTED;
+    case PD_ERR_OUTPUT:      return EXIT_OUTPUT;
     default:                 return EXIT_RENDER;
     }
 }
@@ -102,6 +150,8 @@ static int run_main(const run_options* o)
         ps.log = o->quiet ? NULL : stdout;
         ps.errlog = stderr;
         ps.cancel = &g_interrupted;
+        const char* font = getenv("PENDULUM_FONT_FILE");
+        if (font && font[0]) ps.font_file = font;
         rc = pd_pipeline_run(&sc, &ps, &res, err, sizeof err);
         pd_pipeline_result_free(&res);
     }
@@ -127,7 +177,7 @@ static int cmd_run(int argc, char** argv)
     if (!own || !o.set) goto done;
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "o:s:f:qh", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":o:s:f:qh", opts, NULL)) != -1) {
         const char* key = NULL;
         const char* val = "";
         switch (c) {
@@ -140,7 +190,7 @@ static int cmd_run(int argc, char** argv)
         case 'q': o.quiet = 1; continue;
         case 'h': fputs(usage_run, stdout); rc = 0; goto done;
         default:
-            fprintf(stderr, "pendulum run: unknown option or missing value: '%s' (see pendulum run --help)\n", argv[optind - 1]);
+            bad_option("run", c, argv);
             goto done;
         }
         size_t n = strlen(key) + strlen(val) + 2;
@@ -167,6 +217,9 @@ int main(int argc, char** argv)
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;
     sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    atexit(check_stdout);
     setvbuf(stdout, NULL, _IOLBF, 0);
     if (argc < 2) {
         fputs(usage_main, stderr);
@@ -187,6 +240,13 @@ int main(int argc, char** argv)
         return rc;
     }
     if (!strcmp(cmd, "compare")) return pd_cmd_compare(argc - 1, argv + 1);
+    if (!strcmp(cmd, "scenario")) return pd_cmd_scenario(argc - 1, argv + 1);
+    if (!strcmp(cmd, "sweep")) return pd_cmd_sweep(argc - 1, argv + 1);
+    if (!strcmp(cmd, "study")) {
+        int rc = pd_cmd_study(argc - 1, argv + 1, &g_interrupted);
+        pdr_text_release_globals();
+        return rc;
+    }
     if (!strcmp(cmd, "plot")) { int rc = pd_cmd_plot(argc - 1, argv + 1); pdr_text_release_globals(); return rc; }
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", cmd, usage_main);
     return EXIT_INPUT;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 
 #define NSECTION 4
@@ -101,7 +102,10 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
 
     p->first[2] = p->nline;
     r |= line(p, "time span", "[%g, %g] s, %d samples", s->t0, s->tf, s->samples);
-    r |= line(p, "tolerances", "rtol %g, atol %g (λ, ν outside the error test)", s->rtol, s->atol);
+    // One line for both: the page holds the summary of a run with several
+    // warnings, and every line counts.
+    r |= line(p, "tolerances, formulation", "rtol %g, atol %g; %s (%s)", s->rtol, s->atol,
+              pd_formulation_names[s->formulation], pd_method_names[s->method]);
     r |= line(p, "result", "%s", rd->success ? "reached tf" : rd->message);
     r |= line(p, "steps", "%ld", rd->stats.steps);
     r |= line(p, "residual / jacobian evaluations", "%ld / %ld", rd->stats.residual_evals,
@@ -127,7 +131,18 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
         }
     }
     r |= line(p, "validity warnings", "%d", d->nwarning);
-    for (int i = 0; i < d->nwarning; i++) r |= line(p, "", "%s", d->warning[i]);
+    // A warning is "what happened. Why it matters": when every warning
+    // gives the same why, the page lists what happened and explains once.
+    const char* why = d->nwarning ? strstr(d->warning[0], ". ") : NULL;
+    for (int i = 1; why && i < d->nwarning; i++) {
+        const char* w = strstr(d->warning[i], ". ");
+        if (!w || strcmp(w, why) != 0) why = NULL;
+    }
+    for (int i = 0; i < d->nwarning; i++) {
+        int n = why ? (int)(strstr(d->warning[i], ". ") - d->warning[i]) : (int)strlen(d->warning[i]);
+        r |= line(p, "", "%.*s%s", n, d->warning[i], why ? "." : "");
+    }
+    if (why) r |= line(p, "", "%s.", why + 2);
     if (r) goto fail;
 
     p->nsection = NSECTION;

@@ -29,12 +29,13 @@
 #include <ini.h>
 #include <json-c/json.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 
 #define ORIGIN_DEFAULT  "<default>"
 #define ORIGIN_EMBEDDED "<embedded default>"
 
-enum { MAX_CRF = 51, MAX_DPI = 10000, MAX_FPS = 1000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
+enum { MAX_CRF = 51, MIN_DPI = 1, MAX_DPI = 10000, MAX_FPS = 1000, MIN_SIDE = 16, MAX_SET_VALUE = 4096 };
 /* How much of a value or key a message quotes before "...". */
 enum { QUOTE_VALUE = 72, QUOTE_KEY = 40 };
 
@@ -42,58 +43,132 @@ enum vtype { T_INT, T_REAL, T_LIST, T_BOOL, T_TEXT, T_FORMATS };
 
 enum key_id {
     KEY_LINKS, KEY_MASS, KEY_LENGTH, KEY_GRAVITY, KEY_FRICTION, KEY_SPRING,
-    KEY_T0, KEY_TF, KEY_RTOL, KEY_ATOL, KEY_SAMPLES, KEY_MAX_STEPS,
+    KEY_T0, KEY_TF, KEY_RTOL, KEY_ATOL, KEY_SAMPLES, KEY_MAX_STEPS, KEY_MAX_TOTAL_STEPS,
+    KEY_FORMULATION, KEY_METHOD,
     KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
+    /* issue #12: animation formats, time, scene */
+    KEY_ANIM_FORMATS, KEY_GIF_WIDTH, KEY_SPEED, KEY_T_START, KEY_T_END, KEY_TRAIL_MASSES,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
-    KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO,
-    /* issue #12: animation formats, time, scene; data files */
-    KEY_ANIM_FORMATS, KEY_GIF_WIDTH, KEY_SPEED, KEY_T_START, KEY_T_END, KEY_TRAIL_MASSES, KEY_DATA,
+    KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO, KEY_DATA, KEY_MAX_MEMORY,
     N_FIXED,
-    /* [initial]: slot N_FIXED + 4*(i-1) + c, c = x, y, xd, yd of link i */
+    /* [initial]: slot N_FIXED + INIT_KINDS*(i-1) + c, c = x, y, xd, yd,
+     * theta, omega of link i */
     KEY_INITIAL = N_FIXED,
-    N_SLOTS = N_FIXED + 4 * PD_MAX_LINKS,
+    INIT_KINDS = 6,
+    INIT_THETA = 4, INIT_OMEGA = 5,
+    N_SLOTS = N_FIXED + INIT_KINDS * PD_MAX_LINKS,
 };
 
+/* The one key table: the parser reads section, name, type and default; the
+ * unit, range and description are what `pendulum scenario`, its --keys
+ * list, the generated man page pendulum-scenario(5) and the shell
+ * completion show.  A range states what pd_scenario_finish() accepts. */
+#define STR_(x) #x
+#define STR(x)  STR_(x)
 static const struct key_def {
     const char* section;
     const char* name;
     enum vtype  type;
     const char* def;      // built-in default, the value seed.ini gives
+    const char* unit;     // "" when the value has none
+    const char* range;    // accepted values, as the documentation states them
+    const char* desc;     // one line of meaning
 } key_defs[N_FIXED] = {
-    [KEY_LINKS]         = {"model", "links", T_INT, "2"},
-    [KEY_MASS]          = {"model", "mass", T_LIST, "1.0"},
-    [KEY_LENGTH]        = {"model", "length", T_LIST, "2.0"},
-    [KEY_GRAVITY]       = {"model", "gravity", T_REAL, "9.81"},
-    [KEY_FRICTION]      = {"model", "friction", T_REAL, "0.0"},
-    [KEY_SPRING]        = {"model", "spring", T_REAL, "17.5"},
-    [KEY_T0]            = {"solver", "t0", T_REAL, "0.0"},
-    [KEY_TF]            = {"solver", "tf", T_REAL, "10.0"},
-    [KEY_RTOL]          = {"solver", "rtol", T_REAL, "1e-10"},
-    [KEY_ATOL]          = {"solver", "atol", T_REAL, "1e-10"},
-    [KEY_SAMPLES]       = {"solver", "samples", T_INT, "500"},
-    [KEY_MAX_STEPS]     = {"solver", "max_steps", T_INT, "100000"},
-    [KEY_FPS]           = {"animation", "fps", T_INT, "15"},
-    [KEY_WIDTH]         = {"animation", "width", T_INT, "700"},
-    [KEY_HEIGHT]        = {"animation", "height", T_INT, "700"},
-    [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0"},
-    [KEY_CRF]           = {"animation", "crf", T_INT, "18"},
-    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast"},
-    [KEY_MSAA]          = {"animation", "msaa", T_INT, "1"},
-    [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800"},
-    [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900"},
-    [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300"},
-    [KEY_DPI]           = {"figures", "dpi", T_REAL, "100"},
-    [KEY_DIR]           = {"output", "dir", T_TEXT, "out"},
-    [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf"},
-    [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1"},
-    [KEY_VIDEO]         = {"output", "video", T_BOOL, "1"},
-    [KEY_ANIM_FORMATS]  = {"animation", "formats", T_TEXT, "mp4"},
-    [KEY_GIF_WIDTH]     = {"animation", "gif_width", T_INT, "400"},
-    [KEY_SPEED]         = {"animation", "speed", T_REAL, "1"},
-    [KEY_T_START]       = {"animation", "t_start", T_TEXT, ""},
-    [KEY_T_END]         = {"animation", "t_end", T_TEXT, ""},
-    [KEY_TRAIL_MASSES]  = {"animation", "trail_masses", T_TEXT, "last"},
-    [KEY_DATA]          = {"output", "data", T_TEXT, "csv"},
+    [KEY_LINKS]         = {"model", "links", T_INT, "2", "",
+                           "1.." STR(PD_MAX_LINKS), "number of links N of the chain"},
+    [KEY_MASS]          = {"model", "mass", T_LIST, "1.0", "kg",
+                           "> 0; one value for all links or N values",
+                           "mass at the end of each link"},
+    [KEY_LENGTH]        = {"model", "length", T_LIST, "2.0", "m",
+                           "> 0; one value for all links or N values", "length of each link"},
+    [KEY_GRAVITY]       = {"model", "gravity", T_REAL, "9.81", "m/s^2", ">= 0",
+                           "gravitational acceleration, pointing down (-y)"},
+    [KEY_FRICTION]      = {"model", "friction", T_REAL, "0.0", "N s/m", ">= 0",
+                           "viscous friction on each link's velocity relative to the link before"},
+    [KEY_SPRING]        = {"model", "spring", T_REAL, "17.5", "N m/rad", ">= 0",
+                           "torsion spring between consecutive links"},
+    [KEY_T0]            = {"solver", "t0", T_REAL, "0.0", "s", "< tf", "start time"},
+    [KEY_TF]            = {"solver", "tf", T_REAL, "10.0", "s",
+                           "> t0; (tf - t0) * fps + 1 <= " STR(PD_MAX_FRAMES)
+                           " frames when frames or video are written", "end time"},
+    [KEY_RTOL]          = {"solver", "rtol", T_REAL, "1e-10", "", "1e-14..0.01",
+                           "IDA relative tolerance"},
+    [KEY_ATOL]          = {"solver", "atol", T_REAL, "1e-10", "", ">= 1e-20; at most 0.01 x the shortest link",
+                           "IDA absolute tolerance, in the units of each state"},
+    [KEY_SAMPLES]       = {"solver", "samples", T_INT, "500", "",
+                           "2.." STR(PD_MAX_SAMPLES),
+                           "rows of trajectory.csv, evenly spaced on [t0, tf]"},
+    [KEY_MAX_STEPS]     = {"solver", "max_steps", T_INT, "100000", "", ">= 1",
+                           "IDA steps allowed per output interval"},
+    [KEY_FPS]           = {"animation", "fps", T_INT, "15", "1/s", "1..1000",
+                           "frames per second of simulated time"},
+    [KEY_WIDTH]         = {"animation", "width", T_INT, "700", "px",
+                           ">= 16; width * height <= 8192 * 8192", "frame width"},
+    [KEY_HEIGHT]        = {"animation", "height", T_INT, "700", "px",
+                           ">= 16; width * height <= 8192 * 8192", "frame height"},
+    [KEY_TRAIL]         = {"animation", "trail", T_REAL, "2.0", "s", ">= 0",
+                           "length of the fading trail behind the last mass, 0 = none"},
+    [KEY_CRF]           = {"animation", "crf", T_INT, "18", "", "0..51",
+                           "x264 constant rate factor (lower is better and larger)"},
+    [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast", "",
+                           "ultrafast, superfast, veryfast, faster, fast, medium, slow,"
+                           " slower, veryslow, placebo", "x264 speed preset"},
+    [KEY_MSAA]          = {"animation", "msaa", T_INT, "1", "samples/px", "1, 2 or 4",
+                           "GL multisampling (1 = off; the shapes antialias themselves)"},
+    [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800", "px",
+                           ">= 16; width * height <= 8192 * 8192", "width of both figures"},
+    [KEY_FIG_HEIGHT]    = {"figures", "height", T_INT, "900", "px",
+                           ">= 16; width * height <= 8192 * 8192",
+                           "height of the diagnostics figure"},
+    [KEY_TORQUE_HEIGHT] = {"figures", "torque_height", T_INT, "300", "px",
+                           ">= 16; width * torque_height <= 8192 * 8192",
+                           "height of the torque-direction figure"},
+    [KEY_DPI]           = {"figures", "dpi", T_REAL, "100", "px/in", "1..10000",
+                           "pixels per inch: PDF and SVG size = px * 72 / dpi pt"},
+    [KEY_DIR]           = {"output", "dir", T_TEXT, "out", "", "a non-empty path",
+                           "output directory (-o DIR)"},
+    [KEY_FORMATS]       = {"output", "formats", T_FORMATS, "png,svg,pdf", "",
+                           "comma list of png, svg, pdf; empty = no figures",
+                           "figure formats (-f LIST)"},
+    [KEY_FRAMES]        = {"output", "frames", T_BOOL, "1", "",
+                           "1/0, true/false, yes/no, on/off", "write PNG frames (--no-frames)"},
+    [KEY_VIDEO]         = {"output", "video", T_BOOL, "1", "",
+                           "1/0, true/false, yes/no, on/off", "write animation.mp4 (--no-video)"},
+    [KEY_MAX_TOTAL_STEPS] = {"solver", "max_total_steps", T_INT, "10000000", "", ">= 1",
+                           "IDA steps allowed over the whole run; the run then stops with its"
+                           " partial data like any solver failure"},
+    [KEY_MAX_MEMORY]    = {"output", "max_memory", T_TEXT, "auto", "bytes",
+                           "auto (half of the usable physical memory) or a size with an optional"
+                           " K, M, G or T suffix (powers of 1024), at least 1M",
+                           "memory a run may hold (samples, frames, figures); larger runs are"
+                           " refused up front"},
+    [KEY_FORMULATION]   = {"solver", "formulation", T_TEXT, "ha-index1", "",
+                           "ha-index1, ggl, index1, index3, ode-projection, minimal",
+                           "how the chain is integrated: Hiller-Anantharaman stabilized index 1"
+                           " (IDA), Gear-Gupta-Leimkuhler index 2 (IDA), acceleration-level index 1"
+                           " (IDA, drifts), position-level index 3 (IDA), the index-1 ODE projected"
+                           " onto both constraints (CVODE), or absolute link angles (CVODE)"},
+    [KEY_METHOD]        = {"solver", "method", T_TEXT, "bdf", "",
+                           "bdf; adams (minimal only); erk (ode-projection, minimal)",
+                           "integration method: BDF (IDA, CVODE), Adams-Moulton (CVODE) or"
+                           " explicit Dormand-Prince 5(4) (ARKODE)"},
+    [KEY_ANIM_FORMATS]  = {"animation", "formats", T_TEXT, "mp4", "",
+                           "comma list of mp4, webm, gif, apng",
+                           "animation files: H.264 MP4, VP9 WebM, GIF (one palette, gif_width"
+                           " wide), APNG"},
+    [KEY_GIF_WIDTH]     = {"animation", "gif_width", T_INT, "400", "px", "16..8192",
+                           "width of animation.gif (height in proportion)"},
+    [KEY_SPEED]         = {"animation", "speed", T_REAL, "1", "", "0.01..1000000",
+                           "playback speed: simulated seconds per second of video (0.25 = four"
+                           " times slower)"},
+    [KEY_T_START]       = {"animation", "t_start", T_TEXT, "t0", "s", "t0 <= t_start < tf",
+                           "first simulated time animated (t0 = the run's start)"},
+    [KEY_T_END]         = {"animation", "t_end", T_TEXT, "tf", "s", "t_start < t_end <= tf",
+                           "last simulated time animated (tf = the run's end)"},
+    [KEY_TRAIL_MASSES]  = {"animation", "trail_masses", T_TEXT, "last", "", "last or all",
+                           "which masses leave a trail"},
+    [KEY_DATA]          = {"output", "data", T_TEXT, "csv", "", "csv, npz or both",
+                           "trajectory file format: trajectory.csv and/or numpy's trajectory.npz"},
 };
 
 static const char* const section_names[] = {
@@ -101,7 +176,23 @@ static const char* const section_names[] = {
 };
 
 /* Component suffixes of the [initial] keys, in slot order. */
-static const char* const initial_kind[4] = {"x", "y", "xd", "yd"};
+static const char* const initial_kind[INIT_KINDS] = {"x", "y", "xd", "yd", "theta", "omega"};
+
+/* The [initial] keys, one pattern per component (slot order), documented
+ * like the fixed keys; i runs over the links. */
+static const struct key_def initial_defs[INIT_KINDS] = {
+    {"initial", "x<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+     "end of link i relative to the end of link i-1 (or the pivot), to the right"},
+    {"initial", "y<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+     "the same, upward"},
+    {"initial", "x<i>d", T_REAL, "1", "m/s", "any number; i = 1..links", "rate of x<i>"},
+    {"initial", "y<i>d", T_REAL, "-1", "m/s", "any number; i = 1..links", "rate of y<i>"},
+    {"initial", "theta<i>", T_REAL, "(x<i>,y<i>)", "deg", "any number; i = 1..links",
+     "absolute angle of link i from the downward vertical, counter-clockwise positive;"
+     " instead of x<i>, y<i> (never with them)"},
+    {"initial", "omega<i>", T_REAL, "0", "deg/s", "any number; i = 1..links",
+     "rate of theta<i>; instead of x<i>d, y<i>d"},
+};
 
 static const char* const x264_presets[] = {
     "ultrafast", "superfast", "veryfast", "faster", "fast",
@@ -126,6 +217,7 @@ typedef struct state {
     slot keys[N_SLOTS];  // (N_SLOTS)
     long seq;            // assignments so far
     int  loads;          // loads so far
+    char skip[32];       // a section loads pass over (pd_scenario_ignore_section), "" = none
 } state;
 
 /* ---------------------------------------------------------------- text -- */
@@ -205,10 +297,12 @@ static int known_section(const char* section)
 static int initial_slot(const char* name)
 {
     int c;
+    const char* p = name + 1;
     if (name[0] == 'x') c = 0;
     else if (name[0] == 'y') c = 1;
+    else if (strncmp(name, "theta", 5) == 0) c = INIT_THETA, p = name + 5;
+    else if (strncmp(name, "omega", 5) == 0) c = INIT_OMEGA, p = name + 5;
     else return -1;
-    const char* p = name + 1;
     if (*p < '1' || *p > '9') return -1;
     long i = 0;
     int big = 0;
@@ -219,13 +313,13 @@ static int initial_slot(const char* name)
             i = PD_MAX_LINKS;
         }
     }
-    if (*p == 'd') {
+    if (*p == 'd' && c < 2) {
         c += 2;
         p++;
     }
     if (*p) return -1;
     if (big) return -2;
-    return KEY_INITIAL + 4 * (int)(i - 1) + c;
+    return KEY_INITIAL + INIT_KINDS * (int)(i - 1) + c;
 }
 
 /* Slot of section.name, or -1. */
@@ -255,8 +349,9 @@ static const char* slot_name(int k, char* buf, size_t size)
 {
     if (k < N_FIXED) return key_defs[k].name;
     int r = k - KEY_INITIAL;
-    const char* kind = initial_kind[r % 4];
-    snprintf(buf, size, "%c%d%s", kind[0], r / 4 + 1, kind + 1);
+    const char* kind = initial_kind[r % INIT_KINDS];
+    if (r % INIT_KINDS >= INIT_THETA) snprintf(buf, size, "%s%d", kind, r / INIT_KINDS + 1);
+    else snprintf(buf, size, "%c%d%s", kind[0], r / INIT_KINDS + 1, kind + 1);
     return buf;
 }
 
@@ -274,7 +369,7 @@ static void unknown_key_why(const char* section, const char* name, char* why, si
         if (initial_slot(name) == -2)
             snprintf(why, size, "link index beyond the limit of %d links", PD_MAX_LINKS);
         else
-            snprintf(why, size, "unknown key (known: x<i>, y<i>, x<i>d, y<i>d for link i)");
+            snprintf(why, size, "unknown key (known: x<i>, y<i>, x<i>d, y<i>d, theta<i>, omega<i> for link i)");
     } else {
         size_t o = (size_t)snprintf(why, size, "unknown key (known:");
         for (int k = 0; k < N_FIXED && o < size; k++)
@@ -282,6 +377,59 @@ static void unknown_key_why(const char* section, const char* name, char* why, si
                 o += (size_t)snprintf(why + o, size - o, " %s", key_defs[k].name);
         if (o < size) snprintf(why + o, size - o, ")");
     }
+}
+
+static const char* type_name(enum vtype t)
+{
+    switch (t) {
+    case T_INT:     return "integer";
+    case T_REAL:    return "number";
+    case T_LIST:    return "list";
+    case T_BOOL:    return "boolean";
+    case T_TEXT:    return "text";
+    case T_FORMATS: return "formats";
+    }
+    return "?";
+}
+
+static void fill_info(const struct key_def* d, pd_key_info* out)
+{
+    *out = (pd_key_info){
+        .section = d->section, .name = d->name, .type = type_name(d->type),
+        .def = d->def ? d->def : "", .unit = d->unit ? d->unit : "",
+        .range = d->range ? d->range : "", .desc = d->desc ? d->desc : "",
+    };
+}
+
+int pd_scenario_key_info(int i, pd_key_info* out)
+{
+    if (i < 0) return -1;
+    for (size_t s = 0; s < COUNT(section_names); s++) {
+        if (strcmp(section_names[s], "initial") == 0) {
+            if (i < (int)COUNT(initial_defs)) {
+                fill_info(&initial_defs[i], out);
+                return 0;
+            }
+            i -= (int)COUNT(initial_defs);
+            continue;
+        }
+        for (int k = 0; k < N_FIXED; k++) {
+            if (strcmp(key_defs[k].section, section_names[s]) != 0) continue;
+            if (i-- == 0) {
+                fill_info(&key_defs[k], out);
+                return 0;
+            }
+        }
+    }
+    return -1;
+}
+
+const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name)
+{
+    const state* st = s ? s->priv : NULL;
+    if (!st || !section || !name) return NULL;
+    int k = find_slot(section, name);
+    return k < 0 ? NULL : st->keys[k].value;
 }
 
 /* -------------------------------------------------------------- values -- */
@@ -470,6 +618,42 @@ static int parse_formats(const char* text, unsigned* out, char* why, size_t size
     return for_entries(text, format_entry, out, why, size);
 }
 
+/* [output] max_memory: "auto" (0) or bytes with an optional K/M/G/T
+ * suffix (powers of 1024, an optional trailing B or iB); at least 1 MiB. */
+static int parse_size(const char* text, double* out)
+{
+    const char* b = text;
+    const char* e = text + strlen(text);
+    trim_range(&b, &e);
+    if (e - b == 4 && strncasecmp(b, "auto", 4) == 0) {
+        *out = 0;
+        return 0;
+    }
+    char num[64];
+    size_t n = (size_t)(e - b);
+    if (n == 0 || n >= sizeof num) return -1;
+    memcpy(num, b, n);
+    num[n] = 0;
+    char* end;
+    errno = 0;
+    double v = strtod(num, &end);
+    if (end == num || !isfinite(v) || (num[0] == '0' && (num[1] == 'x' || num[1] == 'X'))) return -1;
+    static const char units[] = "KMGT";
+    const char* u = *end ? strchr(units, toupper((unsigned char)*end)) : NULL;
+    if (*end && !u) return -1;
+    if (u) {
+        v *= pow(1024.0, (double)(u - units + 1));
+        end++;
+        if (*end == 'i' || *end == 'I') end++;
+        if (*end == 'b' || *end == 'B') end++;
+    } else if (*end == 'b' || *end == 'B') {
+        end++;
+    }
+    if (*end || !(v >= 1024.0 * 1024.0) || v > 9e18) return -1;
+    *out = v;
+    return 0;
+}
+
 /* The form check done when a key is set. */
 static int check_form(enum vtype type, const char* text, char* why, size_t size)
 {
@@ -604,6 +788,19 @@ typedef struct loader {
     size_t      errlen;
 } loader;
 
+/* A "[section]" line with more than a comment after the ']': libinih
+ * would silently drop the rest. */
+static int section_junk(const char* p, size_t n)
+{
+    const char* e = p + n;
+    while (p < e && isspace((unsigned char)*p)) p++;
+    if (p == e || *p != '[') return 0;
+    const char* close = memchr(p, ']', (size_t)(e - p));
+    if (!close) return 0;  // libinih reports the missing ']' itself
+    for (p = close + 1; p < e && isspace((unsigned char)*p); p++) {}
+    return p < e && *p != ';' && *p != '#';
+}
+
 /* fgets for libinih over the text in memory, counting lines. */
 static char* read_line(char* str, int num, void* stream)
 {
@@ -619,6 +816,18 @@ static char* read_line(char* str, int num, void* stream)
     L->room = (size_t)num - 3;
     if (text > L->room) {
         L->long_line = L->line;
+        return NULL;
+    }
+    if (section_junk(L->p, text)) {
+        L->status = PD_ERR_INPUT;
+        L->err_line = L->line;
+        char ql[4 * QUOTE_VALUE + 4], tmp[QUOTE_VALUE + 2];
+        size_t m = text < sizeof tmp - 1 ? text : sizeof tmp - 1;
+        memcpy(tmp, L->p, m);
+        tmp[m] = '\0';
+        say(L->err, L->errlen, "%s:%d: '%s': text after the section header's ']' (expected "
+            "[section], optionally followed by a ; or # comment)", L->name, L->line,
+            quote(ql, sizeof ql, tmp, QUOTE_VALUE));
         return NULL;
     }
     memcpy(str, L->p, len);
@@ -646,6 +855,7 @@ static int on_pair(void* user, const char* section, const char* name, const char
     char* joined = NULL;
     int rc = PD_ERR_INPUT;
     if (L->status) return 0;
+    if (st->skip[0] && strcmp(section, st->skip) == 0) return 1;
     char* origin = dup_printf("%s:%d", L->name, L->line);
     if (!origin) return handler_fail(L, PD_ERR_NOMEM);
     /* libinih passes a continuation line's value with the previous name,
@@ -754,6 +964,13 @@ static int check_text(const char* data, size_t len, const char* name, char* err,
                     c, i - bol + 1);
                 return PD_ERR_INPUT;
             }
+        } else if (c == '\r' && (i + 1 >= len || u[i + 1] != '\n')) {
+            // A lone CR would glue lines together for the parser (old Mac
+            // line ends): every key after it would be taken as garbage.
+            say(err, errlen, "%s:%d: carriage return without line feed at column %zu (CR line "
+                "ends are not supported: save the file with LF or CRLF line ends)", qn, line,
+                i - bol + 1);
+            return PD_ERR_INPUT;
         } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
             say(err, errlen, "%s:%d: %s byte 0x%02x at column %zu: not a text file", qn, line,
                 c ? "control" : "NUL", c, i - bol + 1);
@@ -909,6 +1126,14 @@ int pd_scenario_load(pd_scenario* s, const char* path, char* err, size_t errlen)
 }
 
 /* ------------------------------------------------------------- --set ---- */
+
+int pd_scenario_ignore_section(pd_scenario* s, const char* section)
+{
+    state* st = s ? s->priv : NULL;
+    if (!st || strlen(section) >= sizeof st->skip || known_section(section)) return PD_ERR_INPUT;
+    snprintf(st->skip, sizeof st->skip, "%s", section);
+    return 0;
+}
 
 int pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen)
 {
@@ -1081,7 +1306,8 @@ static int get_anim_formats(const state* st, int k, unsigned* out, char* err, si
 static int get_opt_time(const state* st, int k, double dflt, double* v, char* err, size_t errlen)
 {
     const char* t = st->keys[k].value;
-    if (!t || !*t) {
+    // Unset, or the documented default's word: the run's own start or end.
+    if (!t || !*t || !strcmp(t, k == KEY_T_START ? "t0" : "tf")) {
         *v = dflt;
         return 0;
     }
@@ -1115,12 +1341,13 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int rc = 0;
     double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
     char *preset = NULL, *dir = NULL;
-    long links, samples, max_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
+    long links, samples, max_steps, max_total_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats, anim_formats;
     int frames, video, trail_all, data_files;
     long gif_width;
     double speed, t_start, t_end;
+    char qbuf[32];
 
     /* [model] */
     TRY(get_int(st, KEY_LINKS, &links, err, errlen));
@@ -1148,11 +1375,50 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     for (int k = KEY_INITIAL; k < N_SLOTS; k++) {
         if (!st->keys[k].value) continue;
         int r = k - KEY_INITIAL;
-        long link = r / 4 + 1;
+        long link = r / INIT_KINDS + 1;
+        /* The embedded default describes its own links; with fewer links
+         * asked for, its extra [initial] keys just fall away.  A user's
+         * file or --set naming a missing link stays an error. */
+        const char* from = st->keys[k].origin;
+        if (link > links && from && strncmp(from, ORIGIN_EMBEDDED, strlen(ORIGIN_EMBEDDED)) == 0)
+            continue;
         NEED(link <= links, k, "link %ld does not exist (links = %ld, %s)", link, links,
              origin_of(st, KEY_LINKS));
-        double* dst = (r % 4 < 2 ? pos : vel) + 2 * (link - 1) + r % 2;
+        if (r % INIT_KINDS >= INIT_THETA) continue;
+        double* dst = (r % INIT_KINDS < 2 ? pos : vel) + 2 * (link - 1) + r % 2;
         TRY(get_real(st, k, dst, err, errlen));
+    }
+    /* theta<i>, omega<i>: absolute angle from the downward vertical,
+     * counter-clockwise, and its rate, in degrees; instead of x/y (and
+     * xd/yd) of that link, never with them.  A link placed by angle
+     * without any rate starts at rest. */
+    for (long i = 0; i < links; i++) {
+        int kb = KEY_INITIAL + INIT_KINDS * (int)i;
+        int kt = kb + INIT_THETA, kw = kb + INIT_OMEGA;
+        for (int c = 0; c < 4; c++) {
+            int ka = c < 2 ? kt : kw;
+            NEED(!(st->keys[ka].value && st->keys[kb + c].value), later(st, ka, kb + c),
+                 "cannot be combined with %s of the same link (%s): give the link by angle or by"
+                 " coordinates", slot_name(later(st, ka, kb + c) == ka ? kb + c : ka, qbuf, sizeof qbuf),
+                 origin_of(st, later(st, ka, kb + c) == ka ? kb + c : ka));
+        }
+        double* q = pos + 2 * i;
+        double* v = vel + 2 * i;
+        if (st->keys[kt].value) {
+            double th;
+            TRY(get_real(st, kt, &th, err, errlen));
+            q[0] = length[i] * sin(th * M_PI / 180);
+            q[1] = -length[i] * cos(th * M_PI / 180);
+            if (!st->keys[kw].value && !st->keys[kb + 2].value && !st->keys[kb + 3].value)
+                v[0] = v[1] = 0;
+        }
+        if (st->keys[kw].value) {
+            double w;
+            TRY(get_real(st, kw, &w, err, errlen));
+            w *= M_PI / 180;
+            v[0] = -w * q[1];  // d/dt l (sin th, -cos th) = omega (-y, x)
+            v[1] = w * q[0];
+        }
     }
 
     /* [solver] */
@@ -1165,15 +1431,52 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         NEED(0, KEY_T0, "must be less than tf = %s (%s)", st->keys[KEY_TF].value,
              origin_of(st, KEY_TF));
     }
+    NEED(isfinite(tf - t0), later(st, KEY_T0, KEY_TF),
+         "tf - t0 = %s - (%s) overflows a double", st->keys[KEY_TF].value, st->keys[KEY_T0].value);
     TRY(get_real(st, KEY_RTOL, &rtol, err, errlen));
     NEED(rtol > 0, KEY_RTOL, "must be positive");
+    // Outside these ranges IDA's error test means nothing: below, double
+    // precision cannot deliver it; above, the error is not controlled.
+    NEED(rtol >= PD_MIN_RTOL && rtol <= PD_MAX_RTOL, KEY_RTOL, "must be between %g and %g",
+         PD_MIN_RTOL, PD_MAX_RTOL);
     TRY(get_real(st, KEY_ATOL, &atol, err, errlen));
     NEED(atol > 0, KEY_ATOL, "must be positive");
+    double lmin = length[0];
+    for (long i = 1; i < links; i++) lmin = fmin(lmin, length[i]);
+    NEED(atol >= PD_MIN_ATOL && atol <= PD_MAX_ATOL_REL * lmin, later(st, KEY_ATOL, KEY_LENGTH),
+         "must be between %g and %g x the shortest link (%g m), i.e. at most %g", PD_MIN_ATOL,
+         PD_MAX_ATOL_REL, lmin, PD_MAX_ATOL_REL * lmin);
     TRY(get_int(st, KEY_SAMPLES, &samples, err, errlen));
     NEED(samples >= 2, KEY_SAMPLES, "must be at least 2");
     NEED(samples <= PD_MAX_SAMPLES, KEY_SAMPLES, "exceeds the limit of %d", PD_MAX_SAMPLES);
     TRY(get_int(st, KEY_MAX_STEPS, &max_steps, err, errlen));
     NEED(max_steps >= 1, KEY_MAX_STEPS, "must be at least 1");
+    TRY(get_int(st, KEY_MAX_TOTAL_STEPS, &max_total_steps, err, errlen));
+    NEED(max_total_steps >= 1, KEY_MAX_TOTAL_STEPS, "must be at least 1");
+    // Times near T are spaced DBL_EPSILON * T apart: an output spacing
+    // needs many of those steps to be a time the integrator can reach.
+    double tres = PD_TIME_RESOLUTION * DBL_EPSILON * fmax(fabs(t0), fabs(tf));
+    double dts = (tf - t0) / (double)(samples - 1);
+    NEED(dts >= tres, later(st, later(st, KEY_T0, KEY_TF), KEY_SAMPLES),
+         "sample spacing (tf - t0)/(samples - 1) = %.3g s is below the %.3g s that times near "
+         "%.3g s resolve (t0 = %s, tf = %s, samples = %s): move t0 and tf towards 0, widen them, "
+         "or take fewer samples", dts, tres, fmax(fabs(t0), fabs(tf)), st->keys[KEY_T0].value,
+         st->keys[KEY_TF].value, st->keys[KEY_SAMPLES].value);
+    int formulation = pd_formulation_from_name(st->keys[KEY_FORMULATION].value);
+    NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
+         "ode-projection, minimal)");
+    int method = pd_method_from_name(st->keys[KEY_METHOD].value);
+    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams, erk)");
+    if (!pd_formulation_allows_method(formulation, method)) {
+        const char* why = pd_formulation_is_ode(formulation)
+            ? "CVODE's projection (CVodeSetProjFn) is BDF only; adams is for minimal"
+            : "IDA is a BDF code; adams and erk are for ode-projection and minimal";
+        if (later(st, KEY_FORMULATION, KEY_METHOD) == KEY_METHOD)
+            NEED(0, KEY_METHOD, "is not available with formulation = %s (%s): %s",
+                 st->keys[KEY_FORMULATION].value, origin_of(st, KEY_FORMULATION), why);
+        NEED(0, KEY_FORMULATION, "cannot use method = %s (%s): %s",
+             st->keys[KEY_METHOD].value, origin_of(st, KEY_METHOD), why);
+    }
 
     /* [animation] */
     TRY(get_int(st, KEY_FPS, &fps, err, errlen));
@@ -1183,7 +1486,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     TRY(get_bool(st, KEY_FRAMES, &want_frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &want_video, err, errlen));
     TRY(get_real(st, KEY_SPEED, &speed, err, errlen));
-    NEED(speed > 0 && speed <= 1e6, KEY_SPEED, "must be positive (0.25 = four times slower) and at most 1e6");
+    NEED(speed >= 0.01 && speed <= 1e6, KEY_SPEED, "must be between 0.01 (100 times slower) and 1e6");
     TRY(get_opt_time(st, KEY_T_START, t0, &t_start, err, errlen));
     TRY(get_opt_time(st, KEY_T_END, tf, &t_end, err, errlen));
     NEED(t_start >= t0 && t_start < tf, KEY_T_START, "must be within [t0, tf) = [%.17g, %.17g)", t0, tf);
@@ -1193,6 +1496,12 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
             NEED(0, KEY_T_END, "must be greater than animation.t_start = %.17g", t_start);
         NEED(0, KEY_T_START, "must be less than animation.t_end = %.17g", t_end);
     }
+    NEED(speed / (double)fps >= tres || !(want_frames || want_video),
+         later(st, later(st, later(st, KEY_T0, KEY_TF), KEY_FPS), KEY_SPEED),
+         "frame spacing speed/fps = %.3g s is below the %.3g s that times near %.3g s resolve "
+         "(t0 = %s, tf = %s, fps = %s, speed = %s): move t0 and tf towards 0 or lower fps",
+         speed / (double)fps, tres, fmax(fabs(t0), fabs(tf)), st->keys[KEY_T0].value,
+         st->keys[KEY_TF].value, st->keys[KEY_FPS].value, st->keys[KEY_SPEED].value);
     double nframes = (t_end - t_start) * (double)fps / speed + 1;
     NEED(nframes <= PD_MAX_FRAMES || !(want_frames || want_video),
          later(st, later(st, later(st, KEY_T0, KEY_TF), KEY_FPS), KEY_SPEED),
@@ -1227,13 +1536,17 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     TRY(check_image(st, KEY_FIG_WIDTH, KEY_FIG_HEIGHT, fig_w, fig_h, err, errlen));
     TRY(check_image(st, KEY_FIG_WIDTH, KEY_TORQUE_HEIGHT, fig_w, torque_h, err, errlen));
     TRY(get_real(st, KEY_DPI, &dpi, err, errlen));
-    NEED(dpi > 0 && dpi <= MAX_DPI, KEY_DPI, "must be positive and at most %d", MAX_DPI);
+    NEED(dpi >= MIN_DPI && dpi <= MAX_DPI, KEY_DPI, "must be between %d and %d", MIN_DPI, MAX_DPI);
 
     /* [output] */
     NEED(st->keys[KEY_DIR].value[0], KEY_DIR, "must not be empty");
     TRY(get_formats(st, KEY_FORMATS, &formats, err, errlen));
     TRY(get_bool(st, KEY_FRAMES, &frames, err, errlen));
     TRY(get_bool(st, KEY_VIDEO, &video, err, errlen));
+    double max_memory = 0;
+    NEED(parse_size(st->keys[KEY_MAX_MEMORY].value, &max_memory) == 0, KEY_MAX_MEMORY,
+         "expected auto or a size in bytes with an optional K, M, G or T suffix (powers of 1024), "
+         "at least 1M");
     static const char* const data_choice[] = { "csv", "npz", "both", NULL };
     TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
@@ -1261,6 +1574,10 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->atol = atol;
     s->samples = (int)samples;
     s->max_steps = max_steps;
+    s->max_total_steps = max_total_steps;
+    s->max_memory = max_memory;
+    s->formulation = formulation;
+    s->method = method;
     s->fps = (int)fps;
     s->width = (int)width;
     s->height = (int)height;
@@ -1355,6 +1672,32 @@ static struct json_object* jreal(double v)
     return json_object_new_double_s(v, buf);
 }
 
+/* A JSON string of text that may not be UTF-8 (a directory name from the
+ * command line): each invalid byte becomes U+FFFD, so the JSON stays valid. */
+static struct json_object* jtext(const char* text)
+{
+    size_t n = strlen(text), o = 0;
+    char* buf = malloc(3 * n + 1);
+    if (!buf) return NULL;
+    const unsigned char* u = (const unsigned char*)text;
+    for (size_t i = 0; i < n;) {
+        size_t k = u[i] < 0x80 ? 1 : utf8_len(u + i, n - i);
+        if (k) {
+            memcpy(buf + o, text + i, k);
+            o += k;
+            i += k;
+        } else {
+            memcpy(buf + o, "\xef\xbf\xbd", 3);
+            o += 3;
+            i++;
+        }
+    }
+    buf[o] = 0;
+    struct json_object* j = json_object_new_string(buf);
+    free(buf);
+    return j;
+}
+
 /* Adds v (which may be NULL after a failed allocation) to o under key. */
 static int put(struct json_object* o, const char* key, struct json_object* v)
 {
@@ -1393,8 +1736,9 @@ static struct json_object* jinitial_keys(int links, int c0)
 {
     struct json_object* a = json_object_new_array();
     char name[16];
-    for (int k = KEY_INITIAL; a && k < KEY_INITIAL + 4 * links; k++) {
-        if ((k - KEY_INITIAL) % 4 / 2 != c0 / 2) continue;
+    for (int k = KEY_INITIAL; a && k < KEY_INITIAL + INIT_KINDS * links; k++) {
+        if ((k - KEY_INITIAL) % INIT_KINDS >= INIT_THETA) continue;
+        if ((k - KEY_INITIAL) % INIT_KINDS / 2 != c0 / 2) continue;
         if (push(a, json_object_new_string(slot_name(k, name, sizeof name))) < 0) {
             json_object_put(a);
             return NULL;
@@ -1437,6 +1781,9 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "atol", jreal(s->atol));
     rc |= put(o, "samples", json_object_new_int(s->samples));
     rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
+    rc |= put(o, "max_total_steps", json_object_new_int64(s->max_total_steps));
+    rc |= put(o, "formulation", json_object_new_string(pd_formulation_names[s->formulation]));
+    rc |= put(o, "method", json_object_new_string(pd_method_names[s->method]));
     if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
     rc |= put(o, "fps", json_object_new_int(s->fps));
     rc |= put(o, "width", json_object_new_int(s->width));
@@ -1461,7 +1808,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "torque_height", json_object_new_int(s->torque_height));
     rc |= put(o, "dpi", jreal(s->dpi));
     if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
-    rc |= put(o, "dir", json_object_new_string(s->dir));
+    rc |= put(o, "dir", jtext(s->dir));
     struct json_object* f = json_object_new_array();
     for (size_t i = 0; f && i < COUNT(format_names); i++)
         if (s->formats & format_names[i].bit)
@@ -1469,6 +1816,8 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "formats", f);
     rc |= put(o, "frames", json_object_new_boolean(s->frames));
     rc |= put(o, "video", json_object_new_boolean(s->video));
+    if (s->max_memory > 0) rc |= put(o, "max_memory", json_object_new_int64((int64_t)s->max_memory));
+    else rc |= put(o, "max_memory", json_object_new_string("auto"));
     rc |= put(o, "data", json_object_new_string(s->data_files == PD_DATA_CSV ? "csv"
                                                 : s->data_files == PD_DATA_NPZ ? "npz" : "both"));
     return rc ? PD_ERR_NOMEM : 0;

@@ -11,6 +11,10 @@
  * wrapped back); omega_i its rate, deg/s.  dissipated is the work done
  * against friction since t0 (J, from the run's quadrature), so
  * total + dissipated is constant up to the integration error.
+ * A NaN is a value the run's formulation does not have (formulation.h):
+ * lam_i, nu_i for all but ha-index1; nu_id for index1, index3 and
+ * ode-projection; lam_id, nu_id for minimal; dissipated for the CVODE
+ * family.  The CSV writes it as an empty field.
  * Column data are contiguous arrays (one per column) so plots take them
  * directly.  Rows are appended in time order; `nrow` may stay below `cap`
  * when the solver stopped early.
@@ -54,8 +58,7 @@ int  pd_traj_append(pd_traj* tr, const pd_model* m, double t, const double* y, c
  * pd_traj_append() leaves that column NaN (unknown). */
 int  pd_traj_append_w(pd_traj* tr, const pd_model* m, double t, const double* y, const double* yp,
                       double dissipated);
-/* Header line and one row per sample, "%.17g" (src/fmt17.h); NaN as an
- * empty field. */
+/* Header line and one row per sample, "%.17g" (src/fmt17.h); NaN as an empty field. */
 int  pd_traj_write_csv(const pd_traj* tr, FILE* fp);
 
 #endif

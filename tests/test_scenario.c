@@ -11,6 +11,7 @@
 
 #include <json-c/json.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 #include "scenario.h"
 #include "tap.h"
@@ -259,9 +260,9 @@ static void test_forms(ctx* c)
     ok(rc == 0 && s.links == 3, "BOM, UTF-8 comment and CRLF line ends (%s)", err);
     pd_scenario_free(&s);
     rc = load_text(c, &s, "forms.ini",
-                   "[solver]\nsamples = 500.0\nrtol = 1e-320\nmax_steps : 7\n"
+                   "[solver]\nsamples = 500.0\nt0 = 1e-320\nmax_steps : 7\n"
                    "[output]\nvideo = TRUE\nframes = 0\nformats = pdf,png,pdf\n", err, sizeof err);
-    ok(rc == 0 && s.samples == 500 && s.rtol > 0 && s.max_steps == 7 && s.video == 1
+    ok(rc == 0 && s.samples == 500 && s.t0 > 0 && s.max_steps == 7 && s.video == 1
        && s.frames == 0 && s.formats == (PD_FMT_PDF | PD_FMT_PNG),
        "500.0 as integer, underflow to a denormal, ':' pairs, bool words (%s)", err);
     pd_scenario_free(&s);
@@ -360,6 +361,17 @@ static const bad_case bad_cases[] = {
     {"zero rtol", TXT("[solver]\nrtol = 0\n"), {0}, {"@:2", "rtol", "'0'", "positive"}},
     {"negative atol", TXT("[solver]\natol = -1e-10\n"), {0}, {"@:2", "atol", "'-1e-10'"}},
     {"zero max_steps", TXT("[solver]\nmax_steps = 0\n"), {0}, {"@:2", "max_steps", "'0'"}},
+    {"unknown formulation", TXT("[solver]\nformulation = index2\n"), {0},
+     {"@:2", "formulation", "'index2'", "ggl"}},
+    {"unknown method", TXT("[solver]\nmethod = rk4\n"), {0}, {"@:2", "method", "'rk4'", "adams"}},
+    {"adams with projection", TXT("[solver]\nformulation = ode-projection\nmethod = adams\n"), {0},
+     {"@:3", "method", "'adams'", "BDF only"}},
+    {"--set adams on an IDA formulation", TXT("[solver]\nformulation = ggl\n"), {"solver.method=adams"},
+     {"--set solver.method=adams", "method", "'adams'", "IDA"}},
+    {"erk on an IDA formulation", TXT("[solver]\nformulation = index1\nmethod = erk\n"), {0},
+     {"@:3", "method", "'erk'", "IDA"}},
+    {"--set formulation after adams", TXT("[solver]\nmethod = adams\n"), {"solver.formulation=index1"},
+     {"--set solver.formulation=index1", "formulation", "'index1'", "@:2"}},
     {"zero fps", TXT("[animation]\nfps = 0\n"), {0}, {"@:2", "fps", "'0'"}},
     {"narrow frame", TXT("[animation]\nwidth = 8\n"), {0}, {"@:2", "width", "'8'", "16"}},
     {"100000x100000 frames", TXT("[animation]\nwidth = 100000\nheight = 100000\n"), {0},
@@ -414,11 +426,11 @@ static const bad_case bad_cases[] = {
     {"animation formats: unknown entry", NULL, 0, {"animation.formats=mp4,avi"},
      {"--set animation.formats=mp4,avi", "formats", "'avi'", "mp4, webm, gif, apng"}},
     {"animation formats: empty", NULL, 0, {"animation.formats="}, {"formats", "names no format"}},
-    {"speed 0", NULL, 0, {"animation.speed=0"}, {"--set animation.speed=0", "speed", "'0'", "positive"}},
+    {"speed 0", NULL, 0, {"animation.speed=0"}, {"--set animation.speed=0", "speed", "'0'", "between 0.01"}},
     {"t_start past tf", NULL, 0, {"animation.t_start=11"}, {"t_start", "'11'", "[t0, tf)"}},
     {"t_end before t_start", NULL, 0, {"animation.t_start=5", "animation.t_end=4"},
      {"--set animation.t_end=4", "t_end", "'4'", "t_start = 5"}},
-    {"slow motion past the frame limit", NULL, 0, {"animation.speed=0.0001"}, {"speed", "frames", "limit"}},
+    {"slow motion past the frame limit", NULL, 0, {"animation.speed=0.01", "solver.tf=100"}, {"frames", "limit"}},
     {"gif_width too small", NULL, 0, {"animation.gif_width=3"}, {"gif_width", "'3'", "between 16"}},
     {"trail_masses unknown", NULL, 0, {"animation.trail_masses=some"}, {"trail_masses", "'some'", "last, all"}},
     {"output data unknown", NULL, 0, {"output.data=hdf5"}, {"--set output.data=hdf5", "data", "csv, npz, both"}},
@@ -577,6 +589,182 @@ static void test_bad_files(ctx* c)
     pd_scenario_free(&s);
 }
 
+/* The key table the documentation is printed from: every entry documented,
+ * every fixed key accepted by --set with its own default, every [initial]
+ * pattern accepted for link 1, and each section's keys contiguous. */
+static void test_key_table(void)
+{
+    pd_key_info k;
+    char err[1024], a[256];
+    int n = 0, patterns = 0, prev_changes = 0;
+    const char* prev = "";
+    pd_scenario s;
+    pd_scenario_default(&s);
+    for (int i = 0; pd_scenario_key_info(i, &k) == 0; i++, n++) {
+        ok(k.section && k.name && k.type && k.def && k.unit && k.range && k.desc && k.desc[0]
+           && k.range[0] && k.def[0], "key %d [%s] %s documented (range '%s', desc '%s')", i,
+           k.section, k.name, k.range, k.desc);
+        if (strcmp(prev, k.section) != 0) prev_changes++;
+        prev = k.section;
+        char* lt = strstr(k.name, "<i>");
+        if (lt) {
+            patterns++;
+            snprintf(a, sizeof a, "%s.%.*s1%s=0.5", k.section, (int)(lt - k.name), k.name, lt + 3);
+        } else {
+            snprintf(a, sizeof a, "%s.%s=%s", k.section, k.name, k.def);
+        }
+        // theta/omega stand instead of x/y of a link: set them on a scenario of their own.
+        int alt = lt && (!strncmp(k.name, "theta", 5) || !strncmp(k.name, "omega", 5));
+        pd_scenario s2;
+        pd_scenario_default(&s2);
+        int rc = pd_scenario_set(alt ? &s2 : &s, a, err, sizeof err);
+        if (alt && rc == 0) rc = pd_scenario_finish(&s2, err, sizeof err);
+        pd_scenario_free(&s2);
+        ok(rc == 0, "--set %s accepted (%s)", a, rc ? err : "");
+        if (!lt) {
+            const char* v = pd_scenario_value(&s, k.section, k.name);
+            ok(v && strcmp(v, k.def) == 0, "value of %s.%s reads back as '%s'", k.section, k.name,
+               v ? v : "(null)");
+        }
+    }
+    ok(pd_scenario_finish(&s, err, sizeof err) == 0, "the table's defaults finish (%s)", err);
+    pd_scenario_free(&s);
+    ok(n >= 31, "%d keys documented", n);
+    ok(patterns == 6, "6 [initial] patterns (%d)", patterns);
+    ok(prev_changes == 6, "6 sections, each contiguous (%d runs)", prev_changes);
+    ok(pd_scenario_key_info(n, &k) < 0 && pd_scenario_key_info(-1, &k) < 0,
+       "indices outside the table are refused");
+}
+
+/* finish() after one --set over the built-in defaults: 0 or the code. */
+static int set_finish(const char* section, const char* name, double v, char* err, size_t errlen)
+{
+    char a[160];
+    snprintf(a, sizeof a, "%s.%s=%.17g", section, name, v);
+    pd_scenario s;
+    pd_scenario_default(&s);
+    int rc = pd_scenario_set(&s, a, err, errlen);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, errlen);
+    pd_scenario_free(&s);
+    return rc;
+}
+
+/* The documented ranges are the ones finish() enforces: for every numeric
+ * range of the table ("A..B", ">= A", "> A", "<= B" after a comma), the
+ * bounds are accepted and the values just outside refused. */
+static void test_key_ranges(void)
+{
+    pd_key_info k;
+    char err[1024];
+    int checked = 0;
+    for (int i = 0; pd_scenario_key_info(i, &k) == 0; i++) {
+        if (strstr(k.name, "<i>")) continue;
+        int integer = strcmp(k.type, "integer") == 0;
+        double step = integer ? 1 : 1e-3;  // lengths far below atol are refused by a cross-key rule
+        double lo, hi;
+        char* end;
+        const char* r = k.range;
+        int have_lo = 0, have_hi = 0, lo_open = 0;
+        if (strstr(r, "..") && (lo = strtod(r, &end), end != r && end[0] == '.' && end[1] == '.')) {
+            hi = strtod(end + 2, NULL);
+            have_lo = have_hi = 1;
+        } else if (strncmp(r, ">= ", 3) == 0 || strncmp(r, "> ", 2) == 0) {
+            lo_open = r[1] != '=';
+            lo = strtod(r + (lo_open ? 2 : 3), &end);
+            have_lo = end != r + (lo_open ? 2 : 3);
+            const char* le = strstr(r, ", <= ");
+            if (le) {
+                hi = strtod(le + 5, NULL);
+                have_hi = 1;
+            }
+        }
+        if (!have_lo) continue;
+        checked++;
+        double first = lo_open ? lo + step : lo;
+        int rc_in = set_finish(k.section, k.name, first, err, sizeof err);
+        ok(rc_in == 0, "[%s] %s = %g accepted (range '%s') %s", k.section, k.name, first, k.range,
+           rc_in ? err : "");
+        double below = lo_open ? lo : lo - step;
+        ok(set_finish(k.section, k.name, below, err, sizeof err) < 0,
+           "[%s] %s = %g refused (range '%s')", k.section, k.name, below, k.range);
+        if (have_hi) {
+            int rc_hi = set_finish(k.section, k.name, hi, err, sizeof err);
+            ok(rc_hi == 0, "[%s] %s = %g accepted %s", k.section, k.name, hi, rc_hi ? err : "");
+            ok(set_finish(k.section, k.name, hi + step * (integer ? 1 : hi), err, sizeof err) < 0,
+               "[%s] %s above %g refused", k.section, k.name, hi);
+        }
+    }
+    ok(checked >= 15, "%d numeric ranges checked against finish()", checked);
+}
+
+/* [initial] theta<i>/omega<i> (issue #10): degrees from the downward
+ * vertical, counter-clockwise; instead of x/y, never with them; through
+ * --set like any key, and the skipped [sweep] section. */
+static void test_angles(void)
+{
+    char err[512] = "";
+    pd_scenario s;
+    pd_scenario_default(&s);
+    pd_scenario_ignore_section(&s, "sweep");
+    int r = pd_scenario_load_string(&s, "[initial]\ntheta1 = -90\n[sweep]\nmodel.spring = 1:2:2\n", "a.ini", err, sizeof err);
+    if (r == 0) r = pd_scenario_set(&s, "initial.omega2=-90", err, sizeof err);
+    if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
+    ok(r == 0, "theta1 in a file, omega2 by --set, [sweep] passed over (%s)", err);
+    ok(fabs(s.pos[0] + 2) < 1e-15 && fabs(s.pos[1]) < 1e-15 && s.vel[0] == 0 && s.vel[1] == 0,
+       "theta1 = -90: link 1 to the left, at rest");
+    // Link 2 keeps its default position (45 degrees up-right); omega about it.
+    double w = -M_PI / 2, x = s.pos[2], y = s.pos[3];
+    ok(fabs(s.vel[2] + w * y) < 1e-15 && fabs(s.vel[3] - w * x) < 1e-15, "omega2 = -90 deg/s turns link 2 clockwise");
+    pd_scenario_free(&s);
+    pd_scenario_default(&s);
+    r = pd_scenario_load_string(&s, "[initial]\nx2 = 1\ntheta2 = 10\n", "b.ini", err, sizeof err);
+    if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "b.ini:3") && strstr(err, "theta2") && strstr(err, "x2") && strstr(err, "b.ini:2"),
+       "x2 and theta2: error at the later line naming both keys and lines (%s)", err);
+    pd_scenario_free(&s);
+    pd_scenario_default(&s);
+    r = pd_scenario_load_string(&s, "[sweep]\nx = 1\n", "c.ini", err, sizeof err);
+    ok(r == PD_ERR_INPUT && strstr(err, "sweep"), "[sweep] is an unknown section unless passed over");
+    ok(pd_scenario_ignore_section(&s, "model") == PD_ERR_INPUT, "a scenario section cannot be passed over");
+    pd_scenario_free(&s);
+}
+
+/* [solver] formulation and method (issue #9). */
+static void test_formulation_keys(void)
+{
+    pd_scenario s;
+    char err[512] = "";
+    pd_scenario_default(&s);
+    ok(s.formulation == PD_FORM_HA_INDEX1 && s.method == PD_METHOD_BDF, "default formulation ha-index1, method bdf");
+    int rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.formulation == PD_FORM_MINIMAL && s.method == PD_METHOD_ADAMS, "minimal with adams: %s", err);
+    rc = pd_scenario_set(&s, "solver.formulation=ode-projection", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=erk", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    ok(rc == 0 && s.formulation == PD_FORM_ODE_PROJECTION && s.method == PD_METHOD_ERK, "ode-projection with erk: %s", err);
+    rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
+    if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+    struct json_object* o = json_object_new_object();
+    struct json_object *sv, *v;
+    pd_scenario_to_json(&s, o);
+    ok(json_object_object_get_ex(o, "solver", &sv) && json_object_object_get_ex(sv, "formulation", &v)
+       && strcmp(json_object_get_string(v), "minimal") == 0 && json_object_object_get_ex(sv, "method", &v)
+       && strcmp(json_object_get_string(v), "adams") == 0, "summary JSON names formulation and method");
+    json_object_put(o);
+    for (int f = 0; f < PD_NFORM; f++) {
+        char set[64];
+        snprintf(set, sizeof set, "solver.formulation=%s", pd_formulation_names[f]);
+        rc = pd_scenario_set(&s, set, err, sizeof err);
+        if (rc == 0) rc = pd_scenario_set(&s, "solver.method=bdf", err, sizeof err);
+        if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+        ok(rc == 0 && s.formulation == f, "formulation %s with bdf", pd_formulation_names[f]);
+    }
+    pd_scenario_free(&s);
+}
+
 int main(void)
 {
     ctx c = {.n = 0};
@@ -591,9 +779,13 @@ int main(void)
     test_links(&c);
     test_forms(&c);
     test_json();
+    test_formulation_keys();
     test_bad_cases(&c);
     test_media_keys();
     test_bad_files(&c);
+    test_key_table();
+    test_key_ranges();
+    test_angles();
     for (int i = 0; i < c.n; i++) unlink(c.paths[i]);
     rmdir(c.dir);
     return tap_done();
