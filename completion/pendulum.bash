@@ -7,7 +7,7 @@ _pendulum()
 
     local cmd=${words[1]}
     if ((cword == 1)); then
-        COMPREPLY=($(compgen -W 'run compare sweep scenario --help --version' -- "$cur"))
+        COMPREPLY=($(compgen -W 'run compare sweep study plot scenario --help --version' -- "$cur"))
         return
     fi
 
@@ -63,6 +63,56 @@ _pendulum()
             return
         fi
         _filedir ini
+        ;;
+    study)
+        if ((cword == 2)) && [[ $cur != -* ]]; then
+            COMPREPLY=($(compgen -W 'formulations tolerances all' -- "$cur"))
+            return
+        fi
+        case $prev in
+        -o | --output)
+            _filedir -d
+            return
+            ;;
+        --rtol | --repeats)
+            return
+            ;;
+        -s | --set)
+            local keys
+            keys=$("${words[0]}" scenario --keys 2>/dev/null | awk '$1 !~ /</ {print $1 "="}')
+            COMPREPLY=($(compgen -W "$keys" -- "$cur"))
+            compopt -o nospace
+            return
+            ;;
+        esac
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--output --set --rtol --repeats --quiet --help' -- "$cur"))
+            return
+        fi
+        _filedir ini
+        ;;
+    plot)
+        case $prev in
+        -o | --output)
+            _filedir -d
+            return
+            ;;
+        -l | --label)
+            return
+            ;;
+        -f | --format)
+            local f=${cur##*,} head=
+            [[ $cur == *,* ]] && head=${cur%,*},
+            COMPREPLY=($(compgen -P "$head" -W 'png svg pdf' -- "$f"))
+            compopt -o nospace
+            return
+            ;;
+        esac
+        if [[ $cur == -* ]]; then
+            COMPREPLY=($(compgen -W '--output --label --format --help' -- "$cur"))
+            return
+        fi
+        _filedir -d
         ;;
     compare)
         case $prev in

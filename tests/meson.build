@@ -144,3 +144,5 @@ test('test_outdir', executable('test_outdir', 'test_outdir.c', dependencies: pd_
      protocol: 'tap', env: test_env, timeout: 60)
 test('test_run_bounds', executable('test_run_bounds', 'test_run_bounds.c', dependencies: [pd_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120)
+test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencies: [pdr_dep]),
+     protocol: 'tap', env: test_env)
