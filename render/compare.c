@@ -1,9 +1,15 @@
+/* compare.c — the driver: paths to pairs, images and pages to verdicts,
+ * the result's bookkeeping, report images.  Metrics are in
+ * compare_metrics.c, videos in compare_video.c, the walk in compare_walk.c,
+ * rules per file in compare_manifest.c, hashes and baselines in
+ * compare_hash.c, the HTML / JSON / JUnit outputs in compare_report.c and
+ * compare_junit.c. */
 #include "compare.h"
 #include "afile.h"
-#include "video_read.h"
+#include "compare_metrics.h"
+#include "compare_priv.h"
 
 #include <ctype.h>
-#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
@@ -13,9 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-
-// Deeper trees than this are a symlink loop, not a set of outputs.
-enum { WALK_MAX_DEPTH = 64 };
+#include <time.h>
+#include <unistd.h>
 
 void pdc_default_settings(pdc_settings* s)
 {
@@ -24,6 +29,10 @@ void pdc_default_settings(pdc_settings* s)
     s->threshold = 0;
     s->max_pixels = -1;
     s->max_pixels_pct = -1;
+    s->dpi = 96;
+    s->max_image_pixels = PDR_PNG_MAX_PIXELS;
+    // 2^32 pixels: 8700 frames of 700 x 700, a minute of decoding.
+    s->max_video_pixels = 4294967296.0;
     s->report_frames = 3;
     s->threads = 0;
 }
@@ -34,7 +43,7 @@ const char* pdc_status_name(pdc_status st)
     case PDC_PASS:    return "pass";
     case PDC_DIFFER:  return "differ";
     case PDC_MISSING: return "missing";
-    case PDC_EXTRA:   return "extra";
+    case PDC_NEW:     return "new";
     case PDC_ERROR:   return "error";
     }
     return "?";
@@ -59,353 +68,9 @@ int pdc_is_png_name(const char* name)
     return ends_with_ci(name, ".png");
 }
 
-/* ---- metrics and diff image ------------------------------------------- */
-
-static void metrics_empty(pdc_metrics* m, int width, int height)
+int pdc_is_vector_name(const char* name)
 {
-    memset(m, 0, sizeof *m);
-    m->width = width;
-    m->height = height;
-    m->channels = 3;
-    m->psnr = INFINITY;
-    for (int i = 0; i < 4; i++) m->bbox[i] = -1;
-}
-
-static void metrics_finish(pdc_metrics* m)
-{
-    double n = (double)m->width * m->height * m->channels;
-    double mse = n > 0 ? m->sse / n : 0;
-    m->rms = sqrt(mse);
-    m->psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
-    double px = (double)m->width * m->height;
-    m->diff_fraction = px > 0 ? (double)m->diff_pixels / px : 0;
-}
-
-/* Sums over one row; branch-free so the compiler can vectorize it. */
-typedef struct row_sums {
-    uint64_t sse_rgb, sse_a;   // squared differences
-    uint32_t and_e, and_a;     // AND of all pixels: alpha byte 0xff iff all opaque
-    int      max_diff, max_ad; // largest channel / alpha difference
-    int      ndiff, nalpha;    // pixels over the threshold / with an alpha change
-    int      x0, x1;           // first and last pixel over the threshold (w, -1 if none)
-} row_sums;
-
-static int px_maxdiff(const uint8_t* e, const uint8_t* a)
-{
-    int m = 0;
-    for (int c = 0; c < 4; c++) {
-        int d = abs(e[c] - a[c]);
-        m = d > m ? d : m;
-    }
-    return m;
-}
-
-static void row_measure(const uint8_t* pe, const uint8_t* pa, int w, int threshold, row_sums* s)
-{
-    uint64_t sse_rgb = 0, sse_a = 0;
-    uint32_t and_e = 0xffffffffu, and_a = 0xffffffffu;
-    int max_diff = 0, max_ad = 0, ndiff = 0, nalpha = 0, x0 = w, x1 = -1;
-    for (int x = 0; x < w; x++) {
-        const uint8_t* e = pe + 4 * x;
-        const uint8_t* a = pa + 4 * x;
-        int dr = abs(e[0] - a[0]), dg = abs(e[1] - a[1]);
-        int db = abs(e[2] - a[2]), da = abs(e[3] - a[3]);
-        sse_rgb += (uint32_t)(dr * dr + dg * dg + db * db);
-        sse_a += (uint32_t)(da * da);
-        and_e &= (uint32_t)e[3];
-        and_a &= (uint32_t)a[3];
-        int md = dr > dg ? dr : dg;
-        md = md > db ? md : db;
-        md = md > da ? md : da;
-        max_diff = md > max_diff ? md : max_diff;
-        max_ad = da > max_ad ? da : max_ad;
-        nalpha += da != 0;
-        ndiff += md > threshold;
-    }
-    // Found apart from the sums: tracking them inside stops the vectorizer.
-    for (int x = 0; ndiff && x < w && x0 == w; x++)
-        if (px_maxdiff(pe + 4 * x, pa + 4 * x) > threshold) x0 = x;
-    for (int x = w - 1; ndiff && x >= 0 && x1 < 0; x--)
-        if (px_maxdiff(pe + 4 * x, pa + 4 * x) > threshold) x1 = x;
-    s->sse_rgb = sse_rgb;
-    s->sse_a = sse_a;
-    s->and_e = and_e;
-    s->and_a = and_a;
-    s->max_diff = max_diff;
-    s->max_ad = max_ad;
-    s->ndiff = ndiff;
-    s->nalpha = nalpha;
-    s->x0 = x0;
-    s->x1 = x1;
-}
-
-/* AND of the alpha bytes of a row (0xff iff the row is opaque). */
-static uint32_t row_alpha_and(const uint8_t* p, int w)
-{
-    uint32_t acc = 0xffu;
-    for (int x = 0; x < w; x++) acc &= p[4 * x + 3];
-    return acc;
-}
-
-int pdc_image_metrics(const pdr_image* e, const pdr_image* a, int threshold, pdc_metrics* m)
-{
-    metrics_empty(m, e->width, e->height);
-    if (e->width != a->width || e->height != a->height) return -EINVAL;
-    const int w = e->width;
-    const size_t rowbytes = (size_t)w * 4;
-    double sse_rgb = 0, sse_a = 0;
-    uint32_t alpha_e = 0xffu, alpha_a = 0xffu;
-    int max_diff = 0, max_ad = 0;
-    long ndiff = 0, nalpha = 0;
-    int x0 = w, y0 = e->height, x1 = -1, y1 = -1;
-    for (int y = 0; y < e->height; y++) {
-        const uint8_t* pe = e->data + (size_t)y * (size_t)e->stride;
-        const uint8_t* pa = a->data + (size_t)y * (size_t)a->stride;
-        // Regressions usually touch a few rows: equal rows cost a memcmp.
-        if (memcmp(pe, pa, rowbytes) == 0) {
-            uint32_t al = row_alpha_and(pe, w);
-            alpha_e &= al;
-            alpha_a &= al;
-            continue;
-        }
-        row_sums s;
-        row_measure(pe, pa, w, threshold, &s);
-        sse_rgb += (double)s.sse_rgb;
-        sse_a += (double)s.sse_a;
-        alpha_e &= s.and_e;
-        alpha_a &= s.and_a;
-        if (s.max_diff > max_diff) max_diff = s.max_diff;
-        if (s.max_ad > max_ad) max_ad = s.max_ad;
-        nalpha += s.nalpha;
-        if (s.ndiff) {
-            ndiff += s.ndiff;
-            if (s.x0 < x0) x0 = s.x0;
-            if (s.x1 > x1) x1 = s.x1;
-            if (y < y0) y0 = y;
-            y1 = y;
-        }
-    }
-    int opaque_e = (alpha_e & 0xffu) == 0xffu, opaque_a = (alpha_a & 0xffu) == 0xffu;
-    // matplotlib keeps alpha only for images with some transparency.
-    m->channels = opaque_e && opaque_a ? 3 : 4;
-    m->sse = sse_rgb + (m->channels == 4 ? sse_a : 0);
-    m->max_diff = max_diff;
-    m->max_alpha_diff = max_ad;
-    m->alpha_pixels = nalpha;
-    m->diff_pixels = ndiff;
-    m->opacity_mismatch = opaque_e != opaque_a;
-    if (ndiff) {
-        m->bbox[0] = x0;
-        m->bbox[1] = y0;
-        m->bbox[2] = x1;
-        m->bbox[3] = y1;
-    }
-    metrics_finish(m);
-    return 0;
-}
-
-static const char* px_differ(long n)
-{
-    return n == 1 ? "pixel differs" : "pixels differ";
-}
-
-int pdc_metrics_pass(const pdc_metrics* m, const pdc_settings* s, char* why, size_t whylen)
-{
-    char dummy[8];
-    if (!why) {
-        why = dummy;
-        whylen = sizeof dummy;
-    }
-    why[0] = 0;
-    if (m->opacity_mismatch) {
-        // matplotlib compares an RGB array with an RGBA one and fails on the shapes.
-        snprintf(why, whylen, "one image is fully opaque, the other has transparent pixels "
-                 "(%ld %s in alpha, by up to %d)", m->alpha_pixels, px_differ(m->alpha_pixels),
-                 m->max_alpha_diff);
-        return 0;
-    }
-    if (s->tolerance >= 0 && !(m->rms <= s->tolerance)) {
-        snprintf(why, whylen, "RMS %.4f > tolerance %g (%ld %s, max channel difference %d)",
-                 m->rms, s->tolerance, m->diff_pixels, px_differ(m->diff_pixels), m->max_diff);
-        return 0;
-    }
-    if (s->max_pixels >= 0 && m->diff_pixels > s->max_pixels) {
-        snprintf(why, whylen, "%ld %s by more than %d, over --max-pixels %ld",
-                 m->diff_pixels, px_differ(m->diff_pixels), s->threshold, s->max_pixels);
-        return 0;
-    }
-    if (s->max_pixels_pct >= 0 && m->diff_fraction * 100 > s->max_pixels_pct) {
-        snprintf(why, whylen, "%.4g%% of the pixels differ by more than %d, over --max-pixels %g%%",
-                 m->diff_fraction * 100, s->threshold, s->max_pixels_pct);
-        return 0;
-    }
-    return 1;
-}
-
-int pdc_diff_image(const pdr_image* e, const pdr_image* a, int threshold, pdr_image* out)
-{
-    if (e->width != a->width || e->height != a->height) {
-        memset(out, 0, sizeof *out);
-        return -EINVAL;
-    }
-    int r = pdr_image_alloc(out, e->width, e->height);
-    if (r < 0) return r;
-    for (int y = 0; y < e->height; y++) {
-        const uint8_t* pe = e->data + (size_t)y * (size_t)e->stride;
-        const uint8_t* pa = a->data + (size_t)y * (size_t)a->stride;
-        uint8_t* po = out->data + (size_t)y * (size_t)out->stride;
-        for (int x = 0; x < e->width; x++, pe += 4, pa += 4, po += 4) {
-            int md = 0;
-            for (int c = 0; c < 4; c++) {
-                int d = abs(pe[c] - pa[c]);
-                if (d > md) md = d;
-            }
-            if (md > threshold) {
-                po[0] = 255, po[1] = 0, po[2] = 255;        // magenta: beyond the threshold
-            } else if (md > 0) {
-                po[0] = 255, po[1] = 165, po[2] = 0;        // orange: within the threshold
-            } else {
-                // Expected over white, to grey, at 30 % contrast: the picture
-                // stays recognisable but no colour in it competes with the marks.
-                int al = pe[3];
-                int c3[3];
-                for (int c = 0; c < 3; c++) c3[c] = (pe[c] * al + 255 * (255 - al) + 127) / 255;
-                int lum = (54 * c3[0] + 183 * c3[1] + 19 * c3[2] + 128) >> 8;
-                int v = 255 - ((255 - lum) * 3 + 5) / 10;
-                po[0] = po[1] = po[2] = (uint8_t)v;
-            }
-            po[3] = 255;
-        }
-    }
-    return 0;
-}
-
-/* ---- small helpers ----------------------------------------------------- */
-
-typedef struct strlist {
-    char** v;     // strings (n, owned)
-    int    n;
-    int    cap;
-} strlist;
-
-static int strlist_push(strlist* l, const char* s)
-{
-    if (l->n == l->cap) {
-        int cap = l->cap ? l->cap * 2 : 16;
-        char** v = realloc(l->v, sizeof(char*) * (size_t)cap);
-        if (!v) return -ENOMEM;
-        l->v = v;
-        l->cap = cap;
-    }
-    l->v[l->n] = strdup(s);
-    if (!l->v[l->n]) return -ENOMEM;
-    l->n++;
-    return 0;
-}
-
-static void strlist_free(strlist* l)
-{
-    for (int i = 0; i < l->n; i++) free(l->v[i]);
-    free(l->v);
-    memset(l, 0, sizeof *l);
-}
-
-static int cmp_str(const void* a, const void* b)
-{
-    return strcmp(*(char* const*)a, *(char* const*)b);
-}
-
-static char* path_join(const char* a, const char* b)
-{
-    size_t n = strlen(a) + strlen(b) + 2;
-    char* p = malloc(n);
-    if (!p) return NULL;
-    if (!*a) snprintf(p, n, "%s", b);
-    else if (a[strlen(a) - 1] == '/') snprintf(p, n, "%s%s", a, b);
-    else snprintf(p, n, "%s/%s", a, b);
-    return p;
-}
-
-static int copy_file(const char* src, const char* dst, char* err, size_t errlen)
-{
-    FILE* in = fopen(src, "rb");
-    if (!in) {
-        int e = errno;
-        snprintf(err, errlen, "%s: cannot open: %s", src, strerror(e));
-        return -e;
-    }
-    pdr_afile f;
-    int r = pdr_afile_open(&f, dst);
-    if (r < 0) {
-        fclose(in);
-        snprintf(err, errlen, "%s: cannot create: %s", dst, strerror(-r));
-        return r;
-    }
-    char buf[1 << 16];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, in)) > 0)
-        if (fwrite(buf, 1, n, f.fp) != n) break;
-    int bad = ferror(in);
-    fclose(in);
-    if (bad) {
-        pdr_afile_abort(&f);
-        snprintf(err, errlen, "%s: read error", src);
-        return -EIO;
-    }
-    r = pdr_afile_commit(&f);
-    if (r < 0) snprintf(err, errlen, "%s: write failed: %s", dst, strerror(-r));
-    return r;
-}
-
-/* ---- directory walk ---------------------------------------------------- */
-
-/* Relative paths of the regular files under root/rel; hidden entries skipped
- * (they are temporaries of atomic writes, editor files, VCS data). */
-static int walk(const char* root, const char* rel, int depth, strlist* out, char* err, size_t errlen)
-{
-    if (depth > WALK_MAX_DEPTH) {
-        snprintf(err, errlen, "%s/%s: directories nested deeper than %d (a symlink loop?)",
-                 root, rel, WALK_MAX_DEPTH);
-        return -ELOOP;
-    }
-    char* dir = path_join(root, rel);
-    if (!dir) return -ENOMEM;
-    DIR* d = opendir(dir);
-    if (!d) {
-        int e = errno;
-        snprintf(err, errlen, "%s: cannot read directory: %s", dir, strerror(e));
-        free(dir);
-        return -e;
-    }
-    strlist names = { 0 };
-    int r = 0;
-    struct dirent* de;
-    while ((de = readdir(d)) != NULL) {
-        if (de->d_name[0] == '.') continue;
-        if ((r = strlist_push(&names, de->d_name)) < 0) break;
-    }
-    closedir(d);
-    if (r == 0) qsort(names.v, (size_t)names.n, sizeof(char*), cmp_str);
-    for (int i = 0; r == 0 && i < names.n; i++) {
-        char* full = path_join(dir, names.v[i]);
-        char* sub = path_join(rel, names.v[i]);
-        struct stat st;
-        if (!full || !sub) r = -ENOMEM;
-        else if (stat(full, &st) != 0) {
-            // A dangling symlink is reported as a file so the pair errors visibly.
-            r = strlist_push(out, sub);
-        } else if (S_ISDIR(st.st_mode)) {
-            r = walk(root, sub, depth + 1, out, err, errlen);
-        } else if (S_ISREG(st.st_mode)) {
-            r = strlist_push(out, sub);
-        }
-        free(full);
-        free(sub);
-    }
-    strlist_free(&names);
-    free(dir);
-    if (r == -ENOMEM) snprintf(err, errlen, "out of memory");
-    return r;
+    return ends_with_ci(name, ".svg") || ends_with_ci(name, ".pdf");
 }
 
 /* ---- result building --------------------------------------------------- */
@@ -420,17 +85,16 @@ static pdc_pair* result_add(pdc_result* res, const char* name, const char* e, co
     memset(p, 0, sizeof *p);
     p->kind = kind;
     p->worst_frame = -1;
-    metrics_empty(&p->m, 0, 0);
+    pdc_metrics_empty(&p->m, 0, 0);
     p->name = strdup(name);
-    p->expected = strdup(e);
-    p->actual = strdup(a);
+    p->expected = strdup(e ? e : "");
+    p->actual = strdup(a ? a : "");
     res->npair++;
     if (!p->name || !p->expected || !p->actual) return NULL;
     return p;
 }
 
-static void pair_message(pdc_pair* p, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
-static void pair_message(pdc_pair* p, const char* fmt, ...)
+void pdc_pair_message(pdc_pair* p, const char* fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -443,6 +107,7 @@ static void pair_free(pdc_pair* p)
     free(p->name);
     free(p->expected);
     free(p->actual);
+    free(p->reason);
     free(p->fail_frame);
     for (int i = 0; i < p->nshot; i++) {
         free(p->shot[i].expected);
@@ -465,23 +130,66 @@ void pdc_result_free(pdc_result* res)
 
 int pdc_result_exit_code(const pdc_result* res)
 {
-    if (res->nerror) return 2;
-    if (res->ndiffer) return 1;
+    int fail = 0;
+    for (int i = 0; i < res->npair; i++) {
+        const pdc_pair* p = &res->pair[i];
+        if (p->status == PDC_ERROR) return 2;
+        if (p->updated) continue;
+        if (p->status == PDC_DIFFER || p->status == PDC_MISSING
+            || (p->status == PDC_NEW && res->strict))
+            fail = 1;
+    }
+    return fail;
+}
+
+static void count_pair(pdc_result* res, const pdc_pair* p)
+{
+    switch (p->status) {
+    case PDC_PASS:    res->npass++; break;
+    case PDC_DIFFER:  res->ndiffer++; break;
+    case PDC_MISSING: res->nmissing++; break;
+    case PDC_NEW:     res->nnew++; break;
+    case PDC_ERROR:   res->nerror++; break;
+    }
+}
+
+static int add_ignored(pdc_result* res, const char* name)
+{
+    char** v = realloc(res->ignored, sizeof(char*) * (size_t)(res->nignored + 1));
+    if (!v) return -ENOMEM;
+    res->ignored = v;
+    if (!(v[res->nignored] = strdup(name))) return -ENOMEM;
+    res->nignored++;
+    return 0;
+}
+
+/* The pair's rules: the command line's, or its manifest line's. */
+static int pair_rules(pdc_ctx* c, pdc_pair* p, const char* file_name)
+{
+    c->eff = *c->s;
+    const pdc_rule* r = pdc_manifest_match(&c->manifest, file_name);
+    if (r) {
+        pdc_manifest_apply(r, &c->eff);
+        p->rule_line = r->line;
+        if (r->reason && !(p->reason = strdup(r->reason))) return -ENOMEM;
+    }
+    p->tolerance = c->eff.tolerance;
+    p->max_pixels = c->eff.max_pixels;
+    p->max_pixels_pct = c->eff.max_pixels_pct;
+    p->threshold = c->eff.threshold;
     return 0;
 }
 
 /* ---- report images ----------------------------------------------------- */
 
-typedef struct cmp_ctx {
-    const pdc_settings* s;      // rules and output paths
-    int                 index;  // of the pair in the result (names its report files)
-    char*               err;    // where a fatal (output) error goes
-    size_t              errlen;
-    int                 fatal;  // an output could not be written: stop
-} cmp_ctx;
+int pdc_fatal(pdc_ctx* c, int code, const char* msg)
+{
+    if (!c->fatal) snprintf(c->err, c->errlen, "%s", msg);
+    c->fatal = code < 0 ? code : -EIO;
+    return c->fatal;
+}
 
-/* "img/007-dir__name.png-f00012-expected.png" */
-static char* shot_name(const cmp_ctx* c, const pdc_pair* p, int frame, const char* which)
+static char* shot_name(const pdc_ctx* c, const pdc_pair* p, int frame, const char* which)
 {
     size_t n = strlen(p->name) + 64;
     char* s = malloc(n);
@@ -501,7 +209,7 @@ static char* shot_name(const cmp_ctx* c, const pdc_pair* p, int frame, const cha
     return s;
 }
 
-static pdc_shot* add_shot(pdc_pair* p, int frame)
+pdc_shot* pdc_add_shot(pdc_pair* p, int frame)
 {
     pdc_shot* v = realloc(p->shot, sizeof *v * (size_t)(p->nshot + 1));
     if (!v) return NULL;
@@ -512,290 +220,332 @@ static pdc_shot* add_shot(pdc_pair* p, int frame)
     return sh;
 }
 
-static int fatal(cmp_ctx* c, int code, const char* msg)
+static int write_png8(const char* path, const pdr_image* img, char* msg, size_t len)
 {
-    if (!c->fatal) snprintf(c->err, c->errlen, "%s", msg);
-    c->fatal = code < 0 ? code : -EIO;
-    return c->fatal;
+    pdr_image v;
+    int own;
+    int r = pdc_image_to8(img, &v, &own);
+    if (r < 0) {
+        snprintf(msg, len, "out of memory");
+        return r;
+    }
+    r = pdr_png_write(path, v.data, v.width, v.height, v.stride, 1, msg, len);
+    if (own) pdr_image_free(&v);
+    return r;
 }
 
-/* Writes one image of the report: `which` of pair p's frame.  src_path is
- * copied byte for byte when given (a PNG on disk), else img is encoded. */
-static int report_image(cmp_ctx* c, pdc_pair* p, int frame, const char* which,
-                        const char* src_path, const pdr_image* img, char** rel)
+int pdc_report_image(pdc_ctx* c, pdc_pair* p, int frame, const char* which,
+                     const char* src_path, const pdr_image* img, char** rel)
 {
     char msg[512];
     *rel = shot_name(c, p, frame, which);
-    char* full = *rel ? path_join(c->s->report_dir, *rel) : NULL;
-    if (!full) return fatal(c, -ENOMEM, "out of memory");
-    int r = src_path ? copy_file(src_path, full, msg, sizeof msg)
-                     : pdr_png_write(full, img->data, img->width, img->height, img->stride, 1,
-                                     msg, sizeof msg);
+    char* full = *rel ? pdc_path_join(c->s->report_dir, *rel) : NULL;
+    if (!full) return pdc_fatal(c, -ENOMEM, "out of memory");
+    int r = src_path ? pdc_copy_file(src_path, full, msg, sizeof msg)
+                     : write_png8(full, img, msg, sizeof msg);
     free(full);
-    if (r < 0) return fatal(c, r, msg);
+    if (r < 0) return pdc_fatal(c, r, msg);
     return 0;
 }
 
-static int write_diff(cmp_ctx* c, const char* path, const pdr_image* e, const pdr_image* a)
+int pdc_write_diff(pdc_ctx* c, const char* path, const pdr_image* e, const pdr_image* a)
 {
-    pdr_image d;
+    pdr_image d, e8, a8;
+    int own_e = 0, own_a = 0;
     char msg[512];
-    int r = pdc_diff_image(e, a, c->s->threshold, &d);
-    if (r < 0) return fatal(c, r, "out of memory");
+    int r = pdc_image_to8(e, &e8, &own_e);
+    if (r == 0) r = pdc_image_to8(a, &a8, &own_a);
+    if (r == 0) r = pdc_diff_image(&e8, &a8, c->eff.threshold, &d);
+    if (own_e) pdr_image_free(&e8);
+    if (own_a) pdr_image_free(&a8);
+    if (r < 0) return pdc_fatal(c, r, "out of memory");
     // Level 1 + Sub: a third of the default's time; a diff is not kept for long.
     r = pdr_png_write(path, d.data, d.width, d.height, d.stride, 1, msg, sizeof msg);
     pdr_image_free(&d);
-    if (r < 0) return fatal(c, r, msg);
+    if (r < 0) return pdc_fatal(c, r, msg);
     return 0;
 }
 
-static int report_diff(cmp_ctx* c, pdc_pair* p, int frame, const pdr_image* e,
-                       const pdr_image* a, char** rel)
+int pdc_report_diff(pdc_ctx* c, pdc_pair* p, int frame, const pdr_image* e,
+                    const pdr_image* a, char** rel)
 {
     *rel = shot_name(c, p, frame, "diff");
-    char* full = *rel ? path_join(c->s->report_dir, *rel) : NULL;
-    if (!full) return fatal(c, -ENOMEM, "out of memory");
-    int r = write_diff(c, full, e, a);
+    char* full = *rel ? pdc_path_join(c->s->report_dir, *rel) : NULL;
+    if (!full) return pdc_fatal(c, -ENOMEM, "out of memory");
+    int r = pdc_write_diff(c, full, e, a);
     free(full);
     return r;
 }
 
-/* ---- one pair of images ------------------------------------------------ */
-
-typedef struct png_job {
-    const char* path;      // file to read
-    pdr_image   img;       // its pixels
-    int         r;         // pdr_png_read's result
-    char        msg[512];  // and message
-} png_job;
-
-static void* png_job_run(void* arg)
+const pdc_codecs* pdc_ctx_codecs(pdc_ctx* c, pdc_pair* p)
 {
-    png_job* j = arg;
-    j->r = pdr_png_read(j->path, &j->img, j->msg, sizeof j->msg);
+    if (!c->codecs) {
+        char msg[512] = "";
+        c->codecs = pdc_codecs_get(msg, sizeof msg);
+        if (!c->codecs) {
+            p->status = PDC_ERROR;
+            pdc_pair_message(p, "%s: %s", p->name, msg);
+            return NULL;
+        }
+        // Our messages name the file and the cause; libav's lines would repeat them.
+        c->codecs->log_quiet(!c->s->verbose);
+    }
+    return c->codecs;
+}
+
+/* ---- loading images ---------------------------------------------------- */
+
+typedef struct load_job {
+    const char*    path;      // file to read
+    long           max_px;    // pixel budget
+    pdr_image      img;       // its pixels
+    int            r;         // the reader's result
+    char           msg[512];  // and message
+} load_job;
+
+static void* load_job_run(void* arg)
+{
+    load_job* j = arg;
+    pdr_png_read_settings rs = { j->max_px, 1 };
+    j->r = pdr_png_read_ex(j->path, &rs, &j->img, j->msg, sizeof j->msg);
     return NULL;
 }
 
 /* Decoding dominates an image comparison: the two files are read at once. */
-static void read_png_pair(png_job* je, png_job* ja)
+static void read_png_pair(load_job* je, load_job* ja)
 {
     pthread_t t;
-    int threaded = pthread_create(&t, NULL, png_job_run, je) == 0;
-    if (!threaded) png_job_run(je);
-    png_job_run(ja);
+    int threaded = pthread_create(&t, NULL, load_job_run, je) == 0;
+    if (!threaded) load_job_run(je);
+    load_job_run(ja);
     if (threaded) pthread_join(t, NULL);
 }
 
-static void compare_image_pair(cmp_ctx* c, pdc_pair* p, int single)
+/* Header checks before any decoding: readable, within the budget. */
+static int probe_png(const char* path, long max_px, pdr_png_header* h, char* msg, size_t len)
 {
-    const pdc_settings* s = c->s;
-    png_job je = { .path = p->expected }, ja = { .path = p->actual };
-    read_png_pair(&je, &ja);
-    pdr_image e = je.img, a = ja.img;
-    if (je.r < 0 || ja.r < 0) {
-        p->status = PDC_ERROR;
-        pair_message(p, "%s", je.r < 0 ? je.msg : ja.msg);
-        goto done;
+    int r = pdr_png_probe(path, h, msg, len);
+    if (r < 0) return r;
+    if (h->width <= 0 || h->height <= 0) {
+        snprintf(msg, len, "%s: corrupt PNG: size %ldx%ld", path, h->width, h->height);
+        return -EINVAL;
     }
-    if (pdc_image_metrics(&e, &a, s->threshold, &p->m) < 0) {
-        p->status = PDC_DIFFER;
-        pair_message(p, "size differs: expected %dx%d, actual %dx%d", e.width, e.height,
-                     a.width, a.height);
-    } else {
-        p->has_metrics = 1;
-        p->status = pdc_metrics_pass(&p->m, s, p->message, sizeof p->message) ? PDC_PASS : PDC_DIFFER;
-        if (single && s->diff_path && write_diff(c, s->diff_path, &e, &a) < 0) goto done;
+    if ((double)h->width * (double)h->height > (double)max_px) {
+        snprintf(msg, len, "%s: %ldx%ld pixels is more than the limit of %ld pixels (--max-image-pixels)",
+                 path, h->width, h->height, max_px);
+        return -EFBIG;
     }
-    if (s->report_dir && p->status != PDC_PASS) {
-        pdc_shot* sh = add_shot(p, -1);
-        if (!sh) {
-            fatal(c, -ENOMEM, "out of memory");
-            goto done;
-        }
-        if (report_image(c, p, -1, "expected", p->expected, NULL, &sh->expected) < 0) goto done;
-        if (report_image(c, p, -1, "actual", p->actual, NULL, &sh->actual) < 0) goto done;
-        if (p->has_metrics) report_diff(c, p, -1, &e, &a, &sh->diff);
-    }
-done:
-    pdr_image_free(&e);
-    pdr_image_free(&a);
-}
-
-/* ---- one pair of videos ------------------------------------------------ */
-
-static int push_fail_frame(pdc_pair* p, int index, const pdc_metrics* m)
-{
-    pdc_frame* v = realloc(p->fail_frame, sizeof *v * (size_t)(p->nfail_frame + 1));
-    if (!v) return -ENOMEM;
-    p->fail_frame = v;
-    v[p->nfail_frame].index = index;
-    v[p->nfail_frame].m = *m;
-    p->nfail_frame++;
     return 0;
 }
 
-/* Wraps the reader's current RGBA frame as an image (no copy). */
-static int frame_image(pdv_reader* rd, pdr_image* img)
-{
-    const uint8_t* px;
-    int r = pdv_reader_rgba(rd, &px, &img->stride, &img->width, &img->height);
-    img->data = (uint8_t*)px;
-    return r;
-}
+/* ---- one pair of images (PNG files or vector pages) -------------------- */
 
-static int drain_count(pdv_reader* rd)
+/* Compares decoded e and a (either may be NULL: missing side), writes the
+ * diff / report images, hashes ACTUAL. */
+static void judge_images(pdc_ctx* c, pdc_pair* p, const pdr_image* e, const pdr_image* a,
+                         int single, int copy_files)
 {
-    int r;
-    while ((r = pdv_reader_next(rd)) > 0) {}
-    return r;
-}
-
-static void compare_video_pair(cmp_ctx* c, pdc_pair* p, int single)
-{
-    const pdc_settings* s = c->s;
-    pdv_reader_settings rs;
-    pdv_reader_default_settings(&rs);
-    rs.threads = s->threads;
-    pdv_reader* re = NULL;
-    pdv_reader* ra = NULL;
-    char msg[512];
-    if (pdv_reader_open(&re, p->expected, &rs, msg, sizeof msg) < 0
-        || pdv_reader_open(&ra, p->actual, &rs, msg, sizeof msg) < 0) {
-        p->status = PDC_ERROR;
-        pair_message(p, "%s", msg);
-        goto done;
+    const pdc_settings* s = &c->eff;
+    if (a && (c->lib || c->out_lib)) {
+        pdc_image_hash(a, p->hash);
+        if (c->out_lib && pdc_hashlib_set(c->out_lib, p->name, p->hash) < 0) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            return;
+        }
     }
-    const pdv_read_info* ie = pdv_reader_info(re);
-    const pdv_read_info* ia = pdv_reader_info(ra);
-    p->fps_e = ie->fps;
-    p->fps_a = ia->fps;
-    p->m.width = ie->width;
-    p->m.height = ie->height;
-    if (ie->width != ia->width || ie->height != ia->height) {
+    if (c->lib && a) {
+        const char* want = pdc_hashlib_get(c->lib, p->name);
+        p->hash_state = !want ? 3 : strcmp(want, p->hash) == 0 ? 1 : 2;
+        if (p->hash_state == 1) {
+            p->status = PDC_PASS;
+            return;
+        }
+        if (!e) {
+            p->status = p->hash_state == 3 ? PDC_NEW : PDC_DIFFER;
+            if (p->hash_state == 3) pdc_pair_message(p, "not in the hash library %s", c->s->hashes);
+            else pdc_pair_message(p, "hash %.12s… differs from the library's %.12s…, and there is "
+                                  "no baseline image", p->hash, want);
+            return;
+        }
+    }
+    if (!e || !a) return;
+    if (e->width != a->width || e->height != a->height) {
         p->status = PDC_DIFFER;
-        pair_message(p, "frame size differs: expected %dx%d, actual %dx%d",
-                     ie->width, ie->height, ia->width, ia->height);
-        goto done;
+        pdc_pair_message(p, "size differs: expected %dx%d, actual %dx%d", e->width, e->height,
+                         a->width, a->height);
+        p->m.width = e->width;
+        p->m.height = e->height;
+        goto report;
     }
-    int rate_differs = (long long)ie->fps_num * ia->fps_den != (long long)ia->fps_num * ie->fps_den;
-    double sse_all = 0, n_all = 0;
-    int diff_written = 0;
-    int size_mismatch = 0;
-    int re_next = 0, ra_next = 0;
-    for (;;) {
-        re_next = pdv_reader_next(re);
-        ra_next = pdv_reader_next(ra);
-        if (re_next < 0 || ra_next < 0) break;
-        if (re_next > 0) p->frames_e++;
-        if (ra_next > 0) p->frames_a++;
-        if (re_next == 0 || ra_next == 0) break;
-        int k = p->frames_compared++;
-        pdv_planes pe, pa;
-        pdv_reader_planes(re, &pe);
-        pdv_reader_planes(ra, &pa);
-        int identical = pdv_planes_equal(&pe, &pa);
-        // Identical planes give identical RGBA: only changed frames (and the
-        // first, when a diff file is asked for) are converted.
-        int want_diff = single && s->diff_path && !diff_written;
-        if (identical && !(want_diff && k == 0)) {
-            n_all += (double)ie->width * ie->height * 3;
-            continue;
-        }
-        pdr_image fe, fa;
-        if (frame_image(re, &fe) < 0 || frame_image(ra, &fa) < 0) break;
-        pdc_metrics m;
-        if (pdc_image_metrics(&fe, &fa, s->threshold, &m) < 0) {
-            size_mismatch = 1;
-            pair_message(p, "frame %d: size differs: expected %dx%d, actual %dx%d",
-                         k, fe.width, fe.height, fa.width, fa.height);
-            break;
-        }
-        sse_all += m.sse;
-        n_all += (double)m.width * m.height * m.channels;
-        if (m.sse > 0 || m.max_diff > 0) p->frames_changed++;
-        if (!p->has_metrics || m.rms > p->m.rms) {
-            p->m = m;
-            p->has_metrics = 1;
-            p->worst_frame = k;
-        }
-        char why[256];
-        int pass = pdc_metrics_pass(&m, s, why, sizeof why);
-        if (!pass) {
-            if (push_fail_frame(p, k, &m) < 0) {
-                fatal(c, -ENOMEM, "out of memory");
-                goto done;
-            }
-            if (p->nfail_frame == 1) pair_message(p, "frame %d: %s", k, why);
-        }
-        if (want_diff && (!pass || k == 0)) {
-            if (write_diff(c, s->diff_path, &fe, &fa) < 0) goto done;
-            diff_written = !pass;
-        }
-        if (!pass && s->report_dir && p->nshot < s->report_frames) {
-            pdc_shot* sh = add_shot(p, k);
-            if (!sh) {
-                fatal(c, -ENOMEM, "out of memory");
-                goto done;
-            }
-            if (report_image(c, p, k, "expected", NULL, &fe, &sh->expected) < 0
-                || report_image(c, p, k, "actual", NULL, &fa, &sh->actual) < 0
-                || report_diff(c, p, k, &fe, &fa, &sh->diff) < 0)
-                goto done;
-        }
-    }
-    // Count what is left of the longer one, so the message gives both counts.
-    if (re_next > 0 && ra_next == 0) {
-        re_next = drain_count(re);
-        p->frames_e = pdv_reader_index(re) + 1;
-    } else if (ra_next > 0 && re_next == 0) {
-        ra_next = drain_count(ra);
-        p->frames_a = pdv_reader_index(ra) + 1;
-    }
-    // Decoding and conversion errors are sticky in the readers.
-    if (pdv_reader_status(re) < 0 || pdv_reader_status(ra) < 0) {
+    const pdr_image* mask = c->mask.data ? &c->mask : NULL;
+    int r = pdc_measure(e, a, s, mask, &p->m);
+    if (r == -EDOM) {
         p->status = PDC_ERROR;
-        pair_message(p, "%s", pdv_reader_status(re) < 0 ? pdv_reader_error(re) : pdv_reader_error(ra));
-        goto done;
+        pdc_pair_message(p, "--mask %s is %dx%d, the images %dx%d", c->s->mask_path,
+                         c->mask.width, c->mask.height, e->width, e->height);
+        return;
     }
-    p->rms_all = n_all > 0 ? sqrt(sse_all / n_all) : 0;
-    if (!p->has_metrics) {
-        metrics_empty(&p->m, ie->width, ie->height);
-        p->has_metrics = p->frames_compared > 0;
+    if (r < 0) {
+        pdc_fatal(c, r, "out of memory");
+        return;
     }
-    char why[1024] = "";
-    if (size_mismatch) {
-        snprintf(why, sizeof why, "%s", p->message);
-    } else if (p->frames_e != p->frames_a) {
-        snprintf(why, sizeof why, "frame count differs: expected %d, actual %d%s%s",
-                 p->frames_e, p->frames_a, p->nfail_frame ? "; " : "",
-                 p->nfail_frame ? p->message : "");
-    } else if (rate_differs) {
-        snprintf(why, sizeof why, "frame rate differs: expected %d/%d (%.4g fps), actual %d/%d (%.4g fps)%s%s",
-                 ie->fps_num, ie->fps_den, ie->fps, ia->fps_num, ia->fps_den, ia->fps,
-                 p->nfail_frame ? "; " : "", p->nfail_frame ? p->message : "");
-    } else if (p->nfail_frame) {
-        snprintf(why, sizeof why, "%d of %d frames differ; first %s", p->nfail_frame,
-                 p->frames_compared, p->message);
-    } else if (p->frames_compared == 0) {
-        snprintf(why, sizeof why, "no frames decoded");
+    p->has_metrics = 1;
+    p->status = pdc_metrics_pass(&p->m, s, p->message, sizeof p->message) ? PDC_PASS : PDC_DIFFER;
+    if (p->hash_state == 2 || p->hash_state == 3) {
+        char m2[sizeof p->message + 64];
+        snprintf(m2, sizeof m2, "%s%s%.400s", p->hash_state == 2 ? "hash differs from the library"
+                                                             : "not in the hash library",
+                 p->message[0] ? "; " : ", the baseline image matches", p->message);
+        m2[sizeof p->message - 1] = 0;
+        memcpy(p->message, m2, sizeof p->message);
     }
-    pair_message(p, "%s", why);
-    p->status = why[0] ? PDC_DIFFER : PDC_PASS;
-done:
-    pdv_reader_close(re);
-    pdv_reader_close(ra);
+    if (single && c->s->diff_path && pdc_write_diff(c, c->s->diff_path, e, a) < 0) return;
+report:
+    if (c->s->report_dir) {
+        pdc_shot* sh = pdc_add_shot(p, -1);
+        if (!sh) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            return;
+        }
+        // PNG files are copied byte for byte; pages are their rasterization.
+        if (pdc_report_image(c, p, -1, "expected", copy_files ? p->expected : NULL, e,
+                             &sh->expected) < 0
+            || pdc_report_image(c, p, -1, "actual", copy_files ? p->actual : NULL, a,
+                                &sh->actual) < 0)
+            return;
+        if (p->has_metrics && p->status != PDC_PASS) pdc_report_diff(c, p, -1, e, a, &sh->diff);
+    }
+}
+
+static void compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int single)
+{
+    long max_px = c->s->max_image_pixels;
+    load_job je = { .path = p->expected, .max_px = max_px }, ja = { .path = p->actual, .max_px = max_px };
+    pdr_png_header he, ha;
+    char msg[512];
+    // Both headers first: a broken or huge file, or a size mismatch, costs no decoding.
+    if ((have_e && probe_png(p->expected, max_px, &he, msg, sizeof msg) < 0)
+        || (have_a && probe_png(p->actual, max_px, &ha, msg, sizeof msg) < 0)) {
+        p->status = PDC_ERROR;
+        pdc_pair_message(p, "%s", msg);
+        return;
+    }
+    int need_a = have_a && (!have_e ? (c->lib || c->out_lib) : 1);
+    if (have_e && have_a && !c->lib && !c->out_lib && (he.width != ha.width || he.height != ha.height)) {
+        p->status = PDC_DIFFER;
+        pdc_pair_message(p, "size differs: expected %ldx%ld, actual %ldx%ld", he.width, he.height,
+                         ha.width, ha.height);
+        p->m.width = (int)he.width;
+        p->m.height = (int)he.height;
+        if (c->s->report_dir) {
+            pdc_shot* sh = pdc_add_shot(p, -1);
+            if (!sh) pdc_fatal(c, -ENOMEM, "out of memory");
+            else if (pdc_report_image(c, p, -1, "expected", p->expected, NULL, &sh->expected) == 0)
+                pdc_report_image(c, p, -1, "actual", p->actual, NULL, &sh->actual);
+        }
+        return;
+    }
+    if (have_e && need_a) read_png_pair(&je, &ja);
+    else if (need_a) load_job_run(&ja);
+    if ((have_e && need_a && je.r < 0) || (need_a && ja.r < 0)) {
+        p->status = PDC_ERROR;
+        pdc_pair_message(p, "%s", have_e && je.r < 0 ? je.msg : ja.msg);
+    } else if (need_a) {
+        // With a hash match the expected file is not needed, but both were read at once.
+        judge_images(c, p, have_e ? &je.img : NULL, &ja.img, single, 1);
+    }
+    pdr_image_free(&je.img);
+    pdr_image_free(&ja.img);
+}
+
+/* ---- vector files: one pair per page ---------------------------------- */
+
+static void vector_fail(pdc_pair* p, const char* msg)
+{
+    p->status = PDC_ERROR;
+    pdc_pair_message(p, "%s", msg);
+}
+
+static int compare_vector_files(pdc_ctx* c, pdc_result* res, const char* name, const char* pe,
+                                const char* pa, int single)
+{
+    pdc_vector* ve = NULL;
+    pdc_vector* va = NULL;
+    int ne = 0, na = 0, r = 0;
+    char msg[512] = "";
+    pdc_pair* p = result_add(res, name, pe, pa, PDC_VECTOR);
+    if (!p) return pdc_fatal(c, -ENOMEM, "out of memory");
+    c->index = res->npair - 1;
+    const pdc_codecs* cd = pdc_ctx_codecs(c, p);
+    if (!cd) goto single_pair;
+    if (cd->vector_open(pe, &ve, &ne, msg, sizeof msg) < 0
+        || cd->vector_open(pa, &va, &na, msg, sizeof msg) < 0) {
+        vector_fail(p, msg);
+        goto single_pair;
+    }
+    int npage = ne > na ? ne : na;
+    int pdf = ends_with_ci(name, ".pdf");
+    for (int k = 0; k < npage && r == 0; k++) {
+        if (k > 0 || pdf) {
+            if (k > 0) {
+                p = result_add(res, name, pe, pa, PDC_VECTOR);
+                if (!p) return pdc_fatal(c, -ENOMEM, "out of memory");
+                c->index = res->npair - 1;
+            }
+            char nm[64];
+            snprintf(nm, sizeof nm, "#page=%d", k + 1);
+            char* full = malloc(strlen(name) + sizeof nm);
+            if (!full) return pdc_fatal(c, -ENOMEM, "out of memory");
+            strcpy(full, name);
+            strcat(full, nm);
+            free(p->name);
+            p->name = full;
+        }
+        p->page = pdf ? k + 1 : 0;
+        if (pair_rules(c, p, name) < 0) return pdc_fatal(c, -ENOMEM, "out of memory");
+        if (k >= na) {
+            p->status = PDC_MISSING;
+            pdc_pair_message(p, "page %d missing in ACTUAL (%d pages, expected %d)", k + 1, na, ne);
+        } else if (k >= ne) {
+            p->status = PDC_NEW;
+            pdc_pair_message(p, "page %d not in EXPECTED (%d pages, actual %d)", k + 1, ne, na);
+        } else {
+            pdr_image ie, ia;
+            char m2[512];
+            if (cd->vector_page(ve, k, c->s->dpi, c->s->max_image_pixels, &ie, msg, sizeof msg) < 0) {
+                vector_fail(p, msg);
+            } else if (cd->vector_page(va, k, c->s->dpi, c->s->max_image_pixels, &ia, m2, sizeof m2) < 0) {
+                vector_fail(p, m2);
+                pdr_image_free(&ie);
+            } else {
+                judge_images(c, p, &ie, &ia, single, 0);
+                pdr_image_free(&ie);
+                pdr_image_free(&ia);
+            }
+        }
+        count_pair(res, p);
+        r = c->fatal;
+    }
+    if (npage == 0) {
+        p->status = PDC_ERROR;
+        pdc_pair_message(p, "%s: no pages", pe);
+        count_pair(res, p);
+    }
+    cd->vector_close(ve);
+    cd->vector_close(va);
+    return r;
+single_pair:
+    if (cd) {
+        cd->vector_close(ve);
+        cd->vector_close(va);
+    }
+    count_pair(res, p);
+    return c->fatal;
 }
 
 /* ---- driving ----------------------------------------------------------- */
 
-static void count_pair(pdc_result* res, const pdc_pair* p)
-{
-    if (p->status == PDC_PASS) res->npass++;
-    else if (p->status == PDC_ERROR) res->nerror++;
-    else res->ndiffer++;
-}
-
-/* What a top-level file is: a PNG by signature, else a video by name. */
+/* What a top-level file is: a PNG by signature, else by extension. */
 static pdc_kind file_kind(const char* path)
 {
     static const unsigned char sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
@@ -807,7 +557,9 @@ static pdc_kind file_kind(const char* path)
         fclose(f);
     }
     if (png) return PDC_IMAGE;
-    return pdc_is_video_name(path) ? PDC_VIDEO : PDC_IMAGE;
+    if (pdc_is_video_name(path)) return PDC_VIDEO;
+    if (pdc_is_vector_name(path)) return PDC_VECTOR;
+    return PDC_IMAGE;
 }
 
 static const char* base_name(const char* path)
@@ -816,66 +568,223 @@ static const char* base_name(const char* path)
     return s && s[1] ? s + 1 : path;
 }
 
-static int compare_dirs(cmp_ctx* c, pdc_result* res, const char* de, const char* da)
+static int name_kind(const char* name, pdc_kind* k)
 {
-    strlist le = { 0 }, la = { 0 };
-    int r = walk(de, "", 0, &le, c->err, c->errlen);
-    if (r == 0) r = walk(da, "", 0, &la, c->err, c->errlen);
+    if (pdc_is_video_name(name)) *k = PDC_VIDEO;
+    else if (pdc_is_png_name(name)) *k = PDC_IMAGE;
+    else if (pdc_is_vector_name(name)) *k = PDC_VECTOR;
+    else return 0;
+    return 1;
+}
+
+/* One relative name: on both sides (d == 0), EXPECTED only (d < 0), ACTUAL only (d > 0). */
+static int compare_name(pdc_ctx* c, pdc_result* res, const char* de, const char* da,
+                        const char* name, int d)
+{
+    pdc_kind kind;
+    // A hash library holds PNG files only: without EXPECTED the rest is not compared.
+    if (!name_kind(name, &kind) || (!de && kind != PDC_IMAGE))
+        return add_ignored(res, name) < 0 ? pdc_fatal(c, -ENOMEM, "out of memory") : 0;
+    char* pe = de ? pdc_path_join(de, name) : NULL;
+    char* pa = pdc_path_join(da, name);
+    if ((de && !pe) || !pa) {
+        free(pe);
+        free(pa);
+        return pdc_fatal(c, -ENOMEM, "out of memory");
+    }
+    int r = 0;
+    if (kind == PDC_VECTOR && d == 0) {
+        r = compare_vector_files(c, res, name, pe, pa, 0);
+        goto done;
+    }
+    pdc_pair* p = result_add(res, name, pe, pa, kind);
+    if (!p || pair_rules(c, p, name) < 0) {
+        r = pdc_fatal(c, -ENOMEM, "out of memory");
+        goto done;
+    }
+    c->index = res->npair - 1;
+    if (d < 0) {
+        p->status = PDC_MISSING;
+        pdc_pair_message(p, "missing in ACTUAL (%s)", da);
+        if (c->s->report_dir && kind == PDC_IMAGE) {
+            pdc_shot* sh = pdc_add_shot(p, -1);
+            if (!sh) pdc_fatal(c, -ENOMEM, "out of memory");
+            else pdc_report_image(c, p, -1, "expected", p->expected, NULL, &sh->expected);
+        }
+    } else if (d > 0) {
+        p->status = PDC_NEW;
+        pdc_pair_message(p, "new: not in EXPECTED (%s)%s", de ? de : "the hash library",
+                         res->strict ? "" : "; passes unless --strict");
+        if (kind == PDC_IMAGE && (c->lib || c->out_lib)) compare_png_pair(c, p, 0, 1, 0);
+        // Show the one side there is, so a reviewer can adopt or reject it.
+        if (c->s->report_dir && !c->fatal && kind == PDC_IMAGE && p->nshot == 0) {
+            pdc_shot* sh = pdc_add_shot(p, -1);
+            if (!sh) pdc_fatal(c, -ENOMEM, "out of memory");
+            else pdc_report_image(c, p, -1, "actual", p->actual, NULL, &sh->actual);
+        }
+    } else if (kind == PDC_VIDEO) {
+        pdc_compare_video_pair(c, p, 0);
+    } else {
+        compare_png_pair(c, p, de != NULL, 1, 0);
+    }
+    count_pair(res, p);
+    r = c->fatal;
+done:
+    free(pe);
+    free(pa);
+    return r;
+}
+
+/* Skipped in a walk: the manifest and a hash library inside the tree. */
+static int is_own_file(const pdc_ctx* c, const char* root, const char* name)
+{
+    if (strcmp(name, "tolerances") == 0) return 1;
+    const char* paths[] = { c->s->hashes, c->s->write_hashes, c->manifest.path };
+    for (size_t i = 0; i < sizeof paths / sizeof paths[0]; i++) {
+        if (!paths[i]) continue;
+        char* full = pdc_path_join(root, name);
+        int same = full && strcmp(full, paths[i]) == 0;
+        free(full);
+        if (same) return 1;
+    }
+    return 0;
+}
+
+static int compare_dirs(pdc_ctx* c, pdc_result* res, const char* de, const char* da)
+{
+    pdc_strlist le = { 0 }, la = { 0 }, cut = { 0 };
+    int r = de ? pdc_walk(de, &le, &cut, c->err, c->errlen) : 0;
+    if (r == 0) r = pdc_walk(da, &la, &cut, c->err, c->errlen);
     if (r < 0) goto done;
-    qsort(le.v, (size_t)le.n, sizeof(char*), cmp_str);
-    qsort(la.v, (size_t)la.n, sizeof(char*), cmp_str);
+    // In hash mode without EXPECTED, the library's names play its part.
+    if (!de && c->lib && (r = pdc_hashlib_names(c->lib, &le)) < 0) goto done;
     int i = 0, j = 0;
     while (r == 0 && (i < le.n || j < la.n)) {
         int d = i >= le.n ? 1 : j >= la.n ? -1 : strcmp(le.v[i], la.v[j]);
         const char* name = d <= 0 ? le.v[i] : la.v[j];
-        int video = pdc_is_video_name(name);
-        if (!video && !pdc_is_png_name(name)) {
-            char** v = realloc(res->ignored, sizeof(char*) * (size_t)(res->nignored + 1));
-            if (!v || !(v[res->nignored] = strdup(name))) {
-                if (v) res->ignored = v;
-                r = fatal(c, -ENOMEM, "out of memory");
-                break;
-            }
-            res->ignored = v;
-            res->nignored++;
-        } else {
-            char* pe = path_join(de, name);
-            char* pa = path_join(da, name);
-            pdc_pair* p = pe && pa ? result_add(res, name, pe, pa, video ? PDC_VIDEO : PDC_IMAGE) : NULL;
-            free(pe);
-            free(pa);
-            if (!p) {
-                r = fatal(c, -ENOMEM, "out of memory");
-                break;
-            }
-            c->index = res->npair - 1;
-            if (d < 0) {
-                p->status = PDC_MISSING;
-                pair_message(p, "missing in ACTUAL (%s)", da);
-            } else if (d > 0) {
-                p->status = PDC_EXTRA;
-                pair_message(p, "not in EXPECTED (%s): a new file without a reference", de);
-            } else if (video) {
-                compare_video_pair(c, p, 0);
+        if (!is_own_file(c, d <= 0 && de ? de : da, name)) {
+            if (!de && d < 0) {
+                pdc_kind kind;
+                pdc_pair* p = name_kind(name, &kind) ? result_add(res, name, NULL, NULL, kind) : NULL;
+                if (!p) r = pdc_fatal(c, -ENOMEM, "out of memory");
+                else {
+                    p->status = PDC_MISSING;
+                    pdc_pair_message(p, "in the hash library %s, missing in ACTUAL (%s)", c->s->hashes, da);
+                    count_pair(res, p);
+                }
+            } else if (!de && d == 0) {
+                r = compare_name(c, res, NULL, da, name, 0);
             } else {
-                compare_image_pair(c, p, 0);
+                r = compare_name(c, res, de, da, name, d);
             }
-            // Show the one side there is, so a reviewer can adopt or reject it.
-            if (c->s->report_dir && !c->fatal && !video && (d != 0)) {
-                pdc_shot* sh = add_shot(p, -1);
-                if (!sh) r = fatal(c, -ENOMEM, "out of memory");
-                else if (d < 0) report_image(c, p, -1, "expected", p->expected, NULL, &sh->expected);
-                else report_image(c, p, -1, "actual", p->actual, NULL, &sh->actual);
-            }
-            count_pair(res, p);
-            if (c->fatal) r = c->fatal;
         }
         if (d <= 0) i++;
         if (d >= 0) j++;
     }
+    for (int k = 0; r == 0 && k < cut.n; k++)
+        if (add_ignored(res, cut.v[k]) < 0) r = pdc_fatal(c, -ENOMEM, "out of memory");
 done:
-    strlist_free(&le);
-    strlist_free(&la);
+    pdc_strlist_free(&le);
+    pdc_strlist_free(&la);
+    pdc_strlist_free(&cut);
+    return r;
+}
+
+static int stat_path(const char* role, const char* path, struct stat* st, char* err, size_t errlen)
+{
+    if (stat(path, st) == 0) return 0;
+    int e = errno;
+    snprintf(err, errlen, "%s %s: %s", role, path, strerror(e));
+    return -e;
+}
+
+/* Everything that can refuse the command line before any output: the
+ * manifest, the mask, the hash library, the report directory. */
+static int prepare(pdc_ctx* c, const char* expected, int dirs)
+{
+    const pdc_settings* s = c->s;
+    int r;
+    if (s->manifest && s->manifest[0]) {
+        r = pdc_manifest_load(s->manifest, &c->manifest, c->err, c->errlen);
+        if (r == -ENOENT) snprintf(c->err, c->errlen, "--manifest %s: %s", s->manifest, strerror(ENOENT));
+        if (r < 0) return r;
+    } else if (!s->manifest && dirs && expected) {
+        char* path = pdc_path_join(expected, "tolerances");
+        if (!path) return -ENOMEM;
+        r = pdc_manifest_load(path, &c->manifest, c->err, c->errlen);
+        free(path);
+        if (r < 0 && r != -ENOENT) return r;
+    }
+    if (s->mask_path) {
+        pdr_png_read_settings rs = { s->max_image_pixels, 1 };
+        char msg[512];
+        r = pdr_png_read_ex(s->mask_path, &rs, &c->mask, msg, sizeof msg);
+        if (r < 0) {
+            snprintf(c->err, c->errlen, "--mask %s", msg);
+            return r;
+        }
+    }
+    if (s->hashes && (r = pdc_hashlib_read(s->hashes, &c->lib, c->err, c->errlen)) < 0) return r;
+    if (s->write_hashes && !(c->out_lib = pdc_hashlib_new())) return -ENOMEM;
+    if (s->report_dir) {
+        char* img = pdc_path_join(s->report_dir, "img");
+        r = img ? pdr_mkdirs(img) : -ENOMEM;
+        free(img);
+        if (r < 0) {
+            snprintf(c->err, c->errlen, "--report %s: cannot create: %s", s->report_dir, strerror(-r));
+            return r;
+        }
+    }
+    return 0;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc_result* res)
+{
+    const pdc_settings* s = c->s;
+    struct stat se, sa;
+    int r;
+    if (expected && (r = stat_path("EXPECTED", expected, &se, c->err, c->errlen)) < 0) return r;
+    if ((r = stat_path("ACTUAL", actual, &sa, c->err, c->errlen)) < 0) return r;
+    int dir_a = S_ISDIR(sa.st_mode);
+    int dir_e = expected ? S_ISDIR(se.st_mode) : dir_a;
+    if (dir_e != dir_a) {
+        snprintf(c->err, c->errlen, "%s is a %s but %s is a %s: compare two files or two directories",
+                 expected, dir_e ? "directory" : "file", actual, dir_a ? "directory" : "file");
+        return -EINVAL;
+    }
+    if ((r = prepare(c, expected, dir_e)) < 0) return r;
+    if (dir_e) {
+        res->directories = 1;
+        r = compare_dirs(c, res, expected, actual);
+    } else {
+        pdc_kind ka = file_kind(actual);
+        pdc_kind ke = expected ? file_kind(expected) : ka;
+        if (ke != ka) {
+            static const char* const what[] = { "an image", "a video", "an SVG/PDF file" };
+            snprintf(c->err, c->errlen, "%s is %s but %s is %s", expected, what[ke], actual, what[ka]);
+            return -EINVAL;
+        }
+        const char* name = base_name(actual);
+        if (!expected && ke != PDC_IMAGE) {
+            snprintf(c->err, c->errlen, "%s: a hash library holds PNG files only; give EXPECTED", actual);
+            return -EINVAL;
+        }
+        if (ke == PDC_VECTOR) return compare_vector_files(c, res, name, expected, actual, 1);
+        pdc_pair* p = result_add(res, name, expected, actual, ke);
+        if (!p || pair_rules(c, p, name) < 0) return pdc_fatal(c, -ENOMEM, "out of memory");
+        if (ke == PDC_VIDEO) pdc_compare_video_pair(c, p, 1);
+        else compare_png_pair(c, p, expected != NULL, 1, 1);
+        count_pair(res, p);
+        r = c->fatal;
+    }
+    (void)s;
     return r;
 }
 
@@ -889,56 +798,75 @@ int pdc_compare(const char* expected, const char* actual, const pdc_settings* s,
     }
     err[0] = 0;
     memset(res, 0, sizeof *res);
-    cmp_ctx c = { s, 0, err, errlen, 0 };
-    res->expected = strdup(expected);
+    double t0 = now_s();
+    pdc_ctx c;
+    memset(&c, 0, sizeof c);
+    c.s = s;
+    c.eff = *s;
+    c.err = err;
+    c.errlen = errlen;
+    res->strict = s->strict;
+    res->expected = expected ? strdup(expected) : NULL;
     res->actual = strdup(actual);
-    if (!res->expected || !res->actual) return fatal(&c, -ENOMEM, "out of memory");
-    struct stat se, sa;
-    if (stat(expected, &se) != 0) {
-        int e = errno;
-        snprintf(err, errlen, "EXPECTED %s: %s", expected, strerror(e));
-        return -e;
+    int r;
+    if ((expected && !res->expected) || !res->actual) {
+        r = pdc_fatal(&c, -ENOMEM, "out of memory");
+        goto done;
     }
-    if (stat(actual, &sa) != 0) {
-        int e = errno;
-        snprintf(err, errlen, "ACTUAL %s: %s", actual, strerror(e));
-        return -e;
-    }
-    int dir_e = S_ISDIR(se.st_mode), dir_a = S_ISDIR(sa.st_mode);
-    if (dir_e != dir_a) {
-        snprintf(err, errlen, "%s is a %s but %s is a %s: compare two files or two directories",
-                 expected, dir_e ? "directory" : "file", actual, dir_a ? "directory" : "file");
-        return -EINVAL;
-    }
-    if (s->report_dir) {
-        char* img = path_join(s->report_dir, "img");
-        int r = img ? pdr_mkdirs(img) : -ENOMEM;
-        free(img);
-        if (r < 0) {
-            snprintf(err, errlen, "--report %s: cannot create: %s", s->report_dir, strerror(-r));
-            return r;
-        }
-    }
-    int r = 0;
-    if (dir_e) {
-        res->directories = 1;
-        r = compare_dirs(&c, res, expected, actual);
-    } else {
-        pdc_kind ke = file_kind(expected), ka = file_kind(actual);
-        if (ke != ka) {
-            snprintf(err, errlen, "%s is %s but %s is %s", expected,
-                     ke == PDC_VIDEO ? "a video" : "not a video", actual,
-                     ka == PDC_VIDEO ? "a video" : "not a video");
-            return -EINVAL;
-        }
-        pdc_pair* p = result_add(res, base_name(actual), expected, actual, ke);
-        if (!p) return fatal(&c, -ENOMEM, "out of memory");
-        if (ke == PDC_VIDEO) compare_video_pair(&c, p, 1);
-        else compare_image_pair(&c, p, 1);
-        count_pair(res, p);
-        r = c.fatal;
-    }
-    if (r < 0) return r;
-    if (s->report_dir) r = pdc_write_report(res, s, err, errlen);
+    r = run_compare(&c, expected, actual, res);
+    if (r == -ENOMEM && !err[0]) snprintf(err, errlen, "out of memory");
+    if (r == 0 && (s->update || s->generate_dir)) r = pdc_update_baselines(&c, res);
+    res->seconds = now_s() - t0;
+    if (r == 0 && s->write_hashes) r = pdc_hashlib_write(c.out_lib, s->write_hashes, err, errlen);
+    if (r == 0 && s->report_dir) r = pdc_write_report(res, s, err, errlen);
+    if (r == 0 && s->junit_path) r = pdc_write_junit(res, s, s->junit_path, err, errlen);
+done:
+    pdc_manifest_free(&c.manifest);
+    pdr_image_free(&c.mask);
+    pdc_hashlib_free(c.lib);
+    pdc_hashlib_free(c.out_lib);
     return r;
+}
+
+/* ---- UTF-8 ---------------------------------------------------------------- */
+
+/* Length of the valid UTF-8 sequence at s, or 0. */
+static int utf8_len(const unsigned char* s)
+{
+    unsigned c = s[0];
+    if (c < 0x80) return 1;
+    int n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    if (!n) return 0;
+    for (int i = 1; i < n; i++)
+        if ((s[i] & 0xc0) != 0x80) return 0;
+    // Overlong forms, surrogates and code points past U+10FFFF.
+    if (n == 3 && c == 0xe0 && s[1] < 0xa0) return 0;
+    if (n == 3 && c == 0xed && s[1] >= 0xa0) return 0;
+    if (n == 4 && c == 0xf0 && s[1] < 0x90) return 0;
+    if (n == 4 && c == 0xf4 && s[1] >= 0x90) return 0;
+    return n;
+}
+
+char* pdc_utf8_clean(const char* s)
+{
+    if (!s) return NULL;
+    size_t n = strlen(s);
+    char* out = malloc(3 * n + 1);
+    if (!out) return NULL;
+    size_t k = 0;
+    const unsigned char* p = (const unsigned char*)s;
+    while (*p) {
+        int len = utf8_len(p);
+        if (len) {
+            memcpy(out + k, p, (size_t)len);
+            k += (size_t)len;
+            p += len;
+        } else {
+            memcpy(out + k, "\xef\xbf\xbd", 3);  // U+FFFD
+            k += 3;
+            p++;
+        }
+    }
+    out[k] = 0;
+    return out;
 }

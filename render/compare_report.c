@@ -22,9 +22,19 @@ static json_object* jnum(double v)
     return json_object_new_double_s(v, b);
 }
 
+/* Strings as valid UTF-8 whatever bytes the file names hold (JSON must be). */
 static json_object* jstr_or_null(const char* s)
 {
-    return s ? json_object_new_string(s) : NULL;
+    if (!s) return NULL;
+    char* c = pdc_utf8_clean(s);
+    json_object* o = c ? json_object_new_string(c) : NULL;
+    free(c);
+    return o;
+}
+
+static const char* kind_name(pdc_kind k)
+{
+    return k == PDC_VIDEO ? "video" : k == PDC_VECTOR ? "vector" : "image";
 }
 
 static json_object* metrics_json(const pdc_metrics* m)
@@ -41,6 +51,9 @@ static json_object* metrics_json(const pdc_metrics* m)
     json_object_object_add(o, "max_alpha_diff", json_object_new_int(m->max_alpha_diff));
     json_object_object_add(o, "alpha_pixels", json_object_new_int64(m->alpha_pixels));
     json_object_object_add(o, "opacity_mismatch", json_object_new_boolean(m->opacity_mismatch));
+    json_object_object_add(o, "depth", json_object_new_int(m->depth));
+    json_object_object_add(o, "masked_pixels", json_object_new_int64(m->masked_pixels));
+    json_object_object_add(o, "aa_pixels", json_object_new_int64(m->aa_pixels));
     json_object* bb = NULL;
     if (m->bbox[0] >= 0) {
         bb = json_object_new_array();
@@ -53,13 +66,28 @@ static json_object* metrics_json(const pdc_metrics* m)
 static json_object* pair_json(const pdc_pair* p)
 {
     json_object* o = json_object_new_object();
-    json_object_object_add(o, "name", json_object_new_string(p->name));
-    json_object_object_add(o, "kind", json_object_new_string(p->kind == PDC_VIDEO ? "video" : "image"));
+    json_object_object_add(o, "name", jstr_or_null(p->name));
+    json_object_object_add(o, "kind", json_object_new_string(kind_name(p->kind)));
+    if (p->page) json_object_object_add(o, "page", json_object_new_int(p->page));
     json_object_object_add(o, "status", json_object_new_string(pdc_status_name(p->status)));
-    json_object_object_add(o, "message", json_object_new_string(p->message));
-    json_object_object_add(o, "expected", json_object_new_string(p->expected));
-    json_object_object_add(o, "actual", json_object_new_string(p->actual));
+    json_object_object_add(o, "message", jstr_or_null(p->message));
+    json_object_object_add(o, "expected", jstr_or_null(p->expected));
+    json_object_object_add(o, "actual", jstr_or_null(p->actual));
     json_object_object_add(o, "metrics", p->has_metrics ? metrics_json(&p->m) : NULL);
+    json_object* ru = json_object_new_object();
+    json_object_object_add(ru, "tolerance", p->tolerance >= 0 ? jnum(p->tolerance) : NULL);
+    json_object_object_add(ru, "max_pixels", p->max_pixels >= 0 ? json_object_new_int64(p->max_pixels) : NULL);
+    json_object_object_add(ru, "max_pixels_percent", p->max_pixels_pct >= 0 ? jnum(p->max_pixels_pct) : NULL);
+    json_object_object_add(ru, "threshold", json_object_new_int(p->threshold));
+    json_object_object_add(ru, "manifest_line", p->rule_line ? json_object_new_int(p->rule_line) : NULL);
+    json_object_object_add(ru, "reason", jstr_or_null(p->reason));
+    json_object_object_add(o, "rules", ru);
+    if (p->hash[0]) {
+        static const char* const hs[] = { NULL, "match", "differ", "absent" };
+        json_object_object_add(o, "hash", json_object_new_string(p->hash));
+        json_object_object_add(o, "hash_library", hs[p->hash_state] ? json_object_new_string(hs[p->hash_state]) : NULL);
+    }
+    if (p->updated) json_object_object_add(o, "updated", json_object_new_boolean(1));
     if (p->kind == PDC_VIDEO) {
         json_object* v = json_object_new_object();
         json_object_object_add(v, "frames_expected", json_object_new_int(p->frames_e));
@@ -101,6 +129,7 @@ static const char* result_mode(const pdc_result* res)
 {
     if (res->directories) return "directory";
     if (res->npair > 0 && res->pair[0].kind == PDC_VIDEO) return "video";
+    if (res->npair > 0 && res->pair[0].kind == PDC_VECTOR) return "vector";
     return "image";
 }
 
@@ -119,12 +148,18 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     json_object_object_add(st, "threshold", json_object_new_int(s->threshold));
     json_object_object_add(st, "max_pixels", s->max_pixels >= 0 ? json_object_new_int64(s->max_pixels) : NULL);
     json_object_object_add(st, "max_pixels_percent", s->max_pixels_pct >= 0 ? jnum(s->max_pixels_pct) : NULL);
+    json_object_object_add(st, "strict", json_object_new_boolean(s->strict));
+    json_object_object_add(st, "ignore_aa", json_object_new_boolean(s->ignore_aa));
+    json_object_object_add(st, "mask", jstr_or_null(s->mask_path));
     json_object_object_add(o, "settings", st);
     json_object* cnt = json_object_new_object();
     json_object_object_add(cnt, "pairs", json_object_new_int(res->npair));
     json_object_object_add(cnt, "pass", json_object_new_int(res->npass));
     json_object_object_add(cnt, "differ", json_object_new_int(res->ndiffer));
-    json_object_object_add(cnt, "error", json_object_new_int(res->nerror));
+    json_object_object_add(cnt, "missing", json_object_new_int(res->nmissing));
+    json_object_object_add(cnt, "new", json_object_new_int(res->nnew));
+    json_object_object_add(cnt, "unreadable", json_object_new_int(res->nerror));
+    json_object_object_add(cnt, "updated", json_object_new_int(res->nupdated));
     json_object_object_add(cnt, "ignored", json_object_new_int(res->nignored));
     json_object_object_add(o, "counts", cnt);
     json_object* pairs = json_object_new_array();
@@ -132,7 +167,7 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     json_object_object_add(o, "pairs", pairs);
     json_object* ign = json_object_new_array();
     for (int i = 0; i < res->nignored; i++)
-        json_object_array_add(ign, json_object_new_string(res->ignored[i]));
+        json_object_array_add(ign, jstr_or_null(res->ignored[i]));
     json_object_object_add(o, "ignored", ign);
     const char* txt = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY
                                                         | JSON_C_TO_STRING_SPACED

@@ -26,12 +26,21 @@ endif
 
 
 # --- image and video comparison ---------------------------------------------
-pdr_compare_sources = files('video_read.c', 'compare.c', 'compare_report.c')
-pdr_deps += [jsonc_dep]   # report.json / --json
+# The core (PNG, metrics, walk, manifest, reports, hashes) needs only libpng,
+# json-c and nettle; videos, SVG and PDF come through compare_codecs.h.
+pdr_compare_sources = files('compare.c', 'compare_metrics.c', 'compare_walk.c',
+                            'compare_manifest.c', 'compare_video.c', 'compare_hash.c',
+                            'compare_report.c', 'compare_junit.c')
+pdr_codec_sources = files('video_read.c', 'compare_codecs.c')
+nettle_dep = dependency('nettle')
+rsvg_dep = dependency('librsvg-2.0')
+poppler_dep = dependency('poppler-glib')
+pdr_deps += [jsonc_dep, nettle_dep, rsvg_dep, poppler_dep]
 
 
 pdr_lib = static_library('pdr',
-  pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources,
+  pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources
+    + pdr_codec_sources + files('compare_codecs_static.c'),
   include_directories: config_inc,
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
                             avcodec_dep, avformat_dep, avutil_dep, swscale_dep])

@@ -17,6 +17,7 @@ int pdr_image_alloc(pdr_image* img, int width, int height)
     img->width = width;
     img->height = height;
     img->stride = width * 4;
+    img->depth = 8;
     return 0;
 }
 
@@ -155,8 +156,123 @@ int pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
     return r;
 }
 
-int pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen)
+/* Memory source for libpng. */
+typedef struct mem_src {
+    const uint8_t* p;
+    size_t         left;
+} mem_src;
+
+static void mem_read(png_structp png, png_bytep out, size_t n)
 {
+    mem_src* m = png_get_io_ptr(png);
+    if (n > m->left) png_error(png, "file truncated");
+    memcpy(out, m->p, n);
+    m->p += n;
+    m->left -= n;
+}
+
+static const uint8_t png_sig8[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+
+/* Decodes from fp (after its 8-byte signature) or from mem (whole file). */
+static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read_settings* st,
+                    pdr_image* img, char* err, size_t errlen)
+{
+    char msg[256] = "";
+    png_err_ctx ectx = { msg, sizeof msg };
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ectx,
+                                             on_png_error, on_png_warning);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    uint8_t* volatile data = NULL;
+    png_bytep* volatile rows = NULL;
+    volatile int code = -EINVAL;
+    if (!info) {
+        png_destroy_read_struct(&png, NULL, NULL);
+        if (err) snprintf(err, errlen, "%s: out of memory", name);
+        return -ENOMEM;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        free(rows);
+        free(data);
+        if (err) {
+            if (code == -EFBIG) snprintf(err, errlen, "%s: %s", name, msg);
+            else snprintf(err, errlen, "%s: corrupt PNG: %s", name, msg);
+        }
+        return code;
+    }
+    if (mem) {
+        png_set_read_fn(png, mem, mem_read);
+    } else {
+        png_init_io(png, fp);
+        png_set_sig_bytes(png, 8);
+    }
+    // libpng refuses bigger headers and text/iCCP chunks that inflate past
+    // 8 MiB, so a hostile file cannot make it allocate much.
+    png_set_user_limits(png, 1u << 15, 1u << 15);
+    png_set_chunk_cache_max(png, 1000);
+    png_set_chunk_malloc_max(png, 8u << 20);
+    png_read_info(png, info);
+    png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    if (w == 0 || h == 0 || w > 1 << 15 || h > 1 << 15)
+        png_error(png, "image size out of range");
+    if ((double)w * (double)h > (double)st->max_pixels) {
+        code = -EFBIG;
+        snprintf(msg, sizeof msg, "%lux%lu pixels is more than the limit of %ld pixels",
+                 (unsigned long)w, (unsigned long)h, st->max_pixels);
+        png_longjmp(png, 1);
+    }
+    int ct = png_get_color_type(png, info);
+    int bd = png_get_bit_depth(png, info);
+    int depth = bd == 16 && st->keep16 ? 16 : 8;
+    if (bd == 16 && depth == 8) png_set_strip_16(png);
+    if (depth == 16) {
+        const uint16_t probe = 1;
+        if (*(const uint8_t*)&probe == 1) png_set_swap(png);  // PNG is big-endian
+    }
+    if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if (ct == PNG_COLOR_TYPE_GRAY && bd < 8) png_set_expand_gray_1_2_4_to_8(png);
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
+    if (!(ct & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
+        png_set_filler(png, 0xffff, PNG_FILLER_AFTER);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    size_t rowbytes = (size_t)w * (depth / 2);   // 4 channels of depth/8 bytes
+    if (png_get_rowbytes(png, info) != rowbytes) png_error(png, "unexpected row layout");
+    code = -ENOMEM;
+    data = malloc(rowbytes * h);
+    if (!data) png_error(png, "out of memory");
+    rows = malloc(sizeof(png_bytep) * h);
+    if (!rows) png_error(png, "out of memory");
+    code = -EINVAL;
+    for (png_uint_32 y = 0; y < h; y++) rows[y] = data + (size_t)y * rowbytes;
+    png_read_image(png, rows);
+    free(rows);
+    rows = NULL;
+    png_read_end(png, NULL);
+    png_destroy_read_struct(&png, &info, NULL);
+    img->width = (int)w;
+    img->height = (int)h;
+    img->stride = (int)rowbytes;
+    img->data = data;
+    img->depth = depth;
+    return 0;
+}
+
+static void default_read_settings(pdr_png_read_settings* s)
+{
+    s->max_pixels = PDR_PNG_MAX_PIXELS;
+    s->keep16 = 0;
+}
+
+int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image* img,
+                    char* err, size_t errlen)
+{
+    pdr_png_read_settings def;
+    if (!s) {
+        default_read_settings(&def);
+        s = &def;
+    }
     memset(img, 0, sizeof(*img));
     FILE* fp = fopen(path, "rb");
     if (!fp) {
@@ -165,63 +281,67 @@ int pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen)
         return -e;
     }
     uint8_t sig[8];
-    if (fread(sig, 1, 8, fp) != 8 || png_sig_cmp(sig, 0, 8)) {
+    if (fread(sig, 1, 8, fp) != 8 || memcmp(sig, png_sig8, 8) != 0) {
         fclose(fp);
         if (err) snprintf(err, errlen, "%s: not a PNG file", path);
         return -EINVAL;
     }
-    char msg[256] = "";
-    png_err_ctx ectx = { msg, sizeof msg };
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ectx,
-                                             on_png_error, on_png_warning);
-    png_infop info = png ? png_create_info_struct(png) : NULL;
-    uint8_t* volatile data = NULL;
-    png_bytep* volatile rows = NULL;
-    if (!info) {
-        png_destroy_read_struct(&png, NULL, NULL);
-        fclose(fp);
-        if (err) snprintf(err, errlen, "%s: out of memory", path);
-        return -ENOMEM;
+    int r = read_png(fp, NULL, path, s, img, err, errlen);
+    fclose(fp);
+    return r;
+}
+
+int pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen)
+{
+    return pdr_png_read_ex(path, NULL, img, err, errlen);
+}
+
+int pdr_png_read_mem(const void* buf, size_t len, const char* name,
+                     const pdr_png_read_settings* s, pdr_image* img, char* err, size_t errlen)
+{
+    pdr_png_read_settings def;
+    if (!s) {
+        default_read_settings(&def);
+        s = &def;
     }
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(fp);
-        free(rows);
-        free(data);
-        if (err) snprintf(err, errlen, "%s: corrupt PNG: %s", path, msg);
+    memset(img, 0, sizeof(*img));
+    if (len < 8 || memcmp(buf, png_sig8, 8) != 0) {
+        if (err) snprintf(err, errlen, "%s: not a PNG file", name);
         return -EINVAL;
     }
-    png_init_io(png, fp);
-    png_set_sig_bytes(png, 8);
-    png_read_info(png, info);
-    png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-    if (w == 0 || h == 0 || w > 1 << 15 || h > 1 << 15)
-        png_error(png, "image size out of range");
-    int ct = png_get_color_type(png, info);
-    int bd = png_get_bit_depth(png, info);
-    if (bd == 16) png_set_strip_16(png);
-    if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-    if (ct == PNG_COLOR_TYPE_GRAY && bd < 8) png_set_expand_gray_1_2_4_to_8(png);
-    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-    if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
-    if (!(ct & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
-        png_set_filler(png, 0xff, PNG_FILLER_AFTER);
-    png_set_interlace_handling(png);
-    png_read_update_info(png, info);
-    data = malloc((size_t)w * h * 4);
-    if (!data) png_error(png, "out of memory");
-    rows = malloc(sizeof(png_bytep) * h);
-    if (!rows) png_error(png, "out of memory");
-    for (png_uint_32 y = 0; y < h; y++) rows[y] = data + (size_t)y * w * 4;
-    png_read_image(png, rows);
-    free(rows);
-    rows = NULL;
-    png_read_end(png, NULL);
-    png_destroy_read_struct(&png, &info, NULL);
+    mem_src m = { buf, len };
+    return read_png(NULL, &m, name, s, img, err, errlen);
+}
+
+static uint32_t be32(const uint8_t* p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+int pdr_png_probe(const char* path, pdr_png_header* h, char* err, size_t errlen)
+{
+    memset(h, 0, sizeof *h);
+    FILE* fp = fopen(path, "rb");
+    if (!fp) {
+        int e = errno;
+        if (err) snprintf(err, errlen, "%s: cannot open: %s", path, strerror(e));
+        return -e;
+    }
+    // Signature, then the IHDR chunk: length 13, type, width, height, depth, colour type.
+    uint8_t b[8 + 8 + 13];
+    size_t n = fread(b, 1, sizeof b, fp);
     fclose(fp);
-    img->width = (int)w;
-    img->height = (int)h;
-    img->stride = (int)w * 4;
-    img->data = data;
+    if (n < 8 || memcmp(b, png_sig8, 8) != 0) {
+        if (err) snprintf(err, errlen, "%s: not a PNG file", path);
+        return -EINVAL;
+    }
+    if (n < sizeof b || be32(b + 8) != 13 || memcmp(b + 12, "IHDR", 4) != 0) {
+        if (err) snprintf(err, errlen, "%s: corrupt PNG: no IHDR header", path);
+        return -EINVAL;
+    }
+    h->width = (long)be32(b + 16);
+    h->height = (long)be32(b + 20);
+    h->bit_depth = b[24];
+    h->color_type = b[25];
     return 0;
 }

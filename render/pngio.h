@@ -1,7 +1,10 @@
-/* pngio — RGBA8 PNG files through libpng.
+/* pngio — RGBA PNG files through libpng.
  *
- * Images are 8-bit RGBA, straight (non-premultiplied) alpha, rows top-down,
- * `stride` bytes apart.  Writing is atomic (afile.h) and deterministic: no
+ * Images are RGBA, straight (non-premultiplied) alpha, rows top-down,
+ * `stride` bytes apart: 8 bits per channel, or 16 (native-endian uint16)
+ * when a reader asks to keep a 16-bit file's depth.  Reading is bounded:
+ * the header is checked against a pixel budget before any pixel buffer is
+ * allocated, and libpng's chunk and size limits are set.  Writing is atomic (afile.h) and deterministic: no
  * time chunk, fixed filter and compression for a given `fast` flag.
  * Functions return 0 or a negative code and put a message into err.
  */
@@ -16,8 +19,22 @@ typedef struct pdr_image {
     int      width;    // pixels
     int      height;   // pixels
     int      stride;   // bytes per row (>= 4*width)
-    uint8_t* data;     // RGBA8, straight alpha (height*stride), owned
+    uint8_t* data;     // RGBA8 (or RGBA16 if depth == 16), straight alpha (height*stride), owned
+    int      depth;    // bits per channel: 8 (also when 0) or 16
 } pdr_image;
+
+/* What a PNG's header says, read without decoding any pixel. */
+typedef struct pdr_png_header {
+    long width;        // px, as stored (may be huge: check before allocating)
+    long height;       // px
+    int  bit_depth;    // 1, 2, 4, 8, 16
+    int  color_type;   // PNG colour type: 0 grey, 2 RGB, 3 palette, 4 grey+alpha, 6 RGBA
+} pdr_png_header;
+
+typedef struct pdr_png_read_settings {
+    long max_pixels;   // width*height allowed; larger files are refused from the header
+    int  keep16;       // 16-bit files stay 16-bit (depth 16), else they are cut to 8
+} pdr_png_read_settings;
 
 enum pdr_png_flags {
     PDR_PNG_FAST  = 1 << 0,  // zlib level 1 and the Sub filter (frames, figures)
@@ -31,9 +48,20 @@ int  pdr_png_write_stream(FILE* fp, const char* name, const uint8_t* px, int wid
 /* fast != 0: PDR_PNG_FAST. */
 int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                    int stride, int fast, char* err, size_t errlen);
-/* Reads any PNG into RGBA8. */
+/* Reads any PNG into RGBA8 (at most PDR_PNG_MAX_PIXELS). */
 int  pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen);
-/* Allocates a zeroed width x height image. */
+/* Reads any PNG under the settings (NULL: pdr_png_read's); -EFBIG beyond max_pixels. */
+int  pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image* img,
+                     char* err, size_t errlen);
+/* The same from memory (name is for messages); for fuzzing and embedded data. */
+int  pdr_png_read_mem(const void* buf, size_t len, const char* name,
+                      const pdr_png_read_settings* s, pdr_image* img, char* err, size_t errlen);
+/* Reads the signature and IHDR only: -EINVAL if not a PNG or a broken header. */
+int  pdr_png_probe(const char* path, pdr_png_header* h, char* err, size_t errlen);
+
+/* Default pixel budget of a read: 2^26 pixels (8192 x 8192), 256 MiB as RGBA8. */
+#define PDR_PNG_MAX_PIXELS (1L << 26)
+/* Allocates a zeroed width x height RGBA8 image (sides up to 2^15). */
 int  pdr_image_alloc(pdr_image* img, int width, int height);
 void pdr_image_free(pdr_image* img);
 

@@ -42,6 +42,7 @@ void pdv_log_quiet(int quiet)
 void pdv_reader_default_settings(pdv_reader_settings* s)
 {
     s->threads = 0;
+    s->max_pixels = 0;
 }
 
 static int reader_fail(pdv_reader* r, int code, const char* fmt, ...)
@@ -122,7 +123,23 @@ int pdv_reader_open(pdv_reader** out, const char* path, const pdv_reader_setting
     if (!rd->path) { r = reader_fail(rd, -ENOMEM, "out of memory"); goto fail; }
     r = avformat_open_input(&rd->fmt, path, NULL, NULL);
     if (r < 0) { reader_fail(rd, r, "cannot open as video: %s", av_err(r, eb, sizeof eb)); goto fail; }
-    r = avformat_find_stream_info(rd->fmt, NULL);
+    long max_px = s->max_pixels > 0 ? s->max_pixels : 1L << 26;
+    // Stream probing decodes frames: sizes the header states are checked
+    // first, and the probing decoders get the same pixel limit.
+    unsigned ns = rd->fmt->nb_streams;
+    for (unsigned i = 0; i < ns; i++) {
+        const AVCodecParameters* cp = rd->fmt->streams[i]->codecpar;
+        if (cp->codec_type == AVMEDIA_TYPE_VIDEO && (double)cp->width * (double)cp->height > (double)max_px) {
+            r = reader_fail(rd, -EFBIG, "frame size %dx%d is more than the limit of %ld pixels",
+                            cp->width, cp->height, max_px);
+            goto fail;
+        }
+    }
+    AVDictionary** opts = ns ? calloc(ns, sizeof *opts) : NULL;
+    for (unsigned i = 0; opts && i < ns; i++) av_dict_set_int(&opts[i], "max_pixels", max_px, 0);
+    r = avformat_find_stream_info(rd->fmt, opts);
+    for (unsigned i = 0; opts && i < ns; i++) av_dict_free(&opts[i]);
+    free(opts);
     if (r < 0) { reader_fail(rd, r, "cannot read stream info: %s", av_err(r, eb, sizeof eb)); goto fail; }
     const AVCodec* codec = NULL;
     r = av_find_best_stream(rd->fmt, AVMEDIA_TYPE_VIDEO, -1, -1, &codec, 0);
@@ -132,6 +149,14 @@ int pdv_reader_open(pdv_reader** out, const char* path, const pdv_reader_setting
     if (!rd->dec) { r = reader_fail(rd, -ENOMEM, "out of memory"); goto fail; }
     r = avcodec_parameters_to_context(rd->dec, rd->fmt->streams[rd->stream]->codecpar);
     if (r < 0) { reader_fail(rd, r, "bad codec parameters: %s", av_err(r, eb, sizeof eb)); goto fail; }
+    const AVCodecParameters* cp = rd->fmt->streams[rd->stream]->codecpar;
+    if ((double)cp->width * (double)cp->height > (double)max_px) {
+        r = reader_fail(rd, -EFBIG, "frame size %dx%d is more than the limit of %ld pixels",
+                        cp->width, cp->height, max_px);
+        goto fail;
+    }
+    // libavcodec checks every frame it allocates against this.
+    rd->dec->max_pixels = max_px;
     rd->dec->thread_count = s->threads > 0 ? s->threads : 0;
     rd->dec->thread_type = FF_THREAD_FRAME | FF_THREAD_SLICE;
     r = avcodec_open2(rd->dec, codec, NULL);

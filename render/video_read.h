@@ -10,7 +10,8 @@
  *
  * The reader carries a sticky status (Cairo style): once a call fails, every
  * later call returns the same negative code and pdv_reader_error() names the
- * file and the cause.  Frame counts from containers are hints (-1 when the
+ * file and the cause.  Memory is bounded: a stream whose frame size exceeds
+ * max_pixels is refused at open, and the decoder refuses such frames too.  Frame counts from containers are hints (-1 when the
  * container does not store one); the frames pdv_reader_next() yields are the
  * truth.  One reader must not be used by two threads at once.
  */
@@ -23,7 +24,8 @@
 typedef struct pdv_reader pdv_reader;
 
 typedef struct pdv_reader_settings {
-    int threads;            // decoder threads; 0 = as many as libavcodec picks
+    int  threads;           // decoder threads; 0 = as many as libavcodec picks
+    long max_pixels;        // frame width*height allowed (0: 2^26); checked before decoding
 } pdv_reader_settings;
 
 typedef struct pdv_read_info {

@@ -314,22 +314,23 @@ static void test_dirs(const char* dir)
         ok(strcmp(res.pair[1].name, "b.png") == 0 && res.pair[1].status == PDC_MISSING
                && strstr(res.pair[1].message, "missing"),
            "b.png missing: '%s'", res.pair[1].message);
-        ok(strcmp(res.pair[2].name, "extra.png") == 0 && res.pair[2].status == PDC_EXTRA,
+        ok(strcmp(res.pair[2].name, "extra.png") == 0 && res.pair[2].status == PDC_NEW,
            "extra.png only in ACTUAL: %s", pdc_status_name(res.pair[2].status));
         ok(strcmp(res.pair[3].name, "sub/c.png") == 0 && res.pair[3].status == PDC_DIFFER
                && res.pair[3].m.diff_pixels == 1,
            "sub/c.png differs by one pixel, paired by relative path");
     }
     ok(res.nignored == 1 && strcmp(res.ignored[0], "notes.txt") == 0, "notes.txt listed as ignored");
-    ok(code == 1 && res.npass == 1 && res.ndiffer == 3 && res.nerror == 0,
-       "exit %d: 1 pass, 3 differ", code);
+    ok(code == 1 && res.npass == 1 && res.ndiffer == 1 && res.nmissing == 1 && res.nnew == 1
+           && res.nerror == 0,
+       "exit %d: 1 pass, 1 differ, 1 missing, 1 new (counted apart)", code);
     pdc_result_free(&res);
 
     // Only a missing file.
     snprintf(p, sizeof p, "%s/sub/c.png", da); cu_write(p, &e);
     snprintf(p, sizeof p, "%s/extra.png", da); unlink(p);
     run(de, da, &s, &res, &code);
-    ok(code == 1 && res.ndiffer == 1 && res.pair[1].status == PDC_MISSING,
+    ok(code == 1 && res.nmissing == 1 && res.ndiffer == 0 && res.pair[1].status == PDC_MISSING,
        "directory with one missing file: exit %d", code);
     pdc_result_free(&res);
     snprintf(p, sizeof p, "%s/b.png", da); cu_write(p, &e);

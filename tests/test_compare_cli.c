@@ -190,7 +190,7 @@ static void test_dirs(const char* dir, const char* cli_exe, const char* script)
     int c = cli(de, da, NULL, NULL, NULL, NULL);
     ok(c == 1 && has(g_out, "MISSING z.png") && has(g_out, "DIFFER  y.png") && !has(g_out, "x.png"),
        "directories: exit %d; failures listed, passes not", c);
-    ok(has(g_out, "3 pairs: 1 pass, 2 differ"), "directories: summary line");
+    ok(has(g_out, "3 pairs: 1 pass, 1 differ, 1 missing, 0 new, 0 unreadable"), "directories: summary line '%s'", g_out);
     c = cli(de, da, "-v", NULL, NULL, NULL);
     ok(has(g_out, "pass    x.png"), "--verbose lists passing pairs");
     c = cli(de, da, "--diff", "d.png", NULL, NULL);
