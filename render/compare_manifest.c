@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static char* next_token(char** s)
+/* The next blank-separated token of *s copied into tok (NULL at the end);
+ * the line itself is left intact so the reason can be taken whole. */
+static char* next_token(char** s, char* tok, size_t size)
 {
     char* p = *s;
     while (*p == ' ' || *p == '\t') p++;
@@ -19,9 +21,11 @@ static char* next_token(char** s)
     }
     char* t = p;
     while (*p && *p != ' ' && *p != '\t') p++;
-    if (*p) *p++ = 0;
+    size_t n = (size_t)(p - t) < size - 1 ? (size_t)(p - t) : size - 1;
+    memcpy(tok, t, n);
+    tok[n] = 0;
     *s = p;
-    return t;
+    return tok;
 }
 
 static int parse_num(const char* t, double lo, double hi, double* out)
@@ -67,7 +71,7 @@ static int is_pixel_spec(const char* t)
 
 static int bad(char* err, size_t errlen, const char* path, int line, const char* fmt, const char* v)
 {
-    char what[256];
+    char what[4400];
     snprintf(what, sizeof what, fmt, v);
     snprintf(err, errlen, "%s:%d: %s", path, line, what);
     return -EINVAL;
@@ -83,8 +87,9 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
     r->max_pixels_pct = -1;
     r->threshold = -1;
     r->ignore_aa = -1;
-    char* pat = next_token(&s);
-    char* rms = next_token(&s);
+    char tp[4096], tr[256], tt[256];
+    char* pat = next_token(&s, tp, sizeof tp);
+    char* rms = next_token(&s, tr, sizeof tr);
     if (!rms) return bad(err, errlen, path, line, "'%s': needs a pattern and an RMS tolerance "
                          "(or '-')", pat);
     double v;
@@ -94,12 +99,12 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
         r->tolerance = v;
     }
     char* rest = s;
-    char* t = next_token(&s);
+    char* t = next_token(&s, tt, sizeof tt);
     if (t && is_pixel_spec(t)) {
         if (parse_pixels(t, r) < 0)
             return bad(err, errlen, path, line, "pixels '%s': expected N, P%% (0 to 100) or '-'", t);
         rest = s;
-        t = next_token(&s);
+        t = next_token(&s, tt, sizeof tt);
     }
     while (t && strchr(t, '=')) {
         if (strncmp(t, "threshold=", 10) == 0) {
@@ -123,7 +128,7 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
             return bad(err, errlen, path, line, "unknown option '%s' (threshold=, aa=, mask=)", t);
         }
         rest = s;
-        t = next_token(&s);
+        t = next_token(&s, tt, sizeof tt);
     }
     while (*rest == ' ' || *rest == '\t') rest++;
     size_t n = strlen(rest);

@@ -296,7 +296,9 @@ int pd_cmd_compare(int argc, char** argv)
     int code = r < 0 ? 2 : pdc_result_exit_code(&res);
     for (int i = 0; i < res.npair; i++) {
         const pdc_pair* p = &res.pair[i];
-        if (verbose || !res.directories || p->status != PDC_PASS) print_pair(text, p);
+        // New files are listed with -v or when they fail (--strict); the summary counts them.
+        int quiet_new = p->status == PDC_NEW && !s.strict;
+        if (verbose || !res.directories || (p->status != PDC_PASS && !quiet_new)) print_pair(text, p);
     }
     for (int i = 0; r == 0 && i < res.npair; i++) {
         const pdc_pair* p = &res.pair[i];

@@ -1,5 +1,5 @@
 /* compare_cli — `pendulum compare` as a program of its own, until src/main.c
- * dispatches to it: golden_check.sh and the report check run it.  Like
+ * dispatches to it: the report and matplotlib checks run it.  Like
  * pendulum, it takes the word "compare" first (and also works without it). */
 #include "cmd_compare.h"
 

@@ -66,7 +66,6 @@ endforeach
 
 # compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
-golden_check = files('golden_check.sh')
 # The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
 test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120)
@@ -75,7 +74,7 @@ test('test_compare_report', executable('test_compare_report', 'test_compare_repo
                                        dependencies: pd_dep),
      protocol: 'tap', env: test_env, timeout: 300)
 test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
-     args: [compare_cli, golden_check], protocol: 'tap', env: test_env, timeout: 120)
+     args: [compare_cli], protocol: 'tap', env: test_env, timeout: 120)
 foreach t : ['test_compare', 'test_compare_video']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)

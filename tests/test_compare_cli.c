@@ -1,6 +1,7 @@
 /* test_compare_cli — `pendulum compare` through pd_cmd_compare, in-process:
- * exit codes, messages, option parsing, --json, --diff, --report, and
- * golden_check.sh (argv[1] = compare_cli, argv[2] = the script). */
+ * exit codes, messages, option parsing, --json, --diff, --report, the
+ * manifest, --update / --generate, --junit, and the bounds of issue #14
+ * (argv[1] = compare_cli, for the /dev/full check). */
 #include "cmd_compare.h"
 #include "compare_util.h"
 #include "tap.h"
@@ -196,35 +197,148 @@ static void test_dirs(const char* dir, const char* cli_exe, const char* script)
     c = cli(de, da, "--diff", "d.png", NULL, NULL);
     ok(c == 2 && has(g_err, "--report DIR"), "--diff with directories: usage error %d", c);
 
-    if (!cli_exe || !script) {
-        ok(1, "# SKIP golden_check.sh: no compare_cli / script path given");
-        pdr_image_free(&e);
-        pdr_image_free(&a);
-        return;
-    }
-    // golden_check.sh: y.png within its tolerance, z.png missing.
+    // Manifest in EXPECTED: y.png within its tolerance, z.png missing.
     snprintf(p, sizeof p, "%s/tolerances", de);
-    cu_write_text(p, "# per-golden tolerances\ny.png 0.5\n");
-    char cmd[3000], out[700];
-    cu_path(out, sizeof out, dir, "golden.tap");
-    snprintf(cmd, sizeof cmd, "'%s' '%s' '%s' '%s' > '%s' 2>&1", script, cli_exe, de, da, out);
-    int st = system(cmd);
-    char* tap = cu_slurp(out);
-    ok(WIFEXITED(st) && WEXITSTATUS(st) == 1 && has(tap, "1..3") && has(tap, "ok 1 - x.png")
-           && has(tap, "ok 2 - y.png (tolerance 0.5)") && has(tap, "not ok 3 - z.png"),
-       "golden_check.sh: TAP with y.png passing at 0.5, z.png failing (exit %d)",
-       WIFEXITED(st) ? WEXITSTATUS(st) : -1);
-    free(tap);
+    cu_write_text(p, "# per-golden tolerances\ny.png 0.5 - one pixel off by 4 is fine\n");
+    c = cli(de, da, "--json", NULL, NULL, NULL);
+    json_object* jo = json_tokener_parse(g_out);
+    json_object *pairs, *ru, *ln, *rs;
+    int jok = jo && json_object_object_get_ex(jo, "pairs", &pairs)
+              && json_object_array_length(pairs) == 3
+              && json_object_object_get_ex(json_object_array_get_idx(pairs, 1), "rules", &ru)
+              && json_object_object_get_ex(ru, "manifest_line", &ln) && json_object_get_int(ln) == 2
+              && json_object_object_get_ex(ru, "reason", &rs)
+              && strcmp(json_object_get_string(rs), "one pixel off by 4 is fine") == 0;
+    ok(c == 1 && jok && has(g_err, "MISSING z.png") && !has(g_err, "DIFFER"),
+       "manifest: y.png passes by its line 2 with its reason, z.png missing fails (exit %d)", c);
+    json_object_put(jo);
+    c = cli(de, da, "--no-manifest", NULL, NULL, NULL);
+    ok(c == 1 && has(g_out, "DIFFER  y.png"), "--no-manifest: y.png differs again");
     snprintf(p, sizeof p, "%s/z.png", da); cu_write(p, &e);
-    st = system(cmd);
-    ok(WIFEXITED(st) && WEXITSTATUS(st) == 0, "golden_check.sh: all present and within tolerance: exit 0");
-    snprintf(cmd, sizeof cmd, "'%s' '%s' '%s/none' '%s' > '%s' 2>&1", script, cli_exe, dir, da, out);
-    st = system(cmd);
-    tap = cu_slurp(out);
-    ok(WIFEXITED(st) && WEXITSTATUS(st) == 0 && has(tap, "1..0 # SKIP"), "golden_check.sh: no goldens, skip");
-    free(tap);
+    snprintf(p, sizeof p, "%s/only_here.png", da); cu_write(p, &e);
+    c = cli(de, da, "-v", NULL, NULL, NULL);
+    ok(c == 0 && has(g_out, "new     only_here.png") && has(g_out, "1 new"),
+       "a file only in ACTUAL is new and passes: exit %d, '%s'", c, g_out);
+    c = cli(de, da, "--strict", NULL, NULL, NULL);
+    ok(c == 1 && has(g_out, "--strict"), "--strict: the new file fails, exit %d", c);
+    // JUnit beside it.
+    char ju[700];
+    cu_path(ju, sizeof ju, dir, "junit.xml");
+    c = cli(de, da, "--junit", ju, "--strict", NULL);
+    char* xml = cu_slurp(ju);
+    ok(c == 1 && xml && has(xml, "<testcase classname=\"pendulum.compare\" name=\"y.png\"")
+           && has(xml, "<failure type=\"new\""),
+       "--junit: a testcase per pair, the new file a failure under --strict");
+    free(xml);
+    // A bad manifest line: exit 2 naming file, line and value; nothing written.
+    snprintf(p, sizeof p, "%s/tolerances", de);
+    cu_write_text(p, "y.png 0.5\nz.png lots of slack\n");
+    char rep[700];
+    cu_path(rep, sizeof rep, dir, "badrep");
+    c = cli(de, da, "--report", rep, NULL, NULL);
+    ok(c == 2 && has(g_err, "tolerances:2") && has(g_err, "RMS 'lots'") && cu_file_size(rep) < 0,
+       "bad manifest: exit %d, '%s', no report written", c, g_err);
+    cu_write_text(p, "y.png 0.5 - ok\n*.png 0 threshold=999\n");
+    c = cli(de, da, NULL, NULL, NULL, NULL);
+    ok(c == 2 && has(g_err, "tolerances:2") && has(g_err, "threshold=999"), "bad option: '%s'", g_err);
+    unlink(p);
+
+    // --update: the differing y.png and the new file go into EXPECTED.
+    c = cli(de, da, "--update", NULL, NULL, NULL);
+    ok(c == 0 && has(g_out, "updated ") && has(g_out, "y.png") && has(g_out, "added ")
+           && has(g_out, "only_here.png"),
+       "--update: exit %d, says what changed: '%s'", c, g_out);
+    c = cli(de, da, "--strict", NULL, NULL, NULL);
+    ok(c == 0, "after --update everything passes, even --strict: exit %d", c);
+    char gen[700];
+    cu_path(gen, sizeof gen, dir, "gen");
+    c = cli(de, da, "--generate", gen, NULL, NULL);
+    ok(c == 0 && cu_file_size(cu_path(p, sizeof p, gen, "x.png")) > 0
+           && cu_file_size(cu_path(p, sizeof p, gen, "only_here.png")) > 0,
+       "--generate DIR: every ACTUAL file copied");
     pdr_image_free(&e);
     pdr_image_free(&a);
+    (void)script;
+    (void)cli_exe;
+}
+
+/* Issue #14, class 4: compare is bounded on any input. */
+static void test_bounds(const char* dir, const char* cli_exe)
+{
+    char de[600], da[600], p[900];
+    cu_path(de, sizeof de, dir, "b_exp");
+    cu_path(da, sizeof da, dir, "b_act");
+    mkdir(de, 0777);
+    mkdir(da, 0777);
+    pdr_image e;
+    cu_pattern(&e, 8, 8);
+    snprintf(p, sizeof p, "%s/a.png", de); cu_write(p, &e);
+    snprintf(p, sizeof p, "%s/a.png", da); cu_write(p, &e);
+    // An empty subdirectory (qsort of nothing) and two symlinks to '.'.
+    snprintf(p, sizeof p, "%s/empty", de); mkdir(p, 0777);
+    snprintf(p, sizeof p, "%s/empty", da); mkdir(p, 0777);
+    snprintf(p, sizeof p, "%s/loop1", da); ok(symlink(".", p) == 0, "symlink loop1 -> .");
+    snprintf(p, sizeof p, "%s/loop2", da); ok(symlink(".", p) == 0, "symlink loop2 -> .");
+    int c = cli(de, da, "--json", NULL, NULL, NULL);
+    json_object* jo = json_tokener_parse(g_out);
+    json_object *ign, *pairs;
+    ok(c == 0 && jo && json_object_object_get_ex(jo, "pairs", &pairs)
+           && json_object_array_length(pairs) == 1 && json_object_object_get_ex(jo, "ignored", &ign)
+           && json_object_array_length(ign) == 2,
+       "empty subdirectory and two links to '.': one pair, the links cut (exit %d)", c);
+    json_object_put(jo);
+
+    // A file name that is not UTF-8: JSON stays valid UTF-8.
+    snprintf(p, sizeof p, "%s/bad\xff\xfe name.png", da); cu_write(p, &e);
+    c = cli(de, da, "--json", NULL, NULL, NULL);
+    jo = json_tokener_parse(g_out);
+    int utf8 = 1;
+    for (const unsigned char* q = (const unsigned char*)g_out; *q; q++)
+        if (*q == 0xff || *q == 0xfe) utf8 = 0;
+    ok(jo && utf8 && has(g_out, "bad\xef\xbf\xbd\xef\xbf\xbd name.png"),
+       "invalid UTF-8 in a file name: JSON parses and holds U+FFFD");
+    json_object_put(jo);
+    snprintf(p, sizeof p, "%s/bad\xff\xfe name.png", da); unlink(p);
+
+    // Headers claiming 100000 x 100000 and 32768 x 32768: refused before decoding.
+    static const unsigned char ihdr_tail[] = { 8, 6, 0, 0, 0, 0, 0, 0, 0 };
+    unsigned dims[2][2] = { { 100000, 100000 }, { 32768, 32768 } };
+    for (int k = 0; k < 2; k++) {
+        snprintf(p, sizeof p, "%s/huge%d.png", dir, k);
+        FILE* f = fopen(p, "wb");
+        static const unsigned char sig[] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13,
+                                             'I', 'H', 'D', 'R' };
+        fwrite(sig, 1, sizeof sig, f);
+        for (int d = 0; d < 2; d++) {
+            unsigned v = dims[k][d];
+            unsigned char b[4] = { (unsigned char)(v >> 24), (unsigned char)(v >> 16),
+                                   (unsigned char)(v >> 8), (unsigned char)v };
+            fwrite(b, 1, 4, f);
+        }
+        fwrite(ihdr_tail, 1, sizeof ihdr_tail, f);
+        // Megabytes of zero IDAT-looking garbage behind the header.
+        char* junk = calloc(1, 1 << 20);
+        for (int i = 0; i < 4; i++) fwrite(junk, 1, 1 << 20, f);
+        free(junk);
+        fclose(f);
+        char small[700];
+        snprintf(small, sizeof small, "%s/a.png", de);
+        c = cli(small, p, NULL, NULL, NULL, NULL);
+        ok(c == 2 && has(g_out, "more than the limit"),
+           "%ux%u header against 8x8: exit %d, '%s'", dims[k][0], dims[k][1], c, g_out);
+    }
+
+    // Write errors on stdout are an exit code.
+    if (cli_exe && access("/dev/full", W_OK) == 0) {
+        char cmd[2400];
+        snprintf(cmd, sizeof cmd, "'%s' compare '%s' '%s' --json > /dev/full 2>/dev/null", cli_exe, de, da);
+        int st = system(cmd);
+        ok(WIFEXITED(st) && WEXITSTATUS(st) == 2, "stdout on /dev/full: exit %d",
+           WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+    } else {
+        ok(1, "# SKIP no /dev/full or no compare program");
+    }
+    pdr_image_free(&e);
 }
 
 int main(int argc, char** argv)
@@ -235,7 +349,8 @@ int main(int argc, char** argv)
         return tap_done();
     }
     test_images(dir);
-    test_dirs(dir, argc > 1 ? argv[1] : NULL, argc > 2 ? argv[2] : NULL);
+    test_dirs(dir, argc > 1 ? argv[1] : NULL, NULL);
+    test_bounds(dir, argc > 1 ? argv[1] : NULL);
     ok(!cu_has_tmp_files(dir), "no temporary files left behind");
     cu_rmtree(dir);
     free(g_out);

@@ -2,15 +2,21 @@
 # Rewrites the default run's goldens from the current build:
 #     meson compile -C build update-golden
 # usage: update_golden.sh PENDULUM GOLDEN_DIR
-# Each golden's tolerance stays in GOLDEN_DIR/tolerances.
-set -eu
+# `pendulum compare --update` copies every golden that fails its tolerance
+# (GOLDEN_DIR/tolerances) and prints what changed; new files are not goldens,
+# so the run's other frames are left out (no --strict, and only goldens that
+# exist are replaced).
+set -u
 pd=$1 golden=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$pd" run -o "$tmp/out" -q --no-video
-for f in figures/diagnostics.png figures/torque_direction.png \
-         frames/frame_0000.png frames/frame_0075.png frames/frame_0150.png; do
-  mkdir -p "$golden/$(dirname "$f")"
-  cp "$tmp/out/$f" "$golden/$f"
-  echo "updated $golden/$f"
+"$pd" run -o "$tmp/out" -q --no-video || exit 1
+# Only the files the golden directory holds: a subset of the run's outputs.
+mkdir -p "$tmp/subset"
+(cd "$golden" && find . -name '*.png') | while read -r f; do
+  mkdir -p "$tmp/subset/$(dirname "$f")"
+  cp "$tmp/out/$f" "$tmp/subset/$f"
 done
+"$pd" compare "$golden" "$tmp/subset" --update
+code=$?
+[ $code -le 1 ]
