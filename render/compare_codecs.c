@@ -40,6 +40,8 @@ static int vector_open(const char* path, pdc_vector** out, int* npage, char* err
         if (v->pdf) *npage = poppler_document_get_n_pages(v->pdf);
     } else {
         v->svg = rsvg_handle_new_from_file(path, &ge);
+        // CSS's 96 px to the inch (librsvg's default is 90); --dpi scales from there.
+        if (v->svg) rsvg_handle_set_dpi(v->svg, 96);
         if (v->svg) *npage = 1;
     }
     if (!v->svg && !v->pdf) {

@@ -75,7 +75,7 @@ test('test_compare_report', executable('test_compare_report', 'test_compare_repo
      protocol: 'tap', env: test_env, timeout: 300)
 test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
      args: [compare_cli], protocol: 'tap', env: test_env, timeout: 120)
-foreach t : ['test_compare', 'test_compare_video']
+foreach t : ['test_compare', 'test_compare_video', 'test_compare_features']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
