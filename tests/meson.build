@@ -69,6 +69,9 @@ compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
 # The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
 test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120)
+# JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
+test('compare_junit', python3, args: [files('compare_junit.py'), compare_cli, files('junit.xsd')],
+     protocol: 'tap', env: test_env, timeout: 120)
 # Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
 test('test_compare_report', executable('test_compare_report', 'test_compare_report.c',
                                        dependencies: pd_dep),
