@@ -69,6 +69,9 @@ compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
 # The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
 test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120)
+# Verdicts and RMS against pytest-mpl's on its own baselines (TAP SKIP without it).
+test('compare_pytest_mpl', python3, args: [files('compare_pytest_mpl.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300)
 # JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
 test('compare_junit', python3, args: [files('compare_junit.py'), compare_cli, files('junit.xsd')],
      protocol: 'tap', env: test_env, timeout: 120)
