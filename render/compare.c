@@ -401,7 +401,7 @@ static void judge_images(pdc_ctx* c, pdc_pair* p, const pdr_image* e, const pdr_
     }
     if (single && c->s->diff_path && pdc_write_diff(c, c->s->diff_path, e, a) < 0) return;
 report:
-    if (c->s->report_dir) {
+    if (c->s->report_dir && p->status != PDC_PASS) {
         pdc_shot* sh = pdc_add_shot(p, -1);
         if (!sh) {
             pdc_fatal(c, -ENOMEM, "out of memory");

@@ -235,6 +235,12 @@ static const char* const html_script =
     "  document.body.setAttribute('data-images',im.length);\n"
     "  document.body.setAttribute('data-images-broken',bad);\n"
     "});\n"
+    "// The summary table sorts by RMS (worst first, then best first) on a click.\n"
+    "(function(){var t=document.getElementById('sum'),h=t&&t.querySelector('th.sort'),d=1;\n"
+    "  if(!h)return;h.style.cursor='pointer';h.addEventListener('click',function(){\n"
+    "    var rows=Array.prototype.slice.call(t.rows,1);\n"
+    "    rows.sort(function(a,b){return d*(parseFloat(b.cells[4].dataset.rms)-parseFloat(a.cells[4].dataset.rms));});\n"
+    "    rows.forEach(function(r){t.tBodies[0].appendChild(r);});d=-d;});})();\n"
     "</script>\n";
 
 /* One image with its caption; `box` outlines the differing pixels (x0, y0,
@@ -300,13 +306,13 @@ static void html_metrics(FILE* f, const pdc_pair* p)
 
 static void html_pair_row(FILE* f, int i, const pdc_pair* p)
 {
-    fprintf(f, "<tr><td class=\"n\">%d</td><td>", i);
-    if (p->status != PDC_PASS) fprintf(f, "<a href=\"#p%d\">", i);
+    fprintf(f, "<tr><td class=\"n\">%d</td><td><a href=\"#p%d\">", i, i);
     html_text(f, p->name);
-    if (p->status != PDC_PASS) fputs("</a>", f);
-    fprintf(f, "</td><td>%s</td><td class=\"%s\">%s</td><td class=\"n\">",
-            p->kind == PDC_VIDEO ? "video" : "image", pdc_status_name(p->status),
-            pdc_status_name(p->status));
+    fputs("</a>", f);
+    fprintf(f, "</td><td>%s</td><td class=\"%s\">%s</td><td class=\"n\" data-rms=\"%.9g\">",
+            p->kind == PDC_VIDEO ? "video" : p->kind == PDC_VECTOR ? "page" : "image",
+            pdc_status_name(p->status), pdc_status_name(p->status),
+            p->has_metrics ? p->m.rms : -1.0);
     if (p->has_metrics) fprintf(f, "%.4f", p->m.rms);
     fputs("</td><td class=\"n\">", f);
     if (p->has_metrics) fprintf(f, "%d", p->m.max_diff);
@@ -315,6 +321,35 @@ static void html_pair_row(FILE* f, int i, const pdc_pair* p)
     fputs("</td><td>", f);
     html_text(f, p->message);
     fputs("</td></tr>\n", f);
+}
+
+/* Failing pairs first, worst RMS first; then the passing ones in name order. */
+typedef struct order_ctx {
+    const pdc_result* res;
+} order_ctx;
+
+static int pair_rank(const pdc_pair* p)
+{
+    return p->status == PDC_PASS ? 2 : p->status == PDC_NEW ? 1 : 0;
+}
+
+static void html_order(const pdc_result* res, int* ord)
+{
+    for (int i = 0; i < res->npair; i++) ord[i] = i;
+    // Insertion sort: stable, and a report has a few hundred pairs at most.
+    for (int i = 1; i < res->npair; i++) {
+        int k = ord[i], j = i - 1;
+        const pdc_pair* pk = &res->pair[k];
+        while (j >= 0) {
+            const pdc_pair* pj = &res->pair[ord[j]];
+            int rk = pair_rank(pk), rj = pair_rank(pj);
+            double mk = pk->has_metrics ? pk->m.rms : -1, mj = pj->has_metrics ? pj->m.rms : -1;
+            if (!(rk < rj || (rk == rj && rk < 2 && mk > mj))) break;
+            ord[j + 1] = ord[j];
+            j--;
+        }
+        ord[j + 1] = k;
+    }
 }
 
 static int write_html(const pdc_result* res, const pdc_settings* s, const char* path,
@@ -347,26 +382,35 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
     fprintf(f, "<p>%d pair%s: %d pass, %d differ, %d unreadable; %d file%s ignored.</p>\n",
             res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nerror,
             res->nignored, res->nignored == 1 ? "" : "s");
-    fputs("<table class=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
-          "<th>RMS</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
-    for (int i = 0; i < res->npair; i++) html_pair_row(f, i, &res->pair[i]);
+    fputs("<table class=\"sum\" id=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
+          "<th class=\"sort\" title=\"sort by RMS\">RMS ⇅</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
+    int* ord = malloc(sizeof(int) * (size_t)(res->npair ? res->npair : 1));
+    if (!ord) {
+        pdr_afile_abort(&af);
+        snprintf(err, errlen, "out of memory");
+        return -ENOMEM;
+    }
+    html_order(res, ord);
+    for (int k = 0; k < res->npair; k++) html_pair_row(f, ord[k], &res->pair[ord[k]]);
     fputs("</table>\n", f);
     fputs("<p class=\"legend\">diff images: <span style=\"background:#f0f\"></span>beyond the "
           "threshold <span style=\"background:#ffa500\"></span>within it "
           "<span style=\"background:#ddd\"></span>unchanged (expected, faded) "
           "<span style=\"border:2px solid #0a0\"></span>box around the changes</p>\n", f);
-    for (int i = 0; i < res->npair; i++) {
+    for (int k = 0; k < res->npair; k++) {
+        int i = ord[k];
         const pdc_pair* p = &res->pair[i];
-        if (p->status == PDC_PASS) continue;
-        fprintf(f, "<section id=\"p%d\">\n<h2>%d. ", i, i);
+        // Every pair has its section; passing ones start collapsed.
+        fprintf(f, "<details id=\"p%d\"%s>\n<summary><h2>%d. ", i,
+                p->status == PDC_PASS ? "" : " open", i);
         html_text(f, p->name);
-        fprintf(f, " — <span class=\"%s\">%s</span></h2>\n<p>", pdc_status_name(p->status),
+        fprintf(f, " — <span class=\"%s\">%s</span></h2></summary>\n<p>", pdc_status_name(p->status),
                 pdc_status_name(p->status));
         html_text(f, p->message);
         fputs("</p>\n", f);
         html_metrics(f, p);
-        for (int k = 0; k < p->nshot; k++) {
-            const pdc_shot* sh = &p->shot[k];
+        for (int q2 = 0; q2 < p->nshot; q2++) {
+            const pdc_shot* sh = &p->shot[q2];
             if (sh->frame >= 0) fprintf(f, "<h3>frame %d</h3>\n", sh->frame);
             fputs("<div class=\"row\">\n", f);
             // A video shot's box is its own frame's, found in fail_frame.
@@ -381,7 +425,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         if (p->kind == PDC_VIDEO && p->nfail_frame > p->nshot)
             fprintf(f, "<p>%d more failing frames are listed in report.json.</p>\n",
                     p->nfail_frame - p->nshot);
-        fputs("</section>\n", f);
+        fputs("</details>\n", f);
     }
     if (res->nignored) {
         fputs("<h2>Ignored (neither PNG nor video)</h2>\n<ul>\n", f);
@@ -392,6 +436,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         }
         fputs("</ul>\n", f);
     }
+    free(ord);
     fputs(html_script, f);
     fputs("</body>\n</html>\n", f);
     r = pdr_afile_commit(&af);

@@ -339,6 +339,47 @@ static void test_video_limit(const char* dir)
     pdc_result_free(&res);
 }
 
+static void test_html_order(const char* dir)
+{
+    char de[600], da[600], rep[600], p[900];
+    cu_path(de, sizeof de, dir, "rexp");
+    cu_path(da, sizeof da, dir, "ract");
+    cu_path(rep, sizeof rep, dir, "rrep");
+    mkdir(de, 0777);
+    mkdir(da, 0777);
+    pdr_image e, a, b;
+    cu_pattern(&e, 12, 12);
+    cu_copy(&a, &e);
+    cu_copy(&b, &e);
+    cu_px(&a, 1, 1)[0] ^= 0x10;
+    for (int x = 0; x < 12; x++) cu_px(&b, x, 2)[1] ^= 0x80;
+    const char* names[] = { "a_pass.png", "b_small.png", "c_big.png" };
+    const pdr_image* act[] = { &e, &a, &b };
+    for (int i = 0; i < 3; i++) {
+        snprintf(p, sizeof p, "%s/%s", de, names[i]); cu_write(p, &e);
+        snprintf(p, sizeof p, "%s/%s", da, names[i]); cu_write(p, act[i]);
+    }
+    pdc_settings s;
+    pdc_default_settings(&s);
+    s.report_dir = rep;
+    pdc_result res;
+    run(de, da, &s, &res);
+    pdc_result_free(&res);
+    char* html = cu_slurp(cu_path(p, sizeof p, rep, "index.html"));
+    const char* big = html ? strstr(html, "<tr><td class=\"n\">2</td>") : NULL;
+    const char* small = html ? strstr(html, "<tr><td class=\"n\">1</td>") : NULL;
+    const char* pass = html ? strstr(html, "<tr><td class=\"n\">0</td>") : NULL;
+    ok(big && small && pass && big < small && small < pass,
+       "HTML: every pair in the table, failing first by RMS (c_big, b_small), then the passing one");
+    ok(html && strstr(html, "<details id=\"p0\">") && strstr(html, "<details id=\"p2\" open>")
+           && strstr(html, "th class=\"sort\""),
+       "HTML: the passing pair's section collapsed, failing ones open; RMS column sortable");
+    free(html);
+    pdr_image_free(&e);
+    pdr_image_free(&a);
+    pdr_image_free(&b);
+}
+
 int main(void)
 {
     char dir[512];
@@ -353,6 +394,7 @@ int main(void)
     test_vector(dir);
     test_hashes(dir);
     test_video_limit(dir);
+    test_html_order(dir);
     cu_rmtree(dir);
     return tap_done();
 }
