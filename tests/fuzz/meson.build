@@ -17,3 +17,33 @@ fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: [inih_dep, jsonc_dep, m_dep])
+
+# PNG loader (pngio.c) with the compare core's hash and metrics: libpng,
+# json-c and nettle only.
+fuzz_png_lib = static_library('pdr_png_fuzz',
+  files('../../render/pngio.c', '../../render/afile.c', '../../render/compare_metrics.c',
+        '../../render/compare_hash.c', '../../render/compare_walk.c',
+        '../../render/compare.c', '../../render/compare_manifest.c',
+        '../../render/compare_video.c', '../../render/compare_report.c',
+        '../../render/compare_junit.c', 'fuzz_codecs_none.c'),
+  include_directories: [include_directories('../../render'), config_inc],
+  c_args: fuzz_lib_flags,
+  dependencies: [png_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+fuzz_png = executable('fuzz_png', 'fuzz_png.c',
+  include_directories: [include_directories('../../render'), config_inc],
+  link_with: fuzz_png_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: [png_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+
+# Video reader (video_read.c) on libavformat / libavcodec / libswscale.
+fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video_read.c'),
+  include_directories: [include_directories('../../render'), config_inc],
+  c_args: fuzz_lib_flags,
+  dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+fuzz_video = executable('fuzz_video', 'fuzz_video.c',
+  include_directories: [include_directories('../../render'), config_inc],
+  link_with: fuzz_video_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])

@@ -1,16 +1,27 @@
 #!/bin/sh
-# Builds the scenario fuzzer with clang and runs it briefly (default 30 s)
-# from a copy of the seed corpus.  Non-zero exit if it finds anything.
+# Builds the fuzzers with clang and runs each briefly from a copy of its seed
+# corpus: the scenario reader, the PNG loader and the video reader, 20 s each
+# by default (FUZZ_SECONDS sets each one's time; the total stays <= 60 s in
+# CI).  Non-zero exit if any finds anything.
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${BUILD_FUZZ:-$root/build-fuzz}
-secs=${FUZZ_SECONDS:-30}
+secs=${FUZZ_SECONDS:-20}
 if [ ! -f "$build/build.ninja" ]; then
     CC=clang meson setup "$build" "$root" -Dfuzz=true
 fi
-ninja -C "$build" tests/fuzz/fuzz_scenario
+ninja -C "$build" tests/fuzz/fuzz_scenario tests/fuzz/fuzz_png tests/fuzz/fuzz_video
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT INT TERM
-cp "$root"/tests/fuzz/corpus/* "$work"/
-nice -n 19 "$build/tests/fuzz/fuzz_scenario" -max_total_time="$secs" -max_len=4096 \
-    -dict="$root/tests/fuzz/ini.dict" -artifact_prefix="$build/" -print_final_stats=1 "$work"
+run() {  # name corpus max_len [extra args]
+    name=$1 corpus=$2 maxlen=$3
+    shift 3
+    mkdir -p "$work/$name"
+    cp "$root/tests/fuzz/$corpus"/* "$work/$name"/
+    nice -n 19 "$build/tests/fuzz/$name" -max_total_time="$secs" -max_len="$maxlen" \
+        -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=10 \
+        -artifact_prefix="$build/$name-" -print_final_stats=1 "$@" "$work/$name"
+}
+run fuzz_scenario corpus 4096 -dict="$root/tests/fuzz/ini.dict"
+run fuzz_png corpus_png 65536
+run fuzz_video corpus_video 65536
