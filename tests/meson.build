@@ -8,7 +8,7 @@ test_env.set('LSAN_OPTIONS', 'print_suppressions=0:suppressions=' + meson.curren
 test_env.set('UBSAN_OPTIONS', 'halt_on_error=1:print_stacktrace=1')
 
 # --- model, start, run -------------------------------------------------------
-foreach t : ['test_model', 'test_start', 'test_run']
+foreach t : ['test_model', 'test_start', 'test_run', 'test_pipeline']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
@@ -44,6 +44,10 @@ foreach t : ['test_plot', 'test_overlay']
   test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+# heatmaps, coloured lines, colorbars, colour maps (render/plot_image.c, colormap.c)
+test('test_plot_image', executable('test_plot_image', 'test_plot_image.c',
+                                   dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+     protocol: 'tap', env: test_env, timeout: 120)
 test('test_figures', executable('test_figures', 'test_figures.c', dependencies: [pd_dep, xml_dep],
                                 c_args: plot_test_args),
      protocol: 'tap', env: test_env, timeout: 120)
