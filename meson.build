@@ -42,6 +42,8 @@ xml_dep     = dependency('libxml-2.0', required: false)
 conf = configuration_data()
 conf.set_quoted('PD_VERSION', meson.project_version())
 conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
+conf.set_quoted('PD_MODULE_NAME', 'pendulum-full.so')
+conf.set_quoted('PD_MODULE_DIR', get_option('prefix') / get_option('libdir') / 'pendulum')
 configure_file(output: 'pd_config.h', configuration: conf)
 config_inc = include_directories('.')
 

@@ -11,6 +11,11 @@ benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', depend
           timeout: 300)
 
 
+# --- start: the light launcher's short commands -------------------------------
+benchmark('bench_start', executable('bench_start', 'bench_start.c', dependencies: pdc_core_dep),
+          args: [pendulum_exe], timeout: 300)
+
+
 # --- figures ----------------------------------------------------------------------
 benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', dependencies: pd_dep),
           timeout: 300)

@@ -1,7 +1,7 @@
 # render/: a drawing and media toolkit that knows nothing of pendulums.
 # It never includes a src/ header.
 
-pdr_sources = files('afile.c', 'pngio.c')
+pdr_sources = []
 pdr_deps = [png_dep, m_dep]
 
 # --- plots (plot.c) ---------------------------------------------------------
@@ -40,13 +40,28 @@ poppler_dep = dependency('poppler-glib')
 pdr_deps += [jsonc_dep, nettle_dep, rsvg_dep, poppler_dep]
 
 
+# The light part (afile, pngio, the compare core) is a library of its own:
+# the `pendulum` launcher links it alone (src/launcher.c).
+pdc_core_deps = [png_dep, m_dep, jsonc_dep, nettle_dep, thread_dep]
+pdc_core_lib = static_library('pdc_core', files('afile.c', 'pngio.c') + pdr_compare_sources,
+  include_directories: config_inc,
+  dependencies: pdc_core_deps)
+pdc_core_dep = declare_dependency(link_with: pdc_core_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: pdc_core_deps)
+
 pdr_lib = static_library('pdr',
-  pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources
+  pdr_sources + pdr_plot_sources + pdr_media_sources
     + pdr_codec_sources + files('compare_codecs_static.c'),
   include_directories: config_inc,
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
                             avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
-pdr_dep = declare_dependency(link_with: pdr_lib,
+pdr_dep = declare_dependency(link_with: [pdr_lib, pdc_core_lib],
   include_directories: [include_directories('.'), config_inc],
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
                             avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+
+# Finding the module from the launcher (module_path.h) and compare's
+# decoders through it.
+dl_dep = cc.find_library('dl', required: false)
+pdr_launch_sources = files('module_path.c', 'compare_codecs_dl.c')

@@ -159,7 +159,10 @@ done:
     return rc;
 }
 
-int main(int argc, char** argv)
+/* The whole command line; the light launcher (launcher.c) calls it from
+ * the module for every command it does not run itself. */
+int pd_main(int argc, char** argv);
+int pd_main(int argc, char** argv)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);

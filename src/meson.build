@@ -41,4 +41,12 @@ pd_dep = declare_dependency(link_with: pd_lib,
   include_directories: [include_directories('.'), config_inc],
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 
-pendulum_exe = executable('pendulum', 'main.c', dependencies: pd_dep, install: true)
+# Fast start: `pendulum` is a light launcher (libc, libpng, json-c, nettle,
+# zlib) that runs --version and compare itself and loads everything else,
+# main.c included, from pendulum-full.so beside it (build tree) or in
+# libdir/pendulum (installed).
+pendulum_module = shared_module('pendulum-full', 'main.c', dependencies: pd_dep,
+  name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')
+pendulum_exe = executable('pendulum', 'launcher.c', 'cmd_compare.c', pdr_launch_sources,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: [pdc_core_dep, dl_dep], install: true)
