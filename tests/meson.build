@@ -76,6 +76,8 @@ test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compa
 # Verdicts and RMS against pytest-mpl's on its own baselines (TAP SKIP without it).
 test('compare_pytest_mpl', python3, args: [files('compare_pytest_mpl.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 300)
+test('test_launcher', find_program('test_launcher.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module])
 # JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
 test('compare_junit', python3, args: [files('compare_junit.py'), compare_cli, files('junit.xsd')],
      protocol: 'tap', env: test_env, timeout: 120)
