@@ -121,9 +121,14 @@ int pdv_reader_open(pdv_reader** out, const char* path, const pdv_reader_setting
     rd->index = -1;
     rd->path = strdup(path);
     if (!rd->path) { r = reader_fail(rd, -ENOMEM, "out of memory"); goto fail; }
+    long max_px = s->max_pixels > 0 ? s->max_pixels : 1L << 26;
+    // A demuxer sizes tables from fields of the file (a 1.7 KB MP4 found by
+    // fuzz_video asked for 1.1 GB): no single libav allocation may exceed
+    // a few frames' worth.  Process-wide in libavutil; the same value for
+    // the same settings, so readers do not fight over it.
+    av_max_alloc((size_t)max_px * 8 + (64u << 20));
     r = avformat_open_input(&rd->fmt, path, NULL, NULL);
     if (r < 0) { reader_fail(rd, r, "cannot open as video: %s", av_err(r, eb, sizeof eb)); goto fail; }
-    long max_px = s->max_pixels > 0 ? s->max_pixels : 1L << 26;
     // Stream probing decodes frames: sizes the header states are checked
     // first, and the probing decoders get the same pixel limit.
     unsigned ns = rd->fmt->nb_streams;

@@ -337,6 +337,15 @@ static void test_video_limit(const char* dir)
     ok(code == 2 && strstr(res.pair[0].message, "limits"), "video over the total pixel budget: exit 2, '%s'",
        res.pair[0].message);
     pdc_result_free(&res);
+    // fuzz_video's finding: a 1.7 KB MP4 whose tables ask libavformat for 1.1 GB.
+    const char* src = getenv("PD_SOURCE_ROOT");
+    char mp4[1200];
+    snprintf(mp4, sizeof mp4, "%s/tests/fuzz/corpus_video/mov_huge_table.mp4", src ? src : ".");
+    pdc_default_settings(&s);
+    code = run(mp4, mp4, &s, &res);
+    ok(code == 2 && res.npair == 1 && strstr(res.pair[0].message, "mov_huge_table.mp4"),
+       "MP4 asking for a 1.1 GB table: refused, exit 2, '%s'", res.npair ? res.pair[0].message : "");
+    pdc_result_free(&res);
 }
 
 static void test_html_order(const char* dir)
