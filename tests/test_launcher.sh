@@ -13,6 +13,7 @@ bad=""
 for lib in $needed; do
   case $lib in
     libc.so.*|libm.so.*|libpng16.so.*|libjson-c.so.*|libnettle.so.*|libz.so.*|libdl.so.*|libpthread.so.*) ;;
+    libasan.so.*|libubsan.so.*) ;;  # sanitizer runtimes of an -Db_sanitize build
     *) bad="$bad $lib" ;;
   esac
 done
