@@ -69,6 +69,18 @@ int   pdc_write_diff(pdc_ctx* c, const char* path, const pdr_image* e, const pdr
 
 void  pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single);
 
+/* compare_image.c: a PNG pair (either side may be absent: hashes only), the pages of two SVG/PDF files. */
+void  pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int single);
+int   pdc_compare_vector_files(pdc_ctx* c, pdc_result* res, const char* name, const char* pe,
+                               const char* pa, int single);
+
+/* compare_result.c: the result's bookkeeping. */
+pdc_pair* pdc_result_add(pdc_result* res, const char* name, const char* e, const char* a, pdc_kind kind);
+void  pdc_count_pair(pdc_result* res, const pdc_pair* p);
+int   pdc_add_ignored(pdc_result* res, const char* name);
+/* The pair's rules into c->eff: the command line's, or its manifest line's. */
+int   pdc_pair_rules(pdc_ctx* c, pdc_pair* p, const char* file_name);
+
 /* Hash libraries (compare_hash.c): a JSON object of relative path -> SHA-256. */
 int   pdc_hashlib_read(const char* path, pdc_hashlib** lib, char* err, size_t errlen);
 pdc_hashlib* pdc_hashlib_new(void);

@@ -30,7 +30,7 @@ endif
 # --- image and video comparison ---------------------------------------------
 # The core (PNG, metrics, walk, manifest, reports, hashes) needs only libpng,
 # json-c and nettle; videos, SVG and PDF come through compare_codecs.h.
-pdr_compare_sources = files('compare.c', 'compare_metrics.c', 'compare_walk.c',
+pdr_compare_sources = files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c', 'compare_walk.c',
                             'compare_manifest.c', 'compare_video.c', 'compare_hash.c',
                             'compare_report.c', 'compare_junit.c')
 pdr_codec_sources = files('video_read.c', 'compare_codecs.c')
