@@ -8,6 +8,7 @@
  * of some 150, which is most of a short command's time.  Exit codes are the
  * module's (main.c); 2 when the module cannot be loaded. */
 #include <dlfcn.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -25,6 +26,13 @@ int main(int argc, char** argv)
         setvbuf(stdout, NULL, _IOLBF, 0);
         return pd_cmd_compare(argc - 1, argv + 1);
     }
+    // Loading the module takes a while; a SIGINT meanwhile must reach the
+    // module's handler, not be lost (ignored in background jobs) or kill
+    // the process: it stays pending until pd_main has installed its handler.
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigprocmask(SIG_BLOCK, &block, NULL);
     char err[1024];
     void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR, err, sizeof err);
     int (*full_main)(int, char**) = h ? (int (*)(int, char**))dlsym(h, "pd_main") : NULL;

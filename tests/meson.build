@@ -24,7 +24,7 @@ test('test_golden', find_program('test_golden.sh'), protocol: 'tap', env: golden
      timeout: 300, depends: pendulum_exe)
 test('test_determinism', find_program('test_determinism.sh'), protocol: 'tap', env: test_env,
      timeout: 600, depends: pendulum_exe, is_parallel: false)
-run_target('update-golden', command: [find_program('update_golden.sh'), pendulum_exe,
+run_target('update-golden', depends: pendulum_module, command: [find_program('update_golden.sh'), pendulum_exe,
                                       meson.current_source_dir() / 'golden' / 'default'])
 
 
