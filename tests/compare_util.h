@@ -114,6 +114,7 @@ typedef struct cu_video {
     int nframe;          // frames
     int fps;             // frames per second
     int alter;           // index of a frame with a white block drawn in; -1 none
+    int alter_small;     // 1 + index of a frame with a small white block; 0 none
 } cu_video;
 
 static inline int cu_encode(AVCodecContext* c, AVFrame* f, AVFormatContext* oc, AVStream* st, AVPacket* pkt)
@@ -189,6 +190,9 @@ static inline int cu_make_video(const char* path, const cu_video* v, char* codec
         if (i == v->alter)
             for (int y = v->h / 4; y < v->h / 2; y++)
                 for (int x = v->w / 4; x < v->w / 2; x++) f->data[0][y * f->linesize[0] + x] = 235;
+        if (v->alter_small && i == v->alter_small - 1)
+            for (int y = 2; y < 6; y++)
+                for (int x = 2; x < 6; x++) f->data[0][y * f->linesize[0] + x] = 235;
         f->pts = i;
         if ((r = cu_encode(c, f, oc, st, pkt)) < 0) goto done;
     }

@@ -318,7 +318,7 @@ static void test_hashes(const char* dir)
 static void test_video_limit(const char* dir)
 {
     char v[600];
-    cu_video spec = { 64, 48, 5, 10, -1 };
+    cu_video spec = { 64, 48, 5, 10, -1, 0 };
     if (cu_make_video(cu_path(v, sizeof v, dir, "v.mkv"), &spec, NULL, 0) < 0) {
         ok(0, "making a test video");
         return;
@@ -336,6 +336,19 @@ static void test_video_limit(const char* dir)
     code = run(v, v, &s, &res);
     ok(code == 2 && strstr(res.pair[0].message, "limits"), "video over the total pixel budget: exit 2, '%s'",
        res.pair[0].message);
+    pdc_result_free(&res);
+    // The report keeps the worst failing frames, not the first ones.
+    char v2[600], rep[600];
+    cu_video spec2 = { 64, 48, 6, 10, 4, 2 };   // small change in frame 1, big one in frame 4
+    cu_make_video(cu_path(v2, sizeof v2, dir, "v2.mkv"), &spec2, NULL, 0);
+    pdc_default_settings(&s);
+    s.report_dir = cu_path(rep, sizeof rep, dir, "vrep");
+    s.report_frames = 1;
+    code = run(v, v2, &s, &res);
+    ok(code == 1 && res.pair[0].nfail_frame == 2 && res.pair[0].nshot == 1 && res.pair[0].shot[0].frame == 4
+           && res.pair[0].worst_frame == 4,
+       "video report with --report-frames 1: the worst failing frame (4), not the first (1): shot of frame %d",
+       res.pair[0].nshot ? res.pair[0].shot[0].frame : -1);
     pdc_result_free(&res);
     // fuzz_video's finding: a 1.7 KB MP4 whose tables ask libavformat for 1.1 GB.
     const char* src = getenv("PD_SOURCE_ROOT");

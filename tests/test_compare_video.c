@@ -16,7 +16,7 @@ static int make(const char* dir, const char* name, int w, int h, int n, int fps,
                 char* path, size_t len)
 {
     cu_path(path, len, dir, name);
-    cu_video v = { w, h, n, fps, alter };
+    cu_video v = { w, h, n, fps, alter, 0 };
     return cu_make_video(path, &v, g_codec, sizeof g_codec);
 }
 
