@@ -325,12 +325,15 @@ int pd_cmd_compare(int argc, char** argv)
     if (json) {
         if (r < 0) {
             // Keep stdout parseable even when nothing could be compared.
+            // (valid UTF-8 too: the message may quote a file name).
+            char* clean = pdc_utf8_clean(err);
             fputs("{ \"passed\": false, \"exit_code\": 2, \"error\": \"", stdout);
-            for (const char* q = err; *q; q++) {
+            for (const char* q = clean ? clean : "out of memory"; *q; q++) {
                 if (*q == '"' || *q == '\\') fputc('\\', stdout);
                 if ((unsigned char)*q >= 0x20) fputc(*q, stdout);
             }
             fputs("\" }\n", stdout);
+            free(clean);
         } else {
             char* txt = pdc_result_json(&res, &s);
             if (!txt) {
