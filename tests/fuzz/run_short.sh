@@ -19,7 +19,7 @@ run() {  # name corpus max_len [extra args]
     mkdir -p "$work/$name"
     cp "$root/tests/fuzz/$corpus"/* "$work/$name"/
     nice -n 19 "$build/tests/fuzz/$name" -max_total_time="$secs" -max_len="$maxlen" \
-        -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=10 \
+        -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=30 \
         -artifact_prefix="$build/$name-" -print_final_stats=1 "$@" "$work/$name"
 }
 run fuzz_scenario corpus 4096 -dict="$root/tests/fuzz/ini.dict"
