@@ -379,9 +379,11 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
     if (s->max_pixels >= 0) fprintf(f, "; differing pixels ≤ %ld", s->max_pixels);
     if (s->max_pixels_pct >= 0) fprintf(f, "; differing pixels ≤ %g %%", s->max_pixels_pct);
     fprintf(f, "; a pixel differs when a channel changes by more than %d</p>\n", s->threshold);
-    fprintf(f, "<p>%d pair%s: %d pass, %d differ, %d unreadable; %d file%s ignored.</p>\n",
-            res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nerror,
-            res->nignored, res->nignored == 1 ? "" : "s");
+    fprintf(f, "<p class=\"counts\">%d pair%s: <span class=\"pass\">%d pass</span>, %d differ, "
+               "%d missing, %d new%s, %d unreadable; %d file%s ignored%s.</p>\n",
+            res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nmissing,
+            res->nnew, res->strict ? " (failing: --strict)" : "", res->nerror,
+            res->nignored, res->nignored == 1 ? "" : "s", res->nupdated ? "; baselines updated" : "");
     fputs("<table class=\"sum\" id=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
           "<th class=\"sort\" title=\"sort by RMS\">RMS ⇅</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
     int* ord = malloc(sizeof(int) * (size_t)(res->npair ? res->npair : 1));
@@ -407,6 +409,14 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         fprintf(f, " — <span class=\"%s\">%s</span></h2></summary>\n<p>", pdc_status_name(p->status),
                 pdc_status_name(p->status));
         html_text(f, p->message);
+        fputs("</p>\n<p class=\"rule\">rule: ", f);
+        if (p->tolerance >= 0) fprintf(f, "RMS ≤ %g", p->tolerance);
+        else fputs("no RMS rule", f);
+        if (p->max_pixels >= 0) fprintf(f, "; differing pixels ≤ %ld", p->max_pixels);
+        if (p->max_pixels_pct >= 0) fprintf(f, "; differing pixels ≤ %g %%", p->max_pixels_pct);
+        if (p->rule_line) fprintf(f, " (manifest line %d%s", p->rule_line, p->reason ? ": " : "");
+        if (p->reason) html_text(f, p->reason);
+        if (p->rule_line) fputs(")", f);
         fputs("</p>\n", f);
         html_metrics(f, p);
         for (int q2 = 0; q2 < p->nshot; q2++) {

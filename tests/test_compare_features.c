@@ -394,7 +394,8 @@ static void test_html_order(const char* dir)
     ok(big && small && pass && big < small && small < pass,
        "HTML: every pair in the table, failing first by RMS (c_big, b_small), then the passing one");
     ok(html && strstr(html, "<details id=\"p0\">") && strstr(html, "<details id=\"p2\" open>")
-           && strstr(html, "th class=\"sort\""),
+           && strstr(html, "th class=\"sort\"")
+           && strstr(html, "2 differ, 0 missing, 0 new, 0 unreadable"),
        "HTML: the passing pair's section collapsed, failing ones open; RMS column sortable");
     free(html);
     pdr_image_free(&e);
