@@ -211,6 +211,11 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     png_set_user_limits(png, 1u << 15, 1u << 15);
     png_set_chunk_cache_max(png, 1000);
     png_set_chunk_malloc_max(png, 8u << 20);
+#ifdef PNG_IGNORE_ADLER32
+    // Every IDAT chunk's CRC is still checked; zlib's Adler-32 over the same
+    // data again was a fifth of a 700 x 700 comparison's instructions.
+    png_set_option(png, PNG_IGNORE_ADLER32, PNG_OPTION_ON);
+#endif
     png_read_info(png, info);
     png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
     if (w == 0 || h == 0 || w > 1 << 15 || h > 1 << 15)
