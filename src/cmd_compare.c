@@ -13,7 +13,7 @@
 #include "compare.h"
 
 static const char usage_text[] =
-    "usage: pendulum compare EXPECTED ACTUAL [options]\n"
+    "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
     "       pendulum compare --hashes LIB.json ACTUAL [options]\n"
     "Compares two PNG images, SVG or PDF files (rasterized; each PDF page a pair), two\n"
     "videos (frame by frame) or two directories (every .png, .svg, .pdf, .mp4, .mkv,\n"
@@ -86,7 +86,7 @@ static int usage_error(const char* fmt, ...)
     va_start(ap, fmt);
     fputs("pendulum compare: ", stderr);
     vfprintf(stderr, fmt, ap);
-    fputs("\n(see pendulum compare --help)\n", stderr);
+    fputs(" (see pendulum compare --help)\n", stderr);
     va_end(ap);
     return 2;
 }

@@ -26,12 +26,15 @@ int main(int argc, char** argv)
         setvbuf(stdout, NULL, _IOLBF, 0);
         return pd_cmd_compare(argc - 1, argv + 1);
     }
-    // Loading the module takes a while; a SIGINT meanwhile must reach the
-    // module's handler, not be lost (ignored in background jobs) or kill
-    // the process: it stays pending until pd_main has installed its handler.
+    // Loading the module takes a while; a SIGINT (TERM, HUP) meanwhile must
+    // reach the module's handler, not be lost (SIGINT is ignored in
+    // background jobs) or kill the process: it stays pending until pd_main
+    // has installed its handlers.
     sigset_t block;
     sigemptyset(&block);
     sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    sigaddset(&block, SIGHUP);
     sigprocmask(SIG_BLOCK, &block, NULL);
     char err[1024];
     void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR, err, sizeof err);

@@ -8,6 +8,10 @@ seed_ini_c = custom_target('seed_ini.c',
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
 
 
+# --- reliability: output directory ownership, preflight checks ----------------
+pd_sources += files('outdir.c', 'preflight.c')
+
+
 # --- scenario -----------------------------------------------------------------
 pd_scenario_sources = files('scenario.c')
 # The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the
@@ -32,9 +36,17 @@ pd_anim_sources = files('animate.c')
 pd_compare_cmd_sources = files('cmd_compare.c')
 
 
+# --- scenario command ---------------------------------------------------------------
+pd_scenario_cmd_sources = files('cmd_scenario.c')
+
+# --- sweeps -----------------------------------------------------------------------
+# definition and expansion, worker pool, journals/table, figures; the command
+pd_sweep_sources = files('sweep_def.c', 'sweep_pool.c', 'sweep_table.c', 'sweep_fig.c', 'cmd_sweep.c')
+
+
 pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
-    + pd_compare_cmd_sources + [seed_ini_c],
+    + pd_compare_cmd_sources + pd_scenario_cmd_sources + pd_sweep_sources + [seed_ini_c],
   include_directories: config_inc,
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 pd_dep = declare_dependency(link_with: pd_lib,

@@ -1,5 +1,6 @@
 #include "run.h"
 
+#include <float.h>
 #include <ida/ida.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -25,10 +26,15 @@ void pd_run_default_settings(pd_run_settings* s)
     s->analytic_jac = 1;
 }
 
+/* Steps per IDASolve call at most: between calls the driver looks at the
+ * cancel flag, the step bounds and reports progress. */
+enum { RUN_CHUNK_STEPS = 500 };
+
 typedef struct run_ctx {
     const pd_model* m;
     pd_run_data*    rd;
     int             has_spring;
+    int             flips;       // the link directions' roots follow the joints'
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -58,6 +64,20 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
     const double* q = N_VGetArrayPointer(yy) + c->m->iq;
     pd_joint_hz(c->m, q, g);
     if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    // A flip: the link's x component crosses zero while it points up.
+    int nroot = c->m->njoint * (c->has_spring ? 2 : 1);
+    if (c->flips) {
+        double* gf = g + nroot;
+        for (int i = 0; i < c->m->nlink; i++) gf[i] = q[2 * i];
+        nroot += c->m->nlink;
+    }
+    // IDA refuses a root function that is exactly zero at a root and just
+    // after it (IDARcheck2, "root found at and very near"): parallel links
+    // give h = 0 exactly, and h then hovers in rounding noise.  A zero
+    // counts as positive, so a sign change is still found once, where the
+    // function leaves zero for the other side.
+    for (int r = 0; r < nroot; r++)
+        if (g[r] == 0.0) g[r] = DBL_MIN;
     return 0;
 }
 
@@ -85,20 +105,30 @@ static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
 static const char* flag_reason(int flag)
 {
     switch (flag) {
-    case IDA_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps)";
-    case IDA_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give";
-    case IDA_ERR_FAIL:      return "the error test failed repeatedly (step size underflow)";
-    case IDA_CONV_FAIL:     return "the Newton iteration failed to converge repeatedly";
-    case IDA_LSETUP_FAIL:   return "the linear solver setup failed (singular iteration matrix)";
-    case IDA_LSOLVE_FAIL:   return "the linear solve failed";
-    case IDA_RES_FAIL:      return "the residual could not be evaluated";
-    default:                return "the integrator stopped";
+    // Each says what to change.
+    case IDA_TOO_MUCH_WORK: return "too many steps for one output interval: raise [solver] max_steps "
+                                   "or samples, or loosen rtol/atol";
+    case IDA_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give: "
+                                   "raise [solver] rtol/atol";
+    case IDA_ERR_FAIL:      return "the error test failed repeatedly (step size underflow): loosen "
+                                   "[solver] rtol/atol or soften the model (spring, friction, gravity, "
+                                   "mass and length ratios)";
+    case IDA_CONV_FAIL:     return "the Newton iteration failed to converge repeatedly: loosen "
+                                   "[solver] rtol/atol or soften the model (spring, friction, gravity)";
+    case IDA_LSETUP_FAIL:
+    case IDA_LSOLVE_FAIL:   return "the linear solver failed (singular iteration matrix): check "
+                                   "[model] length and mass and the [initial] positions";
+    case IDA_RES_FAIL:      return "the residual could not be evaluated: soften the model or "
+                                   "tighten [solver] rtol/atol";
+    default:                return "the integrator stopped: check [solver] t0, tf, rtol, atol and "
+                                   "the [model] scales";
     }
 }
 
 void pd_run_data_free(pd_run_data* rd)
 {
     free(rd->event);
+    free(rd->y_end);
     memset(rd, 0, sizeof(*rd));
 }
 
@@ -115,7 +145,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     void* mem = NULL;
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
-    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0 };
+    run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -151,8 +181,10 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     IDASetStopTime(mem, s->tf);
     if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
-    int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int nroot = njroot + (ctx.flips ? m->nlink : 0);
     int* rootsfound = NULL;
+    char total_why[160];
     if (nroot > 0) {
         IDARootInit(mem, nroot, root_fn);
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
@@ -160,6 +192,19 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     }
 
     double t = s->t0;
+    // Times IDA cannot reach would never be delivered, and the loop below
+    // would wait for them for ever.
+    for (int k = 0; k < nstream; k++)
+        for (int i = 0; i < streams[k].n; i++) {
+            double ti = streams[k].t[i];
+            if (!(ti >= s->t0 && ti <= s->tf) || (i > 0 && ti < streams[k].t[i - 1])) {
+                snprintf(rd->message, sizeof rd->message, "output time %d of stream %d (%.17g) is "
+                         "outside [t0, tf] = [%.17g, %.17g] or out of order", i, k, ti, s->t0, s->tf);
+                rc = PD_ERR_INPUT;
+                goto done;
+            }
+        }
+    long nst_interval = 0;  // steps when the current output interval began
     rc = PD_OK;
     if (ctx.has_spring) {
         // Root finding only sees crossings: a start already past 90 degrees
@@ -187,14 +232,46 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
             break;
         }
         if (tout > t) {
+            // Bounded chunks of steps: progress, SIGINT and the total bound
+            // are looked at between them.
+            long nst = 0, limit = RUN_CHUNK_STEPS;
+            IDAGetNumSteps(mem, &nst);
+            if (s->max_steps - (nst - nst_interval) < limit) limit = s->max_steps - (nst - nst_interval);
+            if (s->max_total_steps > 0 && s->max_total_steps - nst < limit) limit = s->max_total_steps - nst;
+            IDASetMaxNumSteps(mem, limit > 0 ? limit : 1);
             flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
+            const char* why = NULL;
+            if (flag == IDA_TOO_MUCH_WORK) {
+                IDAGetNumSteps(mem, &nst);
+                if (s->max_total_steps > 0 && nst >= s->max_total_steps) {
+                    snprintf(total_why, sizeof total_why, "the run took [solver] max_total_steps = %ld "
+                             "steps in all: raise it, shorten tf - t0, or loosen rtol/atol",
+                             s->max_total_steps);
+                    why = total_why;
+                } else if (nst - nst_interval < s->max_steps) {
+                    if (s->progress) s->progress(s->progress_user, t, nst);
+                    continue;  // a chunk ended, not the interval's allowance
+                }
+            }
             if (flag == IDA_ROOT_RETURN) {
                 IDAGetRootInfo(mem, rootsfound);
+                int flipped = 0;
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
-                    int joint = r % m->njoint;
+                    int joint = r < njroot ? r % m->njoint : r - njroot;
+                    if (r >= njroot) {
+                        // x = 0 at the bottom too: only the top is a flip.
+                        if (!(N_VGetArrayPointer(yy)[m->iq + 2 * joint + 1] > 0)) continue;
+                        kind = PD_EVENT_FLIP;
+                        flipped = 1;
+                    }
                     if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                }
+                if (flipped && s->stop_at_flip) {
+                    rd->stopped_at_flip = 1;
+                    rd->t = t;
+                    break;
                 }
                 continue;  // resume towards the same tout
             }
@@ -205,11 +282,13 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                 char detail[sizeof rd->message];
                 snprintf(detail, sizeof detail, "%s", rd->message);
                 char* name = IDAGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
+                if (!why) why = flag_reason(flag);
                 snprintf(rd->message, sizeof rd->message,
                          "IDA stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s", tcur, t,
-                         flag_reason(flag), name ? name : "?", detail[0] ? "; " : "", detail);
+                         why, name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
-                snprintf(rd->reason, sizeof rd->reason, "%s", flag_reason(flag));
+                // The caption's few words: the reason without the advice.
+                snprintf(rd->reason, sizeof rd->reason, "%.*s", (int)strcspn(why, ":"), why);
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;
@@ -224,12 +303,20 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                 next[k]++;
             }
         rd->t = t;
+        IDAGetNumSteps(mem, &nst_interval);
+        if (s->progress) s->progress(s->progress_user, t, nst_interval);
     }
 done:
     if (rc == PD_OK) {
         rd->success = 1;
-        snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
+        if (rd->stopped_at_flip)
+            snprintf(rd->message, sizeof rd->message, "stopped at the first flip, t = %.17g", rd->t);
+        else
+            snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
     }
+    // The state where the run ended (IDA's own at a stop, root or failure).
+    if ((rd->y_end = malloc(sizeof(double) * (size_t)ny)))
+        memcpy(rd->y_end, N_VGetArrayPointer(yy), sizeof(double) * (size_t)ny);
     {
         long v;
         IDAGetNumSteps(mem, &v); rd->stats.steps = v;

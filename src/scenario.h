@@ -37,6 +37,15 @@
 #define PD_MAX_FRAMES   100000
 #define PD_MAX_PIXELS   (8192 * 8192)
 #define PD_MAX_INI_BYTES (1 << 20)
+/* Tolerances where IDA's error test means something; atol's upper bound is
+ * relative to the shortest link. */
+#define PD_MIN_RTOL     1e-14
+#define PD_MAX_RTOL     1e-2
+#define PD_MIN_ATOL     1e-20
+#define PD_MAX_ATOL_REL 1e-2
+/* An output spacing (samples, frames) must be at least this many times
+ * DBL_EPSILON * max(|t0|, |tf|), the spacing of doubles near the times. */
+#define PD_TIME_RESOLUTION 1e4
 
 enum pd_format {
     PD_FMT_PNG = 1 << 0,
@@ -52,7 +61,8 @@ typedef struct pd_scenario {
     double  gravity;      // m/s^2
     double  friction;     // N s/m, on each link's relative velocity
     double  spring;       // N m/rad, between consecutive links
-    /* [initial] x_i, y_i relative to P_{i-1}, and their rates */
+    /* [initial] x_i, y_i relative to P_{i-1}, and their rates (also given
+     * as theta<i>/omega<i>: degrees from the downward vertical, ccw) */
     double* pos;          // m, (x1, y1, x2, y2, ...) (2*links)
     double* vel;          // m/s, (x1d, y1d, ...) (2*links)
     /* [solver] */
@@ -60,6 +70,7 @@ typedef struct pd_scenario {
     double  rtol, atol;
     int     samples;      // output rows on [t0, tf]
     long    max_steps;    // IDA steps allowed per output interval
+    long    max_total_steps;  // IDA steps allowed for the whole run
     /* [animation] */
     int     fps;
     int     width, height;  // px
@@ -76,6 +87,7 @@ typedef struct pd_scenario {
     unsigned formats;     // enum pd_format bits
     int     frames;       // write PNG frames
     int     video;        // write animation.mp4
+    double  max_memory;   // bytes a run may hold; 0 = auto (see budget.h)
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)
@@ -93,6 +105,9 @@ int  pd_scenario_load_buffer(pd_scenario* s, const char* data, size_t len,
                              const char* origin, char* err, size_t errlen);
 int  pd_scenario_load_string(pd_scenario* s, const char* text, const char* origin,
                              char* err, size_t errlen);
+/* Later loads pass over [section] (a name that is not a scenario section):
+ * `pendulum sweep` reads its [sweep] from the same file.  0 or PD_ERR_INPUT. */
+int  pd_scenario_ignore_section(pd_scenario* s, const char* section);
 /* "section.key=value", as given to --set. */
 int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t errlen);
 int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
@@ -104,6 +119,23 @@ int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
 struct json_object;
 /* Adds every resolved value (defaults included) to obj, grouped by section. */
 int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
+
+/* One documented key, from the table the parser reads: a fixed key, or an
+ * [initial] pattern such as "x<i>d" (i = link index).  Strings are static;
+ * unit is "" for a value without one. */
+typedef struct pd_key_info {
+    const char* section;
+    const char* name;     // key, or pattern with <i>
+    const char* type;     // integer, number, list, boolean, text or formats
+    const char* def;      // built-in default as text
+    const char* unit;
+    const char* range;    // what pd_scenario_finish() accepts
+    const char* desc;     // one line of meaning
+} pd_key_info;
+/* The i-th key (0, 1, ...) in section order; 0, or -1 past the last. */
+int  pd_scenario_key_info(int i, pd_key_info* out);
+/* The text key section.name was last given (NULL if unknown or unset). */
+const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name);
 
 /* The embedded default, byte for byte assets/scenarios/seed.ini. */
 extern const char pd_seed_ini[];

@@ -91,3 +91,34 @@ foreach t : ['test_compare', 'test_compare_video', 'test_compare_features']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
+
+
+# --- install, man pages, pendulum scenario, completion (issue #13) -------------------
+install_env = test_env
+install_env.set('PD_MESON', find_program('meson').full_path())
+install_env.set('PD_BUILD_ROOT', meson.project_build_root())
+install_env.set('PD_PREFIX', get_option('prefix'))
+test('test_install', find_program('test_install.sh'), protocol: 'tap', env: install_env,
+     timeout: 300, depends: [pendulum_exe, man_pendulum, man_scenario])
+# The summary page read back with poppler (libpoppler-glib-dev, a test package).
+poppler_dep = dependency('poppler-glib', required: false)
+if poppler_dep.found()
+  test('test_report_layout', executable('test_report_layout', 'test_report_layout.c',
+                                        dependencies: [poppler_dep, jsonc_dep, m_dep]),
+       protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
+else
+  test('test_report_layout', python3, args: ['-c', 'print("1..0 # SKIP poppler-glib not found (package libpoppler-glib-dev)")'],
+       protocol: 'tap')
+endif
+foreach t : ['test_scenario_cli', 'test_cli_edges']
+  test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 300,
+       depends: pendulum_exe)
+endforeach
+# --- sweeps (src/sweep*.c, cmd_sweep.c) --------------------------------------------
+test('test_sweep', executable('test_sweep', 'test_sweep.c', dependencies: [pd_dep, m_dep]),
+     protocol: 'tap', env: test_env, timeout: 120)
+test('test_sweep_cli', find_program('test_sweep_cli.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe)
+# A real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch.
+test('test_slurm', find_program('test_slurm.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, is_parallel: false)
