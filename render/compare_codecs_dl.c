@@ -10,7 +10,7 @@
 
 const pdc_codecs* pdc_codecs_get(char* err, size_t errlen)
 {
-    void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR, err, errlen);
+    void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR_REL, PD_MODULE_DIR, err, errlen);
     if (!h) return NULL;
     const pdc_codecs* (*get)(void) = (const pdc_codecs* (*)(void))dlsym(h, "pdc_codecs_builtin");
     if (!get) {

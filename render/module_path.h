@@ -4,8 +4,10 @@
  * zlib; the commands and decoders that need SUNDIALS, Cairo/Pango, OSMesa,
  * libav*, librsvg or poppler live in one shared module loaded on first use.
  * It is looked for beside the running executable (/proc/self/exe: the build
- * tree) and then in the configured install directory.  One open per
- * process: pdr_module_open() returns the same handle every time.
+ * tree), then at rel_dir relative to the executable's parent directory (an
+ * installed tree, even moved or staged with DESTDIR), then in the
+ * configured install directory.  One open per
+ * process: dlopen() returns the same handle every time.
  */
 #ifndef PDR_MODULE_PATH_H
 #define PDR_MODULE_PATH_H
@@ -13,6 +15,7 @@
 #include <stddef.h>
 
 /* dlopen()'s handle of the module, or NULL with the places tried in err. */
-void* pdr_module_open(const char* name, const char* install_dir, char* err, size_t errlen);
+void* pdr_module_open(const char* name, const char* rel_dir, const char* install_dir, char* err,
+                      size_t errlen);
 
 #endif

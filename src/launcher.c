@@ -37,7 +37,7 @@ int main(int argc, char** argv)
     sigaddset(&block, SIGHUP);
     sigprocmask(SIG_BLOCK, &block, NULL);
     char err[1024];
-    void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR, err, sizeof err);
+    void* h = pdr_module_open(PD_MODULE_NAME, PD_MODULE_DIR_REL, PD_MODULE_DIR, err, sizeof err);
     int (*full_main)(int, char**) = h ? (int (*)(int, char**))dlsym(h, "pd_main") : NULL;
     if (!full_main) {
         fprintf(stderr, "pendulum: %s\n", h ? "the module has no pd_main" : err);
