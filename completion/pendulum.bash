@@ -42,21 +42,35 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
             return
             ;;
-        --report)
+        --report | --generate)
             _filedir -d
             return
             ;;
-        --diff)
+        --diff | --mask)
             _filedir png
+            return
+            ;;
+        --hashes | --write-hashes)
+            _filedir json
+            return
+            ;;
+        --junit)
+            _filedir xml
+            return
+            ;;
+        --manifest)
+            _filedir
             return
             ;;
         esac
         if [[ $cur == -* ]]; then
-            COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --diff --report
-                --report-frames --json --verbose --help' -- "$cur"))
+            COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
+                --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
+                --hashes --write-hashes --diff --report --report-frames --junit --json
+                --verbose --help' -- "$cur"))
             return
         fi
         _filedir
