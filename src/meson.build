@@ -6,6 +6,8 @@ seed_ini_c = custom_target('seed_ini.c',
 
 # --- model, start, run, data -------------------------------------------------
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
+# formulations: the IDA family's residuals, the CVODE family (issue #9)
+pd_sources += files('model_dae.c', 'model_ode.c', 'model_minimal.c', 'run_cvode.c')
 
 
 # --- reliability: output directory ownership, preflight checks ----------------
@@ -32,6 +34,10 @@ pd_figure_sources = files('figures.c', 'report_page.c')
 pd_anim_sources = files('animate.c')
 
 
+# --- study command (issue #9) ----------------------------------------------------
+pd_study_sources = files('study.c', 'study_figures.c', 'cmd_study.c')
+
+
 # --- compare command ---------------------------------------------------------------
 pd_compare_cmd_sources = files('cmd_compare.c')
 
@@ -46,7 +52,8 @@ pd_sweep_sources = files('sweep_def.c', 'sweep_pool.c', 'sweep_table.c', 'sweep_
 
 pd_lib = static_library('pd',
   pd_sources + pd_scenario_sources + pd_figure_sources + pd_anim_sources
-    + pd_compare_cmd_sources + pd_scenario_cmd_sources + pd_sweep_sources + [seed_ini_c],
+    + pd_compare_cmd_sources + pd_scenario_cmd_sources + pd_sweep_sources + pd_study_sources
+    + [seed_ini_c],
   include_directories: config_inc,
   dependencies: [pdr_dep, sundials_dep, inih_dep, jsonc_dep, m_dep])
 pd_dep = declare_dependency(link_with: pd_lib,

@@ -273,6 +273,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.rtol = sc->rtol;
     rs.atol = sc->atol;
     rs.max_steps = sc->max_steps;
+    rs.formulation = sc->formulation;
+    rs.method = sc->method;
     rs.cancel = ps->cancel;
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;

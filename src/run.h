@@ -12,6 +12,10 @@
  * component while its y component is positive), and may stop at the first
  * such flip (stop_at_flip: a successful run that ends there).  If IDA fails, the states delivered so far
  * stand, and the run data say where and why it stopped.
+ * settings.formulation picks how the chain is integrated (formulation.h):
+ * the IDA family here, the CVODE family in run_cvode.c; states reach the
+ * output callback in ha-index1's layout whatever the formulation, with NaN
+ * in the slots it does not have.
  */
 #ifndef PD_RUN_H
 #define PD_RUN_H
@@ -29,6 +33,9 @@ typedef struct pd_run_settings {
     int    analytic_jac;    // analytic iteration matrix (default 1) or IDA's differences
     int    flips;           // find each link's passages through the upward vertical (default 0)
     int    stop_at_flip;    // end the run at the first flip of any link (default 0; implies flips)
+    int    formulation;     // enum pd_formulation (formulation.h), default ha-index1
+    int    method;          // enum pd_method: bdf (default), adams or erk (ODE family)
+    double nonlin_conv_coef;  // IDA's Newton convergence coefficient; 0 = IDA's default (0.33)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */

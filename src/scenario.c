@@ -29,6 +29,7 @@
 #include <ini.h>
 #include <json-c/json.h>
 
+#include "formulation.h"
 #include "pd_error.h"
 
 #define ORIGIN_DEFAULT  "<default>"
@@ -43,6 +44,7 @@ enum vtype { T_INT, T_REAL, T_LIST, T_BOOL, T_TEXT, T_FORMATS };
 enum key_id {
     KEY_LINKS, KEY_MASS, KEY_LENGTH, KEY_GRAVITY, KEY_FRICTION, KEY_SPRING,
     KEY_T0, KEY_TF, KEY_RTOL, KEY_ATOL, KEY_SAMPLES, KEY_MAX_STEPS, KEY_MAX_TOTAL_STEPS,
+    KEY_FORMULATION, KEY_METHOD,
     KEY_FPS, KEY_WIDTH, KEY_HEIGHT, KEY_TRAIL, KEY_CRF, KEY_PRESET, KEY_MSAA,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO, KEY_MAX_MEMORY,
@@ -138,6 +140,16 @@ static const struct key_def {
                            " K, M, G or T suffix (powers of 1024), at least 1M",
                            "memory a run may hold (samples, frames, figures); larger runs are"
                            " refused up front"},
+    [KEY_FORMULATION]   = {"solver", "formulation", T_TEXT, "ha-index1", "",
+                           "ha-index1, ggl, index1, index3, ode-projection, minimal",
+                           "how the chain is integrated: Hiller-Anantharaman stabilized index 1"
+                           " (IDA), Gear-Gupta-Leimkuhler index 2 (IDA), acceleration-level index 1"
+                           " (IDA, drifts), position-level index 3 (IDA), the index-1 ODE projected"
+                           " onto both constraints (CVODE), or absolute link angles (CVODE)"},
+    [KEY_METHOD]        = {"solver", "method", T_TEXT, "bdf", "",
+                           "bdf; adams (minimal only); erk (ode-projection, minimal)",
+                           "integration method: BDF (IDA, CVODE), Adams-Moulton (CVODE) or"
+                           " explicit Dormand-Prince 5(4) (ARKODE)"},
 };
 
 static const char* const section_names[] = {
@@ -1373,6 +1385,21 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
          "%.3g s resolve (t0 = %s, tf = %s, samples = %s): move t0 and tf towards 0, widen them, "
          "or take fewer samples", dts, tres, fmax(fabs(t0), fabs(tf)), st->keys[KEY_T0].value,
          st->keys[KEY_TF].value, st->keys[KEY_SAMPLES].value);
+    int formulation = pd_formulation_from_name(st->keys[KEY_FORMULATION].value);
+    NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
+         "ode-projection, minimal)");
+    int method = pd_method_from_name(st->keys[KEY_METHOD].value);
+    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams, erk)");
+    if (!pd_formulation_allows_method(formulation, method)) {
+        const char* why = pd_formulation_is_ode(formulation)
+            ? "CVODE's projection (CVodeSetProjFn) is BDF only; adams is for minimal"
+            : "IDA is a BDF code; adams and erk are for ode-projection and minimal";
+        if (later(st, KEY_FORMULATION, KEY_METHOD) == KEY_METHOD)
+            NEED(0, KEY_METHOD, "is not available with formulation = %s (%s): %s",
+                 st->keys[KEY_FORMULATION].value, origin_of(st, KEY_FORMULATION), why);
+        NEED(0, KEY_FORMULATION, "cannot use method = %s (%s): %s",
+             st->keys[KEY_METHOD].value, origin_of(st, KEY_METHOD), why);
+    }
 
     /* [animation] */
     TRY(get_int(st, KEY_FPS, &fps, err, errlen));
@@ -1452,6 +1479,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->max_steps = max_steps;
     s->max_total_steps = max_total_steps;
     s->max_memory = max_memory;
+    s->formulation = formulation;
+    s->method = method;
     s->fps = (int)fps;
     s->width = (int)width;
     s->height = (int)height;
@@ -1649,6 +1678,8 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "samples", json_object_new_int(s->samples));
     rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
     rc |= put(o, "max_total_steps", json_object_new_int64(s->max_total_steps));
+    rc |= put(o, "formulation", json_object_new_string(pd_formulation_names[s->formulation]));
+    rc |= put(o, "method", json_object_new_string(pd_method_names[s->method]));
     if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
     rc |= put(o, "fps", json_object_new_int(s->fps));
     rc |= put(o, "width", json_object_new_int(s->width));
