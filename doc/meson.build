@@ -11,7 +11,8 @@ man_pendulum = custom_target('pendulum.1',
   install: true, install_dir: get_option('mandir') / 'man1')
 man_scenario_scd = custom_target('pendulum-scenario.5.scd',
   output: 'pendulum-scenario.5.scd',
-  command: [pendulum_exe, 'scenario', '--man'], capture: true)
+  command: [pendulum_exe, 'scenario', '--man'], capture: true,
+  depends: pendulum_module)   # the launcher runs `scenario` from the module
 man_scenario = custom_target('pendulum-scenario.5',
   input: man_scenario_scd, output: 'pendulum-scenario.5',
   command: [scdoc], feed: true, capture: true,

@@ -22,9 +22,19 @@ static json_object* jnum(double v)
     return json_object_new_double_s(v, b);
 }
 
+/* Strings as valid UTF-8 whatever bytes the file names hold (JSON must be). */
 static json_object* jstr_or_null(const char* s)
 {
-    return s ? json_object_new_string(s) : NULL;
+    if (!s) return NULL;
+    char* c = pdc_utf8_clean(s);
+    json_object* o = c ? json_object_new_string(c) : NULL;
+    free(c);
+    return o;
+}
+
+static const char* kind_name(pdc_kind k)
+{
+    return k == PDC_VIDEO ? "video" : k == PDC_VECTOR ? "vector" : "image";
 }
 
 static json_object* metrics_json(const pdc_metrics* m)
@@ -41,6 +51,9 @@ static json_object* metrics_json(const pdc_metrics* m)
     json_object_object_add(o, "max_alpha_diff", json_object_new_int(m->max_alpha_diff));
     json_object_object_add(o, "alpha_pixels", json_object_new_int64(m->alpha_pixels));
     json_object_object_add(o, "opacity_mismatch", json_object_new_boolean(m->opacity_mismatch));
+    json_object_object_add(o, "depth", json_object_new_int(m->depth));
+    json_object_object_add(o, "masked_pixels", json_object_new_int64(m->masked_pixels));
+    json_object_object_add(o, "aa_pixels", json_object_new_int64(m->aa_pixels));
     json_object* bb = NULL;
     if (m->bbox[0] >= 0) {
         bb = json_object_new_array();
@@ -53,13 +66,28 @@ static json_object* metrics_json(const pdc_metrics* m)
 static json_object* pair_json(const pdc_pair* p)
 {
     json_object* o = json_object_new_object();
-    json_object_object_add(o, "name", json_object_new_string(p->name));
-    json_object_object_add(o, "kind", json_object_new_string(p->kind == PDC_VIDEO ? "video" : "image"));
+    json_object_object_add(o, "name", jstr_or_null(p->name));
+    json_object_object_add(o, "kind", json_object_new_string(kind_name(p->kind)));
+    if (p->page) json_object_object_add(o, "page", json_object_new_int(p->page));
     json_object_object_add(o, "status", json_object_new_string(pdc_status_name(p->status)));
-    json_object_object_add(o, "message", json_object_new_string(p->message));
-    json_object_object_add(o, "expected", json_object_new_string(p->expected));
-    json_object_object_add(o, "actual", json_object_new_string(p->actual));
+    json_object_object_add(o, "message", jstr_or_null(p->message));
+    json_object_object_add(o, "expected", jstr_or_null(p->expected));
+    json_object_object_add(o, "actual", jstr_or_null(p->actual));
     json_object_object_add(o, "metrics", p->has_metrics ? metrics_json(&p->m) : NULL);
+    json_object* ru = json_object_new_object();
+    json_object_object_add(ru, "tolerance", p->tolerance >= 0 ? jnum(p->tolerance) : NULL);
+    json_object_object_add(ru, "max_pixels", p->max_pixels >= 0 ? json_object_new_int64(p->max_pixels) : NULL);
+    json_object_object_add(ru, "max_pixels_percent", p->max_pixels_pct >= 0 ? jnum(p->max_pixels_pct) : NULL);
+    json_object_object_add(ru, "threshold", json_object_new_int(p->threshold));
+    json_object_object_add(ru, "manifest_line", p->rule_line ? json_object_new_int(p->rule_line) : NULL);
+    json_object_object_add(ru, "reason", jstr_or_null(p->reason));
+    json_object_object_add(o, "rules", ru);
+    if (p->hash[0]) {
+        static const char* const hs[] = { NULL, "match", "differ", "absent" };
+        json_object_object_add(o, "hash", json_object_new_string(p->hash));
+        json_object_object_add(o, "hash_library", hs[p->hash_state] ? json_object_new_string(hs[p->hash_state]) : NULL);
+    }
+    if (p->updated) json_object_object_add(o, "updated", json_object_new_boolean(1));
     if (p->kind == PDC_VIDEO) {
         json_object* v = json_object_new_object();
         json_object_object_add(v, "frames_expected", json_object_new_int(p->frames_e));
@@ -101,6 +129,7 @@ static const char* result_mode(const pdc_result* res)
 {
     if (res->directories) return "directory";
     if (res->npair > 0 && res->pair[0].kind == PDC_VIDEO) return "video";
+    if (res->npair > 0 && res->pair[0].kind == PDC_VECTOR) return "vector";
     return "image";
 }
 
@@ -119,12 +148,18 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     json_object_object_add(st, "threshold", json_object_new_int(s->threshold));
     json_object_object_add(st, "max_pixels", s->max_pixels >= 0 ? json_object_new_int64(s->max_pixels) : NULL);
     json_object_object_add(st, "max_pixels_percent", s->max_pixels_pct >= 0 ? jnum(s->max_pixels_pct) : NULL);
+    json_object_object_add(st, "strict", json_object_new_boolean(s->strict));
+    json_object_object_add(st, "ignore_aa", json_object_new_boolean(s->ignore_aa));
+    json_object_object_add(st, "mask", jstr_or_null(s->mask_path));
     json_object_object_add(o, "settings", st);
     json_object* cnt = json_object_new_object();
     json_object_object_add(cnt, "pairs", json_object_new_int(res->npair));
     json_object_object_add(cnt, "pass", json_object_new_int(res->npass));
     json_object_object_add(cnt, "differ", json_object_new_int(res->ndiffer));
-    json_object_object_add(cnt, "error", json_object_new_int(res->nerror));
+    json_object_object_add(cnt, "missing", json_object_new_int(res->nmissing));
+    json_object_object_add(cnt, "new", json_object_new_int(res->nnew));
+    json_object_object_add(cnt, "unreadable", json_object_new_int(res->nerror));
+    json_object_object_add(cnt, "updated", json_object_new_int(res->nupdated));
     json_object_object_add(cnt, "ignored", json_object_new_int(res->nignored));
     json_object_object_add(o, "counts", cnt);
     json_object* pairs = json_object_new_array();
@@ -132,7 +167,7 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     json_object_object_add(o, "pairs", pairs);
     json_object* ign = json_object_new_array();
     for (int i = 0; i < res->nignored; i++)
-        json_object_array_add(ign, json_object_new_string(res->ignored[i]));
+        json_object_array_add(ign, jstr_or_null(res->ignored[i]));
     json_object_object_add(o, "ignored", ign);
     const char* txt = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY
                                                         | JSON_C_TO_STRING_SPACED
@@ -200,6 +235,12 @@ static const char* const html_script =
     "  document.body.setAttribute('data-images',im.length);\n"
     "  document.body.setAttribute('data-images-broken',bad);\n"
     "});\n"
+    "// The summary table sorts by RMS (worst first, then best first) on a click.\n"
+    "(function(){var t=document.getElementById('sum'),h=t&&t.querySelector('th.sort'),d=1;\n"
+    "  if(!h)return;h.style.cursor='pointer';h.addEventListener('click',function(){\n"
+    "    var rows=Array.prototype.slice.call(t.rows,1);\n"
+    "    rows.sort(function(a,b){return d*(parseFloat(b.cells[4].dataset.rms)-parseFloat(a.cells[4].dataset.rms));});\n"
+    "    rows.forEach(function(r){t.tBodies[0].appendChild(r);});d=-d;});})();\n"
     "</script>\n";
 
 /* One image with its caption; `box` outlines the differing pixels (x0, y0,
@@ -265,13 +306,13 @@ static void html_metrics(FILE* f, const pdc_pair* p)
 
 static void html_pair_row(FILE* f, int i, const pdc_pair* p)
 {
-    fprintf(f, "<tr><td class=\"n\">%d</td><td>", i);
-    if (p->status != PDC_PASS) fprintf(f, "<a href=\"#p%d\">", i);
+    fprintf(f, "<tr><td class=\"n\">%d</td><td><a href=\"#p%d\">", i, i);
     html_text(f, p->name);
-    if (p->status != PDC_PASS) fputs("</a>", f);
-    fprintf(f, "</td><td>%s</td><td class=\"%s\">%s</td><td class=\"n\">",
-            p->kind == PDC_VIDEO ? "video" : "image", pdc_status_name(p->status),
-            pdc_status_name(p->status));
+    fputs("</a>", f);
+    fprintf(f, "</td><td>%s</td><td class=\"%s\">%s</td><td class=\"n\" data-rms=\"%.9g\">",
+            p->kind == PDC_VIDEO ? "video" : p->kind == PDC_VECTOR ? "page" : "image",
+            pdc_status_name(p->status), pdc_status_name(p->status),
+            p->has_metrics ? p->m.rms : -1.0);
     if (p->has_metrics) fprintf(f, "%.4f", p->m.rms);
     fputs("</td><td class=\"n\">", f);
     if (p->has_metrics) fprintf(f, "%d", p->m.max_diff);
@@ -280,6 +321,35 @@ static void html_pair_row(FILE* f, int i, const pdc_pair* p)
     fputs("</td><td>", f);
     html_text(f, p->message);
     fputs("</td></tr>\n", f);
+}
+
+/* Failing pairs first, worst RMS first; then the passing ones in name order. */
+typedef struct order_ctx {
+    const pdc_result* res;
+} order_ctx;
+
+static int pair_rank(const pdc_pair* p)
+{
+    return p->status == PDC_PASS ? 2 : p->status == PDC_NEW ? 1 : 0;
+}
+
+static void html_order(const pdc_result* res, int* ord)
+{
+    for (int i = 0; i < res->npair; i++) ord[i] = i;
+    // Insertion sort: stable, and a report has a few hundred pairs at most.
+    for (int i = 1; i < res->npair; i++) {
+        int k = ord[i], j = i - 1;
+        const pdc_pair* pk = &res->pair[k];
+        while (j >= 0) {
+            const pdc_pair* pj = &res->pair[ord[j]];
+            int rk = pair_rank(pk), rj = pair_rank(pj);
+            double mk = pk->has_metrics ? pk->m.rms : -1, mj = pj->has_metrics ? pj->m.rms : -1;
+            if (!(rk < rj || (rk == rj && rk < 2 && mk > mj))) break;
+            ord[j + 1] = ord[j];
+            j--;
+        }
+        ord[j + 1] = k;
+    }
 }
 
 static int write_html(const pdc_result* res, const pdc_settings* s, const char* path,
@@ -309,29 +379,48 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
     if (s->max_pixels >= 0) fprintf(f, "; differing pixels ≤ %ld", s->max_pixels);
     if (s->max_pixels_pct >= 0) fprintf(f, "; differing pixels ≤ %g %%", s->max_pixels_pct);
     fprintf(f, "; a pixel differs when a channel changes by more than %d</p>\n", s->threshold);
-    fprintf(f, "<p>%d pair%s: %d pass, %d differ, %d unreadable; %d file%s ignored.</p>\n",
-            res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nerror,
-            res->nignored, res->nignored == 1 ? "" : "s");
-    fputs("<table class=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
-          "<th>RMS</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
-    for (int i = 0; i < res->npair; i++) html_pair_row(f, i, &res->pair[i]);
+    fprintf(f, "<p class=\"counts\">%d pair%s: <span class=\"pass\">%d pass</span>, %d differ, "
+               "%d missing, %d new%s, %d unreadable; %d file%s ignored%s.</p>\n",
+            res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nmissing,
+            res->nnew, res->strict ? " (failing: --strict)" : "", res->nerror,
+            res->nignored, res->nignored == 1 ? "" : "s", res->nupdated ? "; baselines updated" : "");
+    fputs("<table class=\"sum\" id=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
+          "<th class=\"sort\" title=\"sort by RMS\">RMS ⇅</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
+    int* ord = malloc(sizeof(int) * (size_t)(res->npair ? res->npair : 1));
+    if (!ord) {
+        pdr_afile_abort(&af);
+        snprintf(err, errlen, "out of memory");
+        return -ENOMEM;
+    }
+    html_order(res, ord);
+    for (int k = 0; k < res->npair; k++) html_pair_row(f, ord[k], &res->pair[ord[k]]);
     fputs("</table>\n", f);
     fputs("<p class=\"legend\">diff images: <span style=\"background:#f0f\"></span>beyond the "
           "threshold <span style=\"background:#ffa500\"></span>within it "
           "<span style=\"background:#ddd\"></span>unchanged (expected, faded) "
           "<span style=\"border:2px solid #0a0\"></span>box around the changes</p>\n", f);
-    for (int i = 0; i < res->npair; i++) {
+    for (int k = 0; k < res->npair; k++) {
+        int i = ord[k];
         const pdc_pair* p = &res->pair[i];
-        if (p->status == PDC_PASS) continue;
-        fprintf(f, "<section id=\"p%d\">\n<h2>%d. ", i, i);
+        // Every pair has its section; passing ones start collapsed.
+        fprintf(f, "<details id=\"p%d\"%s>\n<summary><h2>%d. ", i,
+                p->status == PDC_PASS ? "" : " open", i);
         html_text(f, p->name);
-        fprintf(f, " — <span class=\"%s\">%s</span></h2>\n<p>", pdc_status_name(p->status),
+        fprintf(f, " — <span class=\"%s\">%s</span></h2></summary>\n<p>", pdc_status_name(p->status),
                 pdc_status_name(p->status));
         html_text(f, p->message);
+        fputs("</p>\n<p class=\"rule\">rule: ", f);
+        if (p->tolerance >= 0) fprintf(f, "RMS ≤ %g", p->tolerance);
+        else fputs("no RMS rule", f);
+        if (p->max_pixels >= 0) fprintf(f, "; differing pixels ≤ %ld", p->max_pixels);
+        if (p->max_pixels_pct >= 0) fprintf(f, "; differing pixels ≤ %g %%", p->max_pixels_pct);
+        if (p->rule_line) fprintf(f, " (manifest line %d%s", p->rule_line, p->reason ? ": " : "");
+        if (p->reason) html_text(f, p->reason);
+        if (p->rule_line) fputs(")", f);
         fputs("</p>\n", f);
         html_metrics(f, p);
-        for (int k = 0; k < p->nshot; k++) {
-            const pdc_shot* sh = &p->shot[k];
+        for (int q2 = 0; q2 < p->nshot; q2++) {
+            const pdc_shot* sh = &p->shot[q2];
             if (sh->frame >= 0) fprintf(f, "<h3>frame %d</h3>\n", sh->frame);
             fputs("<div class=\"row\">\n", f);
             // A video shot's box is its own frame's, found in fail_frame.
@@ -346,7 +435,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         if (p->kind == PDC_VIDEO && p->nfail_frame > p->nshot)
             fprintf(f, "<p>%d more failing frames are listed in report.json.</p>\n",
                     p->nfail_frame - p->nshot);
-        fputs("</section>\n", f);
+        fputs("</details>\n", f);
     }
     if (res->nignored) {
         fputs("<h2>Ignored (neither PNG nor video)</h2>\n<ul>\n", f);
@@ -357,6 +446,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         }
         fputs("</ul>\n", f);
     }
+    free(ord);
     fputs(html_script, f);
     fputs("</body>\n</html>\n", f);
     r = pdr_afile_commit(&af);

@@ -1,7 +1,7 @@
 # render/: a drawing and media toolkit that knows nothing of pendulums.
 # It never includes a src/ header.
 
-pdr_sources = files('afile.c', 'pngio.c', 'png_fast.c')
+pdr_sources = []
 pdr_deps = [png_dep, m_dep, zlib_dep]
 
 # --- plots (plot.c) ---------------------------------------------------------
@@ -28,20 +28,43 @@ endif
 
 
 # --- image and video comparison ---------------------------------------------
-pdr_compare_sources = files('video_read.c', 'compare.c', 'compare_report.c')
-pdr_deps += [jsonc_dep]   # report.json / --json
+# The core (PNG, metrics, walk, manifest, reports, hashes) needs only libpng,
+# json-c and nettle; videos, SVG and PDF come through compare_codecs.h.
+pdr_compare_sources = files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c', 'compare_walk.c',
+                            'compare_manifest.c', 'compare_video.c', 'compare_hash.c',
+                            'compare_report.c', 'compare_junit.c')
+pdr_codec_sources = files('video_read.c', 'compare_codecs.c')
+nettle_dep = dependency('nettle')
+rsvg_dep = dependency('librsvg-2.0')
+poppler_dep = dependency('poppler-glib')
+pdr_deps += [jsonc_dep, nettle_dep, rsvg_dep, poppler_dep]
 
 
 # libavfilter's headers only: video_gif.c dlopen()s the library for GIFs.
 avfilter_headers = avfilter_dep.partial_dependency(compile_args: true)
 pdr_deps += [cc.find_library('dl', required: false)]
+# The light part (afile, pngio, the compare core) is a library of its own:
+# the `pendulum` launcher links it alone (src/launcher.c).
+pdc_core_deps = [png_dep, m_dep, zlib_dep, jsonc_dep, nettle_dep, thread_dep]
+pdc_core_lib = static_library('pdc_core', files('afile.c', 'pngio.c', 'png_fast.c') + pdr_compare_sources,
+  include_directories: config_inc,
+  dependencies: pdc_core_deps)
+pdc_core_dep = declare_dependency(link_with: pdc_core_lib,
+  include_directories: [include_directories('.'), config_inc],
+  dependencies: pdc_core_deps)
 
 pdr_lib = static_library('pdr',
-  pdr_sources + pdr_plot_sources + pdr_media_sources + pdr_compare_sources,
+  pdr_sources + pdr_plot_sources + pdr_media_sources
+    + pdr_codec_sources + files('compare_codecs_static.c'),
   include_directories: config_inc,
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
                             avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_headers])
-pdr_dep = declare_dependency(link_with: pdr_lib,
+pdr_dep = declare_dependency(link_with: [pdr_lib, pdc_core_lib],
   include_directories: [include_directories('.'), config_inc],
   dependencies: pdr_deps + [cairo_dep, pango_dep, fc_dep, ft_dep, osmesa_dep, thread_dep,
                             avcodec_dep, avformat_dep, avutil_dep, swscale_dep, avfilter_headers])
+
+# Finding the module from the launcher (module_path.h) and compare's
+# decoders through it.
+dl_dep = cc.find_library('dl', required: false)
+pdr_launch_sources = files('module_path.c', 'compare_codecs_dl.c')

@@ -211,7 +211,10 @@ done:
     return rc;
 }
 
-int main(int argc, char** argv)
+/* The whole command line; the light launcher (launcher.c) calls it from
+ * the module for every command it does not run itself. */
+int pd_main(int argc, char** argv);
+int pd_main(int argc, char** argv)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -220,6 +223,13 @@ int main(int argc, char** argv)
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
     atexit(check_stdout);
+    // The launcher blocks these while it loads this module (launcher.c).
+    sigset_t intr;
+    sigemptyset(&intr);
+    sigaddset(&intr, SIGINT);
+    sigaddset(&intr, SIGTERM);
+    sigaddset(&intr, SIGHUP);
+    sigprocmask(SIG_UNBLOCK, &intr, NULL);
     setvbuf(stdout, NULL, _IOLBF, 0);
     if (argc < 2) {
         fputs(usage_main, stderr);

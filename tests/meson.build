@@ -24,7 +24,7 @@ test('test_golden', find_program('test_golden.sh'), protocol: 'tap', env: golden
      timeout: 300, depends: pendulum_exe)
 test('test_determinism', find_program('test_determinism.sh'), protocol: 'tap', env: test_env,
      timeout: 600, depends: pendulum_exe, is_parallel: false)
-run_target('update-golden', command: [find_program('update_golden.sh'), pendulum_exe,
+run_target('update-golden', depends: pendulum_module, command: [find_program('update_golden.sh'), pendulum_exe,
                                       meson.current_source_dir() / 'golden' / 'default'])
 
 
@@ -70,17 +70,24 @@ endforeach
 
 # compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
-golden_check = files('golden_check.sh')
 # The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
 test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120)
+# Verdicts and RMS against pytest-mpl's on its own baselines (TAP SKIP without it).
+test('compare_pytest_mpl', python3, args: [files('compare_pytest_mpl.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300)
+test('test_launcher', find_program('test_launcher.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module])
+# JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
+test('compare_junit', python3, args: [files('compare_junit.py'), compare_cli, files('junit.xsd')],
      protocol: 'tap', env: test_env, timeout: 120)
 # Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
 test('test_compare_report', executable('test_compare_report', 'test_compare_report.c',
                                        dependencies: pd_dep),
      protocol: 'tap', env: test_env, timeout: 300)
 test('test_compare_cli', executable('test_compare_cli', 'test_compare_cli.c', dependencies: pd_dep),
-     args: [compare_cli, golden_check], protocol: 'tap', env: test_env, timeout: 120)
-foreach t : ['test_compare', 'test_compare_video']
+     args: [compare_cli], protocol: 'tap', env: test_env, timeout: 120)
+foreach t : ['test_compare', 'test_compare_video', 'test_compare_features']
   test(t, executable(t, t + '.c', dependencies: pd_dep),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
