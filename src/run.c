@@ -381,8 +381,13 @@ done:
             snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
     }
     // The state where the run ended (IDA's own at a stop, root or failure).
-    if ((rd->y_end = malloc(sizeof(double) * (size_t)ny)))
+    if ((rd->y_end = malloc(sizeof(double) * (size_t)ny))) {
         memcpy(rd->y_end, N_VGetArrayPointer(yy), sizeof(double) * (size_t)ny);
+        if (ctx.form != PD_FORM_HA_INDEX1) {  // in ha-index1's layout, like the outputs
+            pd_dae_output(ctx.form, m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), ctx.yo, ctx.yo + ny);
+            memcpy(rd->y_end, ctx.yo, sizeof(double) * (size_t)ny);
+        }
+    }
     {
         long v;
         IDAGetNumSteps(mem, &v); rd->stats.steps = v;

@@ -3,6 +3,7 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <cvode/cvode_proj.h>
+#include <float.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -23,6 +24,7 @@ typedef struct cv_ctx {
     pd_run_data*    rd;
     int             form;        // PD_FORM_ODE_PROJECTION or PD_FORM_MINIMAL
     int             has_spring;
+    int             flips;       // each link's x component is a root too
     int             accel_fail;  // the saddle-point or mass matrix was singular
     double*         work;        // model scratch
     double*         y;           // a cartesian state (ny)
@@ -88,7 +90,17 @@ static int root_fn(sunrealtype t, N_Vector zv, sunrealtype* g, void* user)
     cv_ctx* c = user;
     const double* q = state_q(c, N_VGetArrayPointer(zv));
     pd_joint_hz(c->m, q, g);
+    int nroot = c->m->njoint * (c->has_spring ? 2 : 1);
     if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
+    if (c->flips) {
+        for (int i = 0; i < c->m->nlink; i++) g[nroot + i] = q[2 * i];
+        nroot += c->m->nlink;
+    }
+    // As in run.c: a root function exactly zero at and just after a root
+    // (parallel links: h = 0) is refused by the root finder; a zero counts
+    // as positive.
+    for (int r = 0; r < nroot; r++)
+        if (g[r] == 0.0) g[r] = DBL_MIN;
     return 0;
 }
 
@@ -147,6 +159,14 @@ static const char* flag_reason_erk(int flag, const cv_ctx* c)
     }
 }
 
+static long steps_taken(void* mem, int erk)
+{
+    long n = 0;
+    if (erk) ERKStepGetNumSteps(mem, &n);
+    else CVodeGetNumSteps(mem, &n);
+    return n;
+}
+
 /* The state at z in ha-index1's layout, into c->y, c->yp. */
 static void to_output(cv_ctx* c, const double* z)
 {
@@ -187,7 +207,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     int* next = NULL;
     int* rootsfound = NULL;
     memset(rd, 0, sizeof(*rd));
-    cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, 0, NULL, NULL, NULL };
+    cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip, 0, NULL, NULL, NULL };
     rd->t = s->t0;
     // CVODE has no quadratures (CVODES would): without friction the work is
     // 0, with it unknown here, and the data say so with an empty field.
@@ -261,7 +281,8 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         }
         if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
     }
-    int nroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
+    int nroot = njroot + (ctx.flips ? m->nlink : 0);
     if (nroot > 0) {
         rc = PD_ERR_NOMEM;
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
@@ -271,6 +292,17 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     }
 
     double t = s->t0;
+    // Times the integrator cannot reach would never be delivered (run.c).
+    for (int k = 0; k < nstream; k++)
+        for (int i = 0; i < streams[k].n; i++) {
+            double ti = streams[k].t[i];
+            if (!(ti >= s->t0 && ti <= s->tf) || (i > 0 && ti < streams[k].t[i - 1])) {
+                snprintf(rd->message, sizeof rd->message, "output time %d of stream %d (%.17g) is "
+                         "outside [t0, tf] = [%.17g, %.17g] or out of order", i, k, ti, s->t0, s->tf);
+                rc = PD_ERR_INPUT;
+                goto done;
+            }
+        }
     rc = PD_OK;
     if (ctx.has_spring) {
         for (int j = 0; j < m->njoint; j++) {
@@ -296,14 +328,32 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             break;
         }
         if (tout > t) {
+            // The per-interval allowance, within what the total bound leaves.
+            long nst = steps_taken(mem, erk), limit = s->max_steps;
+            if (s->max_total_steps > 0 && s->max_total_steps - nst < limit) limit = s->max_total_steps - nst;
+            if (erk) ERKStepSetMaxNumSteps(mem, limit > 0 ? limit : 1);
+            else CVodeSetMaxNumSteps(mem, limit > 0 ? limit : 1);
             flag = erk ? ERKStepEvolve(mem, tout, z, &t, ARK_NORMAL) : CVode(mem, tout, z, &t, CV_NORMAL);
             if (flag == (erk ? ARK_ROOT_RETURN : CV_ROOT_RETURN)) {
                 if (erk) ERKStepGetRootInfo(mem, rootsfound);
                 else CVodeGetRootInfo(mem, rootsfound);
+                int flipped = 0;
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
-                    if (add_event(rd, t, r % m->njoint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                    int joint = r < njroot ? r % m->njoint : r - njroot;
+                    if (r >= njroot) {
+                        // x = 0 at the bottom too: only the top is a flip.
+                        if (!(state_q(&ctx, N_VGetArrayPointer(z))[2 * joint + 1] > 0)) continue;
+                        kind = PD_EVENT_FLIP;
+                        flipped = 1;
+                    }
+                    if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                }
+                if (flipped && s->stop_at_flip) {
+                    rd->stopped_at_flip = 1;
+                    rd->t = t;
+                    break;
                 }
                 continue;
             }
@@ -316,12 +366,18 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                 snprintf(detail, sizeof detail, "%s", rd->message);
                 char* name = erk ? ERKStepGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
                 const char* why = erk ? flag_reason_erk(flag, &ctx) : flag_reason(flag, &ctx);
+                char total_why[160];
+                if (flag == CV_TOO_MUCH_WORK && s->max_total_steps > 0 && steps_taken(mem, erk) >= s->max_total_steps) {
+                    snprintf(total_why, sizeof total_why, "the run took [solver] max_total_steps = %ld "
+                             "steps in all: raise it, shorten tf - t0, or loosen rtol/atol", s->max_total_steps);
+                    why = total_why;
+                }
                 snprintf(rd->message, sizeof rd->message,
                          "%s (%s) stopped at t = %.17g (last output t = %.17g): %s [%s]%s%.300s",
                          erk ? "ARKODE ERKStep" : "CVODE", pd_formulation_names[form], tcur, t, why,
                          name ? name : "?", detail[0] ? "; " : "", detail);
                 free(name);
-                snprintf(rd->reason, sizeof rd->reason, "%s", why);
+                snprintf(rd->reason, sizeof rd->reason, "%.*s", (int)strcspn(why, ":"), why);
                 rd->t = t;
                 rc = PD_ERR_SOLVER;
                 break;
@@ -334,12 +390,20 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                 next[k]++;
             }
         rd->t = t;
+        if (s->progress) s->progress(s->progress_user, t, steps_taken(mem, erk));
     }
 done:
     if (rc == PD_OK) {
         rd->success = 1;
-        snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
+        if (rd->stopped_at_flip)
+            snprintf(rd->message, sizeof rd->message, "stopped at the first flip, t = %.17g", rd->t);
+        else
+            snprintf(rd->message, sizeof rd->message, "reached tf = %.17g", rd->t);
     }
+    // The state where the run ended, in ha-index1's layout.
+    to_output(&ctx, N_VGetArrayPointer(z));
+    if ((rd->y_end = malloc(sizeof(double) * (size_t)m->ny)))
+        memcpy(rd->y_end, ctx.y, sizeof(double) * (size_t)m->ny);
     if (erk) {
         long v = 0, v2 = 0;
         ERKStepGetNumSteps(mem, &v); rd->stats.steps = v;
