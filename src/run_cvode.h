@@ -1,11 +1,14 @@
-/* run_cvode — pd_run() for the CVODE family (ode-projection, minimal).
+/* run_cvode — pd_run() for the ODE family (ode-projection, minimal).
  *
  * Same contract as pd_run() (run.h): consistent start in ha-index1's layout
  * in, states at every requested time out in that layout (NaN where the
  * formulation has nothing), torque-switch and right-angle events, partial
- * data and where/why on failure.  ode-projection integrates z = (q, u) with
- * BDF and CVodeSetProjFn; minimal integrates (theta, omega) with BDF
- * (Newton, dense difference Jacobian) or Adams (fixed-point iteration).
+ * data and where/why on failure.  ode-projection integrates z = (q, u),
+ * minimal (theta, omega); method bdf is CVODE BDF (Newton, dense difference
+ * Jacobian; for ode-projection with CVodeSetProjFn), adams CVODE Adams
+ * (fixed-point iteration; minimal only), erk ARKODE's explicit
+ * Dormand-Prince 5(4) (for ode-projection projected after every accepted
+ * step through the post-step hook).
  */
 #ifndef PD_RUN_CVODE_H
 #define PD_RUN_CVODE_H
