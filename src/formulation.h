@@ -3,8 +3,7 @@
  * The same N-link model, loads and outputs, six formulations in two
  * families: DAEs integrated by IDA (ha-index1, ggl, index1, index3) and
  * ODEs integrated by CVODE or ARKODE (ode-projection, minimal).  pd_run()
- * dispatches on
- * pd_run_settings.formulation; every formulation delivers states in the
+ * dispatches on pd_run_settings.formulation; every formulation delivers states in the
  * ha-index1 layout y = (q, u, lam, nu), with NaN in the slots it does not
  * have (pd_formulation_has_* say which).  [solver] method picks the
  * integrator of the ODE family: bdf (CVODE), adams (CVODE, minimal only) or
