@@ -59,7 +59,15 @@ static int parse_range(const char* s, double* v, int* n, char* err, size_t errle
     }
     double hi = fmax(a, b), lo = fmin(a, b);
     *n = 0;
-    for (double x = hi; x >= lo * (1 - 1e-9) && *n < PD_STUDY_MAX_TOLS; x /= 10) v[(*n)++] = x;
+    // Each value from hi directly (repeated division would drift: 1.0000000000000003e-10);
+    // decades of a power of ten are the powers themselves.
+    double e = log10(hi);
+    int decade = fabs(e - round(e)) < 1e-12;
+    for (int k = 0; *n < PD_STUDY_MAX_TOLS; k++) {
+        double x = decade ? pow(10.0, round(e) - k) : hi / pow(10.0, k);
+        if (x < lo * (1 - 1e-9)) break;
+        v[(*n)++] = x;
+    }
     return 0;
 }
 
