@@ -155,7 +155,9 @@ static int build_wp(const pd_study_wp* wp, const pd_scenario* sc, pdr_text* text
         pdp_style_default(&sty);
         sty.color = pdp_cycle_color(i);
         char label[96];
-        snprintf(label, sizeof label, "%s%s", wp->name[i], nok == 0 ? " (failed at every tolerance)" : "");
+        if (nok == wp->ntol) snprintf(label, sizeof label, "%s", wp->name[i]);
+        else if (nok == 0) snprintf(label, sizeof label, "%s (failed at every tolerance)", wp->name[i]);
+        else snprintf(label, sizeof label, "%s (failed at %d of %d tolerances)", wp->name[i], wp->ntol - nok, wp->ntol);
         pdp_panel_line(p, x, y, wp->ntol, label, &sty);
     }
     return pdp_figure_status(*out);
