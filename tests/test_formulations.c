@@ -285,8 +285,79 @@ static void csv_empty_fields(void)
     pd_model_free(&m);
 }
 
+/* The ODE family honours the run settings the IDA run has: flips with
+ * stop_at_flip (the same flip time as ha-index1), the total step bound,
+ * the state where the run ended. */
+static void run_settings(void)
+{
+    double mass[2] = { 1, 1 }, len[2] = { 1, 1 };
+    pd_model m;
+    pd_model_init(&m, 2, mass, len, 9.81, 0.0, 0.0);
+    double a1 = 100 * M_PI / 180, a2 = 170 * M_PI / 180;
+    double pos[4] = { cos(a1), sin(a1), cos(a2), sin(a2) }, vel[4] = { 0, 0, 0, 0 }, t[2] = { 0, 10 };
+    double* y0 = malloc(sizeof(double) * m.ny);
+    double* yp0 = malloc(sizeof(double) * m.ny);
+    pd_start_report rep;
+    char err[256];
+    pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
+    double tflip[PD_NFORM][PD_NMETHOD];
+    for (int f = 0; f < PD_NFORM; f++)
+        for (int meth = 0; meth < PD_NMETHOD; meth++) {
+            tflip[f][meth] = NAN;
+            if (f == PD_FORM_INDEX3 || !pd_formulation_allows_method(f, meth)) continue;
+            pd_run_settings s;
+            pd_run_default_settings(&s);
+            s.formulation = f;
+            s.method = meth;
+            s.rtol = s.atol = 1e-10;
+            s.tf = 10;
+            s.stop_at_flip = 1;
+            pd_run_stream st = { t, 2 };
+            collect c;
+            collect_init(&c, &m, 2);
+            pd_run_data rd;
+            int rc = pd_run(&m, &s, y0, yp0, 1, &st, on_output, &c, &rd);
+            if (rc == 0 && rd.stopped_at_flip && rd.y_end) {
+                tflip[f][meth] = rd.t;
+                // At a flip a link points up with x = 0.
+                int up = 0;
+                for (int i = 0; i < 2; i++) up |= fabs(rd.y_end[m.iq + 2 * i]) < 1e-8 && rd.y_end[m.iq + 2 * i + 1] > 0;
+                ok(up, "%s (%s): stopped at the first flip, t = %.9f, a link upright in y_end", pd_formulation_names[f],
+                   pd_method_names[meth], rd.t);
+            } else {
+                ok(0, "%s (%s): stop at the first flip: rc %d, %s", pd_formulation_names[f], pd_method_names[meth], rc,
+                   rd.message);
+            }
+            pd_run_data_free(&rd);
+            collect_free(&c);
+        }
+    double d = 0;
+    for (int f = 0; f < PD_NFORM; f++)
+        for (int meth = 0; meth < PD_NMETHOD; meth++)
+            if (isfinite(tflip[f][meth])) d = fmax(d, fabs(tflip[f][meth] - tflip[0][0]));
+    ok(d <= 1e-6, "every formulation finds the same first flip time (max difference %.3g s)", d);
+    // The total step bound.
+    pd_run_settings s;
+    pd_run_default_settings(&s);
+    s.formulation = PD_FORM_MINIMAL;
+    s.max_total_steps = 50;
+    pd_run_stream st = { t, 2 };
+    collect c;
+    collect_init(&c, &m, 2);
+    pd_run_data rd;
+    int rc = pd_run(&m, &s, y0, yp0, 1, &st, on_output, &c, &rd);
+    ok(rc == PD_ERR_SOLVER && strstr(rd.message, "max_total_steps") && rd.stats.steps <= 50,
+       "minimal stops at max_total_steps = 50 (%ld steps): %.100s", rd.stats.steps, rd.message);
+    pd_run_data_free(&rd);
+    collect_free(&c);
+    free(y0);
+    free(yp0);
+    pd_model_free(&m);
+}
+
 int main(void)
 {
+    run_settings();
     csv_empty_fields();
     seed_runs();
     chains();
