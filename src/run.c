@@ -44,6 +44,10 @@ enum { RUN_CHUNK_STEPS = 500 };
 #define PD_ALG_ATOL 1e30
 #endif
 
+/* Relative width of the band around zero in which a root function counts
+ * as positive: a few hundred ulps of its scale. */
+#define ROOT_NOISE 1e-13
+
 typedef struct run_ctx {
     const pd_model* m;
     pd_run_data*    rd;
@@ -100,12 +104,20 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
         nroot += c->m->nlink;
     }
     // IDA refuses a root function that is exactly zero at a root and just
-    // after it (IDARcheck2, "root found at and very near"): parallel links
-    // give h = 0 exactly, and h then hovers in rounding noise.  A zero
-    // counts as positive, so a sign change is still found once, where the
-    // function leaves zero for the other side.
-    for (int r = 0; r < nroot; r++)
-        if (g[r] == 0.0) g[r] = DBL_MIN;
+    // after it (IDARcheck2, "root found at and very near"), and its root
+    // search can cycle for ever on one that hovers in rounding noise (links
+    // parallel or folded back: h = 0 up to rounding for as long as the
+    // symmetry lasts).  So values within a noise band of zero, relative to
+    // the function's scale, count as positive: a real crossing is still
+    // found once, where the function leaves the band on the negative side
+    // (a time offset of band / |slope|, far below any tolerance).
+    for (int r = 0; r < nroot; r++) {
+        double scale = r < c->m->njoint ? c->m->jointlen[r]
+                     : r < 2 * c->m->njoint && c->has_spring ? c->m->jointlen[r - c->m->njoint]
+                     : c->m->length[r - (c->has_spring ? 2 : 1) * c->m->njoint];
+        double band = ROOT_NOISE * scale;
+        if (fabs(g[r]) <= band) g[r] = band;
+    }
     return 0;
 }
 

@@ -146,5 +146,13 @@ ok $? "the rerun skips those $rows and completes the table"
 missing=0; while IFS= read -r line; do grep -qxF -- "$line" "$T/int/sweep.csv" || missing=1; done < "$T/kept"
 ok $missing "rows from before the interrupt stand unchanged in sweep.csv"
 
+# A start folded back on itself (theta2 - theta1 = 180 degrees, at rest):
+# h stays in rounding noise, which once made IDA's root search cycle for
+# ever; run 252 of the flip map is such a start.
+timeout -s KILL 60 "$PD" sweep "$PD_SOURCE_ROOT/assets/scenarios/flip_map.ini" -o "$T/fold" -j 1 -q \
+  --shard 252/10000 2>"$T/fold.err"; rc=$?
+[ $rc = 0 ] && grep -q '^252,.*,true,' "$T/fold/shards/252-of-10000/rows.csv"
+ok $? "folded start (flip map run 252): finishes and succeeds (rc $rc)"
+
 echo "1..$n"
 [ $failed = 0 ]
