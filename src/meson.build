@@ -7,7 +7,7 @@ seed_ini_c = custom_target('seed_ini.c',
 # --- model, start, run, data -------------------------------------------------
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
 # formulations: the IDA family's residuals, the CVODE family (issue #9)
-pd_sources += files('model_dae.c', 'model_ode.c', 'model_minimal.c', 'run_cvode.c')
+pd_sources += files('model_dae.c', 'model_ode.c', 'model_minimal.c', 'run_cvode.c', 'run_events.c')
 
 
 # --- reliability: output directory ownership, preflight checks ----------------

@@ -14,6 +14,7 @@
 #include "formulation.h"
 #include "model_dae.h"
 #include "pd_error.h"
+#include "run_events.h"
 #include "run_cvode.h"
 
 void pd_run_default_settings(pd_run_settings* s)
@@ -43,10 +44,6 @@ enum { RUN_CHUNK_STEPS = 500 };
 #ifndef PD_ALG_ATOL
 #define PD_ALG_ATOL 1e30
 #endif
-
-/* Relative width of the band around zero in which a root function counts
- * as positive: a few hundred ulps of its scale. */
-#define ROOT_NOISE 1e-13
 
 typedef struct run_ctx {
     const pd_model* m;
@@ -93,31 +90,7 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
 {
     (void)t; (void)yp;
     const run_ctx* c = user;
-    const double* q = N_VGetArrayPointer(yy) + c->m->iq;
-    pd_joint_hz(c->m, q, g);
-    if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
-    // A flip: the link's x component crosses zero while it points up.
-    int nroot = c->m->njoint * (c->has_spring ? 2 : 1);
-    if (c->flips) {
-        double* gf = g + nroot;
-        for (int i = 0; i < c->m->nlink; i++) gf[i] = q[2 * i];
-        nroot += c->m->nlink;
-    }
-    // IDA refuses a root function that is exactly zero at a root and just
-    // after it (IDARcheck2, "root found at and very near"), and its root
-    // search can cycle for ever on one that hovers in rounding noise (links
-    // parallel or folded back: h = 0 up to rounding for as long as the
-    // symmetry lasts).  So values within a noise band of zero, relative to
-    // the function's scale, count as positive: a real crossing is still
-    // found once, where the function leaves the band on the negative side
-    // (a time offset of band / |slope|, far below any tolerance).
-    for (int r = 0; r < nroot; r++) {
-        double scale = r < c->m->njoint ? c->m->jointlen[r]
-                     : r < 2 * c->m->njoint && c->has_spring ? c->m->jointlen[r - c->m->njoint]
-                     : c->m->length[r - (c->has_spring ? 2 : 1) * c->m->njoint];
-        double band = ROOT_NOISE * scale;
-        if (fabs(g[r]) <= band) g[r] = band;
-    }
+    pd_run_roots(c->m, c->has_spring, c->flips, N_VGetArrayPointer(yy) + c->m->iq, g);
     return 0;
 }
 
@@ -129,18 +102,6 @@ static void err_fn(int code, const char* module, const char* function, char* msg
         snprintf(c->rd->message, sizeof c->rd->message, "%s: %s", function, msg);
 }
 
-static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
-{
-    if (rd->nevent == rd->cap_event) {
-        int cap = rd->cap_event ? 2 * rd->cap_event : 16;
-        pd_run_event* e = realloc(rd->event, sizeof(*e) * (size_t)cap);
-        if (!e) return PD_ERR_NOMEM;
-        rd->event = e;
-        rd->cap_event = cap;
-    }
-    rd->event[rd->nevent++] = (pd_run_event){ t, joint, kind, dir };
-    return 0;
-}
 
 static const char* flag_reason(int flag)
 {
@@ -245,7 +206,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     // absolute floor in joules at the state's atol.
     IDAQuadSStolerances(mem, s->rtol, s->atol);
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
-    int nroot = njroot + (ctx.flips ? m->nlink : 0);
+    int nroot = pd_run_nroots(m, ctx.has_spring, ctx.flips);
     int* rootsfound = NULL;
     char total_why[160];
     if (nroot > 0) {
@@ -274,7 +235,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
         // is reported at t0.
         for (int j = 0; j < m->njoint; j++) {
             const double* q = y0 + m->iq + 2 * j;
-            if (q[0] * q[2] + q[1] * q[3] < 0 && add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
+            if (q[0] * q[2] + q[1] * q[3] < 0 && pd_run_add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
                 rc = PD_ERR_NOMEM;
                 goto done;
             }
@@ -329,7 +290,7 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
                         kind = PD_EVENT_FLIP;
                         flipped = 1;
                     }
-                    if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                    if (pd_run_add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
                 }
                 if (flipped && s->stop_at_flip) {
                     rd->stopped_at_flip = 1;

@@ -18,6 +18,7 @@
 #include "model_minimal.h"
 #include "model_ode.h"
 #include "pd_error.h"
+#include "run_events.h"
 
 typedef struct cv_ctx {
     const pd_model* m;
@@ -88,19 +89,7 @@ static int root_fn(sunrealtype t, N_Vector zv, sunrealtype* g, void* user)
 {
     (void)t;
     cv_ctx* c = user;
-    const double* q = state_q(c, N_VGetArrayPointer(zv));
-    pd_joint_hz(c->m, q, g);
-    int nroot = c->m->njoint * (c->has_spring ? 2 : 1);
-    if (c->has_spring) pd_joint_dot(c->m, q, g + c->m->njoint);
-    if (c->flips) {
-        for (int i = 0; i < c->m->nlink; i++) g[nroot + i] = q[2 * i];
-        nroot += c->m->nlink;
-    }
-    // As in run.c: a root function exactly zero at and just after a root
-    // (parallel links: h = 0) is refused by the root finder; a zero counts
-    // as positive.
-    for (int r = 0; r < nroot; r++)
-        if (g[r] == 0.0) g[r] = DBL_MIN;
+    pd_run_roots(c->m, c->has_spring, c->flips, state_q(c, N_VGetArrayPointer(zv)), g);
     return 0;
 }
 
@@ -112,18 +101,6 @@ static void err_fn(int code, const char* module, const char* function, char* msg
         snprintf(c->rd->message, sizeof c->rd->message, "%s: %s", function, msg);
 }
 
-static int add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
-{
-    if (rd->nevent == rd->cap_event) {
-        int cap = rd->cap_event ? 2 * rd->cap_event : 16;
-        pd_run_event* e = realloc(rd->event, sizeof(*e) * (size_t)cap);
-        if (!e) return PD_ERR_NOMEM;
-        rd->event = e;
-        rd->cap_event = cap;
-    }
-    rd->event[rd->nevent++] = (pd_run_event){ t, joint, kind, dir };
-    return 0;
-}
 
 static const char* flag_reason(int flag, const cv_ctx* c)
 {
@@ -282,7 +259,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
     }
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
-    int nroot = njroot + (ctx.flips ? m->nlink : 0);
+    int nroot = pd_run_nroots(m, ctx.has_spring, ctx.flips);
     if (nroot > 0) {
         rc = PD_ERR_NOMEM;
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
@@ -307,7 +284,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     if (ctx.has_spring) {
         for (int j = 0; j < m->njoint; j++) {
             const double* q = y0 + m->iq + 2 * j;
-            if (q[0] * q[2] + q[1] * q[3] < 0 && add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
+            if (q[0] * q[2] + q[1] * q[3] < 0 && pd_run_add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
                 rc = PD_ERR_NOMEM;
                 goto done;
             }
@@ -348,7 +325,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                         kind = PD_EVENT_FLIP;
                         flipped = 1;
                     }
-                    if (add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
+                    if (pd_run_add_event(rd, t, joint, kind, rootsfound[r]) < 0) { rc = PD_ERR_NOMEM; goto done; }
                 }
                 if (flipped && s->stop_at_flip) {
                     rd->stopped_at_flip = 1;
