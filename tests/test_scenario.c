@@ -651,6 +651,7 @@ static void test_key_table(void)
                v ? v : "(null)");
         }
     }
+    err[0] = 0;
     ok(pd_scenario_finish(&s, err, sizeof err) == 0, "the table's defaults finish (%s)", err);
     pd_scenario_free(&s);
     ok(n >= 31, "%d keys documented", n);
