@@ -21,7 +21,7 @@ fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
 # PNG loader (pngio.c) with the compare core's hash and metrics: libpng,
 # json-c and nettle only.
 fuzz_png_lib = static_library('pdr_png_fuzz',
-  files('../../render/pngio.c', '../../render/afile.c', '../../render/compare_metrics.c',
+  files('../../render/pngio.c', '../../render/png_fast.c', '../../render/afile.c', '../../render/compare_metrics.c',
         '../../render/compare_hash.c', '../../render/compare_walk.c',
         '../../render/compare.c', '../../render/compare_manifest.c',
         '../../render/compare_result.c', '../../render/compare_image.c',
@@ -29,13 +29,13 @@ fuzz_png_lib = static_library('pdr_png_fuzz',
         '../../render/compare_junit.c', 'fuzz_codecs_none.c'),
   include_directories: [include_directories('../../render'), config_inc],
   c_args: fuzz_lib_flags,
-  dependencies: [png_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+  dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
 fuzz_png = executable('fuzz_png', 'fuzz_png.c',
   include_directories: [include_directories('../../render'), config_inc],
   link_with: fuzz_png_lib,
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
-  dependencies: [png_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+  dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
 
 # Video reader (video_read.c) on libavformat / libavcodec / libswscale.
 fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video_read.c'),
