@@ -269,39 +269,15 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     }
 
     double t = s->t0;
-    // Times the integrator cannot reach would never be delivered (run.c).
-    for (int k = 0; k < nstream; k++)
-        for (int i = 0; i < streams[k].n; i++) {
-            double ti = streams[k].t[i];
-            if (!(ti >= s->t0 && ti <= s->tf) || (i > 0 && ti < streams[k].t[i - 1])) {
-                snprintf(rd->message, sizeof rd->message, "output time %d of stream %d (%.17g) is "
-                         "outside [t0, tf] = [%.17g, %.17g] or out of order", i, k, ti, s->t0, s->tf);
-                rc = PD_ERR_INPUT;
-                goto done;
-            }
-        }
+    if ((rc = pd_run_check_streams(s, nstream, streams, rd)) < 0) goto done;
     rc = PD_OK;
-    if (ctx.has_spring) {
-        for (int j = 0; j < m->njoint; j++) {
-            const double* q = y0 + m->iq + 2 * j;
-            if (q[0] * q[2] + q[1] * q[3] < 0 && pd_run_add_event(rd, s->t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0) {
-                rc = PD_ERR_NOMEM;
-                goto done;
-            }
-        }
-    }
+    if (ctx.has_spring && (rc = pd_run_start_events(m, s->t0, y0, rd)) < 0) goto done;
     to_output(&ctx, zv);  // the start, for outputs at t0
     for (;;) {
-        double tout = INFINITY;
-        for (int k = 0; k < nstream; k++)
-            if (next[k] < streams[k].n) tout = fmin(tout, streams[k].t[next[k]]);
+        double tout = pd_run_next_time(s, nstream, streams, next);
         if (tout == INFINITY) break;
-        if (tout > s->tf) tout = s->tf;
         if (s->cancel && *s->cancel) {
-            rc = PD_ERR_INTERRUPTED;
-            rd->interrupted = 1;
-            snprintf(rd->message, sizeof rd->message, "interrupted at t = %.17g", t);
-            snprintf(rd->reason, sizeof rd->reason, "interrupted");
+            rc = pd_run_interrupted(rd, t);
             break;
         }
         if (tout > t) {

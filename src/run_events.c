@@ -1,6 +1,7 @@
 #include "run_events.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "pd_error.h"
@@ -45,4 +46,46 @@ int pd_run_add_event(pd_run_data* rd, double t, int joint, int kind, int dir)
     }
     rd->event[rd->nevent++] = (pd_run_event){ t, joint, kind, dir };
     return 0;
+}
+
+int pd_run_check_streams(const pd_run_settings* s, int nstream, const pd_run_stream* streams,
+                         pd_run_data* rd)
+{
+    for (int k = 0; k < nstream; k++)
+        for (int i = 0; i < streams[k].n; i++) {
+            double ti = streams[k].t[i];
+            if (!(ti >= s->t0 && ti <= s->tf) || (i > 0 && ti < streams[k].t[i - 1])) {
+                snprintf(rd->message, sizeof rd->message, "output time %d of stream %d (%.17g) is "
+                         "outside [t0, tf] = [%.17g, %.17g] or out of order", i, k, ti, s->t0, s->tf);
+                return PD_ERR_INPUT;
+            }
+        }
+    return 0;
+}
+
+int pd_run_start_events(const pd_model* m, double t0, const double* y0, pd_run_data* rd)
+{
+    for (int j = 0; j < m->njoint; j++) {
+        const double* q = y0 + m->iq + 2 * j;
+        if (q[0] * q[2] + q[1] * q[3] < 0 && pd_run_add_event(rd, t0, j, PD_EVENT_RIGHT_ANGLE, -1) < 0)
+            return PD_ERR_NOMEM;
+    }
+    return 0;
+}
+
+double pd_run_next_time(const pd_run_settings* s, int nstream, const pd_run_stream* streams,
+                        const int* next)
+{
+    double tout = INFINITY;
+    for (int k = 0; k < nstream; k++)
+        if (next[k] < streams[k].n) tout = fmin(tout, streams[k].t[next[k]]);
+    return tout == INFINITY ? tout : fmin(tout, s->tf);
+}
+
+int pd_run_interrupted(pd_run_data* rd, double t)
+{
+    rd->interrupted = 1;
+    snprintf(rd->message, sizeof rd->message, "interrupted at t = %.17g", t);
+    snprintf(rd->reason, sizeof rd->reason, "interrupted");
+    return PD_ERR_INTERRUPTED;
 }

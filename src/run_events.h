@@ -10,6 +10,7 @@
  * the root finders refuse the run ("root found at and very near") or search
  * for ever.  A real crossing is then found once, where the function leaves
  * the band on the negative side, a time offset of band / |slope|.
+ * The drivers also share the checks and bookkeeping of their output loop.
  */
 #ifndef PD_RUN_EVENTS_H
 #define PD_RUN_EVENTS_H
@@ -23,5 +24,19 @@ int  pd_run_nroots(const pd_model* m, int has_spring, int flips);
 void pd_run_roots(const pd_model* m, int has_spring, int flips, const double* q, double* g);
 /* Appends an event.  0 or PD_ERR_NOMEM. */
 int  pd_run_add_event(pd_run_data* rd, double t, int joint, int kind, int dir);
+/* Every stream time within [t0, tf] and in order: a time the integrator
+ * cannot reach would never be delivered, and the output loop would wait for
+ * it for ever.  0, or PD_ERR_INPUT with rd->message set. */
+int  pd_run_check_streams(const pd_run_settings* s, int nstream, const pd_run_stream* streams,
+                          pd_run_data* rd);
+/* Root finding only sees crossings: joints already past 90 degrees at the
+ * start (y0, ny) are recorded at t0.  0 or PD_ERR_NOMEM. */
+int  pd_run_start_events(const pd_model* m, double t0, const double* y0, pd_run_data* rd);
+/* The next requested time over all streams (next: per stream, the first
+ * not yet delivered), at most tf; INFINITY when all are delivered. */
+double pd_run_next_time(const pd_run_settings* s, int nstream, const pd_run_stream* streams,
+                        const int* next);
+/* Records a stop by the cancel flag at time t; returns PD_ERR_INTERRUPTED. */
+int  pd_run_interrupted(pd_run_data* rd, double t);
 
 #endif
