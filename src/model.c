@@ -114,6 +114,21 @@ static double quad(const link_geom* G, const double* w)
     return G->H[0][0] * w[0] * w[0] + 2 * G->H[0][1] * w[0] * w[1] + G->H[1][1] * w[1] * w[1];
 }
 
+void pd_forces(const pd_model* m, const double* q, const double* u, double* h)
+{
+    double tail_vel[2] = { 0, 0 };  // sum_{k>=j} u_k, for friction
+    for (int j = m->nlink - 1; j >= 0; j--) {
+        const double* w = u + 2 * j;
+        link_geom G;
+        geom(q + 2 * j, &G);
+        tail_vel[0] += w[0];
+        tail_vel[1] += w[1];
+        double s = net_torque(m, q, j) - m->inertia[j] * quad(&G, w);
+        h[2 * j] = -m->friction * tail_vel[0] + s * G.a[0];
+        h[2 * j + 1] = -m->gravity * m->mtail[j] - m->friction * tail_vel[1] + s * G.a[1];
+    }
+}
+
 void pd_residual(const pd_model* m, const double* y, const double* yp, double* F)
 {
     const int N = m->nlink;
@@ -126,10 +141,10 @@ void pd_residual(const pd_model* m, const double* y, const double* yp, double* F
     double* Fq = F + m->iq;
     double* Fu = F + m->iu;
 
+    pd_forces(m, q, u, Fu);  // h, then M u' - h + W lam' in place
     // Translational inertia: row block j of M u' is
     // mtail[j] * sum_{k<=j} u'_k + sum_{k>j} mtail[k] u'_k.
     double tail_acc[2] = { 0, 0 };  // sum_{k>j} mtail[k] u'_k
-    double tail_vel[2] = { 0, 0 };  // sum_{k>=j} u_k, for friction
     double head_acc[2] = { 0, 0 };  // sum_{k<=j} u'_k
     for (int k = 0; k < N; k++) {
         head_acc[0] += ud[2 * k];
@@ -139,23 +154,18 @@ void pd_residual(const pd_model* m, const double* y, const double* yp, double* F
         const double* r = q + 2 * j;
         const double* w = u + 2 * j;
         const double* wd = ud + 2 * j;
-        link_geom G;
-        geom(r, &G);
-        double I = m->inertia[j];
-        tail_vel[0] += w[0];
-        tail_vel[1] += w[1];
-        double s = net_torque(m, q, j) - I * quad(&G, w);
-        double aw = G.a[0] * wd[0] + G.a[1] * wd[1];
-        double h0 = -m->friction * tail_vel[0] + s * G.a[0];
-        double h1 = -m->gravity * m->mtail[j] - m->friction * tail_vel[1] + s * G.a[1];
-        double Mu0 = m->mtail[j] * head_acc[0] + tail_acc[0] + I * G.a[0] * aw;
-        double Mu1 = m->mtail[j] * head_acc[1] + tail_acc[1] + I * G.a[1] * aw;
-        Fu[2 * j] = Mu0 - h0 + 2 * r[0] * lamd[j];
-        Fu[2 * j + 1] = Mu1 - h1 + 2 * r[1] * lamd[j];
+        double rho = r[0] * r[0] + r[1] * r[1];
+        // I a a^T u' with a = (-y, x) / rho.
+        double a[2] = { -r[1] / rho, r[0] / rho };
+        double aw = a[0] * wd[0] + a[1] * wd[1], I = m->inertia[j];
+        double Mu0 = m->mtail[j] * head_acc[0] + tail_acc[0] + I * a[0] * aw;
+        double Mu1 = m->mtail[j] * head_acc[1] + tail_acc[1] + I * a[1] * aw;
+        Fu[2 * j] = Mu0 - Fu[2 * j] + 2 * r[0] * lamd[j];
+        Fu[2 * j + 1] = Mu1 - Fu[2 * j + 1] + 2 * r[1] * lamd[j];
         Fq[2 * j] = qd[2 * j] - w[0] - 2 * r[0] * nud[j];
         Fq[2 * j + 1] = qd[2 * j + 1] - w[1] - 2 * r[1] * nud[j];
         F[m->ilam + j] = 2 * (r[0] * w[0] + r[1] * w[1]);
-        F[m->inu + j] = G.rho - m->length[j] * m->length[j];
+        F[m->inu + j] = rho - m->length[j] * m->length[j];
         head_acc[0] -= wd[0];
         head_acc[1] -= wd[1];
         tail_acc[0] += m->mtail[j] * wd[0];

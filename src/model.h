@@ -41,6 +41,9 @@ void pd_model_free(pd_model* m);
 
 /* F(y, y') (ny). */
 void pd_residual(const pd_model* m, const double* y, const double* yp, double* F);
+/* The forces h at (q, u) (nq): gravity, friction, the spring torques and the
+ * rotational velocity term, so that M u' = h - W lam' on the constraints. */
+void pd_forces(const pd_model* m, const double* q, const double* u, double* h);
 /* dF/dy + cj dF/dy', dense column-major with leading dimension ny. */
 void pd_iteration_matrix(const pd_model* m, const double* y, const double* yp, double cj,
                          double* J);

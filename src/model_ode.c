@@ -3,12 +3,6 @@
 #include <math.h>
 #include <string.h>
 
-int pd_ode_work_size(const pd_model* m)
-{
-    const int nq = m->nq, nc = m->nc;
-    return nq * nq + nq * (nc + 1) + nc * nc + nc + 3 * m->ny;
-}
-
 /* In-place Cholesky A = L L^T of the SPD n x n matrix (row-major, lower
  * triangle).  -1 if A is not positive definite. */
 static int cholesky(double* A, int n)
@@ -44,65 +38,83 @@ static void cholesky_solve(const double* L, int n, double* x)
     }
 }
 
-/* The saddle-point system by its Schur complement: M is SPD and each
- * constraint touches one link, so with X = M^-1 [h, W] the multipliers solve
- * (W^T M^-1 W) lam = W^T M^-1 h - b (nc x nc, SPD) and u' = M^-1 h - M^-1 W lam.
- * Two small Cholesky factorisations instead of an LU of the (nq + nc) matrix. */
+int pd_ode_work_size(const pd_model* m)
+{
+    return m->nlink * m->nlink + m->nlink + 3 * m->nq;
+}
+
+/* T v for T_jk = mtail[max(j,k)] (each block of 2): the translational part
+ * of M, mtail[j] sum_{k<=j} v_k + sum_{k>j} mtail[k] v_k, by running sums. */
+static void tail_product(const pd_model* m, const double* v, double* Tv)
+{
+    double head[2] = { 0, 0 }, tail[2] = { 0, 0 };
+    for (int k = 0; k < m->nlink; k++) {
+        head[0] += v[2 * k];
+        head[1] += v[2 * k + 1];
+    }
+    for (int j = m->nlink - 1; j >= 0; j--) {
+        Tv[2 * j] = m->mtail[j] * head[0] + tail[0];
+        Tv[2 * j + 1] = m->mtail[j] * head[1] + tail[1];
+        head[0] -= v[2 * j];
+        head[1] -= v[2 * j + 1];
+        tail[0] += m->mtail[j] * v[2 * j];
+        tail[1] += m->mtail[j] * v[2 * j + 1];
+    }
+}
+
+/* The saddle-point system in the constraints' null space.  Each constraint
+ * touches one link, so every u' with W^T u' = -(W^T)' u is
+ * u'_j = alpha_j p_j + c_j, p_j = (-y_j, x_j) tangent (W_j^T p_j = 0) and
+ * c_j = -(|u_j|^2 / rho_j) r_j normal (W_j^T c_j = -2 |u_j|^2).  M u' - h in
+ * the range of W is P^T (M u' - h) = 0: the N x N SPD system
+ *     (P^T M P) alpha = P^T (h - T c),
+ * (P^T M P)_jk = mtail[max(j,k)] r_j . r_k + delta_jk I_j (a_j . p_j = 1,
+ * a_j . c_j = 0).  It holds off the manifold too, so this is the vector field
+ * of the full (nq + nc) saddle-point solve, with an N x N factorisation
+ * instead of 2N x 2N plus N x N, and O(N) products. */
 int pd_ode_accel(const pd_model* m, const double* q, const double* u, double* ud, double* lam,
                  double* work)
 {
-    const int nq = m->nq, nc = m->nc, N = m->nlink;
-    double* M = work;                 // (nq x nq)
-    double* X = M + nq * nq;          // columns M^-1 h, M^-1 W_j ((nc + 1) x nq)
-    double* S = X + nq * (nc + 1);    // W^T M^-1 W (nc x nc)
-    double* r = S + nc * nc;          // (nc)
-    double* y = r + nc;               // (q, u, 0, 0) (ny)
-    double* yp = y + m->ny;           // zeros (ny)
-    double* F = yp + m->ny;           // residual (ny)
-    // h from the residual at zero accelerations and multipliers: F_u = -h.
-    memset(y, 0, sizeof(double) * 2 * (size_t)m->ny);
-    memcpy(y + m->iq, q, sizeof(double) * (size_t)nq);
-    memcpy(y + m->iu, u, sizeof(double) * (size_t)nq);
-    pd_residual(m, y, yp, F);
-    // M: translational coupling mtail[max(j,k)] plus I a a^T on the diagonal
-    // blocks (lower triangle only).
-    memset(M, 0, sizeof(double) * (size_t)nq * (size_t)nq);
-    memset(X, 0, sizeof(double) * (size_t)nq * (size_t)(nc + 1));
+    const int N = m->nlink, nq = m->nq;
+    double* S = work;          // P^T M P, lower triangle (N x N)
+    double* al = S + N * N;    // right-hand side, then alpha (N)
+    double* h = al + N;        // forces (nq)
+    double* c = h + nq;        // normal accelerations (nq)
+    double* Tv = c + nq;       // T c, then T u' (nq)
+    pd_forces(m, q, u, h);
+    for (int j = 0; j < N; j++) {
+        const double* r = q + 2 * j;
+        const double* w = u + 2 * j;
+        double f = -(w[0] * w[0] + w[1] * w[1]) / (r[0] * r[0] + r[1] * r[1]);
+        c[2 * j] = f * r[0];
+        c[2 * j + 1] = f * r[1];
+    }
+    tail_product(m, c, Tv);
     for (int j = 0; j < N; j++) {
         const double* rj = q + 2 * j;
-        double rho = rj[0] * rj[0] + rj[1] * rj[1];
-        double a[2] = { -rj[1] / rho, rj[0] / rho };
         for (int k = 0; k <= j; k++) {
-            M[(2 * j) * nq + 2 * k] = m->mtail[j];
-            M[(2 * j + 1) * nq + 2 * k + 1] = m->mtail[j];
+            const double* rk = q + 2 * k;
+            S[j * N + k] = m->mtail[j] * (rj[0] * rk[0] + rj[1] * rk[1]);
         }
-        for (int d = 0; d < 2; d++)
-            for (int e = 0; e <= d; e++) M[(2 * j + d) * nq + 2 * j + e] += m->inertia[j] * a[d] * a[e];
-        X[2 * j] = -F[m->iu + 2 * j];
-        X[2 * j + 1] = -F[m->iu + 2 * j + 1];
-        X[(1 + j) * nq + 2 * j] = 2 * rj[0];
-        X[(1 + j) * nq + 2 * j + 1] = 2 * rj[1];
+        S[j * N + j] += m->inertia[j];
+        al[j] = -rj[1] * (h[2 * j] - Tv[2 * j]) + rj[0] * (h[2 * j + 1] - Tv[2 * j + 1]);
     }
-    if (cholesky(M, nq) < 0) return -1;
-    for (int c = 0; c <= nc; c++) cholesky_solve(M, nq, X + c * nq);
-    // S_jk = W_j^T X_k and r_j = W_j^T X_h - b_j, with b_j = -2 |u_j|^2.
-    for (int j = 0; j < nc; j++) {
-        const double* rj = q + 2 * j;
-        for (int k = 0; k <= j; k++) {
-            const double* xk = X + (1 + k) * nq + 2 * j;
-            S[j * nc + k] = 2 * (rj[0] * xk[0] + rj[1] * xk[1]);
+    if (cholesky(S, N) < 0) return -1;
+    cholesky_solve(S, N, al);
+    for (int j = 0; j < N; j++) {
+        const double* r = q + 2 * j;
+        ud[2 * j] = c[2 * j] - al[j] * r[1];
+        ud[2 * j + 1] = c[2 * j + 1] + al[j] * r[0];
+    }
+    if (lam) {
+        // W lam = h - M u', and M u' - T u' (rotational) is normal to r_j.
+        tail_product(m, ud, Tv);
+        for (int j = 0; j < N; j++) {
+            const double* r = q + 2 * j;
+            lam[j] = (r[0] * (h[2 * j] - Tv[2 * j]) + r[1] * (h[2 * j + 1] - Tv[2 * j + 1]))
+                     / (2 * (r[0] * r[0] + r[1] * r[1]));
         }
-        const double* xh = X + 2 * j;
-        r[j] = 2 * (rj[0] * xh[0] + rj[1] * xh[1]) + 2 * (u[2 * j] * u[2 * j] + u[2 * j + 1] * u[2 * j + 1]);
     }
-    if (cholesky(S, nc) < 0) return -1;
-    cholesky_solve(S, nc, r);
-    for (int i = 0; i < nq; i++) {
-        double v = X[i];
-        for (int k = 0; k < nc; k++) v -= X[(1 + k) * nq + i] * r[k];
-        ud[i] = v;
-    }
-    if (lam) memcpy(lam, r, sizeof(double) * (size_t)nc);
     return 0;
 }
 

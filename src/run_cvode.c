@@ -212,6 +212,9 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     if (!ctx.work || !ctx.y || !ctx.yp || !next || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
     z = N_VNew_Serial(n, sunctx);
     if (!z) goto fail;
+    // Fused vector operations: ARKODE's stage sums become one loop each
+    // instead of a chain of N_VLinearSum calls (about 10 % of an ERK run).
+    N_VEnableFusedOps_Serial(z, SUNTRUE);
     double* zv = N_VGetArrayPointer(z);
     if (form == PD_FORM_MINIMAL) {
         pd_minimal_from_cartesian(m, y0, zv, zv + m->nlink);

@@ -10,6 +10,7 @@
 #include "csv.h"
 #include "formulation.h"
 #include "model.h"
+#include "model_ode.h"
 #include "pd_error.h"
 #include "run.h"
 #include "start.h"
@@ -355,8 +356,62 @@ static void run_settings(void)
     pd_model_free(&m);
 }
 
+
+/* pd_ode_accel against the saddle-point system it stands for, on random
+ * chains and states off the manifold (|r_i| != l_i, W^T u != 0):
+ * M u' - h + W lam = 0 (pd_residual's u rows with y' = (u, u', lam, 0)) and
+ * W^T u' + (W^T)' u = 0, relative to the size of the terms. */
+static void ode_vector_field(void)
+{
+    unsigned seed = 12345;
+    for (int trial = 0; trial < 40; trial++) {
+        int N = 1 + trial % 7;
+        double mass[7], len[7];
+        for (int i = 0; i < N; i++) {
+            mass[i] = 0.2 + 3.0 * rand_r(&seed) / RAND_MAX;
+            len[i] = 0.3 + 2.0 * rand_r(&seed) / RAND_MAX;
+        }
+        pd_model m;
+        pd_model_init(&m, N, mass, len, 9.81, trial % 3 ? 0.4 : 0.0, trial % 2 ? 17.5 : 0.0);
+        double* y = calloc((size_t)m.ny, sizeof(double));
+        double* yp = calloc((size_t)m.ny, sizeof(double));
+        double* F = calloc((size_t)m.ny, sizeof(double));
+        double* h = calloc((size_t)m.nq, sizeof(double));
+        double* work = calloc((size_t)pd_ode_work_size(&m), sizeof(double));
+        for (int i = 0; i < N; i++) {
+            double th = 6.283 * rand_r(&seed) / RAND_MAX, sc = 0.9 + 0.2 * rand_r(&seed) / RAND_MAX;
+            y[m.iq + 2 * i] = sc * len[i] * cos(th);
+            y[m.iq + 2 * i + 1] = sc * len[i] * sin(th);
+            y[m.iu + 2 * i] = 4.0 * rand_r(&seed) / RAND_MAX - 2.0;
+            y[m.iu + 2 * i + 1] = 4.0 * rand_r(&seed) / RAND_MAX - 2.0;
+        }
+        memcpy(yp + m.iq, y + m.iu, sizeof(double) * (size_t)m.nq);
+        int r = pd_ode_accel(&m, y + m.iq, y + m.iu, yp + m.iu, yp + m.ilam, work);
+        pd_residual(&m, y, yp, F);
+        pd_forces(&m, y + m.iq, y + m.iu, h);
+        double scale = 0, res = 0, cres = 0;
+        for (int i = 0; i < m.nq; i++) {
+            scale = fmax(scale, fabs(h[i]));
+            res = fmax(res, fabs(F[m.iu + i]));
+        }
+        for (int i = 0; i < N; i++) {
+            const double* q = y + m.iq + 2 * i;
+            const double* u = y + m.iu + 2 * i;
+            const double* a = yp + m.iu + 2 * i;
+            double uu = u[0] * u[0] + u[1] * u[1];
+            cres = fmax(cres, fabs(q[0] * a[0] + q[1] * a[1] + uu) / (1.0 + uu));
+        }
+        ok(r == 0 && res <= 1e-12 * scale * N && cres <= 1e-13,
+           "ode accel, %d links, off the manifold: |M u' - h + W lam| = %.2e (|h| %.2e), "
+           "|W^T u' + (W^T)' u| = %.2e", N, res, scale, cres);
+        free(y); free(yp); free(F); free(h); free(work);
+        pd_model_free(&m);
+    }
+}
+
 int main(void)
 {
+    ode_vector_field();
     run_settings();
     csv_empty_fields();
     seed_runs();
