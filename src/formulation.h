@@ -7,7 +7,8 @@
  * ha-index1 layout y = (q, u, lam, nu), with NaN in the slots it does not
  * have (pd_formulation_has_* say which).  [solver] method picks the
  * integrator of the ODE family: bdf (CVODE), adams (CVODE, minimal only) or
- * erk (ARKODE explicit Dormand-Prince 5(4)).  Header only: the scenario parser
+ * erk (ARKODE explicit Dormand-Prince 5(4)); `auto` (the scenario's default)
+ * is pd_formulation_default_method().  Header only: the scenario parser
  * uses the names without linking the solvers.
  */
 #ifndef PD_FORMULATION_H
@@ -74,6 +75,16 @@ static inline int pd_formulation_allows_method(int f, int method)
     if (method == PD_METHOD_BDF) return 1;
     if (method == PD_METHOD_ADAMS) return f == PD_FORM_MINIMAL;
     return pd_formulation_is_ode(f);
+}
+
+/* What [solver] method = auto means: BDF for the IDA family (all IDA has);
+ * for the ODE family the explicit Runge-Kutta method, which on the example's
+ * run needs the least time at equal error below 1e-6 and is the one of the
+ * three that reaches 1e-8 at rtol = atol = 1e-10 (BDF and Adams need 1e-12;
+ * bench_run).  A stiff chain (a very stiff spring) wants bdf instead. */
+static inline int pd_formulation_default_method(int f)
+{
+    return pd_formulation_is_ode(f) ? PD_METHOD_ERK : PD_METHOD_BDF;
 }
 
 #endif

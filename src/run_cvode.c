@@ -124,7 +124,8 @@ static const char* flag_reason(int flag, const cv_ctx* c)
 static const char* flag_reason_erk(int flag, const cv_ctx* c)
 {
     switch (flag) {
-    case ARK_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps)";
+    case ARK_TOO_MUCH_WORK: return "too many steps for one output interval ([solver] max_steps); "
+                                   "a stiff chain (a stiff spring) wants [solver] method = bdf";
     case ARK_TOO_MUCH_ACC:  return "the requested accuracy is below what double precision can give";
     case ARK_ERR_FAILURE:   return "the error test failed repeatedly (step size underflow)";
     case ARK_POSTPROCESS_STEP_FAIL: return "the projection onto the constraints failed";

@@ -148,10 +148,11 @@ static const struct key_def {
                            " (IDA), Gear-Gupta-Leimkuhler index 2 (IDA), acceleration-level index 1"
                            " (IDA, drifts), position-level index 3 (IDA), the index-1 ODE projected"
                            " onto both constraints (CVODE), or absolute link angles (CVODE)"},
-    [KEY_METHOD]        = {"solver", "method", T_TEXT, "bdf", "",
-                           "bdf; adams (minimal only); erk (ode-projection, minimal)",
+    [KEY_METHOD]        = {"solver", "method", T_TEXT, "auto", "",
+                           "auto; bdf; adams (minimal only); erk (ode-projection, minimal)",
                            "integration method: BDF (IDA, CVODE), Adams-Moulton (CVODE) or"
-                           " explicit Dormand-Prince 5(4) (ARKODE)"},
+                           " explicit Dormand-Prince 5(4) (ARKODE); auto is bdf for the IDA"
+                           " formulations and erk for ode-projection and minimal"},
     [KEY_ANIM_FORMATS]  = {"animation", "formats", T_TEXT, "mp4", "",
                            "comma list of mp4, webm, gif, apng",
                            "animation files: H.264 MP4, VP9 WebM, GIF (one palette, gif_width"
@@ -1470,8 +1471,10 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     int formulation = pd_formulation_from_name(st->keys[KEY_FORMULATION].value);
     NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
          "ode-projection, minimal)");
-    int method = pd_method_from_name(st->keys[KEY_METHOD].value);
-    NEED(method >= 0, KEY_METHOD, "not a method (bdf, adams, erk)");
+    int method = strcmp(st->keys[KEY_METHOD].value, "auto") == 0 && formulation >= 0
+                     ? pd_formulation_default_method(formulation)
+                     : pd_method_from_name(st->keys[KEY_METHOD].value);
+    NEED(method >= 0, KEY_METHOD, "not a method (auto, bdf, adams, erk)");
     if (!pd_formulation_allows_method(formulation, method)) {
         const char* why = pd_formulation_is_ode(formulation)
             ? "CVODE's projection (CVodeSetProjFn) is BDF only; adams is for minimal"

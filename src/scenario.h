@@ -86,7 +86,7 @@ typedef struct pd_scenario {
     long    max_steps;    // IDA steps allowed per output interval
     long    max_total_steps;  // IDA steps allowed for the whole run
     int     formulation;  // enum pd_formulation (formulation.h)
-    int     method;       // enum pd_method: bdf or adams (minimal only)
+    int     method;       // enum pd_method, `auto` resolved for the formulation
     /* [animation] */
     int     fps;
     int     width, height;  // px

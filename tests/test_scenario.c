@@ -369,7 +369,7 @@ static const bad_case bad_cases[] = {
     {"zero max_steps", TXT("[solver]\nmax_steps = 0\n"), {0}, {"@:2", "max_steps", "'0'"}},
     {"unknown formulation", TXT("[solver]\nformulation = index2\n"), {0},
      {"@:2", "formulation", "'index2'", "ggl"}},
-    {"unknown method", TXT("[solver]\nmethod = rk4\n"), {0}, {"@:2", "method", "'rk4'", "adams"}},
+    {"unknown method", TXT("[solver]\nmethod = rk4\n"), {0}, {"@:2", "method", "'rk4'", "auto, bdf, adams"}},
     {"adams with projection", TXT("[solver]\nformulation = ode-projection\nmethod = adams\n"), {0},
      {"@:3", "method", "'adams'", "BDF only"}},
     {"--set adams on an IDA formulation", TXT("[solver]\nformulation = ggl\n"), {"solver.method=adams"},
@@ -799,6 +799,12 @@ static void test_formulation_keys(void)
         if (rc == 0) rc = pd_scenario_set(&s, "solver.method=bdf", err, sizeof err);
         if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
         ok(rc == 0 && s.formulation == f, "formulation %s with bdf", pd_formulation_names[f]);
+        // method = auto: bdf for IDA, erk for the ODE family.
+        rc = pd_scenario_set(&s, "solver.method=auto", err, sizeof err);
+        if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+        int want = f == PD_FORM_ODE_PROJECTION || f == PD_FORM_MINIMAL ? PD_METHOD_ERK : PD_METHOD_BDF;
+        ok(rc == 0 && s.method == want, "formulation %s with method auto is %s (got %s): %s",
+           pd_formulation_names[f], pd_method_names[want], rc == 0 ? pd_method_names[s.method] : "error", err);
     }
     pd_scenario_free(&s);
 }
