@@ -311,11 +311,10 @@ void pd_energies(const pd_model* m, const double* y, double* e)
     e[PD_E_TOTAL] = kin + pot + spr;
 }
 
-double pd_friction_power(const pd_model* m, const double* y)
+double pd_friction_power(const pd_model* m, const double* u)
 {
     // The friction force on u_j is -friction * sum_{k>=j} u_k (see pd_residual),
     // so the power is friction * sum_j u_j . sum_{k>=j} u_k.
-    const double* u = y + m->iu;
     double tail[2] = { 0, 0 }, p = 0;
     for (int j = m->nlink - 1; j >= 0; j--) {
         tail[0] += u[2 * j];

@@ -49,8 +49,9 @@ void pd_iteration_matrix(const pd_model* m, const double* y, const double* yp, d
                          double* J);
 /* kinetic, potential, spring, total (PD_NENERGY) at y. */
 void pd_energies(const pd_model* m, const double* y, double* e);
-/* Power dissipated by friction at y, W (>= 0): dE/dt = -pd_friction_power. */
-double pd_friction_power(const pd_model* m, const double* y);
+/* Power dissipated by friction at velocities u (nq), W (>= 0):
+ * dE/dt = -pd_friction_power. */
+double pd_friction_power(const pd_model* m, const double* u);
 /* g_i(q) = x_i^2 + y_i^2 - l_i^2 (nc). */
 void pd_constraints(const pd_model* m, const double* q, double* g);
 /* h_i = x_i y_{i+1} - y_i x_{i+1} (njoint): its sign is the spring torque's direction. */

@@ -70,7 +70,7 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void* u
 {
     (void)t; (void)yp;
     const run_ctx* c = user;
-    N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy));
+    N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy) + c->m->iu);
     return 0;
 }
 

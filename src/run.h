@@ -16,9 +16,10 @@
  * the IDA family here, the CVODE family in run_cvode.c; states reach the
  * output callback in ha-index1's layout whatever the formulation, with NaN
  * in the slots it does not have.
- * IDAS integrates the work done by friction as an error-controlled
- * quadrature (IDA family; the CVODE family leaves it NaN); its value at the
- * time being delivered is rd->dissipated while the output callback runs.
+ * The work done by friction is integrated under error control: by IDAS as a
+ * quadrature (IDA family), as one more state component by CVODE and ARKODE
+ * (ODE family); its value at the time being delivered is rd->dissipated
+ * while the output callback runs.
  */
 #ifndef PD_RUN_H
 #define PD_RUN_H

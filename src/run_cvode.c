@@ -27,10 +27,38 @@ typedef struct cv_ctx {
     int             has_spring;
     int             flips;       // each link's x component is a root too
     int             accel_fail;  // the saddle-point or mass matrix was singular
+    int             iw;          // index of the friction work in z, or -1 (no friction)
     double*         work;        // model scratch
     double*         y;           // a cartesian state (ny)
     double*         yp;          // its derivative (ny)
 } cv_ctx;
+
+/* q of state z (nq), in c->y for minimal. */
+static const double* state_q(cv_ctx* c, const double* z)
+{
+    if (c->form != PD_FORM_MINIMAL) return z;
+    const pd_model* m = c->m;
+    for (int i = 0; i < m->nlink; i++) {
+        c->y[m->iq + 2 * i] = m->length[i] * cos(z[i]);
+        c->y[m->iq + 2 * i + 1] = m->length[i] * sin(z[i]);
+    }
+    return c->y + m->iq;
+}
+
+/* u of state z (nq), in c->y for minimal. */
+static const double* state_u(cv_ctx* c, const double* z)
+{
+    const pd_model* m = c->m;
+    if (c->form != PD_FORM_MINIMAL) return z + m->nq;
+    const double* th = z;
+    const double* om = z + m->nlink;
+    for (int i = 0; i < m->nlink; i++) {
+        double lw = m->length[i] * om[i];
+        c->y[m->iu + 2 * i] = -lw * sin(th[i]);
+        c->y[m->iu + 2 * i + 1] = lw * cos(th[i]);
+    }
+    return c->y + m->iu;
+}
 
 static int rhs_fn(sunrealtype t, N_Vector zv, N_Vector zdv, void* user)
 {
@@ -47,6 +75,7 @@ static int rhs_fn(sunrealtype t, N_Vector zv, N_Vector zdv, void* user)
         c->accel_fail = 1;
         return 1;  // recoverable: CVODE retries with a smaller step
     }
+    if (c->iw >= 0) zd[c->iw] = pd_friction_power(m, state_u(c, z));
     return 0;
 }
 
@@ -56,6 +85,7 @@ static int proj_fn(sunrealtype t, N_Vector zv, N_Vector corr, sunrealtype eps, N
     const cv_ctx* c = user;
     const double* z = N_VGetArrayPointer(zv);
     pd_ode_project(c->m, z, N_VGetArrayPointer(corr));
+    if (c->iw >= 0) N_VGetArrayPointer(corr)[c->iw] = 0.0;  // the work is not constrained
     if (err) pd_ode_project_tangent(c->m, z, N_VGetArrayPointer(err));
     return 0;
 }
@@ -71,18 +101,6 @@ static int erk_project(sunrealtype t, N_Vector zv, void* user)
     pd_ode_project(c->m, z, c->yp);  // yp as scratch (ny >= 2 nq)
     for (int i = 0; i < n; i++) z[i] += c->yp[i];
     return 0;
-}
-
-/* q of state z (nq), in c->y for minimal. */
-static const double* state_q(cv_ctx* c, const double* z)
-{
-    if (c->form != PD_FORM_MINIMAL) return z;
-    const pd_model* m = c->m;
-    for (int i = 0; i < m->nlink; i++) {
-        c->y[m->iq + 2 * i] = m->length[i] * cos(z[i]);
-        c->y[m->iq + 2 * i + 1] = m->length[i] * sin(z[i]);
-    }
-    return c->y + m->iq;
 }
 
 static int root_fn(sunrealtype t, N_Vector zv, sunrealtype* g, void* user)
@@ -172,7 +190,11 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
 {
     (void)yp0;
     const int form = s->formulation;
-    const int n = form == PD_FORM_MINIMAL ? 2 * m->nlink : 2 * m->nq;
+    // The state, and with friction the work done against it as one more
+    // component under the same error control (CVODE and ARKODE have no
+    // quadratures; IDAS's is the same integral).
+    const int nstate = form == PD_FORM_MINIMAL ? 2 * m->nlink : 2 * m->nq;
+    const int n = nstate + (m->friction != 0.0);
     const int adams = s->method == PD_METHOD_ADAMS;
     const int erk = s->method == PD_METHOD_ERK;
     int rc = PD_ERR_NOMEM, flag;
@@ -185,11 +207,10 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     int* next = NULL;
     int* rootsfound = NULL;
     memset(rd, 0, sizeof(*rd));
-    cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip, 0, NULL, NULL, NULL };
+    cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip, 0,
+                   n > nstate ? nstate : -1, NULL, NULL, NULL };
     rd->t = s->t0;
-    // CVODE has no quadratures (CVODES would): without friction the work is
-    // 0, with it unknown here, and the data say so with an empty field.
-    rd->dissipated = m->friction == 0.0 ? 0.0 : NAN;
+    rd->dissipated = 0.0;
     if (form == PD_FORM_MINIMAL && m->nlink > 64) {
         snprintf(rd->message, sizeof rd->message, "minimal coordinates: at most 64 links");
         snprintf(rd->reason, sizeof rd->reason, "too many links");
@@ -223,6 +244,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         memcpy(zv, y0 + m->iq, sizeof(double) * (size_t)m->nq);
         memcpy(zv + m->nq, y0 + m->iu, sizeof(double) * (size_t)m->nq);
     }
+    if (ctx.iw >= 0) zv[ctx.iw] = 0.0;
     if (erk) {
         // Explicit Dormand-Prince 5(4) (ARKODE); for ode-projection the
         // accepted solution is projected after every step.
@@ -309,6 +331,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                 }
                 if (flipped && s->stop_at_flip) {
                     rd->stopped_at_flip = 1;
+                    if (ctx.iw >= 0) rd->dissipated = N_VGetArrayPointer(z)[ctx.iw];
                     rd->t = t;
                     break;
                 }
@@ -340,6 +363,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                 break;
             }
             to_output(&ctx, N_VGetArrayPointer(z));
+            if (ctx.iw >= 0) rd->dissipated = N_VGetArrayPointer(z)[ctx.iw];
         }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {

@@ -8,7 +8,8 @@
  * Jacobian; for ode-projection with CVodeSetProjFn), adams CVODE Adams
  * (fixed-point iteration; minimal only), erk ARKODE's explicit
  * Dormand-Prince 5(4) (for ode-projection projected after every accepted
- * step through the post-step hook).
+ * step through the post-step hook).  With friction the work done against
+ * it is one more component of z, under the same error control.
  */
 #ifndef PD_RUN_CVODE_H
 #define PD_RUN_CVODE_H

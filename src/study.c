@@ -143,48 +143,24 @@ static int measure(pd_study_entry* e, const pd_pipeline_result* res, const pd_tr
     e->wu = malloc(sz);
     e->energy = malloc(sz);
     e->dpos = malloc(sz);
-    double* power = malloc(sz);
-    if (!e->g || !e->wu || !e->energy || !e->dpos || !power) {
-        free(power);
-        return PD_ERR_NOMEM;
-    }
+    if (!e->g || !e->wu || !e->energy || !e->dpos) return PD_ERR_NOMEM;
+    // The balance E + W with the work W the run integrated under error
+    // control (IDAS quadrature, or a state of CVODE/ARKODE).
+    const double* E = tr->col[tr->c_energy + PD_E_TOTAL];
+    const double* W = tr->col[tr->c_dissipated];
     for (int r = 0; r < n; r++) {
-        double g = 0, wu = 0, p = 0, V[2] = { 0, 0 };
+        double g = 0, wu = 0;
         for (int i = 0; i < m->nlink; i++) {
             double x = tr->col[tr->c_q + 2 * i][r], y = tr->col[tr->c_q + 2 * i + 1][r];
             double ux = tr->col[tr->c_u + 2 * i][r], uy = tr->col[tr->c_u + 2 * i + 1][r];
             g = fmax(g, fabs(tr->col[tr->c_constraint + i][r]));
             wu = fmax(wu, fabs(2 * (x * ux + y * uy)));
-            // Friction -c u_i acts at P_i, whose velocity is V_i = sum_{k<=i} u_k.
-            V[0] += ux;
-            V[1] += uy;
-            p += friction * (ux * V[0] + uy * V[1]);
         }
         e->g[r] = g;
         e->wu[r] = wu;
-        power[r] = p;
+        e->energy[r] = fabs(E[r] + (friction > 0 ? W[r] : 0.0) - E[0]);
         e->dpos[r] = r < ref->nrow ? max_pos_diff_row(tr, ref, r, m->nq) : NAN;
     }
-    // Dissipated work by Simpson's rule on the (uniform) samples: pairs of
-    // intervals, the first interval from the 3-point formula.
-    double W = 0, Wprev = 0;
-    const double* E = tr->col[tr->c_energy + PD_E_TOTAL];
-    for (int r = 0; r < n; r++) {
-        double Wr;
-        if (r == 0) {
-            Wr = 0;
-        } else if (r == 1) {
-            double h = tr->col[tr->c_t][1] - tr->col[tr->c_t][0];
-            Wr = n > 2 ? h / 12 * (5 * power[0] + 8 * power[1] - power[2]) : h / 2 * (power[0] + power[1]);
-        } else {
-            double h = tr->col[tr->c_t][r] - tr->col[tr->c_t][r - 1];
-            Wr = Wprev + h / 3 * (power[r - 2] + 4 * power[r - 1] + power[r]);
-        }
-        Wprev = W;
-        W = Wr;
-        e->energy[r] = fabs(E[r] + Wr - E[0]);
-    }
-    free(power);
     e->max_g = e->max_wu = e->energy_err = e->pos_err = 0;
     // Every formulation starts from the same state: no difference at t0 to show.
     if (n > 0) e->dpos[0] = NAN;

@@ -4,8 +4,8 @@
  * use (formulation.h) at the scenario's tolerance through the one-run pipeline
  * (no files), and measures along the samples: |g| (position constraint),
  * |W^T u| (velocity constraint), the energy balance error
- * |E(t) + W(t) - E(0)| (W = work dissipated by friction so far, the
- * friction power integrated over the samples by Simpson's rule), and the
+ * |E(t) + W(t) - E(0)| (W = work dissipated by friction so far, as each run
+ * integrates it under error control: run.h), and the
  * position difference to a reference computed in process: minimal
  * coordinates, CVODE Adams, rtol = atol = PD_STUDY_REF_TOL.  A failed
  * formulation keeps its partial samples and where/why.

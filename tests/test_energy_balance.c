@@ -1,5 +1,6 @@
 /* Energy balance and the absolute data columns: with friction the work
- * integrated by IDAS's quadrature balances the lost energy (E + W_diss
+ * integrated under error control (IDAS's quadrature; one more state of CVODE
+ * and ARKODE for the ODE formulations) balances the lost energy (E + W_diss
  * constant) and agrees with an independent integral of the friction power
  * over the samples; without friction nothing is dissipated.  X_i, Y_i,
  * theta_i, omega_i agree with the link vectors and with each other. */
@@ -35,17 +36,19 @@ static double col_range(const double* v, int n)
     return hi - lo;
 }
 
-static void check_friction(double friction, int links)
+static void check_friction(double friction, int links, const char* form, const char* method)
 {
-    char fr[64], ln[64];
+    char fr[64], ln[64], fo[64], me[64];
     snprintf(fr, sizeof fr, "model.friction=%g", friction);
     snprintf(ln, sizeof ln, "model.links=%d", links);
-    const char* set[] = { fr, ln, "solver.samples=4001", "model.mass=0.5,1,2" };
+    snprintf(fo, sizeof fo, "solver.formulation=%s", form);
+    snprintf(me, sizeof me, "solver.method=%s", method);
+    const char* set[] = { fr, fo, me, "solver.samples=4001", ln, "model.mass=0.5,1,2" };
     pd_scenario sc;
     pd_pipeline_result res;
-    int nset = links == 3 ? 4 : 3;
+    int nset = links == 3 ? 6 : 4;
     int rc = run(set, nset, &sc, &res);
-    ok(rc == 0, "friction %g, %d links: run succeeds (%d)", friction, links, rc);
+    ok(rc == 0, "%s (%s), friction %g, %d links: run succeeds (%d)", form, method, friction, links, rc);
     const pd_traj* tr = &res.traj;
     const pd_model* m = &res.model;
     int n = tr->nrow;
@@ -69,7 +72,7 @@ static void check_friction(double friction, int links)
         double* p = malloc(sizeof(double) * (size_t)n);
         for (int k = 0; k < n; k++) {
             for (int i = 0; i < m->nq; i++) y[m->iu + i] = tr->col[tr->c_u + i][k];
-            p[k] = pd_friction_power(m, y);
+            p[k] = pd_friction_power(m, y + m->iu);
         }
         double h = t[1] - t[0], S = p[0] + p[n - 1];
         for (int k = 1; k < n - 1; k++) S += (k % 2 ? 4 : 2) * p[k];
@@ -113,9 +116,16 @@ static void check_friction(double friction, int links)
 
 int main(void)
 {
-    check_friction(0.5, 2);
-    check_friction(0.0, 2);
-    check_friction(2.0, 3);
+    check_friction(0.5, 2, "ha-index1", "bdf");
+    check_friction(0.0, 2, "ha-index1", "bdf");
+    check_friction(2.0, 3, "ha-index1", "bdf");
+    static const char* const odes[][2] = { { "ode-projection", "bdf" }, { "ode-projection", "erk" },
+                                           { "minimal", "bdf" }, { "minimal", "adams" }, { "minimal", "erk" } };
+    for (size_t i = 0; i < sizeof odes / sizeof odes[0]; i++) {
+        check_friction(0.5, 2, odes[i][0], odes[i][1]);
+        check_friction(2.0, 3, odes[i][0], odes[i][1]);
+    }
+    check_friction(0.0, 2, "minimal", "erk");
     // theta at t0 of the default start: bars at 45 degrees up and to the right,
     // i.e. 135 degrees counter-clockwise from hanging down.
     pd_scenario sc;

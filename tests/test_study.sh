@@ -43,16 +43,16 @@ c = list(csv.DictReader(open(sys.argv[2])))
 assert len(c) == 9 and c[3]["formulation"] == "index3" and c[3]["success"] == "0"
 PY
 
-# Friction: the energy balance E + W - E(0) (W from Simpson's rule on the samples) stays small.
+# Friction: the energy balance E + W - E(0) (W the run's error-controlled work) stays small.
 out="$T/fr"
 "$PD" study formulations -q -o "$out" $SHORT --set model.friction=0.5 >/dev/null 2>"$T/stderr"; rc=$?
 ok $rc "study formulations with friction exits 0"
-python3 - "$out/study/formulations.json" <<'PY'; ok $? "with friction 0.5 the energy balance closes to 1e-5 J"
+python3 - "$out/study/formulations.json" <<'PY'; ok $? "with friction 0.5 the energy balance closes to 2e-6 J in every formulation"
 import json, sys
 j = json.load(open(sys.argv[1]))
 for r in j["formulations"]:
     if r["success"]:
-        assert r["energy_error"] <= 1e-5, (r["formulation"], r["energy_error"])
+        assert 0 < r["energy_error"] <= 2e-6, (r["formulation"], r["energy_error"])
 PY
 
 # Work-precision: deterministic apart from the timing column.
