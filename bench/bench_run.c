@@ -1,8 +1,9 @@
 /* Benchmark of the default run's integration (consistent start + IDA) at
  * several tolerances: steps, evaluations, median wall time over repeats and
- * the max position error against the high-accuracy reference.  Also the
+ * the max position error against the high-accuracy reference; IDA's error
+ * test choices and IDASetNonlinConvCoef on more scenarios.  Also the
  * residual and iteration-matrix cost per call.  Prints a table; asserts
- * nothing about speed. */
+ * nothing about speed.  Every formulation and method: bench_formulations.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +15,10 @@
 #include "model.h"
 #include "run.h"
 #include "start.h"
+
+/* The scenarios below have at most this many links; a chain of N has 6N DAE unknowns. */
+#define MAX_LINKS 3
+#define PD_NY(n) (6 * (n))
 
 static double now_s(void)
 {
@@ -68,7 +73,6 @@ static int cmp(const void* a, const void* b)
 int main(int argc, char** argv)
 {
     int repeats = argc > 1 ? atoi(argv[1]) : 15;
-    int only_forms = argc > 2 && strcmp(argv[2], "formulations") == 0;
     char path[512];
     csv_table ref;
     if (csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) != 0) {
@@ -81,7 +85,9 @@ int main(int argc, char** argv)
     pd_model m;
     pd_model_init(&m, 2, mass, len, 9.81, 0.0, 17.5);
     double s2 = 1.4142135623730951, pos[4] = { s2, s2, s2, s2 }, vel[4] = { 1, -1, 1, -1 };
-    double y0[12], yp0[12], tm[64];
+    double* y0 = calloc((size_t)m.ny, sizeof(double));
+    double* yp0 = calloc((size_t)m.ny, sizeof(double));
+    double tm[64];
     pd_start_report rep;
     char err[256];
     static const double rtols[] = { 1e-3, 1e-6, 1e-8, 1e-10 };
@@ -89,7 +95,7 @@ int main(int argc, char** argv)
     printf("# default scenario, output at the reference's %d times, median of %d runs\n", ref.nrow, repeats);
     printf("%-18s %-8s %8s %8s %7s %7s %10s %12s %10s\n", "error test", "rtol", "steps", "res", "jac",
            "etf", "median ms", "us/step", "max |dq|");
-    for (int mode = 0; mode < (only_forms ? 0 : 3); mode++) {
+    for (int mode = 0; mode < (3); mode++) {
         for (size_t k = 0; k < sizeof rtols / sizeof rtols[0]; k++) {
             pd_run_settings s;
             pd_run_default_settings(&s);
@@ -120,7 +126,7 @@ int main(int argc, char** argv)
     }
     // The default run exactly as `pendulum run` does it: 500 samples and the
     // 151 frame times as two streams of the one integration.
-    if (!only_forms) {
+    {
         double ts[500], tfr[151];
         for (int k = 0; k < 500; k++) ts[k] = 10.0 * k / 499;
         for (int k = 0; k < 151; k++) tfr[k] = k / 15.0;
@@ -143,8 +149,8 @@ int main(int argc, char** argv)
         pd_run_data_free(&rd);
     }
     // Whether lam and nu belong in IDA's error test, on more scenarios.
-    if (!only_forms) {
-        typedef struct { const char* name; int n; double m, l, g, c, k, ang[3]; } case_t;
+    {
+        typedef struct { const char* name; int n; double m, l, g, c, k, ang[MAX_LINKS]; } case_t;
         static const case_t cases[] = {
             { "seed, friction 0.3", 2, 1.0, 2.0, 9.81, 0.3, 17.5, { M_PI / 4, M_PI / 4, 0 } },
             { "stiff spring 60", 2, 2.5, 0.75, 3.71, 0.05, 60.0, { 0.3, 1.2, 0 } },
@@ -158,10 +164,11 @@ int main(int argc, char** argv)
         printf("\n");
         for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
             const case_t* c = &cases[ci];
-            double ms[3] = { c->m, c->m, c->m }, ls[3] = { c->l, c->l, c->l };
+            double ms[MAX_LINKS], ls[MAX_LINKS];
+            for (int i = 0; i < MAX_LINKS; i++) { ms[i] = c->m; ls[i] = c->l; }
             pd_model mc;
             pd_model_init(&mc, c->n, ms, ls, c->g, c->c, c->k);
-            double p[6], v[6], yc[18], ypc[18];
+            double p[2 * MAX_LINKS], v[2 * MAX_LINKS], yc[PD_NY(MAX_LINKS)], ypc[PD_NY(MAX_LINKS)];
             for (int i = 0; i < c->n; i++) {
                 p[2 * i] = c->l * cos(c->ang[i]);
                 p[2 * i + 1] = c->l * sin(c->ang[i]);
@@ -192,51 +199,12 @@ int main(int argc, char** argv)
             pd_model_free(&mc);
         }
     }
-    // Every formulation (issue #9): steps, median ms and max position error
-    // against the reference, rtol = atol over the range; index3 is tried
-    // once (IDA cannot integrate it).
-    {
-        static const double ftols[] = { 1e-4, 1e-6, 1e-8, 1e-9, 1e-10, 1e-12 };
-        printf("# formulations: default scenario, %d outputs, median of %d runs (start + integration)\n", ref.nrow, repeats);
-        printf("%-22s %-8s %8s %8s %10s %8s %12s %10s\n", "formulation", "rtol", "steps", "rhs/res", "median ms",
-               "min ms", "us/step", "max |dq|");
-        for (int f = 0; f < PD_NFORM; f++)
-            for (int meth = 0; meth < PD_NMETHOD; meth++)
-                for (size_t k = 0; pd_formulation_allows_method(f, meth) && k < sizeof ftols / sizeof ftols[0]; k++) {
-                    pd_run_settings s;
-                    pd_run_default_settings(&s);
-                    s.formulation = f;
-                    s.method = meth;
-                    s.rtol = s.atol = ftols[k];
-                    s.max_steps = f == PD_FORM_INDEX3 ? 5000 : 500000;
-                    pd_run_data rd;
-                    sink sk = { &m, &ref, 0 };
-                    int nrep = f == PD_FORM_INDEX3 ? 1 : repeats;
-                    for (int r = 0; r < nrep; r++) {
-                        sk.perr = 0;
-                        double t0 = now_s();
-                        pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
-                        pd_run_stream st = { tref, ref.nrow };
-                        pd_run(&m, &s, y0, yp0, 1, &st, on_output, &sk, &rd);
-                        tm[r] = now_s() - t0;
-                        if (r + 1 < nrep) pd_run_data_free(&rd);
-                    }
-                    qsort(tm, (size_t)nrep, sizeof(double), cmp);
-                    double med = tm[nrep / 2];
-                    char name[32];
-                    snprintf(name, sizeof name, "%s (%s)", pd_formulation_names[f], pd_method_names[meth]);
-                    printf("%-22s %-8.0e %8ld %8ld %10.2f %8.2f %12.2f %10.2e%s\n", name, ftols[k], rd.stats.steps,
-                           rd.stats.residual_evals, 1e3 * med, 1e3 * tm[0], 1e6 * med / (double)(rd.stats.steps ? rd.stats.steps : 1),
-                           sk.perr, rd.success ? "" : "  (failed)");
-                    pd_run_data_free(&rd);
-                    if (f == PD_FORM_INDEX3) break;
-                }
-    }
+    // Every formulation and method: bench_formulations.c.
     // IDASetNonlinConvCoef: IDA's default 0.33 against 0.01, ha-index1 on the
     // default scenario and four more, error against minimal coordinates
     // (CVODE Adams, rtol = atol = 1e-13) at 1001 outputs over [0, 10].
     {
-        typedef struct { const char* name; int n; double m, l, g, c, k, ang[3]; } case_t;
+        typedef struct { const char* name; int n; double m, l, g, c, k, ang[MAX_LINKS]; } case_t;
         static const case_t cases[] = {
             { "default (seed)", 2, 1.0, 2.0, 9.81, 0.0, 17.5, { M_PI / 4, M_PI / 4, 0 } },
             { "seed, friction 0.3", 2, 1.0, 2.0, 9.81, 0.3, 17.5, { M_PI / 4, M_PI / 4, 0 } },
@@ -250,10 +218,11 @@ int main(int argc, char** argv)
         printf("%-20s %-7s %34s %34s %7s\n", "scenario", "rtol", "coef 0.33", "coef 0.01", "steps");
         for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ci++) {
             const case_t* c = &cases[ci];
-            double ms[3] = { c->m, c->m, c->m }, ls[3] = { c->l, c->l, c->l };
+            double ms[MAX_LINKS], ls[MAX_LINKS];
+            for (int i = 0; i < MAX_LINKS; i++) { ms[i] = c->m; ls[i] = c->l; }
             pd_model mc;
             pd_model_init(&mc, c->n, ms, ls, c->g, c->c, c->k);
-            double p[6], v[6], yc[18], ypc[18];
+            double p[2 * MAX_LINKS], v[2 * MAX_LINKS], yc[PD_NY(MAX_LINKS)], ypc[PD_NY(MAX_LINKS)];
             for (int i = 0; i < c->n; i++) {
                 p[2 * i] = c->l * cos(c->ang[i]);
                 p[2 * i + 1] = c->l * sin(c->ang[i]);
@@ -308,7 +277,8 @@ int main(int argc, char** argv)
         }
     }
     // Cost of one residual and one iteration matrix.
-    double J[144], F[12];
+    double* J = malloc(sizeof(double) * (size_t)m.ny * (size_t)m.ny);
+    double* F = malloc(sizeof(double) * (size_t)m.ny);
     int n = 2000000;
     double t0 = now_s(), acc = 0;
     for (int i = 0; i < n; i++) {
@@ -325,6 +295,10 @@ int main(int argc, char** argv)
     }
     double tjac = (now_s() - t0) / (n / 10);
     printf("# residual %.1f ns/call, iteration matrix %.1f ns/call (checksum %g)\n", 1e9 * tres, 1e9 * tjac, acc);
+    free(J);
+    free(F);
+    free(y0);
+    free(yp0);
     free(tref);
     csv_free(&ref);
     pd_model_free(&m);

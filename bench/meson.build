@@ -4,6 +4,10 @@
 bench_run = executable('bench_run', 'bench_run.c', dependencies: pd_dep,
                        include_directories: include_directories('../tests'))
 benchmark('run', bench_run, env: test_env, timeout: 600)
+# --- formulations: work-precision, matched accuracy (issue #9) ---------------------------
+benchmark('formulations', executable('bench_formulations', 'bench_formulations.c', dependencies: pd_dep,
+                                     include_directories: include_directories('../tests')),
+          env: test_env, timeout: 600)
 
 
 # --- compare ----------------------------------------------------------------------
