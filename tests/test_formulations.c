@@ -126,7 +126,10 @@ static void seed_runs(void)
     double gmax[PD_NFORM];
     for (int f = 0; f < PD_NFORM; f++) {
         pd_run_data rd;
-        int rc = run_form(&m, pos, vel, f, PD_METHOD_BDF, 1e-10, 10.0, tref, ref.nrow, &c, &rd);
+        // Each formulation with its default method (method = auto) at the
+        // default tolerance.
+        const int meth = pd_formulation_default_method(f);
+        int rc = run_form(&m, pos, vel, f, meth, 1e-10, 10.0, tref, ref.nrow, &c, &rd);
         double perr = 0;
         for (int k = 0; k < c.n; k++)
             for (int i = 0; i < 4; i++) perr = fmax(perr, fabs(c.y[(size_t)k * m.ny + i] - csv_at(&ref, k, 1 + i)));
@@ -140,7 +143,11 @@ static void seed_runs(void)
                "index3: IDA cannot integrate it; it stops with partial data (%d rows) and says where and why", c.n);
         } else {
             ok(rc == 0 && c.n == ref.nrow, "%s reaches tf with every output", pd_formulation_names[f]);
-            ok(perr <= 1e-6, "%s: max position error %.3g <= 1e-6 at rtol = atol = 1e-10", pd_formulation_names[f], perr);
+            ok(perr <= 1e-6, "%s (%s): max position error %.3g <= 1e-6 at rtol = atol = 1e-10",
+               pd_formulation_names[f], pd_method_names[meth], perr);
+            if (pd_formulation_is_ode(f))
+                ok(perr <= 1e-8, "%s with its default method (%s): max position error %.3g <= 1e-8 at "
+                   "rtol = atol = 1e-10", pd_formulation_names[f], pd_method_names[meth], perr);
         }
         // Slots: what each formulation has is finite, what it has not is NaN.
         int k = c.n > 1 ? c.n - 1 : 0;
