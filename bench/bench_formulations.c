@@ -10,8 +10,9 @@
  * error (the cheapest run on the grid that reaches it), ode-projection
  * against minimal at matched accuracy 1e-4, 1e-6, 1e-8 (same method, and
  * each one's best method), and the fastest nonminimal formulation to 1e-7.
- * Prints tables; asserts nothing about speed.
- * Usage: bench_formulations [repeats] [table]  ("table": the whole grid too). */
+ * Prints tables; asserts nothing about speed.  Part of bench_run
+ * (`bench_run [repeats] formulations [table]` runs only this; "table" prints
+ * the whole grid too). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,7 @@
 #include <time.h>
 
 #include "../tests/csv.h"
+#include "bench_formulations.h"
 #include "formulation.h"
 #include "model.h"
 #include "run.h"
@@ -102,20 +104,18 @@ static const char* name(const curve* c, char* buf, size_t n)
     return buf;
 }
 
-int main(int argc, char** argv)
+int bench_formulations(int repeats, int full)
 {
-    int repeats = argc > 1 ? atoi(argv[1]) : 9;
-    int full = argc > 2 && strcmp(argv[2], "table") == 0;
     if (repeats < 1) repeats = 1;
     char path[512], err[512];
     csv_table ref;
     if (csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) != 0) {
-        fprintf(stderr, "bench_formulations: cannot read %s\n", path);
+        fprintf(stderr, "bench_run (formulations): cannot read %s\n", path);
         return 1;
     }
     pd_scenario sc;
     if (pd_scenario_default(&sc) < 0 || pd_scenario_finish(&sc, err, sizeof err) < 0) {
-        fprintf(stderr, "bench_formulations: default scenario: %s\n", err);
+        fprintf(stderr, "bench_run (formulations): default scenario: %s\n", err);
         return 1;
     }
     pd_model m;
@@ -126,7 +126,7 @@ int main(int argc, char** argv)
     double* tm = malloc(sizeof(double) * (size_t)repeats);
     pd_start_report rep;
     if (pd_start(&m, sc.pos, sc.vel, y0, yp0, &rep, err, sizeof err) < 0) {
-        fprintf(stderr, "bench_formulations: start: %s\n", err);
+        fprintf(stderr, "bench_run (formulations): start: %s\n", err);
         return 1;
     }
     for (int r = 0; r < ref.nrow; r++) tref[r] = csv_at(&ref, r, 0);

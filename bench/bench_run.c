@@ -3,7 +3,9 @@
  * the max position error against the high-accuracy reference; IDA's error
  * test choices and IDASetNonlinConvCoef on more scenarios.  Also the
  * residual and iteration-matrix cost per call.  Prints a table; asserts
- * nothing about speed.  Every formulation and method: bench_formulations.c. */
+ * nothing about speed.  Then every formulation and method
+ * (bench_formulations.c).  Usage: bench_run [repeats] [formulations [table]]
+ * ("formulations": only that part). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +13,7 @@
 #include <time.h>
 
 #include "../tests/csv.h"
+#include "bench_formulations.h"
 #include "formulation.h"
 #include "model.h"
 #include "run.h"
@@ -73,6 +76,8 @@ static int cmp(const void* a, const void* b)
 int main(int argc, char** argv)
 {
     int repeats = argc > 1 ? atoi(argv[1]) : 15;
+    if (argc > 2 && strcmp(argv[2], "formulations") == 0)
+        return bench_formulations(repeats, argc > 3 && strcmp(argv[3], "table") == 0);
     char path[512];
     csv_table ref;
     if (csv_read(test_data_path("seed_scenario_reference.csv", path, sizeof path), &ref) != 0) {
@@ -297,10 +302,11 @@ int main(int argc, char** argv)
     printf("# residual %.1f ns/call, iteration matrix %.1f ns/call (checksum %g)\n", 1e9 * tres, 1e9 * tjac, acc);
     free(J);
     free(F);
+    int rc = bench_formulations(repeats, 0);
     free(y0);
     free(yp0);
     free(tref);
     csv_free(&ref);
     pd_model_free(&m);
-    return 0;
+    return rc;
 }

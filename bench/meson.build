@@ -1,13 +1,10 @@
 # `meson test --benchmark -C build --verbose` runs these; they print tables, they do not assert speed.
 
 # --- run ------------------------------------------------------------------------
-bench_run = executable('bench_run', 'bench_run.c', dependencies: pd_dep,
+# IDA's settings, then every formulation and method (bench_formulations.c, issue #9)
+bench_run = executable('bench_run', 'bench_run.c', 'bench_formulations.c', dependencies: pd_dep,
                        include_directories: include_directories('../tests'))
-benchmark('run', bench_run, env: test_env, timeout: 600)
-# --- formulations: work-precision, matched accuracy (issue #9) ---------------------------
-benchmark('formulations', executable('bench_formulations', 'bench_formulations.c', dependencies: pd_dep,
-                                     include_directories: include_directories('../tests')),
-          env: test_env, timeout: 600)
+benchmark('run', bench_run, env: test_env, timeout: 900)
 
 
 # --- compare ----------------------------------------------------------------------
