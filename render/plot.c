@@ -58,7 +58,7 @@ void pdp_figure_default_settings(pdp_figure_settings* s)
     s->line_pt = 1.5;
 }
 
-static void fail(pdp_figure* f, int r)
+void pdp__fail(pdp_figure* f, int r)
 {
     if (f->status == 0) f->status = r;
 }
@@ -67,7 +67,7 @@ static char* dup_or_null(pdp_figure* f, const char* s)
 {
     if (!s) return NULL;
     char* d = strdup(s);
-    if (!d) fail(f, -ENOMEM);
+    if (!d) pdp__fail(f, -ENOMEM);
     return d;
 }
 
@@ -144,7 +144,7 @@ void pdp_figure_size(const pdp_figure* f, double* width, double* height, double*
 void pdp_figure_set_xlimits(pdp_figure* f, double lo, double hi)
 {
     if (!(isfinite(lo) && isfinite(hi) && lo < hi)) {
-        fail(f, -EINVAL);
+        pdp__fail(f, -EINVAL);
         return;
     }
     f->fixed_x = 1;
@@ -158,7 +158,7 @@ pdp_panel* pdp_figure_add_panel(pdp_figure* f)
         int cap = f->cap ? 2 * f->cap : 4;
         pdp_panel** p = realloc(f->p, sizeof(*p) * (size_t)cap);
         if (!p) {
-            fail(f, -ENOMEM);
+            pdp__fail(f, -ENOMEM);
             return NULL;
         }
         f->p = p;
@@ -166,7 +166,7 @@ pdp_panel* pdp_figure_add_panel(pdp_figure* f)
     }
     pdp_panel* p = calloc(1, sizeof(*p));
     if (!p) {
-        fail(f, -ENOMEM);
+        pdp__fail(f, -ENOMEM);
         return NULL;
     }
     p->fig = f;
@@ -186,7 +186,7 @@ void pdp_panel_set_ylimits(pdp_panel* p, double lo, double hi)
 {
     if (!(isfinite(lo) && isfinite(hi) && lo < hi) ||
         (p->yscale == PDP_SCALE_LOG && !(lo > 0))) {
-        fail(p->fig, -EINVAL);
+        pdp__fail(p->fig, -EINVAL);
         return;
     }
     p->fixed_y = 1;
@@ -197,7 +197,7 @@ void pdp_panel_set_ylimits(pdp_panel* p, double lo, double hi)
 void pdp_panel_set_yticks(pdp_panel* p, int n, const double* v, const char* const* labels)
 {
     if (n < 0 || n > PDP_MAX_TICKS) {
-        fail(p->fig, -EINVAL);
+        pdp__fail(p->fig, -EINVAL);
         return;
     }
     for (int i = 0; i < p->nyt; i++) free(p->ytl[i]);
@@ -207,7 +207,7 @@ void pdp_panel_set_yticks(pdp_panel* p, int n, const double* v, const char* cons
     p->ytv = malloc(sizeof(double) * (size_t)(n ? n : 1));
     p->ytl = calloc((size_t)(n ? n : 1), sizeof(char*));
     if (!p->ytv || !p->ytl) {
-        fail(p->fig, -ENOMEM);
+        pdp__fail(p->fig, -ENOMEM);
         return;
     }
     for (int i = 0; i < n; i++) {
@@ -227,7 +227,7 @@ void pdp_panel_add_note(pdp_panel* p, const char* m)
     size_t a = strlen(p->note), b = strlen(m);
     char* s = realloc(p->note, a + b + 3);
     if (!s) {
-        fail(p->fig, -ENOMEM);
+        pdp__fail(p->fig, -ENOMEM);
         return;
     }
     memcpy(s + a, "; ", 2);
@@ -284,19 +284,19 @@ static int thin_step(const double* y, int n, int* keep)
     return m;
 }
 
-static series* add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
-                          const char* label, const pdp_style* st)
+series* pdp__add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
+                        const char* label, const pdp_style* st)
 {
     pdp_figure* f = p->fig;
     if (n < 0 || (n > 0 && (!x || (k != K_VLINES && !y)))) {
-        fail(f, -EINVAL);
+        pdp__fail(f, -EINVAL);
         return NULL;
     }
     if (p->nseries == p->cap) {
         int cap = p->cap ? 2 * p->cap : 8;
         series* s = realloc(p->s, sizeof(*s) * (size_t)cap);
         if (!s) {
-            fail(f, -ENOMEM);
+            pdp__fail(f, -ENOMEM);
             return NULL;
         }
         p->s = s;
@@ -309,7 +309,7 @@ static series* add_series(pdp_panel* p, kind k, const double* x, const double* y
     if (k == K_STEP || (k == K_LINE && n > THIN_ABOVE && nondecreasing(x, n))) {
         keep = malloc(sizeof(int) * (size_t)(n ? n : 1));
         if (!keep) {
-            fail(f, -ENOMEM);
+            pdp__fail(f, -ENOMEM);
             return NULL;
         }
         m = k == K_STEP ? thin_step(y, n, keep) : thin_line(y, n, keep);
@@ -327,7 +327,7 @@ static series* add_series(pdp_panel* p, kind k, const double* x, const double* y
         free(s->y);
         free(s->label);
         free(keep);
-        fail(f, -ENOMEM);
+        pdp__fail(f, -ENOMEM);
         return NULL;
     }
     for (int i = 0; i < m; i++) {
@@ -350,28 +350,28 @@ static series* add_series(pdp_panel* p, kind k, const double* x, const double* y
 void pdp_panel_line(pdp_panel* p, const double* x, const double* y, int n, const char* label,
                     const pdp_style* st)
 {
-    add_series(p, K_LINE, x, y, n, label, st);
+    pdp__add_series(p, K_LINE, x, y, n, label, st);
 }
 
 void pdp_panel_step(pdp_panel* p, const double* x, const double* y, int n, pdp_step where,
                     const char* label, const pdp_style* st)
 {
-    series* s = add_series(p, K_STEP, x, y, n, label, st);
+    series* s = pdp__add_series(p, K_STEP, x, y, n, label, st);
     if (s) s->where = where;
 }
 
 void pdp_panel_vlines(pdp_panel* p, const double* x, int n, const char* label,
                       const pdp_style* st)
 {
-    add_series(p, K_VLINES, x, NULL, n, label, st);
+    pdp__add_series(p, K_VLINES, x, NULL, n, label, st);
 }
 
 /* ---- layout ----------------------------------------------------------- */
 
-static pdr_text_box measure(pdp_figure* f, const char* m, double size)
+pdr_text_box pdp__measure(pdp_figure* f, const char* m, double size)
 {
     pdr_text_box b = { 0, 0, 0 };
-    if (m && *m && pdr_text_measure(f->text, m, size, &b) < 0) fail(f, -ENOMEM);
+    if (m && *m && pdr_text_measure(f->text, m, size, &b) < 0) pdp__fail(f, -ENOMEM);
     return b;
 }
 
@@ -418,8 +418,6 @@ static void data_y_range(pdp_panel* p, double* lo, double* hi)
     *hi = a > b ? NAN : b;
 }
 
-static int legend_fits(pdp_figure* f, const pdp_panel* p, int* entries);
-
 static void make_autonote(pdp_figure* f, pdp_panel* p)
 {
     char* s = p->autonote;
@@ -428,7 +426,8 @@ static void make_autonote(pdp_figure* f, pdp_panel* p)
     int entries = 0;
     // Once the box is known (later layout passes): say when a legend of many
     // entries cannot fit rather than leave it out silently.
-    if (p->box[2] > 0 && p->legend != PDP_LEGEND_NONE && !legend_fits(f, p, &entries) && entries)
+    if (p->box[2] > 0 && p->legend != PDP_LEGEND_NONE && !pdp__legend_fits(f, p, &entries) &&
+        entries)
         len += (size_t)snprintf(s + len, n - len, "legend of %d entries left out: no room", entries);
     if (p->nonfinite && len < n)
         len += (size_t)snprintf(s + len, n - len, "%s%ld non-finite value%s omitted", len ? "; " : "",
@@ -441,8 +440,7 @@ static void make_autonote(pdp_figure* f, pdp_panel* p)
                  p->negatives, p->negatives == 1 ? "" : "s");
 }
 
-/* The panel's note line: the caller's notes, then ours. */
-static void note_text(const pdp_panel* p, char* buf, size_t n)
+void pdp__note_text(const pdp_panel* p, char* buf, size_t n)
 {
     snprintf(buf, n, "%s%s%s", p->note ? p->note : "",
              p->note && p->autonote[0] ? "; " : "", p->autonote);
@@ -485,7 +483,7 @@ static void y_ticks(pdp_panel* p, double lo, double hi, int max_ticks)
 static double max_label_width(pdp_figure* f, const pdp_ticks* t)
 {
     double w = 0;
-    for (int i = 0; i < t->n; i++) w = fmax(w, measure(f, t->label[i], f->font).w);
+    for (int i = 0; i < t->n; i++) w = fmax(w, pdp__measure(f, t->label[i], f->font).w);
     return w;
 }
 
@@ -505,7 +503,7 @@ static void x_ticks(pdp_figure* f, double length)
     }
 }
 
-static void layout(pdp_figure* f)
+void pdp__layout(pdp_figure* f)
 {
     const pdp_figure_settings* s = &f->s;
     f->pt = s->dpi / 72.0;
@@ -515,11 +513,11 @@ static void layout(pdp_figure* f)
     f->pad = PAD * f->font;
     f->tick = TICK_LEN * f->font;
     f->tickpad = TICK_PAD * f->font;
-    f->lab_h = measure(f, "0123456789", f->font).h;
+    f->lab_h = pdp__measure(f, "0123456789", f->font).h;
 
     double y = f->pad;
-    if (s->title) y += measure(f, s->title, f->tfont).h + 0.5 * f->pad;
-    if (s->alert) y += measure(f, s->alert, f->font).h + f->pad;
+    if (s->title) y += pdp__measure(f, s->title, f->tfont).h + 0.5 * f->pad;
+    if (s->alert) y += pdp__measure(f, s->alert, f->font).h + f->pad;
     f->header = y;
 
     if (!f->fixed_x) {
@@ -541,7 +539,7 @@ static void layout(pdp_figure* f)
     if (!ylo || !yhi) {
         free(ylo);
         free(yhi);
-        fail(f, -ENOMEM);
+        pdp__fail(f, -ENOMEM);
         return;
     }
     double ylabel_w = 0;
@@ -562,7 +560,7 @@ static void layout(pdp_figure* f)
         memset(p->box, 0, sizeof p->box);
         make_autonote(f, p);
         p->above = p->row2 = 0;
-        ylabel_w = fmax(ylabel_w, measure(f, p->ylabel, f->font).h);
+        ylabel_w = fmax(ylabel_w, pdp__measure(f, p->ylabel, f->font).h);
     }
     int n = f->npanel;
     double gap = f->tick + f->pad;  // between panels: room for the upper one's ticks
@@ -570,7 +568,8 @@ static void layout(pdp_figure* f)
     for (int iter = 0; iter < 3; iter++) {
         // Vertical: header, per-panel title areas, equal axes, x labels.
         double bottom = f->tick + f->tickpad + f->lab_h + f->pad;
-        double xlab_h = fmax(measure(f, s->xlabel, f->font).h, measure(f, f->xt.corner, f->font).h);
+        double xlab_h = fmax(pdp__measure(f, s->xlabel, f->font).h,
+                             pdp__measure(f, f->xt.corner, f->font).h);
         if (xlab_h > 0) bottom += xlab_h + 0.5 * f->pad;
         double above = 0;
         for (int i = 0; i < n; i++) above += f->p[i]->above;
@@ -589,8 +588,8 @@ static void layout(pdp_figure* f)
         if (aw < 1) aw = 1;
         x_ticks(f, aw);
         if (f->xt.n > 0) {
-            double first = measure(f, f->xt.label[0], f->font).w / 2;
-            double last = measure(f, f->xt.label[f->xt.n - 1], f->font).w / 2;
+            double first = pdp__measure(f, f->xt.label[0], f->font).w / 2;
+            double last = pdp__measure(f, f->xt.label[f->xt.n - 1], f->font).w / 2;
             // Labels centred on ticks near the box ends overhang it.
             double x0 = (f->xt.v[0] - f->xlo) / (f->xhi - f->xlo) * aw;
             double x1 = (f->xhi - f->xt.v[f->xt.n - 1]) / (f->xhi - f->xlo) * aw;
@@ -604,10 +603,10 @@ static void layout(pdp_figure* f)
             pdp_panel* p = f->p[i];
             if (iter > 0) make_autonote(f, p);
             char note[512];
-            note_text(p, note, sizeof note);
-            pdr_text_box tb = measure(f, p->title, f->tfont);
-            pdr_text_box cb = measure(f, p->yt.corner, f->font);
-            pdr_text_box nb = measure(f, note, f->nfont);
+            pdp__note_text(p, note, sizeof note);
+            pdr_text_box tb = pdp__measure(f, p->title, f->tfont);
+            pdr_text_box cb = pdp__measure(f, p->yt.corner, f->font);
+            pdr_text_box nb = pdp__measure(f, note, f->nfont);
             double side = fmax(cb.h, nb.h);
             double half = aw / 2 - tb.w / 2 - f->pad;  // free width beside a centred title
             p->row2 = (tb.h > 0 && (cb.w > half || nb.w > half)) ? side : 0;
@@ -628,18 +627,18 @@ static void layout(pdp_figure* f)
 
 /* ---- drawing ---------------------------------------------------------- */
 
-static void set_color(cairo_t* cr, uint32_t c, double alpha)
+void pdp__set_color(cairo_t* cr, uint32_t c, double alpha)
 {
     cairo_set_source_rgba(cr, ((c >> 16) & 255) / 255.0, ((c >> 8) & 255) / 255.0,
                           (c & 255) / 255.0, alpha);
 }
 
-static double map_x(const pdp_figure* f, const pdp_panel* p, double v)
+double pdp__map_x(const pdp_figure* f, const pdp_panel* p, double v)
 {
     return p->box[0] + (v - f->xlo) / (f->xhi - f->xlo) * p->box[2];
 }
 
-static double map_y(const pdp_panel* p, double v)
+double pdp__map_y(const pdp_panel* p, double v)
 {
     double a = p->yt.lo, b = p->yt.hi, t;
     if (p->yscale == PDP_SCALE_LOG) {
@@ -651,10 +650,8 @@ static double map_y(const pdp_panel* p, double v)
     return p->box[1] + p->box[3] * (1 - t);
 }
 
-/* Liang-Barsky: clips the segment to r (x0, y0, x1, y1); returns 0 when
- * nothing is left, else the parameters of the kept part in *ta, *tb. */
-static int clip_segment(const double r[4], double x0, double y0, double x1, double y1,
-                        double* ta, double* tb)
+int pdp__clip_segment(const double r[4], double x0, double y0, double x1, double y1,
+                      double* ta, double* tb)
 {
     double dx = x1 - x0, dy = y1 - y0, a = 0, b = 1;
     double pq[4][2] = { { -dx, x0 - r[0] }, { dx, r[2] - x0 }, { -dy, y0 - r[1] }, { dy, r[3] - y0 } };
@@ -701,7 +698,7 @@ static void path_polyline(cairo_t* cr, const double* X, const double* Y, int n, 
         }
         double a, b;
         double dx = X[i + 1] - X[i], dy = Y[i + 1] - Y[i];
-        if (!clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b)) {
+        if (!pdp__clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b)) {
             pen = 0;
             continue;
         }
@@ -711,9 +708,8 @@ static void path_polyline(cairo_t* cr, const double* X, const double* Y, int n, 
     }
 }
 
-/* The vertices a series is drawn through, in px; *out is malloc'd. */
-static int series_vertices(const pdp_figure* f, const pdp_panel* p, const series* s,
-                           double** X, double** Y, int* nv)
+int pdp__series_vertices(const pdp_figure* f, const pdp_panel* p, const series* s,
+                         double** X, double** Y, int* nv)
 {
     int n = s->n, m = s->kind == K_STEP && n > 0 ? 2 * n : n;
     *X = malloc(sizeof(double) * (size_t)(m ? m : 1));
@@ -729,31 +725,31 @@ static int series_vertices(const pdp_figure* f, const pdp_panel* p, const series
     int k = 0;
     if (s->kind != K_STEP) {
         for (int i = 0; i < n; i++) {
-            x[k] = map_x(f, p, s->x[i]);
-            y[k++] = map_y(p, s->y[i]);
+            x[k] = pdp__map_x(f, p, s->x[i]);
+            y[k++] = pdp__map_y(p, s->y[i]);
         }
     } else if (n > 0) {
-        x[k] = map_x(f, p, s->x[0]);
-        y[k++] = map_y(p, s->y[0]);
+        x[k] = pdp__map_x(f, p, s->x[0]);
+        y[k++] = pdp__map_y(p, s->y[0]);
         for (int i = 1; i < n; i++) {
             double xs = s->where == PDP_STEP_POST  ? s->x[i]
                         : s->where == PDP_STEP_PRE ? s->x[i - 1]
                                                    : 0.5 * (s->x[i - 1] + s->x[i]);
-            x[k] = map_x(f, p, xs);
-            y[k++] = map_y(p, s->y[i - 1]);
-            x[k] = map_x(f, p, xs);
-            y[k++] = map_y(p, s->y[i]);
+            x[k] = pdp__map_x(f, p, xs);
+            y[k++] = pdp__map_y(p, s->y[i - 1]);
+            x[k] = pdp__map_x(f, p, xs);
+            y[k++] = pdp__map_y(p, s->y[i]);
         }
-        x[k] = map_x(f, p, s->x[n - 1]);
-        y[k++] = map_y(p, s->y[n - 1]);
+        x[k] = pdp__map_x(f, p, s->x[n - 1]);
+        y[k++] = pdp__map_y(p, s->y[n - 1]);
     }
     *nv = k;
     return 0;
 }
 
-static void stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st)
+void pdp__stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st)
 {
-    set_color(cr, st->color, st->alpha);
+    pdp__set_color(cr, st->color, st->alpha);
     double w = st->width_pt * f->pt;
     cairo_set_line_width(cr, w);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -770,7 +766,7 @@ static void stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st)
 static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const series* s)
 {
     const double* b = p->box;
-    stroke_style(f, cr, &s->st);
+    pdp__stroke_style(f, cr, &s->st);
     double lw = s->st.width_pt * f->pt;
     if (s->kind == K_IMAGE) {
         pdp__draw_image(f, cr, p, s);
@@ -782,7 +778,7 @@ static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const se
     }
     if (s->kind == K_VLINES) {
         for (int i = 0; i < s->n; i++) {
-            double x = map_x(f, p, s->x[i]);
+            double x = pdp__map_x(f, p, s->x[i]);
             if (!(x >= b[0] - lw && x <= b[0] + b[2] + lw)) continue;
             cairo_move_to(cr, x, b[1]);
             cairo_line_to(cr, x, b[1] + b[3]);
@@ -792,8 +788,8 @@ static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const se
     }
     double *X, *Y;
     int nv;
-    if (series_vertices(f, p, s, &X, &Y, &nv) < 0) {
-        fail(f, -ENOMEM);
+    if (pdp__series_vertices(f, p, s, &X, &Y, &nv) < 0) {
+        pdp__fail(f, -ENOMEM);
         return;
     }
     double r[4] = { b[0] - 2 * lw, b[1] - 2 * lw, b[0] + b[2] + 2 * lw, b[1] + b[3] + 2 * lw };
@@ -803,11 +799,11 @@ static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const se
     free(Y);
 }
 
-static void text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
-                 double ax, double ay, double angle)
+void pdp__text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
+               double ax, double ay, double angle)
 {
     if (m && *m && pdr_text_draw(f->text, cr, m, size, x, y, ax, ay, angle) < 0)
-        fail(f, -ENOMEM);
+        pdp__fail(f, -ENOMEM);
 }
 
 /* ---- legend ----------------------------------------------------------- */
@@ -823,7 +819,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     double wmax = 0, hmax = 0;
     for (int j = 0; j < p->nseries; j++) {
         if (!pdp__in_legend(p, &p->s[j])) continue;
-        pdr_text_box tb = measure(f, p->s[j].label, f->font);
+        pdr_text_box tb = pdp__measure(f, p->s[j].label, f->font);
         wmax = fmax(wmax, tb.w);
         hmax = fmax(hmax, tb.h);
         g->n++;
@@ -842,7 +838,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
     for (int j = 0; j < p->nseries; j++) {
         if (!pdp__in_legend(p, &p->s[j])) continue;
         int c = k++ / g->rows;
-        g->col_w[c] = fmax(g->col_w[c], measure(f, p->s[j].label, f->font).w);
+        g->col_w[c] = fmax(g->col_w[c], pdp__measure(f, p->s[j].label, f->font).w);
     }
     double w = 2 * bp + (g->cols - 1) * LEG_COLSPACE * f->font;
     for (int c = 0; c < g->cols; c++) w += (LEG_HANDLE + LEG_TEXTPAD) * f->font + g->col_w[c];
@@ -852,7 +848,7 @@ static int legend_measure(pdp_figure* f, const pdp_panel* p, legend_geom* g)
            g->cols <= LEG_MAX_COLS && g->w * g->h <= LEG_MAX_AREA * p->box[2] * p->box[3];
 }
 
-static int legend_fits(pdp_figure* f, const pdp_panel* p, int* entries)
+int pdp__legend_fits(pdp_figure* f, const pdp_panel* p, int* entries)
 {
     legend_geom g;
     int fits = legend_measure(f, p, &g);
@@ -869,21 +865,21 @@ static long legend_cover(const pdp_figure* f, const pdp_panel* p, const double r
         const series* s = &p->s[j];
         if (s->kind == K_VLINES) {
             for (int i = 0; i < s->n; i++) {
-                double x = map_x(f, p, s->x[i]);
+                double x = pdp__map_x(f, p, s->x[i]);
                 c += x >= r[0] && x <= r[2];
             }
             continue;
         }
         double *X, *Y;
         int nv;
-        if (series_vertices(f, p, s, &X, &Y, &nv) < 0) return 0;
+        if (pdp__series_vertices(f, p, s, &X, &Y, &nv) < 0) return 0;
         for (int i = 0; i < nv; i++) {
             if (!isfinite(X[i]) || !isfinite(Y[i])) continue;
             int in = X[i] >= r[0] && X[i] <= r[2] && Y[i] >= r[1] && Y[i] <= r[3];
             c += in;
             if (!in && i + 1 < nv && isfinite(X[i + 1]) && isfinite(Y[i + 1])) {
                 double a, b;
-                c += clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b);
+                c += pdp__clip_segment(r, X[i], Y[i], X[i + 1], Y[i + 1], &a, &b);
             }
         }
         free(X);
@@ -892,7 +888,7 @@ static long legend_cover(const pdp_figure* f, const pdp_panel* p, const double r
     return c;
 }
 
-static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
+void pdp__draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
 {
     legend_geom g;
     memset(p->legend_box, 0, sizeof p->legend_box);
@@ -948,13 +944,14 @@ static void draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p)
         if (s->kind == K_IMAGE) {
             pdp__draw_swatch(f, cr, p, cx, ym - 0.35 * f->font, LEG_HANDLE * f->font, 0.7 * f->font);
         } else {
-            stroke_style(f, cr, &s->st);
+            pdp__stroke_style(f, cr, &s->st);
             cairo_move_to(cr, cx, ym);
             cairo_line_to(cr, cx + LEG_HANDLE * f->font, ym);
             cairo_stroke(cr);
         }
         cairo_set_source_rgb(cr, 0, 0, 0);
-        text(f, cr, s->label, f->font, cx + (LEG_HANDLE + LEG_TEXTPAD) * f->font, ym, 0, 0.5, 0);
+        pdp__text(f, cr, s->label, f->font, cx + (LEG_HANDLE + LEG_TEXTPAD) * f->font, ym,
+                  0, 0.5, 0);
     }
 }
 
@@ -985,12 +982,12 @@ static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, dou
     cairo_set_source_rgb(cr, 0.92, 0.92, 0.92);
     cairo_set_line_width(cr, 0.8 * f->pt);
     for (int i = 0; i < xt->n; i++) {
-        double x = map_x(f, p, xt->v[i]);
+        double x = pdp__map_x(f, p, xt->v[i]);
         cairo_move_to(cr, x, b[1]);
         cairo_line_to(cr, x, b[1] + b[3]);
     }
     for (int i = 0; i < yt->n; i++) {
-        double y = map_y(p, yt->v[i]);
+        double y = pdp__map_y(p, yt->v[i]);
         if (!isfinite(y)) continue;
         cairo_move_to(cr, b[0], y);
         cairo_line_to(cr, b[0] + b[2], y);
@@ -1011,12 +1008,12 @@ static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, dou
     for (int i = 0; i < yt->n; i++) {
         if (!(logy ? in_view_log(yt->v[i], yt->lo, yt->hi) : in_view(yt->v[i], yt->lo, yt->hi)))
             continue;
-        double y = map_y(p, yt->v[i]);
+        double y = pdp__map_y(p, yt->v[i]);
         cairo_move_to(cr, b[0], y);
         cairo_line_to(cr, b[0] - f->tick, y);
     }
     for (int i = 0; i < xt->n; i++) {
-        double x = map_x(f, p, xt->v[i]);
+        double x = pdp__map_x(f, p, xt->v[i]);
         cairo_move_to(cr, x, b[1] + b[3]);
         cairo_line_to(cr, x, b[1] + b[3] + f->tick);
     }
@@ -1024,7 +1021,7 @@ static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, dou
     cairo_set_line_width(cr, 0.6 * f->pt);
     for (int i = 0; i < yt->nminor; i++) {
         if (!in_view_log(yt->minor[i], yt->lo, yt->hi)) continue;
-        double y = map_y(p, yt->minor[i]);
+        double y = pdp__map_y(p, yt->minor[i]);
         cairo_move_to(cr, b[0], y);
         cairo_line_to(cr, b[0] - 0.6 * f->tick, y);
     }
@@ -1033,38 +1030,38 @@ static void draw_panel(pdp_figure* f, cairo_t* cr, pdp_panel* p, int bottom, dou
     for (int i = 0; i < yt->n; i++) {
         if (!(logy ? in_view_log(yt->v[i], yt->lo, yt->hi) : in_view(yt->v[i], yt->lo, yt->hi)))
             continue;
-        text(f, cr, yt->label[i], f->font, b[0] - f->tick - f->tickpad, map_y(p, yt->v[i]), 1,
-             0.5, 0);
+        pdp__text(f, cr, yt->label[i], f->font, b[0] - f->tick - f->tickpad,
+                  pdp__map_y(p, yt->v[i]), 1, 0.5, 0);
     }
     if (bottom) {
         double y = b[1] + b[3] + f->tick + f->tickpad;
         for (int i = 0; i < xt->n; i++)
-            text(f, cr, xt->label[i], f->font, map_x(f, p, xt->v[i]), y, 0.5, 0, 0);
+            pdp__text(f, cr, xt->label[i], f->font, pdp__map_x(f, p, xt->v[i]), y, 0.5, 0, 0);
         y += f->lab_h + 0.5 * f->pad;
-        text(f, cr, f->s.xlabel, f->font, b[0] + b[2] / 2, y, 0.5, 0, 0);
-        text(f, cr, xt->corner, f->font, b[0] + b[2], y, 1, 0, 0);
+        pdp__text(f, cr, f->s.xlabel, f->font, b[0] + b[2] / 2, y, 0.5, 0, 0);
+        pdp__text(f, cr, xt->corner, f->font, b[0] + b[2], y, 1, 0, 0);
     }
-    text(f, cr, p->ylabel, f->font, ylabel_x, b[1] + b[3] / 2, 0.5, 0.5, -M_PI / 2);
+    pdp__text(f, cr, p->ylabel, f->font, ylabel_x, b[1] + b[3] / 2, 0.5, 0.5, -M_PI / 2);
 
-    draw_legend(f, cr, p);
+    pdp__draw_legend(f, cr, p);
     pdp__draw_colorbar(f, cr, p);
 
     // Title area: title centred; corner label left and note right, on the
     // title's line when there is room, else on a line of their own below it.
     double base = b[1] - 0.5 * f->pad;
-    text(f, cr, p->title, f->tfont, b[0] + b[2] / 2, base - p->row2, 0.5, 1, 0);
-    text(f, cr, yt->corner, f->font, b[0], base, 0, 1, 0);
+    pdp__text(f, cr, p->title, f->tfont, b[0] + b[2] / 2, base - p->row2, 0.5, 1, 0);
+    pdp__text(f, cr, yt->corner, f->font, b[0], base, 0, 1, 0);
     char note[512];
-    note_text(p, note, sizeof note);
+    pdp__note_text(p, note, sizeof note);
     cairo_set_source_rgb(cr, 0.33, 0.33, 0.33);
-    text(f, cr, note, f->nfont, b[0] + b[2], base, 1, 1, 0);
+    pdp__text(f, cr, note, f->nfont, b[0] + b[2], base, 1, 1, 0);
     cairo_set_source_rgb(cr, 0, 0, 0);
 }
 
 int pdp_figure_draw(pdp_figure* f, cairo_t* cr)
 {
     if (f->status) return f->status;
-    layout(f);
+    pdp__layout(f);
     if (f->status) return f->status;
     cairo_save(cr);
     cairo_set_source_rgb(cr, 1, 1, 1);
@@ -1073,17 +1070,17 @@ int pdp_figure_draw(pdp_figure* f, cairo_t* cr)
     cairo_set_source_rgb(cr, 0, 0, 0);
     double y = f->pad;
     if (f->s.title) {
-        text(f, cr, f->s.title, f->tfont, f->s.width / 2, y, 0.5, 0, 0);
-        y += measure(f, f->s.title, f->tfont).h + 0.5 * f->pad;
+        pdp__text(f, cr, f->s.title, f->tfont, f->s.width / 2, y, 0.5, 0, 0);
+        y += pdp__measure(f, f->s.title, f->tfont).h + 0.5 * f->pad;
     }
     if (f->s.alert) {
         cairo_set_source_rgb(cr, 0.8, 0, 0);
-        text(f, cr, f->s.alert, f->font, f->s.width / 2, y, 0.5, 0, 0);
+        pdp__text(f, cr, f->s.alert, f->font, f->s.width / 2, y, 0.5, 0, 0);
         cairo_set_source_rgb(cr, 0, 0, 0);
     }
     double ylabel_w = 0;
     for (int i = 0; i < f->npanel; i++)
-        ylabel_w = fmax(ylabel_w, measure(f, f->p[i]->ylabel, f->font).h);
+        ylabel_w = fmax(ylabel_w, pdp__measure(f, f->p[i]->ylabel, f->font).h);
     for (int i = 0; i < f->npanel; i++)
         draw_panel(f, cr, f->p[i], i == f->npanel - 1, f->pad + ylabel_w / 2);
     cairo_restore(cr);
@@ -1127,22 +1124,3 @@ int pdp_figure_legend(const pdp_figure* f, int i, double box[4])
     memcpy(box, f->p[i]->legend_box, 4 * sizeof(double));
     return box[2] > 0;
 }
-
-/* ---- for plot_image.c (plot_priv.h) ----------------------------------- */
-
-void    pdp__fail(pdp_figure* f, int r) { fail(f, r); }
-series* pdp__add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
-                        const char* label, const pdp_style* st)
-{
-    return add_series(p, k, x, y, n, label, st);
-}
-double pdp__map_x(const pdp_figure* f, const pdp_panel* p, double v) { return map_x(f, p, v); }
-double pdp__map_y(const pdp_panel* p, double v) { return map_y(p, v); }
-pdr_text_box pdp__measure(pdp_figure* f, const char* m, double size) { return measure(f, m, size); }
-void pdp__text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
-               double ax, double ay, double angle)
-{
-    text(f, cr, m, size, x, y, ax, ay, angle);
-}
-void pdp__set_color(cairo_t* cr, uint32_t c, double alpha) { set_color(cr, c, alpha); }
-void pdp__stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st) { stroke_style(f, cr, st); }

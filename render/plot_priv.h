@@ -72,19 +72,41 @@ struct pdp_figure {
     double header;                 // title and alert height
 };
 
-/* plot.c helpers for plot_image.c */
-void    pdp__fail(pdp_figure* f, int r);
+/* plot.c: the builder */
+void    pdp__fail(pdp_figure* f, int r);  // records the first error (sticky status)
 series* pdp__add_series(pdp_panel* p, kind k, const double* x, const double* y, int n,
                         const char* label, const pdp_style* st);
+
+/* plot_layout.c: sizes, ranges, ticks and boxes from measured text */
+pdr_text_box pdp__measure(pdp_figure* f, const char* m, double size);
+/* The panel's note line: the caller's notes, then the layout's own. */
+void    pdp__note_text(const pdp_panel* p, char* buf, size_t n);
+/* Fills the metrics, x range and ticks, and every panel's box and ticks. */
+void    pdp__layout(pdp_figure* f);
+
+/* plot_draw.c: data to px and the strokes and text of a laid-out figure */
 double  pdp__map_x(const pdp_figure* f, const pdp_panel* p, double v);
 double  pdp__map_y(const pdp_panel* p, double v);
-pdr_text_box pdp__measure(pdp_figure* f, const char* m, double size);
+/* Liang-Barsky: clips the segment to r (x0, y0, x1, y1); returns 0 when
+ * nothing is left, else the parameters of the kept part in *ta, *tb. */
+int     pdp__clip_segment(const double r[4], double x0, double y0, double x1, double y1,
+                          double* ta, double* tb);
+/* The vertices a series is drawn through, in px (*nv of them, *X and *Y
+ * malloc'd); 0 or -ENOMEM. */
+int     pdp__series_vertices(const pdp_figure* f, const pdp_panel* p, const series* s,
+                             double** X, double** Y, int* nv);
 void    pdp__text(pdp_figure* f, cairo_t* cr, const char* m, double size, double x, double y,
                   double ax, double ay, double angle);
 void    pdp__set_color(cairo_t* cr, uint32_t c, double alpha);
 void    pdp__stroke_style(pdp_figure* f, cairo_t* cr, const pdp_style* st);
 
-/* plot_image.c hooks called by plot.c */
+/* plot_legend.c: the legend inside a panel's axes box */
+/* Whether the panel's legend fits its box; *entries = its entry count. */
+int     pdp__legend_fits(pdp_figure* f, const pdp_panel* p, int* entries);
+/* Draws it where it hides the least data and records legend_box. */
+void    pdp__draw_legend(pdp_figure* f, cairo_t* cr, pdp_panel* p);
+
+/* plot_image.c: heatmaps, coloured lines and colorbars */
 void    pdp__panel_init_colors(pdp_panel* p);
 void    pdp__series_free(series* s);
 void    pdp__panel_free_colors(pdp_panel* p);
