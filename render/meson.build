@@ -11,6 +11,8 @@ pdr_deps = [png_dep, m_dep, zlib_dep]
 pdr_plot_sources = files('text.c', 'ticks.c', 'canvas.c', 'plot.c', 'overlay.c')
 # heatmaps, coloured lines, colorbars (plot_image.c) and their colour maps
 pdr_plot_sources += files('plot_image.c', 'colormap.c')
+# the figure's parts: layout, drawing, legends
+pdr_plot_sources += files('plot_legend.c')
 pdr_deps += [dependency('pangoft2')]
 
 
