@@ -12,7 +12,7 @@ pdr_plot_sources = files('text.c', 'ticks.c', 'canvas.c', 'plot.c', 'overlay.c')
 # heatmaps, coloured lines, colorbars (plot_image.c) and their colour maps
 pdr_plot_sources += files('plot_image.c', 'colormap.c')
 # the figure's parts: layout, drawing, legends
-pdr_plot_sources += files('plot_legend.c')
+pdr_plot_sources += files('plot_draw.c', 'plot_legend.c')
 pdr_deps += [dependency('pangoft2')]
 
 
