@@ -11,8 +11,9 @@ pdr_deps = [png_dep, m_dep, zlib_dep]
 pdr_plot_sources = files('text.c', 'ticks.c', 'canvas.c', 'plot.c', 'overlay.c')
 # heatmaps, coloured lines, colorbars (plot_image.c) and their colour maps
 pdr_plot_sources += files('plot_image.c', 'colormap.c')
-# the figure's parts: layout, drawing, legends
-pdr_plot_sources += files('plot_draw.c', 'plot_legend.c')
+# a figure's layout, drawing and legends (plot.c is the builder; plot_priv.h
+# holds what the plot*.c files share)
+pdr_plot_sources += files('plot_layout.c', 'plot_draw.c', 'plot_legend.c')
 pdr_deps += [dependency('pangoft2')]
 
 

@@ -1,6 +1,8 @@
-/* plot_priv — the plot layer's internals shared by plot.c (panels, lines,
- * layout) and plot_image.c (heatmaps, coloured lines, colorbars).  Not
- * part of the contract: nothing outside render/plot*.c includes it. */
+/* plot_priv — the plot layer's internals shared by its files: plot.c (the
+ * builder), plot_layout.c (ranges, ticks, boxes), plot_draw.c (mapping and
+ * drawing), plot_legend.c (legends) and plot_image.c (heatmaps, coloured
+ * lines, colorbars).  Not part of the contract: nothing outside
+ * render/plot*.c includes it. */
 #ifndef PDP_PLOT_PRIV_H
 #define PDP_PLOT_PRIV_H
 
