@@ -16,7 +16,7 @@
 #include "text.h"
 #include "ticks.h"
 
-/* Layout proportions in units of the base font (as in plot.c). */
+/* Layout proportions in units of the base font (as in plot_layout.c). */
 #define PAD        0.5
 #define TICK_LEN   0.35
 #define TICK_PAD   0.35
