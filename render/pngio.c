@@ -75,7 +75,7 @@ int pdr_png_write_stream_meta(FILE* fp, const char* name, const uint8_t* px, int
 {
     png_err_ctx ectx = { err, errlen };
     const int cairo = (flags & PDR_PNG_CAIRO) != 0;
-    const int bgra = cairo && cairo_bytes_are_bgra();
+    const volatile int bgra = cairo && cairo_bytes_are_bgra();  // volatile: read after setjmp
     const int alpha_at = cairo && !bgra ? 0 : 3;
     // Opaque images (figures, frames) are stored as RGB: a quarter less data
     // to filter and compress, and premultiplication does not matter.
