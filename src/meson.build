@@ -17,7 +17,10 @@ pd_sources += files('fmt17.c', 'npz.c')
 
 
 # --- scenario -----------------------------------------------------------------
-pd_scenario_sources = files('scenario.c')
+# lifetime and slot store, key table, value parsers, text and messages,
+# reading (INI, --set), checks and resolution, JSON
+pd_scenario_sources = files('scenario.c', 'scenario_keys.c', 'scenario_values.c',
+  'scenario_text.c', 'scenario_read.c', 'scenario_finish.c', 'scenario_json.c')
 # The scenario code alone (no SUNDIALS, Cairo, ...) for its test; the
 # fuzzer builds an instrumented copy from the same sources (tests/fuzz).
 pd_scenario_lib = static_library('pd_scenario', pd_scenario_sources, seed_ini_c,
