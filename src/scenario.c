@@ -41,6 +41,16 @@ int pd_scn_slot_store(state* st, int k, const char* value, char* origin, int loa
     return 0;
 }
 
+void pd_scn_free_fields(pd_scenario* s)
+{
+    free(s->mass);
+    free(s->length);
+    free(s->pos);
+    free(s->vel);
+    free(s->preset);
+    free(s->dir);
+}
+
 const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name)
 {
     const state* st = s ? s->priv : NULL;
@@ -78,12 +88,7 @@ void pd_scenario_free(pd_scenario* s)
         for (int k = 0; k < N_SLOTS; k++) slot_clear(&st->keys[k]);
         free(st);
     }
-    free(s->mass);
-    free(s->length);
-    free(s->pos);
-    free(s->vel);
-    free(s->preset);
-    free(s->dir);
+    pd_scn_free_fields(s);
     free(s->source);
     memset(s, 0, sizeof *s);
 }

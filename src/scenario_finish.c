@@ -365,12 +365,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     dir = strdup(st->keys[KEY_DIR].value);
     if (!preset || !dir) goto nomem;
 
-    free(s->mass);
-    free(s->length);
-    free(s->pos);
-    free(s->vel);
-    free(s->preset);
-    free(s->dir);
+    pd_scn_free_fields(s);
     s->links = (int)links;
     s->mass = mass;
     s->length = length;

@@ -73,9 +73,12 @@ typedef struct list { double v[PD_MAX_LINKS]; int n; } list;
 typedef struct format_name { const char* name; unsigned bit; } format_name;
 enum { N_FIG_FORMATS = 3, N_ANIM_FORMATS = 4 };
 
-/* scenario.c: the slot store.  Stores value into slot k; takes origin
- * (malloc'ed, may be NULL after a failed allocation) in any case. */
-int pd_scn_slot_store(state* st, int k, const char* value, char* origin, int load, int line);
+/* scenario.c: the slot store and the public fields' memory. */
+/* Stores value into slot k; takes origin (malloc'ed, may be NULL after a
+ * failed allocation) in any case. */
+int  pd_scn_slot_store(state* st, int k, const char* value, char* origin, int load, int line);
+/* Frees the public fields pd_scenario_finish() allocates (not source). */
+void pd_scn_free_fields(pd_scenario* s);
 
 /* scenario_keys.c: the key table. */
 int         pd_scn_known_section(const char* section);

@@ -26,14 +26,19 @@ const format_name pd_scn_anim_formats[N_ANIM_FORMATS] = {
     {"mp4", PD_ANIM_MP4}, {"webm", PD_ANIM_WEBM}, {"gif", PD_ANIM_GIF}, {"apng", PD_ANIM_APNG},
 };
 
+/* text past leading blanks, or NULL (why: "empty, expected <what>"). */
+static const char* skip_blank(const char* text, const char* what, char* why, size_t size)
+{
+    while (isspace((unsigned char)*text)) text++;
+    if (*text) return text;
+    snprintf(why, size, "empty, expected %s", what);
+    return NULL;
+}
+
 int pd_scn_parse_real(const char* text, double* out, char* why, size_t size)
 {
-    const char* p = text;
-    while (isspace((unsigned char)*p)) p++;
-    if (!*p) {
-        snprintf(why, size, "empty, expected a number");
-        return -1;
-    }
+    const char* p = skip_blank(text, "a number", why, size);
+    if (!p) return -1;
     const char* digits = p + (*p == '+' || *p == '-');
     if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
         snprintf(why, size, "not a decimal number");
@@ -63,12 +68,8 @@ int pd_scn_parse_real(const char* text, double* out, char* why, size_t size)
 
 int pd_scn_parse_int(const char* text, long* out, char* why, size_t size)
 {
-    const char* p = text;
-    while (isspace((unsigned char)*p)) p++;
-    if (!*p) {
-        snprintf(why, size, "empty, expected an integer");
-        return -1;
-    }
+    const char* p = skip_blank(text, "an integer", why, size);
+    if (!p) return -1;
     char* end;
     errno = 0;
     long v = strtol(p, &end, 10);
