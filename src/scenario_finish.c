@@ -55,12 +55,12 @@ static const char* origin_of(const state* st, int k)
     return st->keys[k].origin ? st->keys[k].origin : ORIGIN_DEFAULT;
 }
 
-#define NEED(cond, k, ...)                                           \
-    do {                                                             \
-        if (!(cond)) {                                               \
-            rc = pd_scn_report_slot(st, (k), err, errlen, __VA_ARGS__);     \
-            goto fail;                                               \
-        }                                                            \
+#define NEED(cond, k, ...)                                              \
+    do {                                                                \
+        if (!(cond)) {                                                  \
+            rc = pd_scn_report_slot(st, (k), err, errlen, __VA_ARGS__); \
+            goto fail;                                                  \
+        }                                                               \
     } while (0)
 
 #define TRY(call)                       \
@@ -104,6 +104,7 @@ static int check_image(const state* st, int kw, int kh, long w, long h, char* er
                                   PD_MAX_PIXELS);
     return 0;
 }
+
 /* An optional time: empty = `dflt`. */
 static int get_opt_time(const state* st, int k, double dflt, double* v, char* err, size_t errlen)
 {
