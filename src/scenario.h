@@ -135,11 +135,8 @@ int  pd_scenario_set(pd_scenario* s, const char* assignment, char* err, size_t e
 int  pd_scenario_finish(pd_scenario* s, char* err, size_t errlen);
 void pd_scenario_free(pd_scenario* s);
 /* Adds one object per section (model, initial, solver, animation, figures,
- * output) holding every resolved value to obj.  0 or a negative code. */
-int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
-
-struct json_object;
-/* Adds every resolved value (defaults included) to obj, grouped by section. */
+ * output) holding every resolved value, defaults included, to obj.  0 or a
+ * negative code. */
 int  pd_scenario_to_json(const pd_scenario* s, struct json_object* obj);
 
 /* One documented key, from the table the parser reads: a fixed key, or an
