@@ -8,7 +8,7 @@
  * have (pd_formulation_has_* say which).  [solver] method picks the
  * integrator of the ODE family: bdf (CVODE), adams (CVODE, minimal only) or
  * erk (ARKODE explicit Dormand-Prince 5(4)); `auto` (the scenario's default)
- * is pd_formulation_default_method().  Header only: the scenario parser
+ * is pd_formulation_auto_method().  Header only: the scenario parser
  * uses the names without linking the solvers.
  */
 #ifndef PD_FORMULATION_H
@@ -77,14 +77,33 @@ static inline int pd_formulation_allows_method(int f, int method)
     return pd_formulation_is_ode(f);
 }
 
-/* What [solver] method = auto means: BDF for the IDA family (all IDA has);
- * for the ODE family the explicit Runge-Kutta method, which on the example's
- * run needs the least time at equal error below 1e-6 and is the one of the
- * three that reaches 1e-8 at rtol = atol = 1e-10 (BDF and Adams need 1e-12;
- * bench_run).  A stiff chain (a very stiff spring) wants bdf instead. */
+/* What [solver] method = auto means for a chain that is not stiff: BDF for
+ * the IDA family (all IDA has); for the ODE family the explicit Runge-Kutta
+ * method, which on the example's run needs the least time at equal error
+ * below 1e-6 and is the one of the three that reaches 1e-8 at
+ * rtol = atol = 1e-10 (BDF and Adams need 1e-12; bench_run). */
 static inline int pd_formulation_default_method(int f)
 {
     return pd_formulation_is_ode(f) ? PD_METHOD_ERK : PD_METHOD_BDF;
+}
+
+/* method = auto for a given chain: strong friction makes it stiff, and an
+ * explicit method's steps are then set by stability, not accuracy.  The
+ * fastest decay of relative velocities is at most friction * 2N / m_min
+ * (1/s); Dormand-Prince's stability interval on the negative real axis is
+ * about 3.3, so stability alone asks for span * rate / 3.3 steps.  Above
+ * 1e5 of them auto takes BDF (on the example's chain that is friction above
+ * about 4e3 N s/m over 10 s; at 1e5 N s/m ERK takes 205,578 steps, BDF 384).
+ * Springs do not count: their oscillation is physics that either method
+ * must resolve to meet the tolerance. */
+static inline int pd_formulation_auto_method(int f, int nlink, const double* mass, double friction,
+                                             double span)
+{
+    if (!pd_formulation_is_ode(f)) return PD_METHOD_BDF;
+    double mmin = mass[0];
+    for (int i = 1; i < nlink; i++) mmin = mass[i] < mmin ? mass[i] : mmin;
+    double rate = friction * 2.0 * nlink / mmin;
+    return span * rate / 3.3 > 1e5 ? PD_METHOD_BDF : PD_METHOD_ERK;
 }
 
 #endif

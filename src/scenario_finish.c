@@ -276,7 +276,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     NEED(formulation >= 0, KEY_FORMULATION, "not a formulation (ha-index1, ggl, index1, index3, "
          "ode-projection, minimal)");
     int method = strcmp(st->keys[KEY_METHOD].value, "auto") == 0 && formulation >= 0
-                     ? pd_formulation_default_method(formulation)
+                     ? pd_formulation_auto_method(formulation, links, mass, friction, tf - t0)
                      : pd_method_from_name(st->keys[KEY_METHOD].value);
     NEED(method >= 0, KEY_METHOD, "not a method (auto, bdf, adams, erk)");
     if (!pd_formulation_allows_method(formulation, method)) {

@@ -104,7 +104,8 @@ static const struct key_def {
                            "auto; bdf; adams (minimal only); erk (ode-projection, minimal)",
                            "integration method: BDF (IDA, CVODE), Adams-Moulton (CVODE) or"
                            " explicit Dormand-Prince 5(4) (ARKODE); auto is bdf for the IDA"
-                           " formulations and erk for ode-projection and minimal"},
+                           " formulations and erk for ode-projection and minimal (bdf when strong"
+                           " friction makes the chain stiff)"},
     [KEY_ANIM_FORMATS]  = {"animation", "formats", T_TEXT, "mp4", "",
                            "comma list of mp4, webm, gif, apng",
                            "animation files: H.264 MP4, VP9 WebM, GIF (one palette, gif_width"

@@ -806,6 +806,22 @@ static void test_formulation_keys(void)
         ok(rc == 0 && s.method == want, "formulation %s with method auto is %s (got %s): %s",
            pd_formulation_names[f], pd_method_names[want], rc == 0 ? pd_method_names[s.method] : "error", err);
     }
+    // Strong friction makes the chain stiff: auto takes bdf for the ODEs too.
+    static const struct { const char* friction; const char* tf; int method; } stiff[] = {
+        { "model.friction=0.5", "solver.tf=10", PD_METHOD_ERK },
+        { "model.friction=1000", "solver.tf=10", PD_METHOD_ERK },
+        { "model.friction=1e5", "solver.tf=10", PD_METHOD_BDF },
+        { "model.friction=1e5", "solver.tf=0.001", PD_METHOD_ERK },  // too short a span to matter
+    };
+    for (size_t i = 0; i < sizeof stiff / sizeof stiff[0]; i++) {
+        rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
+        if (rc == 0) rc = pd_scenario_set(&s, "solver.method=auto", err, sizeof err);
+        if (rc == 0) rc = pd_scenario_set(&s, stiff[i].friction, err, sizeof err);
+        if (rc == 0) rc = pd_scenario_set(&s, stiff[i].tf, err, sizeof err);
+        if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
+        ok(rc == 0 && s.method == stiff[i].method, "minimal, %s, %s: method auto is %s (%s)", stiff[i].friction,
+           stiff[i].tf, pd_method_names[stiff[i].method], rc == 0 ? pd_method_names[s.method] : err);
+    }
     pd_scenario_free(&s);
 }
 
