@@ -3,6 +3,7 @@
  * nothing.  The videos are made with the ffmpeg program in a temporary
  * directory: testsrc2 (a busy picture, the decoder's worst case) and a plain
  * white one with a moving square (like the project's animation). */
+#include "bench_util.h"
 #include "compare.h"
 #include "pngio.h"
 #include "video_read.h"
@@ -14,22 +15,9 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_d(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return (x > y) - (x < y);
-}
-
 static double median(double* v, int n)
 {
-    qsort(v, (size_t)n, sizeof *v, cmp_d);
+    qsort(v, (size_t)n, sizeof *v, bench_cmp_double);
     return v[n / 2];
 }
 
@@ -60,9 +48,9 @@ static double time_compare(const char* e, const char* a, const pdc_settings* s, 
     for (int i = 0; i < reps; i++) {
         pdc_result res;
         char err[256];
-        double t0 = now();
+        double t0 = bench_now();
         int r = pdc_compare(e, a, s, &res, err, sizeof err);
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
         *code = r < 0 ? 2 : pdc_result_exit_code(&res);
         pdc_result_free(&res);
     }
@@ -77,7 +65,7 @@ static double time_decode(const char* path, int rgba, int threads, int* frames)
     rs.threads = threads;
     pdv_reader* r;
     char err[256];
-    double t0 = now();
+    double t0 = bench_now();
     if (pdv_reader_open(&r, path, &rs, err, sizeof err) < 0) {
         fprintf(stderr, "%s\n", err);
         return NAN;
@@ -92,7 +80,7 @@ static double time_decode(const char* path, int rgba, int threads, int* frames)
         }
     }
     pdv_reader_close(r);
-    return now() - t0;
+    return bench_now() - t0;
 }
 
 int main(void)
@@ -116,33 +104,33 @@ int main(void)
     double t[9];
     pdc_metrics m;
     for (int i = 0; i < 9; i++) {
-        double t0 = now();
+        double t0 = bench_now();
         pdc_image_metrics(&ia, &ib, 0, &m);
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
     }
     row("metrics only, 40x40 block differs", median(t, 9), "equal rows: memcmp");
     pdr_image ic;
     make_image(&ic, w, h, 3);
     for (int i = 0; i < 9; i++) {
-        double t0 = now();
+        double t0 = bench_now();
         pdc_image_metrics(&ia, &ic, 0, &m);
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
     }
     row("metrics only, every row differs", median(t, 9), "");
     pdr_image_free(&ic);
     for (int i = 0; i < 9; i++) {
         pdr_image d;
-        double t0 = now();
+        double t0 = bench_now();
         pdc_diff_image(&ia, &ib, 0, &d);
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
         pdr_image_free(&d);
     }
     row("diff image (in memory)", median(t, 9), "");
     for (int i = 0; i < 9; i++) {
         pdr_image x;
-        double t0 = now();
+        double t0 = bench_now();
         pdr_png_read(pa, &x, NULL, 0);
-        t[i] = now() - t0;
+        t[i] = bench_now() - t0;
         pdr_image_free(&x);
     }
     row("one PNG decode (pdr_png_read)", median(t, 9), "");

@@ -9,24 +9,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
 #include "npz.h"
 #include "trajectory.h"
 
 #define N    1000000
 #define REPS 3
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return x < y ? -1 : x > y;
-}
 
 static int printf_csv(const void* arg, FILE* fp)
 {
@@ -50,14 +38,14 @@ static void time_it(const char* what, int (*fn)(const void*, FILE*), const pd_tr
     long size = 0;
     for (int k = 0; k < REPS; k++) {
         FILE* fp = fopen(path, "wb");
-        double t0 = now();
+        double t0 = bench_now();
         fn(tr, fp);
         fflush(fp);
-        t[k] = now() - t0;
+        t[k] = bench_now() - t0;
         size = ftell(fp);
         fclose(fp);
     }
-    qsort(t, REPS, sizeof *t, cmp);
+    qsort(t, REPS, sizeof *t, bench_cmp_double);
     printf("| %-34s | %7.3f s | %7.3f s | %6.1f MB |\n", what, t[0], t[REPS / 2], size / 1e6);
 }
 

@@ -14,6 +14,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "bench_util.h"
 #include "figures.h"
 #include "overlay.h"
 #include "text.h"
@@ -21,19 +22,6 @@
 #define SAMPLES 500
 #define REPS    7
 #define FRAMES  151
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return x < y ? -1 : x > y;
-}
 
 static void fill(pd_traj* tr)
 {
@@ -68,14 +56,14 @@ static int time_figures(const pd_figures_input* in, unsigned formats, const char
     double t[REPS];
     char err[512];
     for (int r = 0; r < REPS; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         if (pd_figures_write(in, &s, dir, err, sizeof err) != 0) {
             fprintf(stderr, "bench_figures: %s\n", err);
             return -1;
         }
-        t[r] = (now() - t0) * 1e3;
+        t[r] = (bench_now() - t0) * 1e3;
     }
-    qsort(t, REPS, sizeof t[0], cmp);
+    qsort(t, REPS, sizeof t[0], bench_cmp_double);
     *best = t[0];
     *med = t[REPS / 2];
     return 0;
@@ -100,18 +88,18 @@ int main(void)
     pd_report_section sec = { "Run", 2, k, v };
     pd_figures_input in = { &tr, 0.0, 1, &nsw, swp, NULL, 1, &sec, NULL };
 
-    double t0 = now();
+    double t0 = bench_now();
     pdr_text* text;
     char err[256];
     if (pdr_text_create(&text, NULL, err, sizeof err) < 0) {
         fprintf(stderr, "bench_figures: %s\n", err);
         return 1;
     }
-    double first_font = (now() - t0) * 1e3;
+    double first_font = (bench_now() - t0) * 1e3;
     pdr_text_destroy(text);
-    t0 = now();
+    t0 = bench_now();
     pdr_text_create(&text, NULL, err, sizeof err);
-    double later_font = (now() - t0) * 1e3;
+    double later_font = (bench_now() - t0) * 1e3;
     pdr_text_destroy(text);
 
     struct { const char* name; unsigned formats; double best, med; } row[] = {
@@ -128,22 +116,22 @@ int main(void)
     // Overlay: static layer once, then title + composite per frame.
     pdr_overlay_settings os = { 700, 700, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, NULL };
     pdr_overlay* ov;
-    t0 = now();
+    t0 = bench_now();
     if (pdr_overlay_create(&ov, &os) < 0) return 1;
-    double ov_create = (now() - t0) * 1e3;
+    double ov_create = (bench_now() - t0) * 1e3;
     uint8_t* frame = malloc(700 * 700 * 4);
     memset(frame, 255, 700 * 700 * 4);
     double ft[FRAMES];
     for (int f = 0; f < FRAMES; f++) {
         char title[64];
         snprintf(title, sizeof title, "Running time: %.2f sec", f / 15.0);
-        double a = now();
+        double a = bench_now();
         pdr_overlay_draw(ov, frame, 700 * 4, title);
-        ft[f] = (now() - a) * 1e3;
+        ft[f] = (bench_now() - a) * 1e3;
     }
     double total = 0;
     for (int f = 0; f < FRAMES; f++) total += ft[f];
-    qsort(ft, FRAMES, sizeof ft[0], cmp);
+    qsort(ft, FRAMES, sizeof ft[0], bench_cmp_double);
     pdr_overlay_destroy(ov);
     free(frame);
 

@@ -19,6 +19,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "../tests/csv.h"
 #include "bench_formulations.h"
 #include "formulation.h"
@@ -28,19 +29,6 @@
 #include "start.h"
 
 #define NTOL 37  // 1e-3 .. 1e-12 in quarter decades
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return (x > y) - (x < y);
-}
 
 typedef struct sink {
     const pd_model*  m;
@@ -157,12 +145,12 @@ int bench_formulations(int repeats, int full)
                 for (int r = 0; r < nrep; r++) {
                     sk.perr = 0;
                     pd_run_stream st = { tref, ref.nrow };
-                    double t0 = now_s();
+                    double t0 = bench_now();
                     pd_run(&m, &s, y0, yp0, 1, &st, on_output, &sk, &rd);
-                    tm[r] = now_s() - t0;
+                    tm[r] = bench_now() - t0;
                     if (r + 1 < nrep) pd_run_data_free(&rd);
                 }
-                qsort(tm, (size_t)nrep, sizeof(double), cmp);
+                qsort(tm, (size_t)nrep, sizeof(double), bench_cmp_double);
                 p->ms = 1e3 * tm[nrep / 2];
                 p->err = sk.perr;
                 p->steps = rd.stats.steps;

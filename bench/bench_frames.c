@@ -16,6 +16,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "bench_util.h"
 #include "frames.h"
 #include "gl.h"
 #include "overlay.h"
@@ -65,13 +66,6 @@ static int source(void* user, int k, pdr_frame* f, char* err, size_t errlen)
     return 0;
 }
 
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static void row(const char* stage, int n, double sec, const char* remark)
 {
     printf("| %-34s | %6d | %8.3f | %8.1f | %-28s |\n", stage, n, sec, n / sec, remark);
@@ -112,14 +106,14 @@ int main(int argc, char** argv)
         pdr_gl_settings gs = { .width = W, .height = H, .samples = samples };
         pdr_gl* gl = NULL;
         pdr_scene* sc = NULL;
-        double t0 = now_s();
+        double t0 = bench_now();
         if (pdr_gl_create(&gl, &gs, err, sizeof err) || pdr_scene_create(&sc, gl, NULL, err, sizeof err)) {
             printf("GL: %s\n", err);
             return 1;
         }
-        double setup = now_s() - t0;
+        double setup = bench_now() - t0;
         pdr_scene_set_view(sc, -4.25, 4.25, -4.25, 4.25, W / 12, H / 24, W * 5 / 6, W * 5 / 6);
-        t0 = now_s();
+        t0 = bench_now();
         for (int k = 0; k < N; k++) {
             source(&cs, k, &fr, err, sizeof err);
             pdr_scene_draw(sc, &fr.chain, err, sizeof err);
@@ -128,7 +122,7 @@ int main(int argc, char** argv)
         char remark[64];
         snprintf(remark, sizeof remark, "setup %.0f ms", 1e3 * setup);
         row(samples > 1 ? "GL draw + readback, 4x MSAA" : "GL draw + readback, no MSAA", N,
-            now_s() - t0, remark);
+            bench_now() - t0, remark);
         pdr_scene_destroy(sc);
         pdr_gl_destroy(gl);
     }
@@ -138,30 +132,30 @@ int main(int argc, char** argv)
                                 .ymin = -4.25, .ymax = 4.25, .xlabel = "<i>x</i> (m)",
                                 .ylabel = "<i>y</i> (m)" };
     pdr_overlay* ov = NULL;
-    double t0 = now_s();
+    double t0 = bench_now();
     if (pdr_overlay_create(&ov, &os) == 0) {
-        double setup = now_s() - t0;
-        t0 = now_s();
+        double setup = bench_now() - t0;
+        t0 = bench_now();
         for (int k = 0; k < N; k++) {
             source(&cs, k, &fr, err, sizeof err);
             pdr_overlay_draw(ov, frames + bytes * (k % 8), 4 * W, fr.title);
         }
         char remark[64];
         snprintf(remark, sizeof remark, "setup %.0f ms", 1e3 * setup);
-        row("overlay (axes + title)", N, now_s() - t0, remark);
+        row("overlay (axes + title)", N, bench_now() - t0, remark);
         pdr_overlay_destroy(ov);
     }
 
     // PNG
     char path[4200];
     for (int fast = 1; fast >= 0; fast--) {
-        t0 = now_s();
+        t0 = bench_now();
         for (int k = 0; k < N; k++) {
             snprintf(path, sizeof path, "%s/f_%04d.png", dir, k);
             pdr_png_write(path, frames + bytes * (k % 8), W, H, 4 * W, fast, err, sizeof err);
         }
         row(fast ? "PNG write, fast (zlib 1, Sub)" : "PNG write, default (zlib 6, all)", N,
-            now_s() - t0, "");
+            bench_now() - t0, "");
     }
     for (int k = 0; k < N; k++) {
         snprintf(path, sizeof path, "%s/f_%04d.png", dir, k);
@@ -187,23 +181,23 @@ int main(int argc, char** argv)
         vs.preset = presets[i];
         snprintf(path, sizeof path, "%s/v.mp4", dir);
         pdv_encoder* e = NULL;
-        t0 = now_s();
+        t0 = bench_now();
         if (pdv_encoder_open(&e, path, &vs, err, sizeof err)) {
             printf("encoder: %s\n", err);
             break;
         }
-        double sec = now_s() - t0;
+        double sec = bench_now() - t0;
         for (int k = 0; k < N; k++) {
             source(&cs, k, &fr, err, sizeof err);
             pdr_scene_draw(sc, &fr.chain, err, sizeof err);
             pdr_gl_read(gl, frames, 4 * W, err, sizeof err);
-            t0 = now_s();
+            t0 = bench_now();
             pdv_encoder_write(e, frames, 4 * W, err, sizeof err);
-            sec += now_s() - t0;
+            sec += bench_now() - t0;
         }
-        t0 = now_s();
+        t0 = bench_now();
         pdv_encoder_close(e, err, sizeof err);
-        sec += now_s() - t0;
+        sec += bench_now() - t0;
         FILE* fp = fopen(path, "rb");
         long size = 0;
         if (fp) {

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "../tests/csv.h"
 #include "bench_formulations.h"
 #include "formulation.h"
@@ -22,13 +23,6 @@
 /* The scenarios below have at most this many links; a chain of N has 6N DAE unknowns. */
 #define MAX_LINKS 3
 #define PD_NY(n) (6 * (n))
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct sink {
     const pd_model* m;
@@ -65,12 +59,6 @@ static void on_store(void* user, int stream, int k, double t, const double* y, c
 static void on_nothing(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
     (void)user; (void)stream; (void)k; (void)t; (void)y; (void)yp;
-}
-
-static int cmp(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return (x > y) - (x < y);
 }
 
 int main(int argc, char** argv)
@@ -113,14 +101,14 @@ int main(int argc, char** argv)
             int nrep = mode == 2 && rtols[k] < 1e-9 ? 1 : repeats;
             for (int r = 0; r < nrep; r++) {
                 sk.perr = 0;
-                double t0 = now_s();
+                double t0 = bench_now();
                 pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
                 pd_run_stream st = { tref, ref.nrow };
                 pd_run(&m, &s, y0, yp0, 1, &st, on_output, &sk, &rd);
-                tm[r] = now_s() - t0;
+                tm[r] = bench_now() - t0;
                 if (r + 1 < nrep) pd_run_data_free(&rd);
             }
-            qsort(tm, (size_t)nrep, sizeof(double), cmp);
+            qsort(tm, (size_t)nrep, sizeof(double), bench_cmp_double);
             double med = tm[nrep / 2];
             printf("%-18s %-8.0e %8ld %8ld %7ld %7ld %10.2f %12.2f %10.2e%s\n", modes[mode], rtols[k],
                    rd.stats.steps, rd.stats.residual_evals, rd.stats.jacobian_evals,
@@ -141,13 +129,13 @@ int main(int argc, char** argv)
         pd_run_default_settings(&s);
         pd_run_data rd;
         for (int r = 0; r < repeats; r++) {
-            double t0 = now_s();
+            double t0 = bench_now();
             pd_start(&m, pos, vel, y0, yp0, &rep, err, sizeof err);
             pd_run(&m, &s, y0, yp0, 2, st, on_nothing, NULL, &rd);
-            tm[r] = now_s() - t0;
+            tm[r] = bench_now() - t0;
             if (r + 1 < repeats) pd_run_data_free(&rd);
         }
-        qsort(tm, (size_t)repeats, sizeof(double), cmp);
+        qsort(tm, (size_t)repeats, sizeof(double), bench_cmp_double);
         printf("# default run (start + IDA, 500 samples + 151 frame times, root finding): "
                "median %.2f ms, best %.2f ms, %ld steps, %.2f us/step\n",
                1e3 * tm[repeats / 2], 1e3 * tm[0], rd.stats.steps, 1e6 * tm[repeats / 2] / (double)rd.stats.steps);
@@ -190,10 +178,10 @@ int main(int argc, char** argv)
                 double ts[2] = { 0, 10 };
                 pd_run_stream st = { ts, 2 };
                 pd_run_data rd;
-                double t0 = now_s();
+                double t0 = bench_now();
                 pd_start(&mc, p, v, yc, ypc, &rep, err, sizeof err);
                 pd_run(&mc, &s, yc, ypc, 1, &st, on_nothing, NULL, &rd);
-                double dt = now_s() - t0;
+                double dt = bench_now() - t0;
                 char cell[64];
                 snprintf(cell, sizeof cell, "%ld, %ld, %.1f%s", rd.stats.steps, rd.stats.error_test_failures,
                          1e3 * dt, rd.success ? "" : " FAILED");
@@ -260,13 +248,13 @@ int main(int argc, char** argv)
                     store sk = { &mc, NULL, refq, 0 };
                     for (int r = 0; r < repeats; r++) {
                         sk.err = 0;
-                        double t0 = now_s();
+                        double t0 = bench_now();
                         pd_start(&mc, p, v, yc, ypc, &rep, err, sizeof err);
                         pd_run(&mc, &s, yc, ypc, 1, &stream, on_store, &sk, &rd);
-                        tm[r] = now_s() - t0;
+                        tm[r] = bench_now() - t0;
                         if (r + 1 < repeats) pd_run_data_free(&rd);
                     }
-                    qsort(tm, (size_t)repeats, sizeof(double), cmp);
+                    qsort(tm, (size_t)repeats, sizeof(double), bench_cmp_double);
                     char cell[64];
                     snprintf(cell, sizeof cell, "%ld, %ld, %.2e, %.2f%s", rd.stats.steps,
                              rd.stats.nonlinear_convergence_failures, sk.err, 1e3 * tm[repeats / 2],
@@ -285,20 +273,20 @@ int main(int argc, char** argv)
     double* J = malloc(sizeof(double) * (size_t)m.ny * (size_t)m.ny);
     double* F = malloc(sizeof(double) * (size_t)m.ny);
     int n = 2000000;
-    double t0 = now_s(), acc = 0;
+    double t0 = bench_now(), acc = 0;
     for (int i = 0; i < n; i++) {
         y0[0] += 1e-12;
         pd_residual(&m, y0, yp0, F);
         acc += F[3];
     }
-    double tres = (now_s() - t0) / n;
-    t0 = now_s();
+    double tres = (bench_now() - t0) / n;
+    t0 = bench_now();
     for (int i = 0; i < n / 10; i++) {
         y0[0] += 1e-12;
         pd_iteration_matrix(&m, y0, yp0, 100.0, J);
         acc += J[7];
     }
-    double tjac = (now_s() - t0) / (n / 10);
+    double tjac = (bench_now() - t0) / (n / 10);
     printf("# residual %.1f ns/call, iteration matrix %.1f ns/call (checksum %g)\n", 1e9 * tres, 1e9 * tjac, acc);
     free(J);
     free(F);

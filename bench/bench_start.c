@@ -5,6 +5,7 @@
  * (fork + exec + wait); the table gives the median wall time and the median
  * CPU time (user + system, which a loaded machine does not inflate).
  * argv[1] is the pendulum executable.  Prints a table; asserts nothing. */
+#include "bench_util.h"
 #include "pngio.h"
 
 #include <fcntl.h>
@@ -20,23 +21,10 @@
 
 enum { REPS = 21 };
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_d(const void* a, const void* b)
-{
-    double x = *(const double*)a, y = *(const double*)b;
-    return (x > y) - (x < y);
-}
-
 /* Runs argv with stdout and stderr on /dev/null; wall and CPU seconds. */
 static int run_once(char* const* argv, double* wall, double* cpu)
 {
-    double t0 = now();
+    double t0 = bench_now();
     pid_t pid = fork();
     if (pid < 0) return -1;
     if (pid == 0) {
@@ -49,7 +37,7 @@ static int run_once(char* const* argv, double* wall, double* cpu)
     int st;
     struct rusage ru;
     if (wait4(pid, &st, 0, &ru) < 0) return -1;
-    *wall = now() - t0;
+    *wall = bench_now() - t0;
     *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
            + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -60,8 +48,8 @@ static void row(const char* what, char* const* argv)
     double w[REPS], c[REPS];
     int code = 0;
     for (int i = 0; i < REPS; i++) code = run_once(argv, &w[i], &c[i]);
-    qsort(w, REPS, sizeof *w, cmp_d);
-    qsort(c, REPS, sizeof *c, cmp_d);
+    qsort(w, REPS, sizeof *w, bench_cmp_double);
+    qsort(c, REPS, sizeof *c, bench_cmp_double);
     printf("| %-46s | %8.2f ms | %8.2f ms | %8.2f ms | exit %d\n", what, w[REPS / 2] * 1e3,
            w[0] * 1e3, c[REPS / 2] * 1e3, code);
 }

@@ -10,14 +10,8 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "sweep.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static double cpu_s(void)
 {
@@ -43,12 +37,12 @@ int main(void)
         fprintf(stderr, "bench_sweep: %s\n", err);
         return 1;
     }
-    double t0 = now_s();
+    double t0 = bench_now();
     if (pd_sweep_check(&d, 0, 0, err, sizeof err) < 0) {
         fprintf(stderr, "bench_sweep: %s\n", err);
         return 1;
     }
-    double tcheck = now_s() - t0;
+    double tcheck = bench_now() - t0;
     long* idx = malloc(sizeof(long) * (size_t)d.count);
     for (long i = 0; i < d.count; i++) idx[i] = i;
     printf("flip map %d x %d = %ld runs (%s), up-front check %.2f s (%.1f us per run)\n", side, side, d.count,
