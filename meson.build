@@ -26,6 +26,8 @@ sundials_dep = declare_dependency(dependencies: [
   cc.find_library('sundials_nvecserial'),
   cc.find_library('sundials_sunmatrixdense'),
   cc.find_library('sundials_sunlinsoldense'),
+  cc.find_library('sundials_sunmatrixband'),
+  cc.find_library('sundials_sunlinsolband'),
   m_dep])
 inih_dep    = dependency('inih')
 jsonc_dep   = dependency('json-c')

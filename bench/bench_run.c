@@ -269,6 +269,58 @@ int main(int argc, char** argv)
             pd_model_free(&mc);
         }
     }
+    // Long chains: IDA's dense LU against the chain solver (linsol_chain.h),
+    // ha-index1, the links at 45 degrees moving as in the example, t in [0, 2].
+    {
+        static const int lengths[] = { 4, 8, 16, 32, 64 };
+        printf("# long chains, ha-index1, t in [0, 2], rtol = atol = 1e-10: dense LU against the chain solver\n");
+        printf("%-6s %22s %22s %8s\n", "links", "dense: steps, ms", "chain: steps, ms", "speedup");
+        for (size_t li = 0; li < sizeof lengths / sizeof lengths[0]; li++) {
+            const int N = lengths[li];
+            double* ms = malloc(sizeof(double) * (size_t)N);
+            double* ls = malloc(sizeof(double) * (size_t)N);
+            double* p = malloc(sizeof(double) * 2 * (size_t)N);
+            double* v = malloc(sizeof(double) * 2 * (size_t)N);
+            for (int i = 0; i < N; i++) {
+                ms[i] = 1.0;
+                ls[i] = 2.0;
+                p[2 * i] = p[2 * i + 1] = 1.4142135623730951;
+                v[2 * i] = i % 2 ? -1.0 : 1.0;
+                v[2 * i + 1] = i % 2 ? 1.0 : -1.0;
+            }
+            pd_model mc;
+            pd_model_init(&mc, N, ms, ls, 9.81, 0.0, 17.5);
+            double* yc = malloc(sizeof(double) * 2 * (size_t)mc.ny);
+            pd_start(&mc, p, v, yc, yc + mc.ny, &rep, err, sizeof err);
+            double ts[2] = { 0, 2 };
+            pd_run_stream st = { ts, 2 };
+            double tdense = 0, tchain = 0;
+            long sdense = 0, schain = 0;
+            for (int chain = 0; chain < 2; chain++) {
+                int nrep = N >= 32 && !chain ? 1 : 3;
+                for (int r = 0; r < nrep; r++) {
+                    pd_run_settings s;
+                    pd_run_default_settings(&s);
+                    s.tf = 2.0;
+                    s.chain_solver = chain;
+                    pd_run_data rd;
+                    double t0 = bench_now();
+                    pd_run(&mc, &s, yc, yc + mc.ny, 1, &st, on_nothing, NULL, &rd);
+                    tm[r] = bench_now() - t0;
+                    if (chain) schain = rd.stats.steps;
+                    else sdense = rd.stats.steps;
+                    pd_run_data_free(&rd);
+                }
+                qsort(tm, (size_t)nrep, sizeof(double), bench_cmp_double);
+                if (chain) tchain = tm[nrep / 2];
+                else tdense = tm[nrep / 2];
+            }
+            printf("%-6d %13ld, %8.1f %13ld, %8.1f %7.1fx\n", N, sdense, 1e3 * tdense, schain, 1e3 * tchain,
+                   tdense / tchain);
+            free(ms); free(ls); free(p); free(v); free(yc);
+            pd_model_free(&mc);
+        }
+    }
     // Cost of one residual and one iteration matrix.
     double* J = malloc(sizeof(double) * (size_t)m.ny * (size_t)m.ny);
     double* F = malloc(sizeof(double) * (size_t)m.ny);

@@ -8,6 +8,8 @@ seed_ini_c = custom_target('seed_ini.c',
 pd_sources = files('model.c', 'start.c', 'run.c', 'pipeline.c', 'trajectory.c', 'summary.c', 'files.c')
 # formulations: the IDA family's residuals, the CVODE family (issue #9)
 pd_sources += files('model_dae.c', 'model_ode.c', 'model_minimal.c', 'run_cvode.c', 'run_events.c')
+# long chains: IDA's linear solver from the chain's structure
+pd_sources += files('linsol_chain.c')
 
 
 # --- reliability: output directory ownership, preflight checks ----------------

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+
+#include "linsol_chain.h"
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "formulation.h"
@@ -35,6 +37,7 @@ void pd_run_default_settings(pd_run_settings* s)
     s->nonlin_conv_coef = 0.0;
     s->formulation = PD_FORM_HA_INDEX1;
     s->method = PD_METHOD_BDF;
+    s->chain_solver = -1;
 }
 
 /* Steps per IDASolve call at most: between calls the driver looks at the
@@ -165,7 +168,11 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
     if (!yy || !yp || !id || !atolv || !yq || !A) goto fail;
     N_VEnableFusedOps_Serial(yy, SUNTRUE);
     N_VEnableFusedOps_Serial(yp, SUNTRUE);
-    LS = SUNLinSol_Dense(yy, A, sunctx);
+    // Long chains: the structured solver (O(N) instead of the dense LU's
+    // O(N^3)); it needs the analytic iteration matrix's exact zeros.
+    int chain = s->chain_solver > 0
+                || (s->chain_solver < 0 && s->analytic_jac && m->nlink >= PD_CHAIN_LS_MIN_LINKS);
+    LS = chain && s->analytic_jac ? pd_linsol_chain(m, ctx.form, yy, sunctx) : SUNLinSol_Dense(yy, A, sunctx);
     mem = IDACreate(sunctx);
     if (!LS || !mem) goto fail;
     pd_dae_initial(ctx.form, m, y0, yp0, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp));

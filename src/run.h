@@ -40,6 +40,9 @@ typedef struct pd_run_settings {
     int    formulation;     // enum pd_formulation (formulation.h), default ha-index1
     int    method;          // enum pd_method: bdf (default), adams or erk (ODE family)
     double nonlin_conv_coef;  // IDA's Newton convergence coefficient; 0 = IDA's default (0.33)
+    int    chain_solver;    // IDA's linear solver: -1 auto (default: the chain solver from
+                            // PD_CHAIN_LS_MIN_LINKS links with the analytic Jacobian), 0 dense LU,
+                            // 1 the chain solver (linsol_chain.h; needs analytic_jac)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */

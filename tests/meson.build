@@ -125,6 +125,9 @@ test('test_slurm', find_program('test_slurm.sh'), protocol: 'tap', env: test_env
 # --- formulations (issue #9) --------------------------------------------------------
 test('test_formulations', executable('test_formulations', 'test_formulations.c', dependencies: pd_dep),
      protocol: 'tap', env: test_env, timeout: 300)
+# IDA's structured linear solver for long chains (linsol_chain.c)
+test('test_linsol_chain', executable('test_linsol_chain', 'test_linsol_chain.c', dependencies: pd_dep),
+     protocol: 'tap', env: test_env)
 test('test_study', find_program('test_study.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe)
 # --- energy balance and data columns (issue #12) -------------------------------
