@@ -99,7 +99,8 @@ static const struct key_def {
                            "how the chain is integrated: Hiller-Anantharaman stabilized index 1"
                            " (IDA), Gear-Gupta-Leimkuhler index 2 (IDA), acceleration-level index 1"
                            " (IDA, drifts), position-level index 3 (IDA), the index-1 ODE projected"
-                           " onto both constraints (CVODE), or absolute link angles (CVODE)"},
+                           " onto both constraints (ARKODE or CVODE), or absolute link angles (ARKODE or"
+                           " CVODE)"},
     [KEY_METHOD]        = {"solver", "method", T_TEXT, "auto", "",
                            "auto; bdf; adams (minimal only); erk (ode-projection, minimal)",
                            "integration method: BDF (IDA, CVODE), Adams-Moulton (CVODE) or"

@@ -9,12 +9,12 @@
  * i's absolute angle from the downward vertical, counter-clockwise positive,
  * in degrees, continuous over time (it starts in (-180, 180] and is not
  * wrapped back); omega_i its rate, deg/s.  dissipated is the work done
- * against friction since t0 (J, from the run's quadrature), so
+ * against friction since t0 (J, integrated by the run under error control), so
  * total + dissipated is constant up to the integration error.
  * A NaN is a value the run's formulation does not have (formulation.h):
  * lam_i, nu_i for all but ha-index1; nu_id for index1, index3 and
- * ode-projection; lam_id, nu_id for minimal; dissipated for the CVODE
- * family.  The CSV writes it as an empty field.
+ * ode-projection; lam_id, nu_id for minimal.  The CSV writes it as an
+ * empty field.
  * Column data are contiguous arrays (one per column) so plots take them
  * directly.  Rows are appended in time order; `nrow` may stay below `cap`
  * when the solver stopped early.
