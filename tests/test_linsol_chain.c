@@ -222,6 +222,29 @@ static double max_diff(const store* a, const store* b, int nq)
     return d;
 }
 
+/* The default (chain_solver = -1) for N links is the dense LU (chain 0) or
+ * the chain solver (1), bit for bit. */
+static void default_is(int N, int chain, unsigned* s)
+{
+    pd_model m;
+    random_chain(&m, N, 1, 1, s);
+    const int nout = 51;
+    store a = { &m, malloc(sizeof(double) * (size_t)nout * m.nq), 0 };
+    store b = { &m, malloc(sizeof(double) * (size_t)nout * m.nq), 0 };
+    pd_run_data ra, rb;
+    int r1 = run_with(&m, PD_FORM_HA_INDEX1, -1, 0.5, nout, &a, &ra);
+    int r2 = run_with(&m, PD_FORM_HA_INDEX1, chain, 0.5, nout, &b, &rb);
+    ok(r1 == 0 && r2 == 0 && a.n == nout && ra.stats.steps == rb.stats.steps
+           && memcmp(a.q, b.q, sizeof(double) * (size_t)nout * m.nq) == 0,
+       "%d links: the default solver is the %s, bit for bit (%ld steps)", N, chain ? "chain solver" : "dense LU",
+       ra.stats.steps);
+    pd_run_data_free(&ra);
+    pd_run_data_free(&rb);
+    free(a.q);
+    free(b.q);
+    pd_model_free(&m);
+}
+
 /* Runs: long chains agree with the dense LU; short ones keep it exactly. */
 static void runs(void)
 {
@@ -246,40 +269,8 @@ static void runs(void)
         free(b.q);
         pd_model_free(&m);
     }
-    // Below PD_CHAIN_LS_MIN_LINKS the default is the dense LU, bit for bit.
-    pd_model m;
-    random_chain(&m, PD_CHAIN_LS_MIN_LINKS - 1, 1, 1, &s);
-    const int nout = 51;
-    store a = { &m, malloc(sizeof(double) * (size_t)nout * m.nq), 0 };
-    store b = { &m, malloc(sizeof(double) * (size_t)nout * m.nq), 0 };
-    pd_run_data ra, rb;
-    int r1 = run_with(&m, PD_FORM_HA_INDEX1, -1, 0.5, nout, &a, &ra);
-    int r2 = run_with(&m, PD_FORM_HA_INDEX1, 0, 0.5, nout, &b, &rb);
-    ok(r1 == 0 && r2 == 0 && a.n == nout && ra.stats.steps == rb.stats.steps
-           && memcmp(a.q, b.q, sizeof(double) * (size_t)nout * m.nq) == 0,
-       "%d links: the default solver is the dense LU, bit for bit (%ld steps)", PD_CHAIN_LS_MIN_LINKS - 1,
-       ra.stats.steps);
-    pd_run_data_free(&ra);
-    pd_run_data_free(&rb);
-    free(a.q);
-    free(b.q);
-    pd_model_free(&m);
-    // From PD_CHAIN_LS_MIN_LINKS on, the default is the chain solver.
-    random_chain(&m, PD_CHAIN_LS_MIN_LINKS, 1, 1, &s);
-    a.m = b.m = &m;
-    a.q = malloc(sizeof(double) * (size_t)nout * m.nq);
-    b.q = malloc(sizeof(double) * (size_t)nout * m.nq);
-    r1 = run_with(&m, PD_FORM_HA_INDEX1, -1, 0.5, nout, &a, &ra);
-    r2 = run_with(&m, PD_FORM_HA_INDEX1, 1, 0.5, nout, &b, &rb);
-    ok(r1 == 0 && r2 == 0 && a.n == nout && ra.stats.steps == rb.stats.steps
-           && memcmp(a.q, b.q, sizeof(double) * (size_t)nout * m.nq) == 0,
-       "%d links: the default solver is the chain solver, bit for bit (%ld steps)", PD_CHAIN_LS_MIN_LINKS,
-       ra.stats.steps);
-    pd_run_data_free(&ra);
-    pd_run_data_free(&rb);
-    free(a.q);
-    free(b.q);
-    pd_model_free(&m);
+    default_is(PD_CHAIN_LS_MIN_LINKS - 1, 0, &s);
+    default_is(PD_CHAIN_LS_MIN_LINKS, 1, &s);
 }
 
 int main(void)
