@@ -1,5 +1,7 @@
 #include "model_minimal.h"
 
+#include "cholesky.h"
+
 #include <math.h>
 
 int pd_minimal_work_size(const pd_model* m)
@@ -43,29 +45,8 @@ int pd_minimal_accel(const pd_model* m, const double* theta, const double* omega
         }
         alpha[j] = f;
     }
-    // Cholesky M = L L^T in place (lower triangle), then two triangular solves.
-    for (int j = 0; j < N; j++) {
-        double d = M[j * N + j];
-        for (int k = 0; k < j; k++) d -= M[j * N + k] * M[j * N + k];
-        if (!(d > 0)) return -1;
-        d = sqrt(d);
-        M[j * N + j] = d;
-        for (int i = j + 1; i < N; i++) {
-            double v = M[i * N + j];
-            for (int k = 0; k < j; k++) v -= M[i * N + k] * M[j * N + k];
-            M[i * N + j] = v / d;
-        }
-    }
-    for (int i = 0; i < N; i++) {
-        double v = alpha[i];
-        for (int k = 0; k < i; k++) v -= M[i * N + k] * alpha[k];
-        alpha[i] = v / M[i * N + i];
-    }
-    for (int i = N - 1; i >= 0; i--) {
-        double v = alpha[i];
-        for (int k = i + 1; k < N; k++) v -= M[k * N + i] * alpha[k];
-        alpha[i] = v / M[i * N + i];
-    }
+    if (pd_cholesky(M, N) < 0) return -1;
+    pd_cholesky_solve(M, N, alpha);
     return 0;
 }
 

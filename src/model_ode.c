@@ -1,42 +1,9 @@
 #include "model_ode.h"
 
+#include "cholesky.h"
+
 #include <math.h>
 #include <string.h>
-
-/* In-place Cholesky A = L L^T of the SPD n x n matrix (row-major, lower
- * triangle).  -1 if A is not positive definite. */
-static int cholesky(double* A, int n)
-{
-    for (int j = 0; j < n; j++) {
-        double d = A[j * n + j];
-        for (int k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
-        if (!(d > 0)) return -1;
-        d = sqrt(d);
-        A[j * n + j] = d;
-        double inv = 1.0 / d;
-        for (int i = j + 1; i < n; i++) {
-            double v = A[i * n + j];
-            for (int k = 0; k < j; k++) v -= A[i * n + k] * A[j * n + k];
-            A[i * n + j] = v * inv;
-        }
-    }
-    return 0;
-}
-
-/* x <- (L L^T)^-1 x. */
-static void cholesky_solve(const double* L, int n, double* x)
-{
-    for (int i = 0; i < n; i++) {
-        double v = x[i];
-        for (int k = 0; k < i; k++) v -= L[i * n + k] * x[k];
-        x[i] = v / L[i * n + i];
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double v = x[i];
-        for (int k = i + 1; k < n; k++) v -= L[k * n + i] * x[k];
-        x[i] = v / L[i * n + i];
-    }
-}
 
 int pd_ode_work_size(const pd_model* m)
 {
@@ -99,8 +66,8 @@ int pd_ode_accel(const pd_model* m, const double* q, const double* u, double* ud
         S[j * N + j] += m->inertia[j];
         al[j] = -rj[1] * (h[2 * j] - Tv[2 * j]) + rj[0] * (h[2 * j + 1] - Tv[2 * j + 1]);
     }
-    if (cholesky(S, N) < 0) return -1;
-    cholesky_solve(S, N, al);
+    if (pd_cholesky(S, N) < 0) return -1;
+    pd_cholesky_solve(S, N, al);
     for (int j = 0; j < N; j++) {
         const double* r = q + 2 * j;
         ud[2 * j] = c[2 * j] - al[j] * r[1];

@@ -99,10 +99,8 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
 
 static void err_fn(int code, const char* module, const char* function, char* msg, void* user)
 {
-    run_ctx* c = user;
     (void)module;
-    if (code < 0 || c->rd->message[0] == 0)
-        snprintf(c->rd->message, sizeof c->rd->message, "%s: %s", function, msg);
+    pd_run_note_error(((run_ctx*)user)->rd, code, function, msg);
 }
 
 

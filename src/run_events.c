@@ -82,6 +82,11 @@ double pd_run_next_time(const pd_run_settings* s, int nstream, const pd_run_stre
     return tout == INFINITY ? tout : fmin(tout, s->tf);
 }
 
+void pd_run_note_error(pd_run_data* rd, int code, const char* function, const char* msg)
+{
+    if (code < 0 || rd->message[0] == 0) snprintf(rd->message, sizeof rd->message, "%s: %s", function, msg);
+}
+
 int pd_run_interrupted(pd_run_data* rd, double t)
 {
     rd->interrupted = 1;

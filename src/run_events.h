@@ -38,5 +38,8 @@ double pd_run_next_time(const pd_run_settings* s, int nstream, const pd_run_stre
                         const int* next);
 /* Records a stop by the cancel flag at time t; returns PD_ERR_INTERRUPTED. */
 int  pd_run_interrupted(pd_run_data* rd, double t);
+/* A SUNDIALS error handler's report, kept as the run's message: errors
+ * (code < 0) replace it, warnings only fill an empty one. */
+void pd_run_note_error(pd_run_data* rd, int code, const char* function, const char* msg);
 
 #endif
