@@ -4,9 +4,9 @@
  * directory: testsrc2 (a busy picture, the decoder's worst case) and a plain
  * white one with a moving square (like the project's animation). */
 #include "bench_util.h"
-#include "compare.h"
-#include "pngio.h"
-#include "video_read.h"
+#include "compare/compare.h"
+#include "io/pngio.h"
+#include "video/video_read.h"
 
 #include <math.h>
 #include <stdio.h>

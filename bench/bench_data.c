@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "bench_util.h"
-#include "npz.h"
-#include "trajectory.h"
+#include "data/npz.h"
+#include "data/trajectory.h"
 
 #define N    1000000
 #define REPS 3

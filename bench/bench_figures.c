@@ -15,9 +15,9 @@
 #include <pango/pangocairo.h>
 
 #include "bench_util.h"
-#include "figures.h"
-#include "overlay.h"
-#include "text.h"
+#include "figures/figures.h"
+#include "frames/overlay.h"
+#include "plot/text.h"
 
 #define SAMPLES 500
 #define REPS    7

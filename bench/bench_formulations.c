@@ -22,11 +22,11 @@
 #include "bench_util.h"
 #include "../tests/csv.h"
 #include "bench_formulations.h"
-#include "formulation.h"
-#include "model.h"
-#include "run.h"
-#include "scenario.h"
-#include "start.h"
+#include "model/formulation.h"
+#include "model/model.h"
+#include "solver/run.h"
+#include "scenario/scenario.h"
+#include "model/start.h"
 
 #define NTOL 37  // 1e-3 .. 1e-12 in quarter decades
 

@@ -17,12 +17,12 @@
 #include <pango/pangocairo.h>
 
 #include "bench_util.h"
-#include "frames.h"
-#include "gl.h"
-#include "overlay.h"
-#include "pngio.h"
-#include "scene.h"
-#include "video.h"
+#include "frames/frames.h"
+#include "frames/gl.h"
+#include "frames/overlay.h"
+#include "io/pngio.h"
+#include "frames/scene.h"
+#include "video/video.h"
 
 typedef struct chain_src {
     int    fps;

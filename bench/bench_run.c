@@ -15,10 +15,10 @@
 #include "bench_util.h"
 #include "../tests/csv.h"
 #include "bench_formulations.h"
-#include "formulation.h"
-#include "model.h"
-#include "run.h"
-#include "start.h"
+#include "model/formulation.h"
+#include "model/model.h"
+#include "solver/run.h"
+#include "model/start.h"
 
 /* The scenarios below have at most this many links; a chain of N has 6N DAE unknowns. */
 #define MAX_LINKS 3

@@ -6,7 +6,7 @@
  * CPU time (user + system, which a loaded machine does not inflate).
  * argv[1] is the pendulum executable.  Prints a table; asserts nothing. */
 #include "bench_util.h"
-#include "pngio.h"
+#include "io/pngio.h"
 
 #include <fcntl.h>
 #include <math.h>

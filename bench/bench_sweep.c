@@ -11,7 +11,7 @@
 #include <time.h>
 
 #include "bench_util.h"
-#include "sweep.h"
+#include "sweep/sweep.h"
 
 static double cpu_s(void)
 {

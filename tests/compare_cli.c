@@ -1,7 +1,7 @@
-/* compare_cli — `pendulum compare` as a program of its own, until src/main.c
+/* compare_cli — `pendulum compare` as a program of its own, until src/cli/main.c
  * dispatches to it: the report and matplotlib checks run it.  Like
  * pendulum, it takes the word "compare" first (and also works without it). */
-#include "cmd_compare.h"
+#include "cli/cmd_compare.h"
 
 #include <stdio.h>
 #include <string.h>

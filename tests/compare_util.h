@@ -19,7 +19,7 @@
 #include <libavutil/opt.h>
 
 #include "files_util.h"
-#include "pngio.h"
+#include "io/pngio.h"
 
 /* A fresh directory under TMPDIR (or /tmp); path in buf. */
 static inline int cu_tmpdir(char* buf, size_t size, const char* tag)

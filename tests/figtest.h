@@ -17,7 +17,7 @@
 #include <unistd.h>
 
 #include "files_util.h"
-#include "pngio.h"
+#include "io/pngio.h"
 
 #ifdef PD_HAVE_LIBXML2
 #include <libxml/parser.h>

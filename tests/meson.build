@@ -44,7 +44,7 @@ foreach t : ['test_plot', 'test_overlay']
   test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
-# heatmaps, coloured lines, colorbars, colour maps (render/plot_image.c, colormap.c)
+# heatmaps, coloured lines, colorbars, colour maps (render/plot/plot_image.c, colormap.c)
 test('test_plot_image', executable('test_plot_image', 'test_plot_image.c',
                                    dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
      protocol: 'tap', env: test_env, timeout: 120)
@@ -68,7 +68,7 @@ endforeach
 
 # --- compare ----------------------------------------------------------------------
 
-# compare_cli is `pendulum compare` on its own, until src/main.c dispatches to it.
+# compare_cli is `pendulum compare` on its own, until src/cli/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
 # The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
 test('compare_matplotlib', python3, args: [files('compare_matplotlib.py'), compare_cli],

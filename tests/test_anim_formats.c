@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pngio.h"
+#include "io/pngio.h"
 #include "tap.h"
-#include "video_read.h"
+#include "video/video_read.h"
 
 enum { NF = 61 };  // (3 - 1) s * 15 fps / 0.5 + 1
 

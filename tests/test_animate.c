@@ -13,9 +13,9 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
-#include "animate.h"
+#include "pipeline/animate.h"
 #include "pd_error.h"
-#include "pngio.h"
+#include "io/pngio.h"
 #include "files_util.h"
 #include "tap.h"
 

@@ -61,7 +61,7 @@ for pair in run:main.c compare:cmd_compare.c scenario:cmd_scenario.c sweep:cmd_s
   c=${pair%%:*}; f=${pair#*:}
   missing=0; count=0
   "$PD" $c --help > "$T/h"
-  for o in $(grep -oE '\{ *"[a-z][a-z-]*", *(required|no|optional)_argument' "$SRC/src/$f" | grep -oE '"[a-z-]+"' | tr -d '"'); do
+  for o in $(grep -oE '\{ *"[a-z][a-z-]*", *(required|no|optional)_argument' "$SRC/src/cli/$f" | grep -oE '"[a-z-]+"' | tr -d '"'); do
     count=$((count+1))
     grep -qE -- "--$o([^a-z-]|\$)" "$T/h" || { missing=$((missing+1)); echo "# $c --help lacks --$o"; }
   done

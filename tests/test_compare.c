@@ -1,6 +1,6 @@
-/* test_compare — render/compare.h on images and directories with known
+/* test_compare — render/compare/compare.h on images and directories with known
  * differences: exact metrics, verdicts, messages, diff image, JSON, report. */
-#include "compare.h"
+#include "compare/compare.h"
 #include "compare_util.h"
 #include "tap.h"
 

@@ -2,7 +2,7 @@
  * exit codes, messages, option parsing, --json, --diff, --report, the
  * manifest, --update / --generate, --junit, and the bounds of issue #14
  * (argv[1] = compare_cli, for the /dev/full check). */
-#include "cmd_compare.h"
+#include "cli/cmd_compare.h"
 #include "compare_util.h"
 #include "tap.h"
 

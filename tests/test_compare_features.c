@@ -1,7 +1,7 @@
 /* test_compare_features — issue #11's rules on known pixels: 16-bit depth,
  * masks (image and manifest rectangles), the anti-aliasing-tolerant diff,
  * SVG and PDF pages, the hash library, and the video size limit. */
-#include "compare.h"
+#include "compare/compare.h"
 #include "compare_util.h"
 #include "tap.h"
 

@@ -5,7 +5,7 @@
  * natural width and none broken.  A report with one image removed must show
  * it broken (so the check can fail).  Skips (TAP SKIP) without Chromium:
  * apt-get install chromium.  $PD_CHROMIUM names another browser binary. */
-#include "compare.h"
+#include "compare/compare.h"
 #include "compare_util.h"
 #include "tap.h"
 

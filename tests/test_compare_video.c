@@ -1,12 +1,12 @@
-/* test_compare_video — render/video_read.h and video pairs in
- * render/compare.h: videos made here with libavcodec (lossless), one frame
+/* test_compare_video — render/video/video_read.h and video pairs in
+ * render/compare/compare.h: videos made here with libavcodec (lossless), one frame
  * altered, frame count / size / rate mismatches, broken files, the report's
  * frames, and the CLI on videos. */
-#include "cmd_compare.h"
-#include "compare.h"
+#include "cli/cmd_compare.h"
+#include "compare/compare.h"
 #include "compare_util.h"
 #include "tap.h"
-#include "video_read.h"
+#include "video/video_read.h"
 
 #include <json-c/json.h>
 

@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pngio.h"
+#include "io/pngio.h"
 #include "tap.h"
-#include "video_read.h"
+#include "video/video_read.h"
 
 static double psnr(const uint8_t* a, int sa, const uint8_t* b, int sb, int w, int h)
 {

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "pd_error.h"
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 #include "tap.h"
 
 static int run(const char* const* set, int nset, pd_scenario* sc, pd_pipeline_result* res)

@@ -30,7 +30,7 @@ print(len(fs))
 PY
 }
 # Waits (up to 30 s) until $1 holds a frame_*.png: the run is then inside the animation.
-# A run writes into DIR/.pendulum.stage until it ends (src/outdir.h).
+# A run writes into DIR/.pendulum.stage until it ends (src/pipeline/outdir.h).
 wait_frames() {
   for _ in $(seq 300); do
     ls "$1"/frame_*.png >/dev/null 2>&1 && return 0

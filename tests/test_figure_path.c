@@ -8,11 +8,11 @@
 #include <stdio.h>
 #include <unistd.h>
 
-#include "colormap.h"
-#include "figure_path.h"
-#include "plot_image.h"
+#include "plot/colormap.h"
+#include "figures/figure_path.h"
+#include "plot/plot_image.h"
 #include "tap.h"
-#include "text.h"
+#include "plot/text.h"
 
 static uint32_t pixel(cairo_surface_t* s, double x, double y)
 {

@@ -6,7 +6,7 @@
 #include <math.h>
 
 #include "figtest.h"
-#include "figures.h"
+#include "figures/figures.h"
 #include "pd_error.h"
 #include "tap.h"
 

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmt17.h"
+#include "data/fmt17.h"
 #include "tap.h"
 
 static uint64_t rng = 0x9E3779B97F4A7C15u;

@@ -8,14 +8,14 @@
 #include <string.h>
 
 #include "csv.h"
-#include "formulation.h"
-#include "model.h"
-#include "model_ode.h"
+#include "model/formulation.h"
+#include "model/model.h"
+#include "model/model_ode.h"
 #include "pd_error.h"
-#include "run.h"
-#include "start.h"
+#include "solver/run.h"
+#include "model/start.h"
 #include "tap.h"
-#include "trajectory.h"
+#include "data/trajectory.h"
 
 typedef struct collect {
     const pd_model* m;

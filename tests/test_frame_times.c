@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "animate.h"
+#include "pipeline/animate.h"
 #include "pd_error.h"
 #include "tap.h"
 

@@ -13,8 +13,8 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
-#include "frames.h"
-#include "pngio.h"
+#include "frames/frames.h"
+#include "io/pngio.h"
 #include "files_util.h"
 #include "tap.h"
 

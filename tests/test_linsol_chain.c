@@ -14,11 +14,11 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include "formulation.h"
-#include "linsol_chain.h"
-#include "model_dae.h"
-#include "run.h"
-#include "start.h"
+#include "model/formulation.h"
+#include "solver/linsol_chain.h"
+#include "model/model_dae.h"
+#include "solver/run.h"
+#include "model/start.h"
 #include "tap.h"
 
 static double urand(unsigned* s)

@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pngio.h"
-#include "scene.h"
+#include "io/pngio.h"
+#include "frames/scene.h"
 #include "tap.h"
 
 static int is_fill(const uint8_t* p, const float* c)

@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "csv.h"
-#include "model.h"
+#include "model/model.h"
 #include "tap.h"
 
 #define NY 12  /* the reference vectors are for two links */

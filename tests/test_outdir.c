@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "outdir.h"
+#include "pipeline/outdir.h"
 #include "pd_error.h"
 #include "tap.h"
 

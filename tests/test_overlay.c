@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "figtest.h"
-#include "overlay.h"
+#include "frames/overlay.h"
 #include "tap.h"
 
 static int differs(const uint8_t* a, const uint8_t* b, int stride, int y0, int y1)

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "pd_error.h"
-#include "pipeline.h"
+#include "pipeline/pipeline.h"
 #include "tap.h"
 
 static int scenario(pd_scenario* sc, const char* const* set, int nset)

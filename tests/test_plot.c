@@ -5,11 +5,11 @@
 #include <errno.h>
 #include <math.h>
 
-#include "canvas.h"
+#include "plot/canvas.h"
 #include "figtest.h"
-#include "plot.h"
+#include "plot/plot.h"
 #include "tap.h"
-#include "text.h"
+#include "plot/text.h"
 
 #define N 101
 

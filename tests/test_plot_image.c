@@ -6,13 +6,13 @@
 #include <errno.h>
 #include <math.h>
 
-#include "canvas.h"
-#include "colormap.h"
+#include "plot/canvas.h"
+#include "plot/colormap.h"
 #include "figtest.h"
-#include "plot.h"
-#include "plot_image.h"
+#include "plot/plot.h"
+#include "plot/plot_image.h"
 #include "tap.h"
-#include "text.h"
+#include "plot/text.h"
 
 static uint32_t pixel(cairo_surface_t* s, double x, double y)
 {

@@ -7,8 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "png_fast.h"
-#include "pngio.h"
+#include "io/png_fast.h"
+#include "io/pngio.h"
 #include "tap.h"
 
 static uint64_t rng = 88172645463325252u;

@@ -6,13 +6,13 @@
 #include <string.h>
 
 #include "csv.h"
-#include "model.h"
+#include "model/model.h"
 #include "pd_error.h"
-#include "run.h"
-#include "start.h"
-#include "summary.h"
+#include "solver/run.h"
+#include "model/start.h"
+#include "data/summary.h"
 #include "tap.h"
-#include "trajectory.h"
+#include "data/trajectory.h"
 
 typedef struct collect {
     const pd_model* m;

@@ -7,11 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "animate.h"
-#include "model.h"
+#include "pipeline/animate.h"
+#include "model/model.h"
 #include "pd_error.h"
-#include "run.h"
-#include "start.h"
+#include "solver/run.h"
+#include "model/start.h"
 #include "tap.h"
 
 typedef struct counts { int n[2]; double last; } counts;

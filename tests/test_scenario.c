@@ -11,9 +11,9 @@
 
 #include <json-c/json.h>
 
-#include "formulation.h"
+#include "model/formulation.h"
 #include "pd_error.h"
-#include "scenario.h"
+#include "scenario/scenario.h"
 #include "tap.h"
 
 #define SQRT2 1.4142135623730951

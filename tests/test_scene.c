@@ -7,9 +7,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gl.h"
-#include "pngio.h"
-#include "scene.h"
+#include "frames/gl.h"
+#include "io/pngio.h"
+#include "frames/scene.h"
 #include "tap.h"
 
 enum { W = 400, H = 300, BX = 40, BY = 20, BW = 320, BH = 240 };

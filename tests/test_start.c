@@ -3,9 +3,9 @@
 #include <math.h>
 #include <string.h>
 
-#include "model.h"
+#include "model/model.h"
 #include "pd_error.h"
-#include "start.h"
+#include "model/start.h"
 #include "tap.h"
 
 int main(void)

@@ -7,9 +7,9 @@
 #include <string.h>
 
 #include "pd_error.h"
-#include "pipeline.h"
-#include "scenario.h"
-#include "sweep.h"
+#include "pipeline/pipeline.h"
+#include "scenario/scenario.h"
+#include "sweep/sweep.h"
 #include "tap.h"
 
 static int parse(pd_sweep_def* d, const char* ini, int nset, const char* const* set, char* err, size_t n)

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "tap.h"
-#include "ticks.h"
+#include "plot/ticks.h"
 
 #define M "\xe2\x88\x92"  // U+2212, the minus sign of labels
 

@@ -14,7 +14,7 @@
 
 #include "files_util.h"
 #include "tap.h"
-#include "video.h"
+#include "video/video.h"
 
 /* frame k: a light background, a disc moving right and a dark bar */
 static void synth(uint8_t* px, int w, int h, int k)

@@ -1,5 +1,5 @@
 /* fuzz_codecs_none — the PNG fuzzer's compare core without decoders. */
-#include "compare_codecs.h"
+#include "compare/compare_codecs.h"
 
 #include <stdio.h>
 

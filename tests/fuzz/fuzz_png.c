@@ -11,9 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "compare.h"
-#include "compare_priv.h"
-#include "pngio.h"
+#include "compare/compare.h"
+#include "compare/compare_priv.h"
+#include "io/pngio.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 

@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "video_read.h"
+#include "video/video_read.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 

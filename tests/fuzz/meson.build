@@ -8,7 +8,7 @@ fuzz_flags = ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=all'
 fuzz_lib_flags = ['-fsanitize=fuzzer-no-link,address,undefined', '-fno-sanitize-recover=all', '-g']
 
 fuzz_scenario_lib = static_library('pd_scenario_fuzz', pd_scenario_sources, seed_ini_c,
-  include_directories: config_inc,
+  include_directories: [include_directories('../../src'), config_inc],
   c_args: fuzz_lib_flags,
   dependencies: [inih_dep, jsonc_dep, m_dep])
 fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
@@ -21,12 +21,12 @@ fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
 # PNG loader (pngio.c) with the compare core's hash and metrics: libpng,
 # json-c and nettle only.
 fuzz_png_lib = static_library('pdr_png_fuzz',
-  files('../../render/pngio.c', '../../render/png_fast.c', '../../render/afile.c', '../../render/compare_metrics.c',
-        '../../render/compare_hash.c', '../../render/compare_walk.c',
-        '../../render/compare.c', '../../render/compare_manifest.c',
-        '../../render/compare_result.c', '../../render/compare_image.c',
-        '../../render/compare_video.c', '../../render/compare_report.c',
-        '../../render/compare_junit.c', 'fuzz_codecs_none.c'),
+  files('../../render/io/pngio.c', '../../render/io/png_fast.c', '../../render/io/afile.c', '../../render/compare/compare_metrics.c',
+        '../../render/compare/compare_hash.c', '../../render/compare/compare_walk.c',
+        '../../render/compare/compare.c', '../../render/compare/compare_manifest.c',
+        '../../render/compare/compare_result.c', '../../render/compare/compare_image.c',
+        '../../render/compare/compare_video.c', '../../render/compare/compare_report.c',
+        '../../render/compare/compare_junit.c', 'fuzz_codecs_none.c'),
   include_directories: [include_directories('../../render'), config_inc],
   c_args: fuzz_lib_flags,
   dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
@@ -38,7 +38,7 @@ fuzz_png = executable('fuzz_png', 'fuzz_png.c',
   dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
 
 # Video reader (video_read.c) on libavformat / libavcodec / libswscale.
-fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video_read.c'),
+fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video/video_read.c'),
   include_directories: [include_directories('../../render'), config_inc],
   c_args: fuzz_lib_flags,
   dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])

@@ -1,0 +1,48 @@
+/* compare_manifest — per-file rules of a golden directory (EXPECTED/tolerances).
+ *
+ * One rule a line; '#' at the start of a line makes it a comment, blank lines
+ * are skipped:
+ *
+ *     PATTERN  RMS  [PIXELS]  [threshold=T] [aa=0|1] [mask=X,Y,W,H]...  [REASON...]
+ *
+ * PATTERN is a shell glob matched against the relative path (fnmatch
+ * without flags: `*` also matches `/`); the first matching line wins.  RMS is
+ * the tolerance (0..255) or `-` for no RMS rule; PIXELS is a pixel budget, N
+ * or P%, or `-` (none, the default).  Options follow as key=value: the
+ * per-pixel threshold, anti-aliasing tolerance, and up to PDC_MAX_RECTS mask
+ * rectangles.  Everything after is the reason, shown in reports.  A bad line
+ * fails the whole comparison (exit 2) naming the file, line and value.
+ */
+#ifndef PDC_COMPARE_MANIFEST_H
+#define PDC_COMPARE_MANIFEST_H
+
+#include "compare/compare.h"
+
+typedef struct pdc_rule {
+    char*    pattern;        // glob (owned)
+    int      line;           // 1-based line in the file
+    double   tolerance;      // < 0: no RMS rule
+    long     max_pixels;     // < 0: none
+    double   max_pixels_pct; // < 0: none
+    int      threshold;      // < 0: the command line's
+    int      ignore_aa;      // < 0: the command line's
+    int      nrect;
+    pdc_rect rect[PDC_MAX_RECTS];
+    char*    reason;         // (owned, NULL if none)
+} pdc_rule;
+
+typedef struct pdc_manifest {
+    char*     path;          // file read (owned)
+    int       nrule;
+    pdc_rule* rule;          // in file order (nrule)
+} pdc_manifest;
+
+/* Reads path; -ENOENT (nothing in err) if it does not exist. */
+int  pdc_manifest_load(const char* path, pdc_manifest* m, char* err, size_t errlen);
+/* The first rule whose pattern matches name, or NULL. */
+const pdc_rule* pdc_manifest_match(const pdc_manifest* m, const char* name);
+/* s with r's rules in place of its own (s->rect points into r). */
+void pdc_manifest_apply(const pdc_rule* r, pdc_settings* s);
+void pdc_manifest_free(pdc_manifest* m);
+
+#endif

@@ -1,0 +1,359 @@
+#include "cli/cmd_compare.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "compare/compare.h"
+
+static const char usage_text[] =
+    "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
+    "       pendulum compare --hashes LIB.json ACTUAL [options]\n"
+    "Compares two PNG images, SVG or PDF files (rasterized; each PDF page a pair), two\n"
+    "videos (frame by frame) or two directories (every .png, .svg, .pdf, .mp4, .mkv,\n"
+    ".webm, .avi, .mov file, paired by relative path).  In directories a file missing\n"
+    "in ACTUAL fails; a file only in ACTUAL is new and fails only with --strict.\n"
+    "Rules:\n"
+    "  --tolerance RMS     largest RMS allowed, in 0..255 channel units (default 0: exact)\n"
+    "  --max-pixels N|P%   allow at most N pixels (or P percent of them) to differ; given\n"
+    "                      without --tolerance it replaces the RMS rule, with it both apply\n"
+    "  --threshold T       a pixel differs when a channel changes by more than T (default 0)\n"
+    "  --ignore-aa         antialiased edge pixels (pixelmatch's test) count as equal: a\n"
+    "                      rasterizer's one-pixel edge shift passes, a moved line does not\n"
+    "  --mask MASK.png     exclude MASK's non-black opaque pixels (same size as the images)\n"
+    "  --manifest FILE     per-file rules (default EXPECTED/tolerances for directories):\n"
+    "                      lines 'GLOB RMS|- [N|P%|-] [threshold=T] [aa=0|1]\n"
+    "                      [mask=X,Y,W,H]... [reason]', first match wins\n"
+    "  --no-manifest       ignore EXPECTED/tolerances\n"
+    "  --strict            new files (only in ACTUAL) fail too\n"
+    "  --dpi D             rasterize SVG and PDF at D dots per inch (default 96)\n"
+    "  --max-image-pixels N  refuse images, pages and frames over N pixels (default 67108864)\n"
+    "Baselines and hashes:\n"
+    "  --update            copy new and failing ACTUAL files into EXPECTED (and say which)\n"
+    "  --generate DIR      copy every compared ACTUAL file into DIR (a fresh baseline set)\n"
+    "  --hashes LIB.json   pass PNGs whose decoded pixels' SHA-256 is LIB's for their path;\n"
+    "                      others are compared with EXPECTED's image where there is one\n"
+    "  --write-hashes LIB.json  write the SHA-256 of every ACTUAL PNG's decoded pixels\n"
+    "Output:\n"
+    "  --diff FILE         write a diff image: two images, or a video's first failing frame\n"
+    "  --report DIR        write DIR/index.html (every pair, failing first, sortable) and\n"
+    "                      DIR/report.json with the images of every failing pair\n"
+    "  --report-frames N   worst failing video frames shown in the report (default 3)\n"
+    "  --junit FILE        write JUnit XML: one testcase per pair\n"
+    "  --json              print the result as JSON on stdout (the text goes to stderr)\n"
+    "  -v, --verbose       list passing pairs of directories too\n"
+    "  -h, --help          this text\n"
+    "RMS is matplotlib's compare_images() measure over R, G, B, and over A as well\n"
+    "when either image has transparency, on the 0..255 scale.  Two differences: 16-bit\n"
+    "PNGs are compared at 16 bits (differences / 257; matplotlib cuts 16-bit RGB to its\n"
+    "high bytes and clips 16-bit grey at 255), and grey+alpha keeps its alpha\n"
+    "(matplotlib drops it).\n"
+    "Exit status: 0 all pass, 1 some pair differs or is missing (or new, with --strict),\n"
+    "2 usage, unreadable input or an output that cannot be written.\n";
+
+enum {
+    OPT_TOLERANCE = 256,
+    OPT_MAX_PIXELS,
+    OPT_THRESHOLD,
+    OPT_DIFF,
+    OPT_REPORT,
+    OPT_REPORT_FRAMES,
+    OPT_JSON,
+    OPT_STRICT,
+    OPT_MANIFEST,
+    OPT_NO_MANIFEST,
+    OPT_MASK,
+    OPT_IGNORE_AA,
+    OPT_DPI,
+    OPT_MAX_IMAGE_PIXELS,
+    OPT_UPDATE,
+    OPT_GENERATE,
+    OPT_HASHES,
+    OPT_WRITE_HASHES,
+    OPT_JUNIT,
+};
+
+static int usage_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+static int usage_error(const char* fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("pendulum compare: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputs(" (see pendulum compare --help)\n", stderr);
+    va_end(ap);
+    return 2;
+}
+
+static int parse_double(const char* s, double lo, double hi, double* out)
+{
+    char* end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end || errno || !isfinite(v) || v < lo || v > hi) return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_long(const char* s, long lo, long hi, long* out)
+{
+    char* end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < lo || v > hi) return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_max_pixels(const char* s, pdc_settings* st)
+{
+    size_t n = strlen(s);
+    if (n > 1 && s[n - 1] == '%') {
+        char buf[64];
+        if (n >= sizeof buf) return -1;
+        memcpy(buf, s, n - 1);
+        buf[n - 1] = 0;
+        double p;
+        if (parse_double(buf, 0, 100, &p) < 0) return -1;
+        st->max_pixels_pct = p;
+        st->max_pixels = -1;
+        return 0;
+    }
+    long v;
+    if (parse_long(s, 0, LONG_MAX, &v) < 0) return -1;
+    st->max_pixels = v;
+    st->max_pixels_pct = -1;
+    return 0;
+}
+
+static void print_pair(FILE* o, const pdc_pair* p)
+{
+    static const char* const tag[] = { "pass", "DIFFER", "MISSING", "new", "ERROR" };
+    fprintf(o, "%-7s %s", tag[p->status], p->name);
+    if (p->has_metrics) {
+        fprintf(o, "  rms %.4f  max %d  pixels %ld (%.3g%%)", p->m.rms, p->m.max_diff,
+                p->m.diff_pixels, p->m.diff_fraction * 100);
+        if (p->kind == PDC_VIDEO)
+            fprintf(o, "  frames %d/%d, %d failing", p->frames_compared, p->frames_e, p->nfail_frame);
+    }
+    fputc('\n', o);
+    if (p->message[0]) fprintf(o, "        %s\n", p->message);
+}
+
+int pd_cmd_compare(int argc, char** argv)
+{
+    static const struct option longopts[] = {
+        { "tolerance",     required_argument, NULL, OPT_TOLERANCE },
+        { "max-pixels",    required_argument, NULL, OPT_MAX_PIXELS },
+        { "threshold",     required_argument, NULL, OPT_THRESHOLD },
+        { "diff",          required_argument, NULL, OPT_DIFF },
+        { "report",        required_argument, NULL, OPT_REPORT },
+        { "report-frames", required_argument, NULL, OPT_REPORT_FRAMES },
+        { "json",          no_argument,       NULL, OPT_JSON },
+        { "strict",        no_argument,       NULL, OPT_STRICT },
+        { "manifest",      required_argument, NULL, OPT_MANIFEST },
+        { "no-manifest",   no_argument,       NULL, OPT_NO_MANIFEST },
+        { "mask",          required_argument, NULL, OPT_MASK },
+        { "ignore-aa",     no_argument,       NULL, OPT_IGNORE_AA },
+        { "dpi",           required_argument, NULL, OPT_DPI },
+        { "max-image-pixels", required_argument, NULL, OPT_MAX_IMAGE_PIXELS },
+        { "update",        no_argument,       NULL, OPT_UPDATE },
+        { "generate",      required_argument, NULL, OPT_GENERATE },
+        { "hashes",        required_argument, NULL, OPT_HASHES },
+        { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
+        { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "verbose",       no_argument,       NULL, 'v' },
+        { "help",          no_argument,       NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    pdc_settings s;
+    pdc_default_settings(&s);
+    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0;
+    // 0 makes glibc's getopt start afresh: this runs more than once in one
+    // process (tests call it directly).  GNU permutation lets options follow
+    // the operands.
+    optind = 0;
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":vh", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_TOLERANCE:
+            if (parse_double(optarg, 0, 255, &s.tolerance) < 0)
+                return usage_error("--tolerance '%s': expected a number from 0 to 255", optarg);
+            tolerance_given = 1;
+            break;
+        case OPT_MAX_PIXELS:
+            if (parse_max_pixels(optarg, &s) < 0)
+                return usage_error("--max-pixels '%s': expected a pixel count N >= 0 or a "
+                                   "percentage P%% from 0 to 100", optarg);
+            max_pixels_given = 1;
+            break;
+        case OPT_THRESHOLD: {
+            long t;
+            if (parse_long(optarg, 0, 255, &t) < 0)
+                return usage_error("--threshold '%s': expected an integer from 0 to 255", optarg);
+            s.threshold = (int)t;
+            break;
+        }
+        case OPT_DIFF:
+            s.diff_path = optarg;
+            break;
+        case OPT_REPORT:
+            s.report_dir = optarg;
+            break;
+        case OPT_REPORT_FRAMES: {
+            long n;
+            if (parse_long(optarg, 0, 100000, &n) < 0)
+                return usage_error("--report-frames '%s': expected an integer from 0 to 100000", optarg);
+            s.report_frames = (int)n;
+            break;
+        }
+        case OPT_JSON:
+            json = 1;
+            break;
+        case OPT_STRICT:
+            s.strict = 1;
+            break;
+        case OPT_MANIFEST:
+            s.manifest = optarg;
+            break;
+        case OPT_NO_MANIFEST:
+            s.manifest = "";
+            break;
+        case OPT_MASK:
+            s.mask_path = optarg;
+            break;
+        case OPT_IGNORE_AA:
+            s.ignore_aa = 1;
+            break;
+        case OPT_DPI:
+            if (parse_double(optarg, 1, 2400, &s.dpi) < 0)
+                return usage_error("--dpi '%s': expected a number from 1 to 2400", optarg);
+            break;
+        case OPT_MAX_IMAGE_PIXELS: {
+            long n;
+            if (parse_long(optarg, 1, 1L << 30, &n) < 0)
+                return usage_error("--max-image-pixels '%s': expected an integer from 1 to 1073741824", optarg);
+            s.max_image_pixels = n;
+            break;
+        }
+        case OPT_UPDATE:
+            s.update = 1;
+            break;
+        case OPT_GENERATE:
+            s.generate_dir = optarg;
+            break;
+        case OPT_HASHES:
+            s.hashes = optarg;
+            break;
+        case OPT_WRITE_HASHES:
+            s.write_hashes = optarg;
+            break;
+        case OPT_JUNIT:
+            s.junit_path = optarg;
+            break;
+        case 'v':
+            verbose = 1;
+            break;
+        case 'h':
+            fputs(usage_text, stdout);
+            return 0;
+        case ':':
+            return usage_error("option '%s' needs a value", argv[optind - 1]);
+        default:
+            return usage_error("unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    int nop = argc - optind;
+    if (nop != 2 && !(nop == 1 && s.hashes)) {
+        if (nop < 2) return usage_error(s.hashes ? "needs ACTUAL" : "needs EXPECTED and ACTUAL");
+        return usage_error("unexpected argument '%s'", argv[optind + 2]);
+    }
+    const char* expected = nop == 2 ? argv[optind] : NULL;
+    const char* actual = argv[optind + nop - 1];
+    if (s.update && !expected)
+        return usage_error("--update needs EXPECTED (for hashes use --write-hashes)");
+    // A pixel budget alone means "up to N pixels may change", which the
+    // exact-match default RMS rule would veto.
+    if (max_pixels_given && !tolerance_given) s.tolerance = -1;
+    struct stat st;
+    if (s.diff_path && expected && stat(expected, &st) == 0 && S_ISDIR(st.st_mode))
+        return usage_error("--diff %s: needs two images or two videos; for directories use "
+                           "--report DIR", s.diff_path);
+
+    // Our messages name the file and the cause; libav's lines would repeat them.
+    s.verbose = verbose;
+    FILE* text = json ? stderr : stdout;
+    pdc_result res;
+    char err[512];
+    int r = pdc_compare(expected, actual, &s, &res, err, sizeof err);
+    int code = r < 0 ? 2 : pdc_result_exit_code(&res);
+    for (int i = 0; i < res.npair; i++) {
+        const pdc_pair* p = &res.pair[i];
+        // New files are listed with -v or when they fail (--strict); the summary counts them.
+        int quiet_new = p->status == PDC_NEW && !s.strict;
+        if (verbose || !res.directories || (p->status != PDC_PASS && !quiet_new)) print_pair(text, p);
+    }
+    for (int i = 0; r == 0 && i < res.npair; i++) {
+        const pdc_pair* p = &res.pair[i];
+        if (!p->updated) continue;
+        if (s.update && (p->status == PDC_DIFFER || p->status == PDC_NEW))
+            fprintf(text, "%s %s (%s%s%s)\n", p->status == PDC_NEW ? "added" : "updated", p->expected,
+                    pdc_status_name(p->status), p->has_metrics ? ", was " : "",
+                    p->has_metrics ? p->message : "");
+        else if (s.generate_dir)
+            fprintf(text, "generated %s/%s\n", s.generate_dir, p->name);
+    }
+    if (res.directories && r == 0)
+        fprintf(text, "pendulum compare: %d pairs: %d pass, %d differ, %d missing, %d new%s, "
+                      "%d unreadable; %d ignored%s\n",
+                res.npair, res.npass, res.ndiffer, res.nmissing, res.nnew,
+                s.strict ? " (failing: --strict)" : "", res.nerror, res.nignored,
+                res.nupdated ? "; baselines updated" : "");
+    if (r == 0 && s.junit_path) fprintf(text, "junit: %s\n", s.junit_path);
+    if (r == 0 && s.write_hashes) fprintf(text, "hashes: %s\n", s.write_hashes);
+    if (r == 0 && s.diff_path && !res.directories && res.npair == 1 && !res.pair[0].has_metrics)
+        fprintf(text, "no diff image written to %s: nothing to compare pixel by pixel\n", s.diff_path);
+    if (r < 0) fprintf(stderr, "pendulum compare: %s\n", err);
+    else if (s.report_dir) fprintf(text, "report: %s/index.html\n", s.report_dir);
+    if (json) {
+        if (r < 0) {
+            // Keep stdout parseable even when nothing could be compared.
+            // (valid UTF-8 too: the message may quote a file name).
+            char* clean = pdc_utf8_clean(err);
+            fputs("{ \"passed\": false, \"exit_code\": 2, \"error\": \"", stdout);
+            for (const char* q = clean ? clean : "out of memory"; *q; q++) {
+                if (*q == '"' || *q == '\\') fputc('\\', stdout);
+                if ((unsigned char)*q >= 0x20) fputc(*q, stdout);
+            }
+            fputs("\" }\n", stdout);
+            free(clean);
+        } else {
+            char* txt = pdc_result_json(&res, &s);
+            if (!txt) {
+                fputs("pendulum compare: out of memory\n", stderr);
+                code = 2;
+            } else {
+                fputs(txt, stdout);
+                fputc('\n', stdout);
+                free(txt);
+            }
+        }
+    }
+    // A full disk or a closed pipe on stdout is a failure, not silence.
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        int e = errno;
+        fprintf(stderr, "pendulum compare: writing to standard output failed: %s\n",
+                e ? strerror(e) : "I/O error");
+        code = 2;
+        clearerr(stdout);
+    }
+    pdc_result_free(&res);
+    return code;
+}

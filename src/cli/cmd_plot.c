@@ -1,0 +1,318 @@
+#include "cli/cmd_plot.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/afile.h"
+#include "figures/figure_path.h"
+#include "pd_config.h"
+#include "pd_error.h"
+#include "plot/plot.h"
+#include "data/rundir.h"
+#include "scenario/scenario.h"
+#include "plot/text.h"
+
+enum { EXIT_INPUT = 2, EXIT_RENDER = 4, MAX_RUNS = 64 };
+
+static const char usage_text[] =
+    "Usage: pendulum plot DIR1 [DIR2 ...] [-o DIR] [--label LABEL]... [-f LIST]\n"
+    "\n"
+    "Draws finished runs (their trajectory.csv and summary.json) overlaid:\n"
+    "DIR/diagnostics, DIR/energy and DIR/path in each format.\n"
+    "\n"
+    "  -o, --output DIR     where the figures go (default plot)\n"
+    "  -l, --label LABEL    the next run's name in the legends (default: its directory)\n"
+    "  -f, --format LIST    comma list of png,svg,pdf (default all three)\n"
+    "  -h, --help           this text\n"
+    "Exit status: 0 ok, 2 usage or a malformed input file (named with its line),\n"
+    "4 drawing failed.\n";
+
+typedef struct plot_ctx {
+    int            nrun;
+    pd_run_files*  run;     // (nrun)
+    const char**   label;   // plain text (nrun)
+    pdr_text*      text;
+} plot_ctx;
+
+static void settings(pdp_figure_settings* fs, double w, double h)
+{
+    pdp_figure_default_settings(fs);
+    fs->width = w;
+    fs->height = h;
+    fs->dpi = 100;
+    fs->xlabel = "Time [s]";
+    fs->software = "pendulum " PD_VERSION;
+}
+
+static pdp_style run_style(int k, int i, int nlink)
+{
+    pdp_style st;
+    pdp_style_default(&st);
+    st.color = pdp_cycle_color(k);
+    st.alpha = i == nlink - 1 ? 1.0 : 0.5;  // the outer link's series strongest
+    st.width_pt = 1.2;
+    return st;
+}
+
+/* Labels escaped for markup, or NULL. */
+static char* esc_label(const char* s) { return pdr_text_escape(s); }
+
+static int build_diagnostics(const plot_ctx* c, pdp_figure** out)
+{
+    pdp_figure_settings fs;
+    settings(&fs, 800, 900);
+    fs.title = "Diagnostics, runs overlaid";
+    int r = pdp_figure_create(out, c->text, &fs);
+    if (r < 0) return r;
+    static const char* const title[3] = { "Configuration constraints over time",
+                                          "Time derivatives of Lagrange multipliers",
+                                          "Time derivatives of multipliers \xce\xbd (absolute, log scale)" };
+    static const char* const ylabel[3] = { "x<sub>i</sub>² + y<sub>i</sub>² − l<sub>i</sub>²  [m²]", "d\xce\xbb/dt",
+                                           "|d\xce\xbd/dt|" };
+    static const char* const col[3] = { "constraint%d", "lam%dd", "nu%dd" };
+    for (int k = 0; k < 3; k++) {
+        pdp_panel* p = pdp_figure_add_panel(*out);
+        if (!p) break;
+        pdp_panel_set_title(p, title[k]);
+        pdp_panel_set_ylabel(p, ylabel[k]);
+        if (k == 2) pdp_panel_set_yscale(p, PDP_SCALE_LOG);
+        for (int j = 0; j < c->nrun; j++) {
+            const pd_run_files* rf = &c->run[j];
+            const double* t = pd_run_files_col(rf, "t");
+            char* lab = esc_label(c->label[j]);
+            double* a = malloc(sizeof(double) * (size_t)rf->nrow);
+            if (!lab || !a) {
+                free(lab);
+                free(a);
+                return -ENOMEM;
+            }
+            for (int i = 0; i < rf->nlink; i++) {
+                const double* v = pd_run_files_coli(rf, col[k], i + 1);
+                for (int s = 0; s < rf->nrow; s++) a[s] = k == 2 ? fabs(v[s]) : v[s];
+                pdp_style st = run_style(j, i, rf->nlink);
+                pdp_panel_line(p, t, a, rf->nrow, i == rf->nlink - 1 ? lab : NULL, &st);
+            }
+            free(a);
+            free(lab);
+        }
+    }
+    return pdp_figure_status(*out);
+}
+
+static int build_energy(const plot_ctx* c, pdp_figure** out)
+{
+    pdp_figure_settings fs;
+    settings(&fs, 800, 700);
+    fs.title = "Energy balance, runs overlaid";
+    int r = pdp_figure_create(out, c->text, &fs);
+    if (r < 0) return r;
+    pdp_panel* pe = pdp_figure_add_panel(*out);
+    pdp_panel* pw = pdp_figure_add_panel(*out);
+    if (!pe || !pw) return pdp_figure_status(*out);
+    pdp_panel_set_title(pe, "Total energy E (solid) and, with friction, E + W<sub>diss</sub> (dashed)");
+    pdp_panel_set_ylabel(pe, "[J]");
+    pdp_panel_set_title(pw, "Work done against friction W<sub>diss</sub>");
+    pdp_panel_set_ylabel(pw, "[J]");
+    for (int j = 0; j < c->nrun; j++) {
+        const pd_run_files* rf = &c->run[j];
+        const double* t = pd_run_files_col(rf, "t");
+        const double* E = pd_run_files_col(rf, "total");
+        const double* W = pd_run_files_col(rf, "dissipated");
+        char* lab = esc_label(c->label[j]);
+        double* b = malloc(sizeof(double) * (size_t)rf->nrow);
+        if (!lab || !b) {
+            free(lab);
+            free(b);
+            return -ENOMEM;
+        }
+        pdp_style st = run_style(j, 0, 1);
+        pdp_panel_line(pe, t, E, rf->nrow, lab, &st);
+        double lo = INFINITY, hi = -INFINITY;
+        if (W) {
+            for (int s = 0; s < rf->nrow; s++) {
+                b[s] = E[s] + W[s];
+                lo = fmin(lo, b[s]);
+                hi = fmax(hi, b[s]);
+            }
+            if (rf->friction > 0) {
+                pdp_style sd = st;
+                sd.dashed = 1;
+                pdp_panel_line(pe, t, b, rf->nrow, NULL, &sd);
+            }
+            pdp_panel_line(pw, t, W, rf->nrow, lab, &st);
+        }
+        char note[320], dev[64];
+        if (W && hi >= lo) {
+            pdp_format_sci(hi - lo, 2, dev, sizeof dev);
+            snprintf(note, sizeof note, "%.120s: max. deviation of E + W<sub>diss</sub> = %s J", lab, dev);
+        } else {
+            snprintf(note, sizeof note, "%.120s: no dissipated work recorded", lab);
+        }
+        pdp_panel_add_note(pe, note);
+        free(b);
+        free(lab);
+    }
+    return pdp_figure_status(*out);
+}
+
+static int build_path(const plot_ctx* c, pdp_figure** out)
+{
+    pd_path_run* runs = calloc((size_t)c->nrun, sizeof *runs);
+    const double** cols = calloc((size_t)c->nrun * 2 * PD_MAX_LINKS, sizeof *cols);
+    int r = -ENOMEM;
+    if (runs && cols) {
+        for (int j = 0; j < c->nrun; j++) {
+            const pd_run_files* rf = &c->run[j];
+            const double** X = cols + (size_t)j * 2 * PD_MAX_LINKS;
+            const double** Y = X + PD_MAX_LINKS;
+            for (int i = 0; i < rf->nlink; i++) {
+                X[i] = pd_run_files_coli(rf, "X%d", i + 1);
+                Y[i] = pd_run_files_coli(rf, "Y%d", i + 1);
+            }
+            runs[j] = (pd_path_run){ c->label[j], rf->nrow, rf->nlink, pd_run_files_col(rf, "t"), X, Y };
+        }
+        pdp_figure_settings fs;
+        settings(&fs, 800, 800);
+        r = pd_path_figure(out, c->text, &fs, runs, c->nrun);
+    }
+    free(runs);
+    free(cols);
+    return r;
+}
+
+static int parse_formats(const char* s, unsigned* out)
+{
+    *out = 0;
+    char buf[64];
+    snprintf(buf, sizeof buf, "%s", s);
+    for (char* tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        if (!strcmp(tok, "png")) *out |= 1u << PDR_FORMAT_PNG;
+        else if (!strcmp(tok, "svg")) *out |= 1u << PDR_FORMAT_SVG;
+        else if (!strcmp(tok, "pdf")) *out |= 1u << PDR_FORMAT_PDF;
+        else return -1;
+    }
+    return *out ? 0 : -1;
+}
+
+static const char* base_name(const char* dir)
+{
+    size_t n = strlen(dir);
+    while (n > 1 && dir[n - 1] == '/') n--;
+    const char* s = dir + n;
+    while (s > dir && s[-1] != '/') s--;
+    return s;
+}
+
+int pd_cmd_plot(int argc, char** argv)
+{
+    static const struct option opts[] = {
+        { "output", required_argument, NULL, 'o' }, { "label", required_argument, NULL, 'l' },
+        { "format", required_argument, NULL, 'f' }, { "help", no_argument, NULL, 'h' },
+        { NULL, 0, NULL, 0 },
+    };
+    const char* outdir = "plot";
+    const char* labels[MAX_RUNS];
+    int nlabel = 0, ch;
+    unsigned formats = 1u << PDR_FORMAT_PNG | 1u << PDR_FORMAT_SVG | 1u << PDR_FORMAT_PDF;
+    optind = 1;
+    opterr = 0;
+    while ((ch = getopt_long(argc, argv, "o:l:f:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'o': outdir = optarg; break;
+        case 'l':
+            if (nlabel == MAX_RUNS) {
+                fprintf(stderr, "pendulum plot: at most %d labels\n", MAX_RUNS);
+                return EXIT_INPUT;
+            }
+            labels[nlabel++] = optarg;
+            break;
+        case 'f':
+            if (parse_formats(optarg, &formats) < 0) {
+                fprintf(stderr, "pendulum plot: --format '%s': expected a comma list of png, svg, pdf\n", optarg);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'h': fputs(usage_text, stdout); return 0;
+        default:
+            fprintf(stderr, "pendulum plot: unknown option '%s'\n(see pendulum plot --help)\n", argv[optind - 1]);
+            return EXIT_INPUT;
+        }
+    }
+    int nrun = argc - optind;
+    if (nrun < 1) {
+        fprintf(stderr, "pendulum plot: no run directory given\n(see pendulum plot --help)\n");
+        return EXIT_INPUT;
+    }
+    if (nrun > MAX_RUNS) {
+        fprintf(stderr, "pendulum plot: %d runs; at most %d\n", nrun, MAX_RUNS);
+        return EXIT_INPUT;
+    }
+    if (nlabel && nlabel != nrun) {
+        fprintf(stderr, "pendulum plot: %d labels for %d runs (give one --label per run, or none)\n", nlabel, nrun);
+        return EXIT_INPUT;
+    }
+    if (!*outdir) {
+        fprintf(stderr, "pendulum plot: --output: empty directory name\n");
+        return EXIT_INPUT;
+    }
+    plot_ctx c = { nrun, calloc((size_t)nrun, sizeof(pd_run_files)), NULL, NULL };
+    const char* lab[MAX_RUNS];
+    c.label = lab;
+    int code = 0;
+    char err[1024] = "";
+    if (!c.run) {
+        fprintf(stderr, "pendulum plot: out of memory\n");
+        return EXIT_RENDER;
+    }
+    // Everything read and checked before the first write.
+    for (int j = 0; j < nrun; j++) {
+        int r = pd_run_files_read(&c.run[j], argv[optind + j], err, sizeof err);
+        if (r < 0) {
+            fprintf(stderr, "pendulum plot: %s\n", err);
+            code = r == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;
+            goto done;
+        }
+        lab[j] = nlabel ? labels[j] : base_name(argv[optind + j]);
+    }
+    if (pdr_mkdirs(outdir) < 0) {
+        fprintf(stderr, "pendulum plot: %s: cannot create the directory: %s\n", outdir, strerror(errno));
+        code = EXIT_INPUT;
+        goto done;
+    }
+    char terr[256];
+    if (pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr) < 0) {
+        fprintf(stderr, "pendulum plot: %s\n", terr);
+        code = EXIT_RENDER;
+        goto done;
+    }
+    static const char* const fname[3] = { "diagnostics", "energy", "path" };
+    int (*const build[3])(const plot_ctx*, pdp_figure**) = { build_diagnostics, build_energy, build_path };
+    for (int k = 0; k < 3 && !code; k++) {
+        pdp_figure* f = NULL;
+        int r = build[k](&c, &f);
+        if (r < 0) {
+            fprintf(stderr, "pendulum plot: %s: %s\n", fname[k], strerror(-r));
+            code = EXIT_RENDER;
+        }
+        for (int fmt = 0; fmt < 3 && !code; fmt++) {
+            if (!(formats & 1u << fmt)) continue;
+            char path[4200];
+            snprintf(path, sizeof path, "%s/%s.%s", outdir, fname[k], pdr_format_ext((pdr_format)fmt));
+            r = pdp_figure_write(f, path, (pdr_format)fmt, err, sizeof err);
+            if (r < 0) {
+                fprintf(stderr, "pendulum plot: %s\n", err);
+                code = r == -ENOMEM ? EXIT_RENDER : EXIT_INPUT;
+            }
+        }
+        pdp_figure_destroy(f);
+    }
+done:
+    for (int j = 0; j < nrun; j++) pd_run_files_free(&c.run[j]);
+    free(c.run);
+    pdr_text_destroy(c.text);
+    return code;
+}

@@ -1,0 +1,543 @@
+/* cmd_sweep — the sweep command: options, the run directory and its
+ * metadata (resume, shards), and the merge.
+ *
+ * Layout of DIR: sweep.csv, sweep.json, figures/; the journal sweep.rows and
+ * sweep.meta.json of an unsharded sweep; shards/K-of-N/{rows.csv,shard.json}
+ * for --shard K/N; runs/NNNNNN/ for keep = data|all.  Shard K of N holds the
+ * runs i with i mod N = K (neighbouring runs, often of similar cost, spread
+ * over all shards).  The metadata keep the sweep file's text and overrides,
+ * so --merge needs only DIR, and a hash of them, so a rerun resumes only the
+ * same sweep.
+ */
+#include "cli/cmd_sweep.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <json-c/json.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "io/afile.h"
+#include "pipeline/files.h"
+#include "pd_error.h"
+#include "sweep/sweep.h"
+#include "plot/text.h"
+
+enum { EXIT_OK = 0, EXIT_INPUT = 2, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
+
+/* A signal handler can only talk through a static flag. */
+static volatile sig_atomic_t g_stop;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static const char usage[] =
+    "Usage: pendulum sweep SWEEP.ini [-o DIR] [-j N] [--shard K/N] [--set S.K=V]... [-q]\n"
+    "       pendulum sweep --merge DIR [-q]\n"
+    "\n"
+    "Runs the scenario in SWEEP.ini once for every point its [sweep] section names\n"
+    "and writes DIR/sweep.csv (one row per run, in run order), DIR/sweep.json and\n"
+    "DIR/figures/.  Rerunning into the same DIR skips the runs already finished.\n"
+    "\n"
+    "  -o, --output DIR     output directory (default: the scenario's [output] dir)\n"
+    "  -j, --jobs N         worker threads (default: the number of cores)\n"
+    "      --shard K/N      run only shard K of N (0 <= K < N: runs i with i mod N = K)\n"
+    "                       into DIR/shards/K-of-N/; then `pendulum sweep --merge DIR`\n"
+    "      --merge DIR      merge DIR/shards/ into sweep.csv, sweep.json and the figures\n"
+    "  -s, --set S.K=V      override a scenario value for every run, or with\n"
+    "                       sweep.KEY=... the sweep definition (sweep.model.spring=0:50:11)\n"
+    "  -q, --quiet          print nothing but errors\n"
+    "  -h, --help           this text\n";
+
+static int write_json(const char* path, json_object* o, char* err, size_t errlen)
+{
+    const char* txt = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY | JSON_C_TO_STRING_NOSLASHESCAPE);
+    pdr_afile f;
+    int r = txt ? pdr_afile_open(&f, path) : -ENOMEM;
+    if (r == 0) {
+        if (fputs(txt, f.fp) < 0 || fputc('\n', f.fp) < 0) {
+            pdr_afile_abort(&f);
+            r = -EIO;
+        } else {
+            r = pdr_afile_commit(&f);
+        }
+    }
+    if (r < 0) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(-r));
+    return r < 0 ? PD_ERR_INPUT : 0;
+}
+
+static void hash_text(uint64_t h, char* buf, size_t n) { snprintf(buf, n, "%016" PRIx64, h); }
+
+/* What a part (the whole unsharded sweep or one shard) records. */
+typedef struct part_meta {
+    int    shard, nshard;  // -1, 0 when unsharded
+    long   runs;           // runs of this part
+    long   done;           // rows written
+    int    complete;
+    double wall, integration, total;  // s, summed over the invocations
+    long   failed;
+} part_meta;
+
+static json_object* meta_json(const pd_sweep_def* d, const part_meta* pm)
+{
+    json_object* o = json_object_new_object();
+    char h[32];
+    hash_text(d->hash, h, sizeof h);
+    json_object_object_add(o, "file", json_object_new_string(d->path));
+    json_object_object_add(o, "hash", json_object_new_string(h));
+    json_object_object_add(o, "ini", json_object_new_string_len(d->ini, (int)d->ini_len));
+    json_object* set = json_object_new_array();
+    for (int i = 0; i < d->nargset; i++) json_object_array_add(set, json_object_new_string(d->argset[i]));
+    // Every --set as given (sweep.* change the definition itself).
+    json_object_object_add(o, "set", set);
+    json_object_object_add(o, "count", json_object_new_int64(d->count));
+    json_object_object_add(o, "max_links", json_object_new_int(d->max_links));
+    json_object_object_add(o, "formats", json_object_new_int((int)d->formats));
+    json_object_object_add(o, "fig_width", json_object_new_int(d->fig_width));
+    json_object_object_add(o, "dpi", json_object_new_double(d->dpi));
+    json_object_object_add(o, "shard", json_object_new_int(pm->shard));
+    json_object_object_add(o, "shards", json_object_new_int(pm->nshard));
+    json_object_object_add(o, "runs", json_object_new_int64(pm->runs));
+    json_object_object_add(o, "done", json_object_new_int64(pm->done));
+    json_object_object_add(o, "failed", json_object_new_int64(pm->failed));
+    json_object_object_add(o, "complete", json_object_new_boolean(pm->complete));
+    json_object_object_add(o, "wall_s", json_object_new_double(pm->wall));
+    json_object_object_add(o, "integration_s", json_object_new_double(pm->integration));
+    json_object_object_add(o, "run_total_s", json_object_new_double(pm->total));
+    return o;
+}
+
+static double jnum(json_object* o, const char* k)
+{
+    json_object* v;
+    return json_object_object_get_ex(o, k, &v) ? json_object_get_double(v) : 0;
+}
+
+static const char* jstr(json_object* o, const char* k)
+{
+    json_object* v;
+    return json_object_object_get_ex(o, k, &v) && json_object_is_type(v, json_type_string)
+               ? json_object_get_string(v) : NULL;
+}
+
+/* sweep.json: the definition, counts, failures and timings. */
+static int write_summary(const pd_sweep_def* d, const char* dir, long failed, long skipped, int jobs,
+                         int nshard, double wall, double integration, double total, long ran, char* err,
+                         size_t errlen)
+{
+    static const char* const modes[] = { "grid", "zip", "random" };
+    static const char* const keeps[] = { "summary", "data", "all" };
+    static const char* const kinds[] = { "linspace", "logspace", "list" };
+    json_object* o = json_object_new_object();
+    json_object* def = json_object_new_object();
+    json_object_object_add(def, "file", json_object_new_string(d->path));
+    json_object* keys = json_object_new_array();
+    for (int k = 0; k < d->nkey; k++) {
+        json_object* kj = json_object_new_object();
+        json_object_object_add(kj, "key", json_object_new_string(d->key[k].name));
+        json_object_object_add(kj, "spec", json_object_new_string(d->key[k].spec));
+        json_object_object_add(kj, "kind", json_object_new_string(kinds[d->key[k].kind]));
+        json_object_object_add(kj, "values", json_object_new_int(d->key[k].n));
+        json_object_array_add(keys, kj);
+    }
+    json_object_object_add(def, "keys", keys);
+    json_object_object_add(def, "mode", json_object_new_string(modes[d->mode]));
+    if (d->mode == PD_SWEEP_RANDOM) json_object_object_add(def, "seed", json_object_new_int64((int64_t)d->seed));
+    json_object_object_add(def, "keep", json_object_new_string(keeps[d->keep]));
+    json_object_object_add(def, "stop_at", json_object_new_string(d->stop_at_flip ? "first_flip" : "none"));
+    json_object* set = json_object_new_array();
+    for (int i = 0; i < d->nset; i++) json_object_array_add(set, json_object_new_string(d->set[i]));
+    json_object_object_add(def, "set", set);
+    json_object_object_add(o, "sweep", def);
+    json_object_object_add(o, "runs", json_object_new_int64(d->count));
+    json_object_object_add(o, "succeeded", json_object_new_int64(d->count - failed));
+    json_object_object_add(o, "failed", json_object_new_int64(failed));
+    json_object_object_add(o, "skipped_as_finished", json_object_new_int64(skipped));
+    json_object_object_add(o, "shards", json_object_new_int(nshard));
+    json_object* t = json_object_new_object();
+    json_object_object_add(t, "jobs", json_object_new_int(jobs));
+    json_object_object_add(t, "runs_timed", json_object_new_int64(ran));
+    json_object_object_add(t, "wall_s", json_object_new_double(wall));
+    json_object_object_add(t, "runs_per_s", json_object_new_double(wall > 0 ? ran / wall : 0));
+    json_object_object_add(t, "mean_run_s", json_object_new_double(ran ? total / ran : 0));
+    json_object_object_add(t, "mean_integration_s", json_object_new_double(ran ? integration / ran : 0));
+    json_object_object_add(t, "mean_overhead_s", json_object_new_double(ran ? (total - integration) / ran : 0));
+    json_object_object_add(o, "timings_s", t);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/sweep.json", dir);
+    int rc = write_json(path, o, err, errlen);
+    json_object_put(o);
+    return rc;
+}
+
+static int figures(const pd_sweep_def* d, const char* dir, const char* table, size_t len, int quiet)
+{
+    char fdir[4200], err[1024] = "";
+    snprintf(fdir, sizeof fdir, "%.4000s/figures", dir);
+    int nfig = 0;
+    int r = pd_sweep_figures(d, table, len, fdir, &nfig, err, sizeof err);
+    pdr_text_release_globals();
+    if (r < 0) {
+        fprintf(stderr, "pendulum sweep: figures: %s\n", err);
+        return EXIT_RENDER;
+    }
+    if (!quiet && nfig) printf("pendulum sweep: %d figure files in %s/\n", nfig, fdir);
+    return EXIT_OK;
+}
+
+typedef struct options {
+    const char*  ini;
+    const char*  dir;
+    const char*  merge;
+    int          jobs;
+    int          shard, nshard;
+    int          quiet;
+    int          nset;
+    const char** set;
+} options;
+
+static int run_sweep(const options* o)
+{
+    char err[2048] = "";
+    pd_sweep_def d;
+    int rc = pd_sweep_def_load(&d, o->ini, o->nset, o->set, err, sizeof err);
+    if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, err, sizeof err);
+    if (rc < 0) {
+        fprintf(stderr, "pendulum sweep: %s\n", err);
+        pd_sweep_def_free(&d);
+        return rc == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;
+    }
+    int code = EXIT_INPUT;
+    char dir[4096], work[4096], journal[4200], meta[4200], rundir[4200];
+    unsigned char* done = NULL;
+    long* idx = NULL;
+    FILE* jf = NULL;
+    char* table = NULL;
+    json_object* old = NULL;
+    if (o->dir) {
+        snprintf(dir, sizeof dir, "%s", o->dir);
+    } else {
+        pd_scenario sc;
+        pd_sweep_scenario(&d, -1, NULL, &sc, err, sizeof err);
+        snprintf(dir, sizeof dir, "%s", sc.dir);
+        pd_scenario_free(&sc);
+    }
+    if (o->nshard) {
+        snprintf(work, sizeof work, "%.3000s/shards/%d-of-%d", dir, o->shard, o->nshard);
+        snprintf(journal, sizeof journal, "%s/rows.csv", work);
+        snprintf(meta, sizeof meta, "%s/shard.json", work);
+    } else {
+        snprintf(work, sizeof work, "%s", dir);
+        snprintf(journal, sizeof journal, "%s/sweep.rows", work);
+        snprintf(meta, sizeof meta, "%s/sweep.meta.json", work);
+    }
+    snprintf(rundir, sizeof rundir, "%s/runs", dir);
+    part_meta pm = { o->nshard ? o->shard : -1, o->nshard, 0, 0, 0, 0, 0, 0, 0 };
+    // A rerun resumes only the same sweep.
+    struct stat sb;
+    if (stat(meta, &sb) == 0) {
+        old = json_object_from_file(meta);
+        char h[32];
+        hash_text(d.hash, h, sizeof h);
+        const char* oh = old ? jstr(old, "hash") : NULL;
+        if (!oh || strcmp(oh, h) != 0) {
+            fprintf(stderr, "pendulum sweep: %s holds %s (%s); use another -o DIR or remove it\n", work,
+                    oh ? "another sweep" : "unreadable metadata", meta);
+            goto done;
+        }
+        pm.wall = jnum(old, "wall_s");
+        pm.integration = jnum(old, "integration_s");
+        pm.total = jnum(old, "run_total_s");
+    }
+    done = calloc((size_t)d.count, 1);
+    idx = malloc(sizeof(long) * (size_t)d.count);
+    if (!done || !idx) {
+        fprintf(stderr, "pendulum sweep: out of memory\n");
+        code = EXIT_RENDER;
+        goto done;
+    }
+    long prior = 0;
+    long whole = old ? pd_sweep_journal_scan(journal, d.count, done, &prior) : 0;
+    if (whole < 0) {
+        fprintf(stderr, "pendulum sweep: %s: not a journal of this sweep (a row of an unknown run)\n", journal);
+        goto done;
+    }
+    if (pd_outdir_prepare(work, err, sizeof err) < 0) {
+        fprintf(stderr, "pendulum sweep: %s\n", err);
+        goto done;
+    }
+    long n = 0, skipped = 0;
+    for (long i = 0; i < d.count; i++) {
+        if (o->nshard && i % o->nshard != o->shard) continue;
+        pm.runs++;
+        if (done[i]) skipped++;
+        else idx[n++] = i;
+    }
+    if (!o->quiet)
+        printf("pendulum sweep: %ld runs%s, %ld to do on %d worker%s%s", pm.runs, o->nshard ? " in this shard" : "",
+               n, o->jobs, o->jobs == 1 ? "" : "s", skipped ? "" : "\n");
+    if (!o->quiet && skipped) printf(" (skipped %ld runs already finished)\n", skipped);
+    // Drop a torn last row before appending.
+    if (old && truncate(journal, whole) < 0 && errno != ENOENT) {
+        fprintf(stderr, "pendulum sweep: %s: %s\n", journal, strerror(errno));
+        goto done;
+    }
+    pm.done = skipped;
+    json_object* mj = meta_json(&d, &pm);
+    rc = write_json(meta, mj, err, sizeof err);
+    json_object_put(mj);
+    if (rc < 0 || !(jf = fopen(journal, "ab"))) {
+        fprintf(stderr, "pendulum sweep: %s\n", rc < 0 ? err : strerror(errno));
+        goto done;
+    }
+    if (d.keep != PD_KEEP_SUMMARY && pd_outdir_prepare(rundir, err, sizeof err) < 0) {
+        fprintf(stderr, "pendulum sweep: %s\n", err);
+        goto done;
+    }
+    pd_sweep_pool_settings ps = { o->jobs, rundir, &g_stop, !o->quiet && isatty(2) };
+    pd_sweep_pool_stats st;
+    rc = pd_sweep_pool_run(&d, idx, n, jf, &ps, &st);
+    if (fclose(jf) != 0 && rc == 0) rc = PD_ERR_INPUT;
+    jf = NULL;
+    pm.done = skipped + st.done;
+    pm.complete = pm.done == pm.runs;
+    pm.wall += st.wall;
+    pm.integration += st.integration;
+    pm.total += st.total;
+    pm.failed = (old ? (long)jnum(old, "failed") : 0) + st.failed;
+    mj = meta_json(&d, &pm);
+    int r2 = write_json(meta, mj, err, sizeof err);
+    json_object_put(mj);
+    if (!o->quiet && st.done)
+        printf("pendulum sweep: %ld runs in %.2f s (%.0f runs/s), %ld failed\n", st.done, st.wall,
+               st.wall > 0 ? st.done / st.wall : 0, st.failed);
+    if (rc == PD_ERR_INTERRUPTED) {
+        fprintf(stderr, "pendulum sweep: interrupted: %ld of %ld runs finished, rows kept in %s; rerun to resume\n",
+                pm.done, pm.runs, journal);
+        code = EXIT_INTERRUPTED;
+        goto done;
+    }
+    if (rc < 0 || r2 < 0) {
+        fprintf(stderr, "pendulum sweep: %s\n", r2 < 0 ? err : "out of memory or write error");
+        code = EXIT_RENDER;
+        goto done;
+    }
+    if (o->nshard) {
+        if (!o->quiet) printf("pendulum sweep: shard %d-of-%d complete in %s/\n", o->shard, o->nshard, work);
+        code = EXIT_OK;
+        goto done;
+    }
+    size_t len = 0;
+    long failed = 0;
+    const char* js[1] = { journal };
+    if (pd_sweep_assemble(&d, 1, js, dir, &table, &len, &failed, err, sizeof err) < 0 ||
+        write_summary(&d, dir, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
+                      pm.done - (old ? 0 : skipped), err, sizeof err) < 0) {
+        fprintf(stderr, "pendulum sweep: %s\n", err);
+        goto done;
+    }
+    if (!o->quiet) printf("pendulum sweep: %s/sweep.csv (%ld runs, %ld failed)\n", dir, d.count, failed);
+    code = figures(&d, dir, table, len, o->quiet);
+done:
+    if (jf) fclose(jf);
+    if (old) json_object_put(old);
+    free(done);
+    free(idx);
+    free(table);
+    pd_sweep_def_free(&d);
+    return code;
+}
+
+static int merge(const options* o)
+{
+    const char* dir = o->merge;
+    char sdir[4096], err[2048] = "", problems[4096] = "";
+    snprintf(sdir, sizeof sdir, "%s/shards", dir);
+    DIR* dh = opendir(sdir);
+    if (!dh) {
+        fprintf(stderr, "pendulum sweep: --merge %s: no shards (%s: %s)\n", dir, sdir, strerror(errno));
+        return EXIT_INPUT;
+    }
+    int N = 0, mixed = 0;
+    struct dirent* e;
+    while ((e = readdir(dh))) {
+        int k, n;
+        char tail;
+        if (sscanf(e->d_name, "%d-of-%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) continue;
+        if (N && n != N) mixed = 1;
+        if (n > N) N = n;
+    }
+    closedir(dh);
+    if (!N || mixed) {
+        fprintf(stderr, "pendulum sweep: --merge %s: %s\n", dir,
+                mixed ? "shards of different counts N in shards/ (K-of-N): remove the stale ones" : "no shard directories K-of-N in shards/");
+        return EXIT_INPUT;
+    }
+    int code = EXIT_INPUT;
+    char** journals = calloc((size_t)N, sizeof(char*));
+    json_object* first = NULL;
+    pd_sweep_def d;
+    memset(&d, 0, sizeof d);
+    char* table = NULL;
+    double wall = 0, integ = 0, total = 0;
+    long ran = 0;
+    size_t po = 0;
+    for (int k = 0; journals && k < N; k++) {
+        char meta[4300], jp[4300];
+        snprintf(meta, sizeof meta, "%s/%d-of-%d/shard.json", sdir, k, N);
+        snprintf(jp, sizeof jp, "%s/%d-of-%d/rows.csv", sdir, k, N);
+        journals[k] = strdup(jp);
+        struct stat sb;
+        json_object* m = stat(meta, &sb) == 0 ? json_object_from_file(meta) : NULL;
+        if (!m) {
+            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
+                                   "%sshard %d-of-%d missing", po ? "; " : "", k, N);
+            continue;
+        }
+        long runs = (long)jnum(m, "runs"), count = (long)jnum(m, "count");
+        long expect = (count - k + N - 1) / N;
+        unsigned char* done = calloc((size_t)(count > 0 ? count : 1), 1);
+        long rows = 0;
+        if (done && pd_sweep_journal_scan(jp, count, done, &rows) < 0) rows = -1;
+        free(done);
+        const char* h = jstr(m, "hash");
+        if (first && (!h || !jstr(first, "hash") || strcmp(h, jstr(first, "hash")) != 0)) {
+            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
+                                   "%sshard %d-of-%d is of another sweep", po ? "; " : "", k, N);
+        } else if (runs != expect || rows != expect) {
+            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
+                                   "%sshard %d-of-%d incomplete (%ld of %ld runs)", po ? "; " : "", k, N,
+                                   rows < 0 ? 0 : rows, expect);
+        }
+        wall = wall > jnum(m, "wall_s") ? wall : jnum(m, "wall_s");
+        integ += jnum(m, "integration_s");
+        total += jnum(m, "run_total_s");
+        ran += (long)jnum(m, "done");
+        if (!first) first = m;
+        else json_object_put(m);
+    }
+    if (!journals) {
+        fprintf(stderr, "pendulum sweep: out of memory\n");
+        goto done;
+    }
+    if (problems[0]) {
+        fprintf(stderr, "pendulum sweep: --merge %s: %s; nothing merged\n", dir, problems);
+        goto done;
+    }
+    // The definition, as the shards ran it.
+    const char* ini = jstr(first, "ini");
+    const char* file = jstr(first, "file");
+    json_object* setj;
+    int nset = json_object_object_get_ex(first, "set", &setj) ? (int)json_object_array_length(setj) : 0;
+    const char** set = calloc((size_t)(nset + 1), sizeof(char*));
+    for (int i = 0; set && i < nset; i++) set[i] = json_object_get_string(json_object_array_get_idx(setj, (size_t)i));
+    int rc = ini && file && set ? pd_sweep_def_parse(&d, file, ini, strlen(ini), nset, set, err, sizeof err) : PD_ERR_INPUT;
+    free((void*)set);
+    if (rc < 0) {
+        fprintf(stderr, "pendulum sweep: --merge %s: shard metadata unusable: %s\n", dir, err[0] ? err : "no sweep text");
+        goto done;
+    }
+    d.max_links = (int)jnum(first, "max_links");
+    d.formats = (unsigned)jnum(first, "formats");
+    d.fig_width = (int)jnum(first, "fig_width");
+    d.dpi = jnum(first, "dpi");
+    size_t len = 0;
+    long failed = 0;
+    if (pd_sweep_assemble(&d, N, (const char* const*)journals, dir, &table, &len, &failed, err, sizeof err) < 0 ||
+        write_summary(&d, dir, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err) < 0) {
+        fprintf(stderr, "pendulum sweep: --merge %s: %s\n", dir, err);
+        goto done;
+    }
+    if (!o->quiet) printf("pendulum sweep: merged %d shards into %s/sweep.csv (%ld runs, %ld failed)\n", N, dir,
+                          d.count, failed);
+    code = figures(&d, dir, table, len, o->quiet);
+done:
+    for (int k = 0; journals && k < N; k++) free(journals[k]);
+    free(journals);
+    if (first) json_object_put(first);
+    free(table);
+    pd_sweep_def_free(&d);
+    return code;
+}
+
+int pd_cmd_sweep(int argc, char** argv)
+{
+    static const struct option opts[] = {
+        { "output", required_argument, NULL, 'o' }, { "jobs", required_argument, NULL, 'j' },
+        { "shard", required_argument, NULL, 'S' },  { "merge", required_argument, NULL, 'M' },
+        { "set", required_argument, NULL, 's' },    { "quiet", no_argument, NULL, 'q' },
+        { "help", no_argument, NULL, 'h' },         { NULL, 0, NULL, 0 },
+    };
+    options o;
+    memset(&o, 0, sizeof o);
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    o.jobs = ncpu > 0 ? (int)ncpu : 1;
+    o.set = calloc((size_t)argc + 1, sizeof(char*));
+    if (!o.set) return EXIT_INPUT;
+    int rc = EXIT_INPUT, c;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "o:j:s:qh", opts, NULL)) != -1) {
+        char* end;
+        switch (c) {
+        case 'o': o.dir = optarg; break;
+        case 'j': {
+            long j = strtol(optarg, &end, 10);
+            if (*end || end == optarg || j < 1 || j > 1024) {
+                fprintf(stderr, "pendulum sweep: -j %s: expected a number of workers, 1 to 1024\n", optarg);
+                goto done;
+            }
+            o.jobs = (int)j;
+            break;
+        }
+        case 'S': {
+            int k, n;
+            char tail;
+            if (sscanf(optarg, "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n || n > 100000) {
+                fprintf(stderr, "pendulum sweep: --shard %s: expected K/N with 0 <= K < N\n", optarg);
+                goto done;
+            }
+            o.shard = k;
+            o.nshard = n;
+            break;
+        }
+        case 'M': o.merge = optarg; break;
+        case 's': o.set[o.nset++] = optarg; break;
+        case 'q': o.quiet = 1; break;
+        case 'h': fputs(usage, stdout); rc = 0; goto done;
+        default:
+            fprintf(stderr, "pendulum sweep: unknown option or missing value: '%s' (see pendulum sweep --help)\n",
+                    argv[optind - 1]);
+            goto done;
+        }
+    }
+    if (o.merge) {
+        if (optind < argc || o.nshard || o.nset) {
+            fprintf(stderr, "pendulum sweep: --merge DIR takes no sweep file, --shard or --set\n");
+            goto done;
+        }
+    } else if (argc - optind != 1) {
+        fprintf(stderr, "pendulum sweep: %s\n", argc - optind ? "more than one sweep file given" : "no sweep file given (see pendulum sweep --help)");
+        goto done;
+    } else {
+        o.ini = argv[optind];
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);  // a cluster's preemption: stop as for SIGINT
+    rc = o.merge ? merge(&o) : run_sweep(&o);
+done:
+    free((void*)o.set);
+    return rc;
+}

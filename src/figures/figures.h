@@ -1,0 +1,38 @@
+/* figures — the report figures of a run, built on render/plot:
+ * figures/diagnostics.{png,svg,pdf}, figures/torque_direction.{png,svg,pdf},
+ * figures/path.{png,svg,pdf} (figure_path.h)
+ * and report.pdf (both figures as vectors plus a summary page).
+ */
+#ifndef PD_FIGURES_H
+#define PD_FIGURES_H
+
+#include <stddef.h>
+#include "scenario/scenario.h"
+#include "data/trajectory.h"
+
+/* One section of the report's summary page: title and key/value lines. */
+typedef struct pd_report_section {
+    const char*        title;
+    int                n;
+    const char* const* key;    // (n)
+    const char* const* value;  // (n)
+} pd_report_section;
+
+typedef struct pd_figures_input {
+    const pd_traj*           traj;
+    double                   friction;        // for the energy panel's title
+    int                      njoint;
+    const int*               nswitch;         // switch count per joint (njoint)
+    const double* const*     switch_t;        // switch times per joint (njoint)[nswitch]
+    const char*              stopped_early;   // NULL, or why the run ended before tf
+    int                      nsection;
+    const pd_report_section* section;         // summary page (nsection)
+    const char*              font_file;       // NULL = PD_FONT_FILE
+} pd_figures_input;
+
+/* Writes the figures in s->formats into <outdir>/figures/ and <outdir>/report.pdf.
+ * Returns 0, PD_ERR_INPUT (unwritable) or PD_ERR_RENDER with err set. */
+int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
+                     char* err, size_t errlen);
+
+#endif

@@ -1,0 +1,386 @@
+#include "pipeline/animate.h"
+#include "pd_error.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "io/afile.h"
+#include "frames/frames.h"
+#include "pd_config.h"
+
+/* The lightest disc keeps at least this share of the heaviest one's radius
+ * (an area ratio of 1:8), so a 0.01 kg mass stays visible. */
+#define MIN_DISC 0.35
+
+int pd_frame_times(double t0, double tf, int fps, double** t, int* n)
+{
+    return pd_frame_times_speed(t0, tf, fps, 1.0, t, n);
+}
+
+int pd_frame_times_speed(double t0, double tf, int fps, double speed, double** t, int* n)
+{
+    *t = NULL;
+    *n = 0;
+    if (fps < 1 || !isfinite(t0) || !isfinite(tf) || tf < t0 || !(speed > 0) || !isfinite(speed))
+        return PD_ERR_INPUT;
+    // Grid times t0 + k*s/fps are computed, not accumulated (k*1.0 is k, so
+    // speed 1 gives t0 + k/fps exactly); tf counts as on the grid when it is
+    // within a tiny part of a frame period or a few ulps of the magnitudes
+    // involved -- never more, so that no grid time lands after tf (the run
+    // could never deliver it).
+    double tol = fmax(1e-9 * speed / fps, 8 * DBL_EPSILON * fmax(fabs(t0), fabs(tf)));
+    double span = (tf - t0) * fps / speed;
+    if (span > PD_MAX_FRAMES) return PD_ERR_INPUT;
+    long m = (long)floor(span);
+    while (t0 + (double)(m + 1) * speed / (double)fps <= tf + tol) m++;
+    while (m > 0 && t0 + (double)m * speed / (double)fps > tf + tol) m--;
+    int on_grid = fabs(t0 + (double)m * speed / (double)fps - tf) <= tol;
+    long count = m + 1 + !on_grid;
+    if (count > PD_MAX_FRAMES) return PD_ERR_INPUT;
+    double* v = malloc(sizeof(double) * (size_t)count);
+    if (!v) return PD_ERR_NOMEM;
+    for (long k = 0; k <= m; k++) v[k] = fmin(t0 + (double)k * speed / (double)fps, tf);
+    v[count - 1] = tf;
+    *t = v;
+    *n = (int)count;
+    return 0;
+}
+
+/* The frame source: chain points and the trail of the last mass from the
+ * frame states given, computed frame by frame into fixed buffers. */
+typedef struct anim_src {
+    const pd_anim_input* in;
+    double   trail;      // s of trail, 0 = off
+    double*  pts;        // chain points P0..PN (2*(nlink+1))
+    double*  trail_xy;   // trailed-mass positions (ntrails polylines of 2*trail_cap)
+    int      ntrails;    // masses with a trail: 1 (the last) or nlink
+    double*  trail_age;  // their ages, s (trail_cap)
+    int      trail_cap;  // most frames inside one trail window
+    int      first;      // oldest frame inside the current trail window
+    double*  radius;     // disc radius factors (nlink)
+    double   speed;      // for the title
+    char     title[96];
+} anim_src;
+
+/* Position of mass `upto` (0-based) at frame k. */
+static void mass_at(const pd_anim_input* in, int k, int upto, double* x, double* y)
+{
+    const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
+    double sx = 0, sy = 0;
+    for (int i = 0; i <= upto; i++) {
+        sx += q[2 * i];
+        sy += q[2 * i + 1];
+    }
+    *x = sx;
+    *y = sy;
+}
+
+/* The window [t_k - trail, t_k], with a tolerance so that a trail of a whole
+ * number of frame periods keeps its oldest frame. */
+static int in_window(const pd_anim_input* in, int j, int k, double trail)
+{
+    double tol = 1e-9 * fmax(fabs(in->t[k]), trail);
+    return in->t[j] >= in->t[k] - trail - tol;
+}
+
+static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
+{
+    anim_src* a = user;
+    const pd_anim_input* in = a->in;
+    if (k < 0 || k >= in->nframe) {
+        if (err) snprintf(err, errlen, "animate: frame %d of %d requested", k, in->nframe);
+        return -EINVAL;
+    }
+    if (in->cancel && *in->cancel) {
+        if (err) snprintf(err, errlen, "interrupted before frame %d of %d", k, in->nframe);
+        return -EINTR;
+    }
+    const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
+    a->pts[0] = 0;
+    a->pts[1] = 0;
+    for (int i = 0; i < in->nlink; i++) {
+        a->pts[2 * i + 2] = a->pts[2 * i] + q[2 * i];
+        a->pts[2 * i + 3] = a->pts[2 * i + 1] + q[2 * i + 1];
+    }
+    f->chain = (pdr_chain){ .npoint = in->nlink + 1, .xy = a->pts };
+    if (a->trail > 0) {
+        while (a->first < k && !in_window(in, a->first, k, a->trail)) a->first++;
+        int n = 0;
+        for (int j = a->first; j <= k && n < a->trail_cap; j++, n++) a->trail_age[n] = in->t[k] - in->t[j];
+        // One polyline per trailed mass, each n points, packed one after another.
+        for (int m = 0; m < a->ntrails; m++) {
+            int who = a->ntrails == 1 ? in->nlink - 1 : m;
+            double* xy = a->trail_xy + 2 * (size_t)m * (size_t)n;
+            for (int p = 0; p < n; p++) mass_at(in, a->first + p, who, &xy[2 * p], &xy[2 * p + 1]);
+        }
+        f->chain.ntrail = n;
+        f->chain.ntrails = a->ntrails;
+        f->chain.trail_xy = a->trail_xy;
+        f->chain.trail_age = a->trail_age;
+        f->chain.trail_fade = a->trail;
+    }
+    f->chain.radius = a->radius;
+    // The example's title at normal speed; simulated time said outright otherwise.
+    if (a->speed == 1.0)
+        snprintf(a->title, sizeof a->title, "Running time: %.2f sec", in->t[k]);
+    else
+        snprintf(a->title, sizeof a->title, "Simulated time: %.2f s  (%g\xc3\x97 speed)", in->t[k], a->speed);
+    f->title = a->title;
+    return 0;
+}
+
+typedef struct progress {
+    double start;     // s, monotonic, when the first frame was asked for
+    double shown_at;  // s, when the line was last printed
+    int    shown;     // frames in the line last printed, -1 = none
+} progress;
+
+static double mono_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void on_progress(void* user, int done, int total)
+{
+    progress* p = user;
+    double now = mono_s();
+    // The rate counts from the first frame, not from the GL set-up; ten
+    // updates a second are plenty for a terminal.
+    if (p->shown < 0) p->start = now;
+    if (done == p->shown || (done != total && p->shown >= 0 && now - p->shown_at < 0.1)) return;
+    p->shown = done;
+    p->shown_at = now;
+    double el = now - p->start;
+    double fps = el > 0 ? done / el : 0;
+    if (fps > 0)
+        printf("\rframes %d/%d  %.0f fps  ETA %.1f s   ", done, total, fps, (total - done) / fps);
+    else
+        printf("\rframes %d/%d   ", done, total);
+    fflush(stdout);
+}
+
+/* Can a file be created next to `path`?  Tried with the temporary name, so
+ * nothing is left behind either way. */
+static int probe_writable(const char* path)
+{
+    pdr_afile f;
+    int r = pdr_afile_open(&f, path);
+    if (r == 0) pdr_afile_abort(&f);
+    return r;
+}
+
+/* frame_NNNN.png left from a longer earlier run would mix with this run's frames. */
+static void remove_stale_frames(const char* dir, int nframe)
+{
+    DIR* d = opendir(dir);
+    if (!d) return;
+    struct dirent* de;
+    char path[4096];
+    while ((de = readdir(d))) {
+        int k = -1, len = 0;
+        if (sscanf(de->d_name, "frame_%d.png%n", &k, &len) == 1 && len > 0
+            && de->d_name[len] == '\0' && k >= nframe) {
+            int n = snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
+            if (n > 0 && (size_t)n < sizeof path) unlink(path);
+        }
+    }
+    closedir(d);
+}
+
+/* Copies s into out doubling every '%', so a directory name is no pattern. */
+static int escape_percent(const char* s, char* out, size_t size)
+{
+    size_t n = 0;
+    for (; *s; s++) {
+        if (n + 2 >= size) return -ENAMETOOLONG;
+        if (*s == '%') out[n++] = '%';
+        out[n++] = *s;
+    }
+    out[n] = '\0';
+    return 0;
+}
+
+int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir,
+               int quiet, pd_anim_stats* st, char* err, size_t errlen)
+{
+    double t_start = mono_s();
+    memset(st, 0, sizeof(*st));
+    if (!s->frames && !s->video) return 0;
+    if (in->nlink < 1 || in->nframe < 1 || !in->t || !in->q || !in->length) {
+        if (err) snprintf(err, errlen, "animate: nothing to draw (%d links, %d frames)",
+                          in->nlink, in->nframe);
+        return PD_ERR_INPUT;
+    }
+    if (!outdir || !*outdir) {
+        if (err) snprintf(err, errlen, "animate: empty output directory name");
+        return PD_ERR_INPUT;
+    }
+    if (s->fps < 1 || s->width < 1 || s->height < 1) {
+        if (err) snprintf(err, errlen, "animation.fps = %d, size %dx%d: out of range", s->fps,
+                          s->width, s->height);
+        return PD_ERR_INPUT;
+    }
+    if (s->video && s->preset && *s->preset && !pdv_preset_known(s->preset)) {
+        if (err) snprintf(err, errlen, "animation.preset = '%s': not an x264 preset "
+                          "(ultrafast, superfast, veryfast, faster, fast, medium, slow, ...)",
+                          s->preset);
+        return PD_ERR_INPUT;
+    }
+    if (s->video && (s->crf < 0 || s->crf > 51)) {
+        if (err) snprintf(err, errlen, "animation.crf = %d: out of range 0..51", s->crf);
+        return PD_ERR_INPUT;
+    }
+    int r = 0, code = PD_ERR_INPUT;
+    char frames_dir[4096], video_path[4096], probe[4096 + 32], esc[4096], pattern[4096];
+    char more_path[PDR_MAX_VIDEO - 1][4096];
+    anim_src a = { .in = in, .trail = s->trail > 0 ? s->trail : 0, .speed = s->speed > 0 ? s->speed : 1.0,
+                   .ntrails = s->trail_all ? in->nlink : 1 };
+    static const struct { unsigned bit; const char* ext; } vfmt[4] = {
+        { PD_ANIM_MP4, "mp4" }, { PD_ANIM_WEBM, "webm" }, { PD_ANIM_GIF, "gif" }, { PD_ANIM_APNG, "apng" },
+    };
+    unsigned afmt = s->anim_formats ? s->anim_formats : PD_ANIM_MP4;
+    int nvideo = 0, toolong = 0;
+    for (int i = 0; i < 4; i++) {
+        if (!(afmt & vfmt[i].bit)) continue;
+        char* dst = nvideo == 0 ? video_path : more_path[nvideo - 1];
+        toolong |= snprintf(dst, 4096, "%s/animation.%s", outdir, vfmt[i].ext) >= 4096;
+        nvideo++;
+    }
+    if (snprintf(frames_dir, sizeof frames_dir, "%s/frames", outdir) >= (int)sizeof frames_dir
+        || toolong
+        || escape_percent(outdir, esc, sizeof esc) < 0
+        || snprintf(pattern, sizeof pattern, "%s/frames/frame_%%04d.png", esc)
+               >= (int)sizeof pattern) {
+        if (err) snprintf(err, errlen, "%s: output directory name too long", outdir);
+        return PD_ERR_INPUT;
+    }
+
+    // Unwritable places are the user's to fix (exit 2), so find them before
+    // any drawing; later failures are rendering failures.
+    if (s->frames) {
+        r = pdr_mkdirs(frames_dir);
+        if (r == 0) {
+            snprintf(probe, sizeof probe, "%s/frame_0000.png", frames_dir);
+            r = probe_writable(probe);
+        }
+        if (r < 0) {
+            if (err) snprintf(err, errlen, "%s: cannot write frames: %s", frames_dir,
+                              strerror(-r));
+            return PD_ERR_INPUT;
+        }
+    }
+    if (s->video) {
+        snprintf(probe, sizeof probe, "%s", outdir);
+        r = pdr_mkdirs(probe);
+        for (int i = 0; i < nvideo && r == 0; i++) {
+            const char* vp = i == 0 ? video_path : more_path[i - 1];
+            r = probe_writable(vp);
+            if (r < 0) {
+                if (err) snprintf(err, errlen, "%s: cannot write the video: %s", vp, strerror(-r));
+                return PD_ERR_INPUT;
+            }
+        }
+        if (r < 0) {
+            if (err) snprintf(err, errlen, "%s: cannot write the video: %s", video_path,
+                              strerror(-r));
+            return PD_ERR_INPUT;
+        }
+    }
+
+    double ltot = 0;
+    for (int i = 0; i < in->nlink; i++) ltot += fabs(in->length[i]);
+    double half = ltot + 0.25;
+
+    // The largest trail window over all frames sizes the trail buffers.
+    if (a.trail > 0) {
+        for (int k = 0, j = 0; k < in->nframe; k++) {
+            while (j < k && !in_window(in, j, k, a.trail)) j++;
+            if (k - j + 1 > a.trail_cap) a.trail_cap = k - j + 1;
+        }
+    }
+    a.pts = malloc(sizeof(double) * 2 * (size_t)(in->nlink + 1));
+    a.radius = malloc(sizeof(double) * (size_t)in->nlink);
+    if (a.trail_cap > 0) {
+        a.trail_xy = malloc(sizeof(double) * 2 * (size_t)a.trail_cap * (size_t)a.ntrails);
+        a.trail_age = malloc(sizeof(double) * (size_t)a.trail_cap);
+    }
+    if (a.radius) {
+        // Disc area proportional to mass, the heaviest at the style's radius.
+        double mmax = 0;
+        for (int i = 0; in->mass && i < in->nlink; i++) mmax = fmax(mmax, in->mass[i]);
+        for (int i = 0; i < in->nlink; i++)
+            a.radius[i] = in->mass && mmax > 0 ? fmax(MIN_DISC, sqrt(in->mass[i] / mmax)) : 1.0;
+    }
+    if (!a.pts || !a.radius || (a.trail_cap > 0 && (!a.trail_xy || !a.trail_age))) {
+        if (err) snprintf(err, errlen, "animate: out of memory");
+        code = PD_ERR_NOMEM;
+        goto fail;
+    }
+
+    pdr_frames_settings fs;
+    pdr_frames_default_settings(&fs);
+    fs.width = s->width;
+    fs.height = s->height;
+    fs.nframe = in->nframe;
+    fs.xmin = -half;
+    fs.xmax = half;
+    fs.ymin = -half;
+    fs.ymax = half;
+    fs.xlabel = "<i>x</i> (m)";
+    fs.ylabel = "<i>y</i> (m)";
+    fs.png_pattern = s->frames ? pattern : NULL;
+    fs.video_path = s->video ? video_path : NULL;
+    for (int i = 1; i < nvideo; i++) fs.more_video[i - 1] = s->video ? more_path[i - 1] : NULL;
+    fs.video.out_width = s->gif_width;
+    fs.video.comment = "pendulum " PD_VERSION;
+    fs.video.fps = s->fps;
+    fs.video.crf = s->crf;
+    fs.samples = s->msaa > 1 ? s->msaa : 1;
+    fs.font_file = in->font_file;
+    if (s->preset && *s->preset) fs.video.preset = s->preset;
+    progress pr = { .shown = -1 };
+    int show = !quiet && isatty(STDOUT_FILENO);
+    if (show) {
+        fs.progress = on_progress;
+        fs.progress_user = &pr;
+    }
+
+    pdr_frames_stats fst;
+    char msg[512] = "";
+    r = pdr_frames_run(&fs, src_frame, &a, &fst, msg, sizeof msg);
+    if (show) {
+        printf("\n");
+        fflush(stdout);
+    }
+    st->frames = fst.frames;
+    snprintf(st->note, sizeof st->note, "%s", fst.note);
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s", msg);
+        code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : PD_ERR_RENDER;
+        goto fail;
+    }
+    if (s->frames) remove_stale_frames(frames_dir, in->nframe);
+    free(a.pts);
+    free(a.radius);
+    free(a.trail_xy);
+    free(a.trail_age);
+    st->seconds = mono_s() - t_start;
+    return 0;
+fail:
+    free(a.pts);
+    free(a.radius);
+    free(a.trail_xy);
+    free(a.trail_age);
+    st->seconds = mono_s() - t_start;
+    return code;
+}

@@ -1,0 +1,430 @@
+#include "pipeline/pipeline.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <unistd.h>
+#include <string.h>
+#include <time.h>
+
+#include "io/afile.h"
+#include "pipeline/animate.h"
+#include "figures/figures.h"
+#include "pipeline/files.h"
+#include "pd_config.h"
+#include "pipeline/outdir.h"
+#include "data/npz.h"
+#include "pd_error.h"
+#include "pipeline/preflight.h"
+#include "figures/report_page.h"
+#include "plot/text.h"
+
+void pd_pipeline_default_settings(pd_pipeline_settings* s)
+{
+    memset(s, 0, sizeof *s);
+    s->data = 1;
+    s->figures = 1;
+    s->animation = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cancelled(const pd_pipeline_settings* ps)
+{
+    return ps->cancel && *ps->cancel;
+}
+
+/* Collects the run's outputs: samples go to the trajectory, frame times to
+ * the frame states. */
+typedef struct sink {
+    const pd_model* m;
+    pd_traj*        traj;
+    double*         frame_q;     // (nframe * nq)
+    int             nframe_got;
+    const pd_run_data* rd;       // the run's dissipated work at the output being delivered
+} sink;
+
+static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    sink* s = user;
+    if (stream == 0) {
+        pd_traj_append_w(s->traj, s->m, t, y, yp, s->rd->dissipated);
+    } else {
+        memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
+        s->nframe_got = k + 1;
+    }
+}
+
+/* Writes <dir>/<name> through a temporary file; fn produces the content. */
+static int write_output(const char* dir, const char* name, int (*fn)(const void*, FILE*),
+                        const void* arg, char* err, size_t errlen)
+{
+    char path[4096];
+    pdr_afile f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    int r = pdr_afile_open(&f, path);
+    if (r == 0) {
+        errno = 0;
+        if ((r = fn(arg, f.fp)) < 0) {
+            pdr_afile_abort(&f);
+        } else {
+            r = pdr_afile_commit(&f);
+        }
+    }
+    if (r < 0) {
+        snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
+        pd_outdir_unstage(err);
+    }
+    return r;
+}
+
+static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+static int npz_writer(const void* arg, FILE* fp)
+{
+    const pd_traj* tr = arg;
+    return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
+}
+static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
+
+/* switches.csv: one row per torque switch found by root finding, in time
+ * order: joint (1-based), time (s), direction (the sign of h_z after it). */
+static int switches_writer(const void* arg, FILE* fp)
+{
+    const pd_run_data* rd = arg;
+    fputs("joint,time,direction\n", fp);
+    for (int k = 0; k < rd->nevent; k++) {
+        const pd_run_event* e = &rd->event[k];
+        if (e->kind == PD_EVENT_TORQUE_SWITCH) fprintf(fp, "%d,%.17g,%d\n", e->joint + 1, e->t, e->dir > 0 ? 1 : -1);
+    }
+    return ferror(fp) || fflush(fp) != 0 ? (errno ? -errno : -EIO) : 0;
+}
+
+/* failed: the figures' or the animation's message when that stage failed
+ * (the run then is no success, whatever the solver did), else NULL. */
+static void print_summary(FILE* log, const pd_pipeline_result* res, const char* dir, int wrote,
+                          const char* failed)
+{
+    const pd_run_data* rd = &res->run;
+    const pd_digest* d = &res->digest;
+    const double* timing = res->timing;
+    if (failed && rd->success)
+        fprintf(log, "pendulum: FAILED (%s; the integration %s)\n", failed, rd->message);
+    else
+        fprintf(log, "pendulum: %s (%s)\n", rd->success ? "success" : "FAILED", rd->message);
+    fprintf(log, "  steps %ld  (residual evals %ld, jacobian evals %ld, error test failures %ld)\n",
+            rd->stats.steps, rd->stats.residual_evals, rd->stats.jacobian_evals,
+            rd->stats.error_test_failures);
+    fprintf(log, "  max |constraint|");
+    for (int i = 0; i < d->nc; i++) fprintf(log, " %.3g", d->max_abs_constraint[i]);
+    fprintf(log, " m^2\n  total energy deviation %.3g J\n", d->energy_deviation);
+    if (d->friction)
+        fprintf(log, "  dissipated by friction %.6g J; energy balance error (max - min of E + W_diss) %.3g J\n",
+                d->dissipated, d->balance_error);
+    for (int j = 0; j < d->njoint; j++) fprintf(log, "  joint %d: %d torque switches\n", j + 1, d->nswitch[j]);
+    for (int i = 0; i < d->nwarning; i++) fprintf(log, "  warning: %s\n", d->warning[i]);
+    fprintf(log, "  wall time %.3f s (start %.4f, integration %.4f, output %.4f", timing[PD_T_TOTAL],
+            timing[PD_T_START], timing[PD_T_INTEGRATION], timing[PD_T_OUTPUT]);
+    if (timing[PD_T_FIGURES] >= 0) fprintf(log, ", figures %.3f", timing[PD_T_FIGURES]);
+    if (timing[PD_T_ANIMATION] >= 0) fprintf(log, ", animation %.3f", timing[PD_T_ANIMATION]);
+    fprintf(log, ")\n");
+    if (wrote) fprintf(log, "  output in %s/\n", dir);
+}
+
+void pd_pipeline_result_free(pd_pipeline_result* res)
+{
+    pd_digest_free(&res->digest);
+    pd_run_data_free(&res->run);
+    pd_traj_free(&res->traj);
+    pd_model_free(&res->model);
+    free(res->y_end);
+    memset(res, 0, sizeof *res);
+}
+
+/* After the first write no failure may say "bad input" (exit 2 means
+ * nothing was written): an unwritable place or a full disk found by a
+ * stage is an output error. */
+static int output_code(int r, const char* msg)
+{
+    static const int write_errnos[] = { ENOSPC, EDQUOT, EFBIG, EIO, EROFS, EACCES, EPERM };
+    if (r == PD_ERR_INPUT) return PD_ERR_OUTPUT;
+    if (r == PD_ERR_RENDER)
+        for (size_t i = 0; i < sizeof write_errnos / sizeof write_errnos[0]; i++)
+            if (strstr(msg, strerror(write_errnos[i]))) return PD_ERR_OUTPUT;
+    return r;
+}
+
+/* The integration's progress line on a terminal, ten updates a second. */
+typedef struct progress_line {
+    FILE*  fp;
+    double t0, tf;     // s
+    double start;      // s, monotonic
+    double shown_at;   // s, monotonic
+    int    shown;      // printed at least once
+} progress_line;
+
+static void on_progress(void* user, double t, long steps)
+{
+    progress_line* p = user;
+    double now = now_s();
+    if (now - p->start < 0.2 || now - p->shown_at < 0.1) return;
+    p->shown_at = now;
+    p->shown = 1;
+    fprintf(p->fp, "\rintegrating: t = %.6g of %.6g s (%.0f %%), %ld steps   ", t, p->tf,
+            100.0 * (t - p->t0) / (p->tf - p->t0), steps);
+    fflush(p->fp);
+}
+
+/* The figures stage: both figures and report.pdf.  Returns the stage's code. */
+static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
+                         const char* out, char* err, size_t errlen)
+{
+    pd_figures_input fi = { .traj = &res->traj, .friction = sc->friction, .njoint = res->model.njoint,
+                            .nswitch = res->digest.nswitch,
+                            .switch_t = (const double* const*)res->digest.switch_t,
+                            .stopped_early = res->run.success ? NULL : res->run.reason };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL };
+    pd_report_page page;
+    if (pd_report_page_build(&page, &si) < 0) {
+        snprintf(err, errlen, "out of memory building the report page");
+        return PD_ERR_NOMEM;
+    }
+    fi.nsection = page.nsection;
+    fi.section = page.section;
+    char msg[1024] = "";
+    fi.font_file = res->font_used;
+    int r = pd_figures_write(&fi, sc, out, msg, sizeof msg);
+    pd_report_page_free(&page);
+    pd_outdir_unstage(msg);
+    if (r < 0) {
+        snprintf(err, errlen, "figures: %s", msg);
+        if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
+    } else if (msg[0] && ps->errlog) {
+        fprintf(ps->errlog, "pendulum: figures: %s\n", msg);  // e.g. non-finite samples left out
+    }
+    return r;
+}
+
+int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
+                    char* err, size_t errlen)
+{
+    int rc = PD_ERR_NOMEM;
+    double t_begin = now_s();
+    double *y0 = NULL, *yp0 = NULL, *ts = NULL, *tf_frames = NULL, *frame_q = NULL;
+    memset(res, 0, sizeof *res);
+    for (int k = 0; k < PD_NTIMING; k++) res->timing[k] = -1;
+    if (errlen) err[0] = 0;
+    pd_model* m = &res->model;
+    pd_traj* tr = &res->traj;
+    int want_anim = ps->animation && (sc->frames || sc->video);
+    int want_figs = ps->figures && sc->formats;
+    int writes = ps->data || want_figs || want_anim;
+    pd_outdir od = { .lock_fd = -1 };
+    const char* out = sc->dir;  // where the stages write: the output directory's stage
+
+    if ((rc = pd_preflight_memory(sc, want_figs, want_anim, err, errlen)) < 0) goto fail;
+    rc = PD_ERR_NOMEM;
+
+    if (pd_model_init(m, sc->links, sc->mass, sc->length, sc->gravity, sc->friction, sc->spring) < 0) goto fail;
+    y0 = malloc(sizeof(double) * (size_t)m->ny);
+    yp0 = malloc(sizeof(double) * (size_t)m->ny);
+    res->y_end = malloc(sizeof(double) * (size_t)m->ny);
+    if (!y0 || !yp0 || !res->y_end) goto fail;
+    double t0 = now_s();
+    rc = pd_start(m, sc->pos, sc->vel, y0, yp0, &res->start, err, errlen);
+    if (rc < 0) goto fail;
+    res->timing[PD_T_START] = now_s() - t0;
+    if (ps->log && res->start.projected)
+        fprintf(ps->log, "pendulum: initial state projected onto the constraints (position offset %.3g, "
+                "velocity offset %.3g)\n", res->start.pos_offset, res->start.vel_offset);
+    if (want_figs || want_anim) {
+        // One font for figures and frames, chosen before anything is written.
+        const char* want = ps->font_file ? ps->font_file : PD_FONT_FILE;
+        char fam[128];
+        int fr = pdr_text_font_resolve(want, "DejaVu Sans", res->font_used, sizeof res->font_used,
+                                       fam, sizeof fam);
+        if (fr < 0) {
+            snprintf(err, errlen, "%.400s: cannot load font file, and fontconfig has no match for"
+                     " DejaVu Sans (install fonts-dejavu-core)", want);
+            rc = PD_ERR_RENDER;
+            goto fail;
+        }
+        res->font_fallback = fr == 1;
+        if (res->font_fallback && ps->errlog)
+            fprintf(ps->errlog, "pendulum: warning: %s: cannot load font file; drawing with"
+                    " fontconfig's match for DejaVu Sans instead (%s, %s): figures and frames"
+                    " are not byte-reproducible\n", want, fam, res->font_used);
+    }
+    if ((rc = pd_preflight_start(m, sc, y0, yp0, err, errlen)) < 0) goto fail;
+    if (writes) {
+        const char* planned[16];
+        int np = 0;
+        if (ps->data) {
+            if (sc->data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
+            if (sc->data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
+            planned[np++] = "switches.csv";
+            planned[np++] = "summary.json";
+        }
+        if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
+        if (want_anim && sc->frames) planned[np++] = "frames/";
+        if (want_anim && sc->video) {
+            unsigned af = sc->anim_formats ? sc->anim_formats : PD_ANIM_MP4;
+            if (af & PD_ANIM_MP4) planned[np++] = "animation.mp4";
+            if (af & PD_ANIM_WEBM) planned[np++] = "animation.webm";
+            if (af & PD_ANIM_GIF) planned[np++] = "animation.gif";
+            if (af & PD_ANIM_APNG) planned[np++] = "animation.apng";
+        }
+        planned[np] = NULL;
+        if ((rc = pd_outdir_open(&od, sc->dir, planned, err, errlen)) < 0) goto fail;
+        out = od.stage;
+    }
+
+    // Output times: the samples, and the animation's frame times, both from
+    // the one integration.
+    rc = PD_ERR_NOMEM;
+    ts = malloc(sizeof(double) * (size_t)sc->samples);
+    if (!ts || pd_traj_init(tr, m->nlink, sc->samples) < 0) goto fail;
+    for (int k = 0; k < sc->samples; k++) ts[k] = sc->t0 + (sc->tf - sc->t0) * k / (sc->samples - 1);
+    ts[sc->samples - 1] = sc->tf;
+    pd_run_stream streams[2] = { { ts, sc->samples }, { NULL, 0 } };
+    int nstream = 1;
+    if (want_anim) {
+        int nframe = 0;
+        if ((rc = pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe)) < 0) {
+            if (rc == PD_ERR_INPUT)
+                snprintf(err, errlen, "frame times: t_start = %.17g, t_end = %.17g at fps = %d, speed = %g"
+                         " give no usable frames (at most %d)", sc->t_start, sc->t_end, sc->fps, sc->speed,
+                         PD_MAX_FRAMES);
+            goto fail;
+        }
+        rc = PD_ERR_NOMEM;
+        frame_q = malloc(sizeof(double) * (size_t)nframe * (size_t)m->nq);
+        if (!frame_q) goto fail;
+        streams[1] = (pd_run_stream){ tf_frames, nframe };
+        nstream = 2;
+    }
+    sink sk = { m, tr, frame_q, 0, &res->run };
+    pd_run_settings rs;
+    pd_run_default_settings(&rs);
+    rs.t0 = sc->t0;
+    rs.tf = sc->tf;
+    rs.rtol = sc->rtol;
+    rs.atol = sc->atol;
+    rs.max_steps = sc->max_steps;
+    rs.formulation = sc->formulation;
+    rs.method = sc->method;
+    rs.cancel = ps->cancel;
+    rs.flips = ps->flips;
+    rs.stop_at_flip = ps->stop_at_flip;
+    rs.max_total_steps = sc->max_total_steps;
+    progress_line pl = { ps->log, sc->t0, sc->tf, now_s(), 0, 0 };
+    if (ps->progress && ps->log && isatty(fileno(ps->log))) {
+        rs.progress = on_progress;
+        rs.progress_user = &pl;
+    }
+    t0 = now_s();
+    int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
+    res->timing[PD_T_INTEGRATION] = now_s() - t0;
+    if (pl.shown) fprintf(ps->log, "\n");
+    if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
+    if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
+    if (ps->errlog) {
+        if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
+        if (run_rc == PD_ERR_INTERRUPTED) fprintf(ps->errlog, "pendulum: %s\n", res->run.message);
+    }
+    if (tr->nrow > 0) {
+        // The last sample's state, for callers that tabulate final values.
+        res->t_end = tr->col[tr->c_t][tr->nrow - 1];
+        for (int i = 0; i < m->nq; i++) res->y_end[m->iq + i] = tr->col[tr->c_q + i][tr->nrow - 1];
+        for (int i = 0; i < m->nq; i++) res->y_end[m->iu + i] = tr->col[tr->c_u + i][tr->nrow - 1];
+        for (int i = 0; i < m->nc; i++) res->y_end[m->ilam + i] = tr->col[tr->c_lam + i][tr->nrow - 1];
+        for (int i = 0; i < m->nc; i++) res->y_end[m->inu + i] = tr->col[tr->c_nu + i][tr->nrow - 1];
+    } else {
+        free(res->y_end);
+        res->y_end = NULL;
+    }
+
+    t0 = now_s();
+    rc = pd_digest_make(&res->digest, m, tr, &res->run);
+    if (rc < 0) goto fail;
+    if (ps->data) {
+        if (sc->data_files & PD_DATA_CSV) {
+            rc = write_output(out, "trajectory.csv", csv_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        if (sc->data_files & PD_DATA_NPZ) {
+            rc = write_output(out, "trajectory.npz", npz_writer, tr, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
+        if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        res->timing[PD_T_OUTPUT] = now_s() - t0;
+    }
+    int stage_rc = 0;
+    int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
+    if (want_figs && !stopped) {
+        t0 = now_s();
+        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen), err);
+        res->timing[PD_T_FIGURES] = now_s() - t0;
+    }
+    if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
+        pd_anim_input ai = { .nlink = m->nlink, .length = m->length, .nframe = sk.nframe_got, .t = tf_frames,
+                             .q = frame_q, .mass = m->mass, .cancel = ps->cancel, .font_file = res->font_used };
+        pd_anim_stats as;
+        memset(&as, 0, sizeof as);
+        char msg[1024] = "";
+        t0 = now_s();
+        int r = output_code(pd_animate(&ai, sc, out, !ps->progress, &as, msg, sizeof msg), msg);
+        res->timing[PD_T_ANIMATION] = now_s() - t0;
+        pd_outdir_unstage(msg);
+        if (r < 0) {
+            if (ps->errlog) fprintf(ps->errlog, "pendulum: animation: %s\n", msg);
+            if (!stage_rc || r == PD_ERR_INTERRUPTED) {
+                stage_rc = r;
+                snprintf(err, errlen, "animation: %s", msg);
+            }
+        } else if (as.note[0] && ps->log) {
+            fprintf(ps->log, "pendulum: animation: %s\n", as.note);
+        }
+    }
+    res->timing[PD_T_TOTAL] = now_s() - t_begin;
+    if (ps->data) {
+        pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps),
+                                NULL, NULL };
+        memcpy(si.timing, res->timing, sizeof si.timing);
+        if (res->font_fallback) {
+            si.font_requested = ps->font_file ? ps->font_file : PD_FONT_FILE;
+            si.font_used = res->font_used;
+        }
+        rc = write_output(out, "summary.json", summary_writer, &si, err, errlen);
+        if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+    }
+    if (od.stage && (rc = pd_outdir_commit(&od, err, errlen)) < 0) goto fail;
+    if (ps->log) print_summary(ps->log, res, sc->dir, writes, stage_rc < 0 ? err : NULL);
+    rc = run_rc ? run_rc : cancelled(ps) ? PD_ERR_INTERRUPTED : stage_rc;
+    if (rc == PD_ERR_INTERRUPTED && ps->errlog) fprintf(ps->errlog, "pendulum: interrupted; complete files kept\n");
+    if (rc == PD_ERR_SOLVER || rc == PD_ERR_INTERRUPTED) snprintf(err, errlen, "%s", res->run.message);
+    goto done;
+fail:
+    // What is complete stays, as after a solver stop; bad input wrote nothing.
+    if (od.stage && rc != PD_ERR_INPUT) {
+        char cerr[512] = "";
+        if (pd_outdir_commit(&od, cerr, sizeof cerr) < 0 && ps->errlog) fprintf(ps->errlog, "pendulum: %s\n", cerr);
+    }
+    if (rc == PD_ERR_NOMEM && errlen && !err[0]) snprintf(err, errlen, "out of memory");
+    // Stage failures were logged where they happened; this is for the rest.
+    if (ps->errlog && errlen && err[0]) fprintf(ps->errlog, "pendulum: %s\n", err);
+done:
+    pd_outdir_close(&od);
+    if (!ps->keep_traj) pd_traj_free(tr);
+    free(y0);
+    free(yp0);
+    free(ts);
+    free(tf_frames);
+    free(frame_q);
+    res->rc = rc;
+    return rc;
+}

@@ -1,0 +1,135 @@
+/* sweep — many runs of one scenario with some keys varied.
+ *
+ * A sweep file is a scenario plus a [sweep] section: `section.key = SPEC`
+ * lines name the varied keys (SPEC: `start:stop:count` evenly spaced,
+ * `logspace(a, b, count)` for 10^a .. 10^b, or a comma list of values), and
+ * the reserved keys `mode` (grid: every combination, the first key slowest;
+ * zip: the i-th value of every key), `random` (COUNT runs, each key drawn
+ * uniformly from its range, log-uniformly for logspace, or from its list),
+ * `seed`, `keep` (summary | data | all: what each run writes besides its row)
+ * and `stop_at` (none | first_flip).  Runs are numbered 0..count-1; run i's
+ * values are a pure function of the definition and i, so any process can
+ * run any subset (shards) and the rows agree.
+ *
+ * The pieces: sweep_def.c expands the definition and builds each run's
+ * scenario; sweep_pool.c runs a list of runs on worker threads, appending one
+ * CSV row per finished run to a journal; sweep_table.c owns the journals
+ * (resume, shards, merge) and writes sweep.csv and sweep.json;
+ * sweep_fig.c draws the figures.
+ */
+#ifndef PD_SWEEP_H
+#define PD_SWEEP_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "scenario/scenario.h"
+
+#define PD_SWEEP_MAX_KEYS  16
+#define PD_SWEEP_MAX_RUNS  100000000L
+
+enum pd_sweep_spec { PD_SPEC_LIN, PD_SPEC_LOG, PD_SPEC_LIST };
+enum pd_sweep_mode { PD_SWEEP_GRID, PD_SWEEP_ZIP, PD_SWEEP_RANDOM };
+enum pd_sweep_keep { PD_KEEP_SUMMARY, PD_KEEP_DATA, PD_KEEP_ALL };
+
+typedef struct pd_sweep_key {
+    char*   name;       // "section.key"
+    char*   spec;       // as written
+    int     kind;       // enum pd_sweep_spec
+    int     n;          // values
+    char**  text;       // each value as it goes into --set (n)
+    double* num;        // each value as a number, NaN if it is not one (n)
+    double  lo, hi;     // range for random draws (exponents for logspace)
+} pd_sweep_key;
+
+typedef struct pd_sweep_def {
+    char*         path;        // the sweep file, for messages
+    char*         ini;         // its text
+    size_t        ini_len;
+    int           nset;        // scenario overrides from the command line
+    char**        set;         // "section.key=value" (nset)
+    int           nargset;     // every --set as given, sweep.* included
+    char**        argset;      // (nargset): what a merge needs to rebuild the definition
+    int           nkey;
+    pd_sweep_key  key[PD_SWEEP_MAX_KEYS];
+    int           mode;        // enum pd_sweep_mode
+    long          random;      // runs drawn (random mode)
+    uint64_t      seed;
+    int           keep;        // enum pd_sweep_keep
+    int           stop_at_flip;
+    long          count;       // runs
+    uint64_t      hash;        // of ini text and overrides: the same sweep
+    int           max_links;   // over all runs (after the check)
+    unsigned      formats;     // figure formats of the base scenario
+    int           fig_width;   // px
+    double        dpi;
+} pd_sweep_def;
+
+/* Reads path (its [sweep] section and the scenario around it), applies the
+ * sweep.* overrides among set[] to the definition and keeps the others for
+ * the runs.  0 or PD_ERR_INPUT / PD_ERR_NOMEM with one line in err. */
+int  pd_sweep_def_load(pd_sweep_def* d, const char* path, int nset, const char* const* set,
+                       char* err, size_t errlen);
+/* The same from text kept in a shard's metadata. */
+int  pd_sweep_def_parse(pd_sweep_def* d, const char* path, const char* ini, size_t len, int nset,
+                        const char* const* set, char* err, size_t errlen);
+void pd_sweep_def_free(pd_sweep_def* d);
+/* Value index of key k in run i. */
+int  pd_sweep_value_index(const pd_sweep_def* d, long i, int k);
+/* The text of key k's value in run i, into buf (random mode draws it). */
+const char* pd_sweep_value_text(const pd_sweep_def* d, long i, int k, char* buf, size_t size);
+/* Run i's resolved scenario (pd_scenario_free it).  outdir: the run's
+ * output.dir, or NULL to keep the base one. */
+int  pd_sweep_scenario(const pd_sweep_def* d, long i, const char* outdir, pd_scenario* sc,
+                       char* err, size_t errlen);
+/* Builds every run's scenario once (of shard K of N when nshard > 0): the
+ * first bad one is an input error naming the run and its values.  Sets
+ * max_links (over the links key's values when it varies, else the base
+ * scenario's), formats, fig_width, dpi. */
+int  pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t errlen);
+
+/* ---- sweep_pool.c ---- */
+typedef struct pd_sweep_pool_settings {
+    int          jobs;        // worker threads
+    const char*  rundir;      // parent of per-run directories (keep = data|all)
+    const volatile sig_atomic_t* cancel;  // stop taking runs when non-zero
+    int          progress;    // a progress line on stderr
+} pd_sweep_pool_settings;
+
+typedef struct pd_sweep_pool_stats {
+    long   done, failed;      // rows written by this pool
+    double wall;              // s
+    double integration;       // s, summed over runs
+    double total;             // s, summed over runs (scenario build + pipeline)
+} pd_sweep_pool_stats;
+
+/* Runs the runs idx[0..n) and appends each finished run's row to journal
+ * (one fputs + fflush under a lock).  Returns 0, PD_ERR_INTERRUPTED once the
+ * cancel flag stopped it (rows of the runs in flight are written), or
+ * PD_ERR_NOMEM. */
+int  pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* journal,
+                       const pd_sweep_pool_settings* ps, pd_sweep_pool_stats* st);
+/* The header line of sweep.csv, with its '\n'. */
+int  pd_sweep_csv_header(const pd_sweep_def* d, char** out);
+
+/* ---- sweep_table.c ---- */
+/* Marks done[i] for each whole row of a journal (i < count; rows of other
+ * runs are errors, a torn last line is not a row).  Returns the length of
+ * the whole-row part (to truncate to before appending), 0 without a file, or
+ * a negative code. */
+long pd_sweep_journal_scan(const char* path, long count, unsigned char* done, long* nrows);
+/* sweep.csv in dir from the journals: header, then every run's row in index
+ * order (the first row of a run wins).  *table gets the whole text (free it)
+ * and *failed the rows with success = false.  A run without a row is an
+ * error naming how many are missing. */
+int  pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journals, const char* dir,
+                       char** table, size_t* len, long* failed, char* err, size_t errlen);
+
+/* ---- sweep_fig.c ---- */
+/* Figures of the table (rows in index order, columns as the header) into dir. */
+int  pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const char* dir,
+                      int* nfig, char* err, size_t errlen);
+
+#endif
