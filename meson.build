@@ -59,7 +59,21 @@ conf.set_quoted('PD_DATADIR', pd_datadir)
 # (or staged with DESTDIR): <bin>/../<datadir>/pendulum.
 conf.set_quoted('PD_DATADIR_REL', get_option('datadir') / 'pendulum')
 configure_file(output: 'pd_config.h', configuration: conf)
-config_inc = include_directories('.')
+
+# One include directory per layer (tools/layers, tools/include_views.py): a
+# library is compiled with its own view alone, so an include of a folder its
+# row does not name fails to compile.  implicit_include_directories is off
+# on every target for the same reason.
+python3 = find_program('python3')
+layer_inc = {}
+foreach row : run_command(python3, files('tools/include_views.py'), meson.project_source_root(),
+                          meson.project_build_root() / 'include', meson.project_build_root() / 'pd_config.h',
+                          check: true).stdout().strip().split('\n')
+  f = row.split(' ')
+  # a path under the build root (made above), given relative: meson takes
+  # an absolute one inside the source tree (build/ in CI) for a source path
+  layer_inc += { f[0]: include_directories('include' / f[1]) }
+endforeach
 
 subdir('render')
 subdir('src')

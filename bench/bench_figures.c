@@ -14,6 +14,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "pd_config.h"
 #include "bench_util.h"
 #include "figures/figures.h"
 #include "frames/overlay.h"
@@ -91,14 +92,14 @@ int main(void)
     double t0 = bench_now();
     pdr_text* text;
     char err[256];
-    if (pdr_text_create(&text, NULL, err, sizeof err) < 0) {
+    if (pdr_text_create(&text, PD_FONT_FILE, err, sizeof err) < 0) {
         fprintf(stderr, "bench_figures: %s\n", err);
         return 1;
     }
     double first_font = (bench_now() - t0) * 1e3;
     pdr_text_destroy(text);
     t0 = bench_now();
-    pdr_text_create(&text, NULL, err, sizeof err);
+    pdr_text_create(&text, PD_FONT_FILE, err, sizeof err);
     double later_font = (bench_now() - t0) * 1e3;
     pdr_text_destroy(text);
 
@@ -114,7 +115,7 @@ int main(void)
         if (time_figures(&in, row[i].formats, dir, &row[i].best, &row[i].med) < 0) return 1;
 
     // Overlay: static layer once, then title + composite per frame.
-    pdr_overlay_settings os = { 700, 700, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, NULL };
+    pdr_overlay_settings os = { 700, 700, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, PD_FONT_FILE };
     pdr_overlay* ov;
     t0 = bench_now();
     if (pdr_overlay_create(&ov, &os) < 0) return 1;

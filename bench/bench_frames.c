@@ -16,6 +16,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "pd_config.h"
 #include "bench_util.h"
 #include "frames/frames.h"
 #include "frames/gl.h"
@@ -130,7 +131,7 @@ int main(int argc, char** argv)
     // overlay composite
     pdr_overlay_settings os = { .width = W, .height = H, .xmin = -4.25, .xmax = 4.25,
                                 .ymin = -4.25, .ymax = 4.25, .xlabel = "<i>x</i> (m)",
-                                .ylabel = "<i>y</i> (m)" };
+                                .ylabel = "<i>y</i> (m)", .font_file = PD_FONT_FILE };
     pdr_overlay* ov = NULL;
     double t0 = bench_now();
     if (pdr_overlay_create(&ov, &os) == 0) {
@@ -225,6 +226,7 @@ int main(int argc, char** argv)
         fs.xmax = fs.ymax = 4.25;
         fs.xlabel = "<i>x</i> (m)";
         fs.ylabel = "<i>y</i> (m)";
+        fs.font_file = PD_FONT_FILE;
         char pattern[4200], video[4200];
         snprintf(pattern, sizeof pattern, "%s/frame_%%04d.png", dir);
         snprintf(video, sizeof video, "%s/animation.mp4", dir);

@@ -8,7 +8,7 @@ benchmark('run', bench_run, env: test_env, timeout: 900)
 
 
 # --- compare ----------------------------------------------------------------------
-benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', dependencies: pdr_dep),
+benchmark('bench_compare', executable('bench_compare', 'bench_compare.c', dependencies: pdr_test_dep),
           timeout: 300)
 
 
@@ -24,7 +24,7 @@ benchmark('bench_figures', executable('bench_figures', 'bench_figures.c', depend
 
 # --- frames -----------------------------------------------------------------------
 benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
-                                     dependencies: [pdr_dep, m_dep]),
+                                     dependencies: [pdr_test_dep, m_dep]),
           timeout: 300)
 
 

@@ -29,7 +29,7 @@ run_target('update-golden', depends: pendulum_module, command: [find_program('up
 
 
 # --- scenario ----------------------------------------------------------------
-test('test_scenario', executable('test_scenario', 'test_scenario.c', dependencies: pd_scenario_dep),
+test('test_scenario', executable('test_scenario', 'test_scenario.c', dependencies: pd_scenario_test_dep),
      protocol: 'tap', env: test_env)
 if get_option('fuzz')
   subdir('fuzz')
@@ -38,15 +38,15 @@ endif
 
 # --- figures / plots ------------------------------------------------------------
 plot_test_args = xml_dep.found() ? ['-DPD_HAVE_LIBXML2'] : []
-test('test_ticks', executable('test_ticks', 'test_ticks.c', dependencies: pdr_dep),
+test('test_ticks', executable('test_ticks', 'test_ticks.c', dependencies: pdr_test_dep),
      protocol: 'tap', env: test_env)
 foreach t : ['test_plot', 'test_overlay']
-  test(t, executable(t, t + '.c', dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+  test(t, executable(t, t + '.c', dependencies: [pdr_test_dep, xml_dep], c_args: plot_test_args),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
 # heatmaps, coloured lines, colorbars, colour maps (render/plot/plot_image.c, colormap.c)
 test('test_plot_image', executable('test_plot_image', 'test_plot_image.c',
-                                   dependencies: [pdr_dep, xml_dep], c_args: plot_test_args),
+                                   dependencies: [pdr_test_dep, xml_dep], c_args: plot_test_args),
      protocol: 'tap', env: test_env, timeout: 120)
 test('test_figures', executable('test_figures', 'test_figures.c', dependencies: [pd_dep, xml_dep],
                                 c_args: plot_test_args),
@@ -57,7 +57,7 @@ test('test_figures', executable('test_figures', 'test_figures.c', dependencies: 
 # scene and video are render/ alone; the frame pipeline and the stage need
 # the overlay (plots) and animate.c, so they take pd_dep.
 foreach t : ['test_scene', 'test_video']
-  test(t, executable(t, t + '.c', dependencies: [pdr_dep, m_dep]),
+  test(t, executable(t, t + '.c', dependencies: [pdr_test_dep, m_dep]),
        protocol: 'tap', env: test_env, timeout: 120)
 endforeach
 foreach t : ['test_frame_times', 'test_frames', 'test_animate']
@@ -137,7 +137,7 @@ test('test_run_outputs', find_program('test_run_outputs.sh'), protocol: 'tap', e
      timeout: 300, depends: pendulum_exe)
 test('test_anim_formats', executable('test_anim_formats', 'test_anim_formats.c', dependencies: [pd_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 300, depends: pendulum_exe)
-test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', dependencies: [pdr_dep, m_dep]),
+test('test_mass_discs', executable('test_mass_discs', 'test_mass_discs.c', dependencies: [pdr_test_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120, depends: pendulum_exe)
 test('test_figure_path', executable('test_figure_path', 'test_figure_path.c', dependencies: [pd_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120)
@@ -154,5 +154,10 @@ test('test_outdir', executable('test_outdir', 'test_outdir.c', dependencies: pd_
      protocol: 'tap', env: test_env, timeout: 60)
 test('test_run_bounds', executable('test_run_bounds', 'test_run_bounds.c', dependencies: [pd_dep, m_dep]),
      protocol: 'tap', env: test_env, timeout: 120)
-test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencies: [pdr_dep]),
+test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencies: [pdr_test_dep]),
      protocol: 'tap', env: test_env)
+
+
+# --- the house: layers, includes, headers (tools/layers) ---------------------------
+test('test_layers', python3, args: [files('test_layers.py'), meson.project_build_root()],
+     protocol: 'tap', env: test_env, timeout: 300)

@@ -13,6 +13,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "pd_config.h"
 #include "pipeline/animate.h"
 #include "pd_error.h"
 #include "io/pngio.h"
@@ -58,7 +59,8 @@ int main(void)
         q[4 * k + 2] = length[1] * sin(th2);
         q[4 * k + 3] = length[1] * cos(th2);
     }
-    pd_anim_input in = { .nlink = nlink, .length = length, .nframe = nframe, .t = t, .q = q };
+    pd_anim_input in = { .nlink = nlink, .length = length, .nframe = nframe, .t = t, .q = q,
+                         .font_file = PD_FONT_FILE };
     pd_scenario s;
     memset(&s, 0, sizeof s);
     s.fps = 15;

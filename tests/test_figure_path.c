@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include "pd_config.h"
 #include "plot/colormap.h"
 #include "figures/figure_path.h"
 #include "plot/plot_image.h"
@@ -86,7 +87,7 @@ int main(void)
 {
     pdr_text* text = NULL;
     char err[256];
-    if (!ok(pdr_text_create(&text, NULL, err, sizeof err) == 0, "text (%s)", err)) return tap_done();
+    if (!ok(pdr_text_create(&text, PD_FONT_FILE, err, sizeof err) == 0, "text (%s)", err)) return tap_done();
     check_aspect(text, "wide data", 4.0, 1.0, 1.0, -3.0);
     check_aspect(text, "tall data", 0.5, 3.0, -2.0, 0.5);
 

@@ -13,6 +13,7 @@
 #include <fontconfig/fontconfig.h>
 #include <pango/pangocairo.h>
 
+#include "pd_config.h"
 #include "frames/frames.h"
 #include "io/pngio.h"
 #include "files_util.h"
@@ -83,6 +84,7 @@ static void settings(pdr_frames_settings* fs, const char* dir, const char* sub, 
     fs->ymax = 2.6;
     fs->xlabel = "x";
     fs->ylabel = "y";
+    fs->font_file = PD_FONT_FILE;
     snprintf(pattern, 4200, "%s/%s_%%03d.png", dir, sub);
     snprintf(video, 4200, "%s/%s.mp4", dir, sub);
     fs->png_pattern = pattern;

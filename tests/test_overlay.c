@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <string.h>
 
+#include "pd_config.h"
 #include "figtest.h"
 #include "frames/overlay.h"
 #include "tap.h"
@@ -17,7 +18,7 @@ static int differs(const uint8_t* a, const uint8_t* b, int stride, int y0, int y
 int main(void)
 {
     const int W = 700, H = 700, stride = 4 * W;
-    pdr_overlay_settings s = { W, H, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, NULL };
+    pdr_overlay_settings s = { W, H, -4.25, 4.25, -4.25, 4.25, "x", "y", 0, PD_FONT_FILE };
     pdr_overlay* ov;
     ok(pdr_overlay_create(&ov, &s) == 0, "overlay for a 700x700 frame");
     int x, y, w, h;
@@ -58,12 +59,12 @@ int main(void)
     ok(pdr_overlay_draw(ov, frame, 4 * W - 4, "t") == -EINVAL, "short stride: -EINVAL");
     pdr_overlay_destroy(ov);
 
-    pdr_overlay_settings wide = { 800, 400, 0, 4, -1, 1, NULL, NULL, 0, NULL };
+    pdr_overlay_settings wide = { 800, 400, 0, 4, -1, 1, NULL, NULL, 0, PD_FONT_FILE };
     ok(pdr_overlay_create(&ov, &wide) == 0, "wide window without axis labels");
     pdr_overlay_box(ov, &x, &y, &w, &h);
     ok(abs(w - 2 * h) <= 1, "2:1 window: 2:1 box (%dx%d)", w, h);
     pdr_overlay_destroy(ov);
-    pdr_overlay_settings bad = { 700, 700, 1, 1, 0, 1, NULL, NULL, 0, NULL };
+    pdr_overlay_settings bad = { 700, 700, 1, 1, 0, 1, NULL, NULL, 0, PD_FONT_FILE };
     ok(pdr_overlay_create(&ov, &bad) == -EINVAL && ov == NULL, "empty window: -EINVAL");
     free(frame);
     free(orig);

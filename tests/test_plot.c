@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 
+#include "pd_config.h"
 #include "plot/canvas.h"
 #include "figtest.h"
 #include "plot/plot.h"
@@ -295,7 +296,7 @@ int main(void)
 {
     pdr_text* text;
     char err[256];
-    int r = pdr_text_create(&text, NULL, err, sizeof err);
+    int r = pdr_text_create(&text, PD_FONT_FILE, err, sizeof err);
     ok(r == 0, "font loaded by file: %s", r == 0 ? pdr_text_family(text) : err);
     if (r < 0) return tap_done();
     ok(strcmp(pdr_text_family(text), "DejaVu Sans") == 0, "family read from the file is DejaVu Sans");

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 
+#include "pd_config.h"
 #include "plot/canvas.h"
 #include "plot/colormap.h"
 #include "figtest.h"
@@ -304,7 +305,7 @@ int main(void)
 {
     pdr_text* text;
     char err[256];
-    int r = pdr_text_create(&text, NULL, err, sizeof err);
+    int r = pdr_text_create(&text, PD_FONT_FILE, err, sizeof err);
     ok(r == 0, "font loaded: %s", r == 0 ? "yes" : err);
     if (r < 0) return tap_done();
     test_colormaps();

@@ -60,7 +60,7 @@ typedef struct pdr_frames_settings {
     pdr_scene_style style;                   // chain look
     pdr_progress_fn progress;                // may be NULL
     void*           progress_user;
-    const char*     font_file;               // overlay's font, NULL = PD_FONT_FILE
+    const char*     font_file;               // overlay's font file (required)
 } pdr_frames_settings;
 
 typedef struct pdr_frames_stats {

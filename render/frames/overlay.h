@@ -21,7 +21,7 @@ typedef struct pdr_overlay_settings {
     const char* xlabel;                 // Pango markup, may be NULL
     const char* ylabel;                 // Pango markup, may be NULL
     double      font_px;                // base font size, px (0 = from height)
-    const char* font_file;              // NULL = PD_FONT_FILE of the build
+    const char* font_file;              // the font's file (required)
 } pdr_overlay_settings;
 
 int  pdr_overlay_create(pdr_overlay** ov, const pdr_overlay_settings* s);

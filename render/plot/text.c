@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "pd_config.h"
-
 struct pdr_text {
     FcConfig*             fc;          // private configuration holding one font
     PangoFontMap*         map;         // cairo (FreeType) font map over fc
@@ -44,7 +42,11 @@ static void synthesize(FcPattern* p, gpointer data)
 int pdr_text_create(pdr_text** out, const char* font_file, char* err, size_t errlen)
 {
     *out = NULL;
-    const char* file = font_file ? font_file : PD_FONT_FILE;
+    const char* file = font_file;
+    if (!file) {
+        if (err) snprintf(err, errlen, "no font file given");
+        return -EINVAL;
+    }
     int r = -ENOMEM;
     cairo_font_options_t* fo = NULL;
     pdr_text* t = calloc(1, sizeof(*t));
@@ -120,7 +122,6 @@ static int font_loads(const char* file, char** family)
 int pdr_text_font_resolve(const char* file, const char* family, char* used, size_t usedlen,
                           char* used_family, size_t famlen)
 {
-    if (!file) file = PD_FONT_FILE;
     char* fam = NULL;
     if (font_loads(file, &fam)) {
         snprintf(used, usedlen, "%s", file);

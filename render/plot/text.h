@@ -24,11 +24,12 @@ typedef struct pdr_text_box {
     double baseline;   // from the top of the rectangle to the first baseline
 } pdr_text_box;
 
-/* font_file NULL: PD_FONT_FILE of the build.  Returns 0, -ENOENT (file not
- * loadable as a font), -ENOMEM or -EIO; err names the file. */
+/* font_file: the font's file (the caller chooses it; render/ knows no
+ * default).  Returns 0, -EINVAL (NULL), -ENOENT (file not loadable as a
+ * font), -ENOMEM or -EIO; err names the file. */
 int  pdr_text_create(pdr_text** t, const char* font_file, char* err, size_t errlen);
 void pdr_text_destroy(pdr_text* t);
-/* The font file to create texts with: file itself (NULL: PD_FONT_FILE) when
+/* The font file to create texts with: file itself when
  * it loads, else the file of fontconfig's match for family among the
  * system's fonts — which makes output depend on the machine.  Returns 0
  * (file loads), 1 (fallback used) or -ENOENT (neither); used and

@@ -28,7 +28,7 @@ typedef struct pd_anim_input {
     const double* q;       // link vectors (x_i, y_i) relative to P_{i-1} (nframe * 2*nlink)
     const double* mass;    // kg (nlink), for the disc sizes; NULL = all equal
     const volatile sig_atomic_t* cancel;  // stop between frames when non-zero (may be NULL)
-    const char*   font_file;  // overlay font, NULL = PD_FONT_FILE
+    const char*   font_file;  // overlay font file (required)
 } pd_anim_input;
 
 typedef struct pd_anim_stats {

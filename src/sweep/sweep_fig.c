@@ -8,6 +8,7 @@
  * evenly spaced numbers over their positions.  Other sweeps (zip, random,
  * three or more keys) have no figures: the table is the result.
  */
+#include "pd_config.h"
 #include "sweep/sweep.h"
 
 #include <math.h>
@@ -170,7 +171,7 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
         rc = PD_ERR_INPUT;
         goto fail;
     }
-    if (pdr_text_create(&text, NULL, err, errlen) < 0) {
+    if (pdr_text_create(&text, PD_FONT_FILE, err, errlen) < 0) {
         rc = PD_ERR_RENDER;
         goto fail;
     }

@@ -8,11 +8,11 @@ fuzz_flags = ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=all'
 fuzz_lib_flags = ['-fsanitize=fuzzer-no-link,address,undefined', '-fno-sanitize-recover=all', '-g']
 
 fuzz_scenario_lib = static_library('pd_scenario_fuzz', pd_scenario_sources, seed_ini_c,
-  include_directories: [include_directories('../../src'), config_inc],
+  include_directories: layer_inc['src/scenario'], implicit_include_directories: false,
   c_args: fuzz_lib_flags,
   dependencies: [inih_dep, jsonc_dep, m_dep])
 fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
-  include_directories: [include_directories('../../src'), config_inc],
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
   link_with: fuzz_scenario_lib,
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
@@ -27,11 +27,11 @@ fuzz_png_lib = static_library('pdr_png_fuzz',
         '../../render/compare/compare_result.c', '../../render/compare/compare_image.c',
         '../../render/compare/compare_video.c', '../../render/compare/compare_report.c',
         '../../render/compare/compare_junit.c', 'fuzz_codecs_none.c'),
-  include_directories: [include_directories('../../render'), config_inc],
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
   c_args: fuzz_lib_flags,
   dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
 fuzz_png = executable('fuzz_png', 'fuzz_png.c',
-  include_directories: [include_directories('../../render'), config_inc],
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
   link_with: fuzz_png_lib,
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
@@ -39,11 +39,11 @@ fuzz_png = executable('fuzz_png', 'fuzz_png.c',
 
 # Video reader (video_read.c) on libavformat / libavcodec / libswscale.
 fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video/video_read.c'),
-  include_directories: [include_directories('../../render'), config_inc],
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
   c_args: fuzz_lib_flags,
   dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
 fuzz_video = executable('fuzz_video', 'fuzz_video.c',
-  include_directories: [include_directories('../../render'), config_inc],
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
   link_with: fuzz_video_lib,
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,

@@ -1,0 +1,20 @@
+# compare: the core (PNG, metrics, walk, manifest, reports, hashes) needs
+# only libpng, json-c and nettle — the `pendulum` launcher links it alone;
+# videos, SVG and PDF come through compare_codecs.h, provided by
+# compare_codecs_static.c in the module or by src/cli/codecs_dl.c.
+nettle_dep = dependency('nettle')
+pdr_compare_ext = [jsonc_dep, nettle_dep, thread_dep]
+pdr_compare_lib = static_library('pdr_compare',
+  files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c', 'compare_walk.c',
+        'compare_manifest.c', 'compare_video.c', 'compare_hash.c', 'compare_report.c',
+        'compare_junit.c'),
+  include_directories: layer_inc['render/compare'], implicit_include_directories: false,
+  dependencies: [pdr_io_dep] + pdr_compare_ext)
+pdr_compare_dep = declare_dependency(link_with: pdr_compare_lib, dependencies: [pdr_io_dep] + pdr_compare_ext)
+
+pdr_codecs_ext = [dependency('librsvg-2.0'), dependency('poppler-glib'), cairo_dep]
+pdr_codecs_lib = static_library('pdr_codecs', files('compare_codecs.c', 'compare_codecs_static.c'),
+  include_directories: layer_inc['render/compare'], implicit_include_directories: false,
+  dependencies: [pdr_compare_dep, pdr_video_dep] + pdr_codecs_ext)
+pdr_codecs_dep = declare_dependency(link_with: pdr_codecs_lib,
+  dependencies: [pdr_compare_dep, pdr_video_dep] + pdr_codecs_ext)

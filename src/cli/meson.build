@@ -1,0 +1,26 @@
+# cli: the process — argv, environment, signals, stdout/stderr, exit codes.
+pd_cli_lib = static_library('pd_cli',
+  files('cmd_compare.c', 'cmd_plot.c', 'cmd_scenario.c', 'cmd_study.c', 'cmd_sweep.c'),
+  include_directories: layer_inc['src/cli'], implicit_include_directories: false,
+  dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])
+pd_cli_dep = declare_dependency(link_with: pd_cli_lib, dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])
+
+# Everything of src/ and render/ for the tests and benchmarks, which see every
+# folder (tools/layers' row "tests").
+pd_dep = declare_dependency(include_directories: layer_inc['tests'], dependencies: pd_cli_dep)
+pd_scenario_test_dep = declare_dependency(include_directories: layer_inc['tests'], dependencies: pd_scenario_dep)
+pdr_test_dep = declare_dependency(include_directories: layer_inc['tests'], dependencies: pdr_dep)
+pdc_core_dep = declare_dependency(include_directories: layer_inc['tests'],
+                                  dependencies: [pdr_io_dep, pdr_compare_dep])
+
+# Fast start: `pendulum` is a light launcher (libc, libpng, json-c, nettle,
+# zlib) that runs --version and compare itself and loads everything else,
+# main.c included, from pendulum-full.so beside it (build tree) or in
+# libdir/pendulum (installed).
+pendulum_module = shared_module('pendulum-full', 'main.c',
+  include_directories: layer_inc['src/cli'], implicit_include_directories: false,
+  dependencies: pd_cli_dep,
+  name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')
+pendulum_exe = executable('pendulum', 'launcher.c', 'cmd_compare.c', 'module_path.c', 'codecs_dl.c',
+  include_directories: layer_inc['src/cli'], implicit_include_directories: false,
+  dependencies: [pdr_io_dep, pdr_compare_dep, dl_dep], install: true)
