@@ -51,7 +51,7 @@ int main(void)
     double wall1 = 0;
     for (int jobs = 1; jobs <= 2; jobs++) {
         FILE* sink = fopen("/dev/null", "w");
-        pd_sweep_pool_settings ps = { jobs, "/nonexistent", NULL, 0 };
+        pd_sweep_pool_settings ps = { .jobs = jobs, .rundir = "/nonexistent" };
         pd_sweep_pool_stats st;
         double c0 = cpu_s();
         int r = pd_sweep_pool_run(&d, idx, d.count, sink, &ps, &st);

@@ -1,5 +1,5 @@
-/* compare_cli — `pendulum compare` as a program of its own, until src/cli/main.c
- * dispatches to it: the report and matplotlib checks run it.  Like
+/* compare_cli — `pendulum compare` as a program of its own, linked with the
+ * whole module: the report and matplotlib checks run it.  Like
  * pendulum, it takes the word "compare" first (and also works without it). */
 #include "cli/cmd_compare.h"
 
@@ -14,7 +14,8 @@ int main(int argc, char** argv)
         argc--;
     }
     argv[0] = name;
-    int code = pd_cmd_compare(argc, argv);
+    pd_cli cli = { .cmd = "compare", .out = stdout, .err = stderr };
+    int code = pd_cmd_compare(&cli, argc, argv);
     fflush(stdout);
     return code;
 }

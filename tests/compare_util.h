@@ -6,6 +6,7 @@
 #ifndef PD_COMPARE_UTIL_H
 #define PD_COMPARE_UTIL_H
 
+#include "cli/cli.h"
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -216,7 +217,7 @@ done:
 
 /* Runs pd_cmd_compare-like `fn` with argv (NULL-terminated, argv[0] "compare"),
  * stdout and stderr captured into malloc'd strings. */
-static inline int cu_run(int (*fn)(int, char**), const char* const* args, char** out, char** err)
+static inline int cu_run(int (*fn)(pd_cli*, int, char**), const char* const* args, char** out, char** err)
 {
     char dir[512];
     if (cu_tmpdir(dir, sizeof dir, "cli") < 0) return -1;
@@ -239,7 +240,8 @@ static inline int cu_run(int (*fn)(int, char**), const char* const* args, char**
         argc++;
     }
     argv[argc] = NULL;
-    int code = fn(argc, argv);
+    pd_cli cli = { .cmd = argv[0], .out = stdout, .err = stderr };
+    int code = fn(&cli, argc, argv);
     fflush(stdout);
     fflush(stderr);
     dup2(save_out, 1);

@@ -161,3 +161,6 @@ test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencie
 # --- the house: layers, includes, headers (tools/layers) ---------------------------
 test('test_layers', python3, args: [files('test_layers.py'), meson.project_build_root()],
      protocol: 'tap', env: test_env, timeout: 300)
+# --- the house: one exit table, every command and class (src/cli/cli.h) ------------
+test('test_exit_codes', find_program('test_exit_codes.sh'), protocol: 'tap', env: test_env,
+     timeout: 600, depends: [pendulum_exe, pendulum_module])

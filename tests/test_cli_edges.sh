@@ -57,7 +57,7 @@ done
 "$PD" >/dev/null 2>"$T/e"; head -1 "$T/e" | grep -q '^Usage: pendulum '; ok $? "no command: 'Usage:' on stderr"
 ! grep -rhoE '"usage: ' "$SRC/src" "$SRC/render" | grep -q .; ok $? "no lower-case \"usage:\" in the sources"
 # The options each command's getopt table accepts, all in its --help.
-for pair in run:main.c compare:cmd_compare.c scenario:cmd_scenario.c sweep:cmd_sweep.c; do
+for pair in run:cmd_run.c compare:cmd_compare.c scenario:cmd_scenario.c sweep:cmd_sweep.c; do
   c=${pair%%:*}; f=${pair#*:}
   missing=0; count=0
   "$PD" $c --help > "$T/h"

@@ -328,12 +328,12 @@ static void test_bounds(const char* dir, const char* cli_exe)
            "%ux%u header against 8x8: exit %d, '%s'", dims[k][0], dims[k][1], c, g_out);
     }
 
-    // Write errors on stdout are an exit code.
+    // Write errors on stdout are an output error (cli.h's table).
     if (cli_exe && access("/dev/full", W_OK) == 0) {
         char cmd[2400];
         snprintf(cmd, sizeof cmd, "'%s' compare '%s' '%s' --json > /dev/full 2>/dev/null", cli_exe, de, da);
         int st = system(cmd);
-        ok(WIFEXITED(st) && WEXITSTATUS(st) == 2, "stdout on /dev/full: exit %d",
+        ok(WIFEXITED(st) && WEXITSTATUS(st) == 5, "stdout on /dev/full: exit %d (an output error, as in every command)",
            WIFEXITED(st) ? WEXITSTATUS(st) : -1);
     } else {
         ok(1, "# SKIP no /dev/full or no compare program");

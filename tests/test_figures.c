@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 
+#include "pd_config.h"
 #include "figtest.h"
 #include "figures/figures.h"
 #include "pd_error.h"
@@ -90,6 +91,7 @@ static void input(pd_figures_input* in, run_data* d, const pd_report_section* se
     in->switch_t = (const double* const*)d->switch_t;
     in->nsection = nsec;
     in->section = sec;
+    in->font_file = PD_FONT_FILE;
 }
 
 static int write_to(const pd_figures_input* in, const pd_scenario* s, const char* dir, char* err)

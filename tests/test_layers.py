@@ -10,6 +10,8 @@
   "render/"; nothing outside src/cli includes cli/; model/ includes no
   SUNDIALS header (system headers are visible to every library, so this one
   is the check's, not the compiler's).
+- Only src/cli touches the process: nowhere else stdout, stderr, getenv,
+  exit, signal handlers or printf (comments and strings aside).
 TAP output.  Argument: the build directory."""
 import json, os, re, shlex, subprocess, sys, tempfile
 
@@ -158,6 +160,38 @@ for x in spelling + cli_in + model_sun:
 ok(not spelling, 'every quoted include names its folder ("model/model.h")')
 ok(not cli_in, 'nothing outside src/cli includes cli/')
 ok(not model_sun, 'src/model includes no SUNDIALS header')
+
+# Only src/cli touches the process.
+proc_re = re.compile(r'\b(stdout|stderr|stdin|getenv|secure_getenv|setenv|putenv|unsetenv|exit|_exit|'
+                     r'_Exit|quick_exit|atexit|signal|sigaction|sigprocmask|printf|vprintf|puts|putchar|'
+                     r'perror|isatty)\b')
+def code_only(text):
+    # drop comments, string and character literals; keep line breaks for line numbers
+    out = re.sub(r'/\*.*?\*/', lambda m: '\n' * m.group(0).count('\n'), text, flags=re.S)
+    out = re.sub(r'//[^\n]*', '', out)
+    out = re.sub(r'^\s*#[^\n]*', '', out, flags=re.M)            # <signal.h> for sig_atomic_t
+    out = re.sub(r'format\s*\(\s*printf', 'format(', out)       # __attribute__((format(printf, ..)))
+    out = re.sub(r'"(\\.|[^"\\\n])*"', '""', out)
+    return re.sub(r"'(\\.|[^'\\\n])*'", "''", out)
+touch = []
+for folder in layers:
+    if folder == 'src/cli':
+        continue
+    for fn in sorted(os.listdir(os.path.join(root, folder))):
+        if not fn.endswith(('.c', '.h')):
+            continue
+        text = code_only(open(os.path.join(root, folder, fn)).read())
+        for i, line in enumerate(text.split('\n'), 1):
+            m = proc_re.search(line)
+            if m:
+                touch.append('%s/%s:%d: %s' % (folder, fn, i, m.group(1)))
+for x in touch:
+    print('# ' + x)
+ok(not touch, 'outside src/cli nothing prints to stdout/stderr, reads the environment, handles signals or exits')
+# ... and the check can fail: a line that would break the rule is caught
+ok(proc_re.search(code_only('x = 1; fprintf(stderr, "/* no */"); // stdout')) is not None and
+   proc_re.search(code_only('/* stdout */ snprintf(b, n, "stderr");')) is None,
+   'the process check sees code and not comments or strings')
 
 print('1..%d' % n)
 sys.exit(1 if failed else 0)

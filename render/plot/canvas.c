@@ -27,7 +27,7 @@ struct pdr_canvas {
     double           scale;  // points per px for vector pages, else 1
     double           width, height;  // px, current page
     membuf           svg;    // SVG text, rewritten before it is stored
-    int              write_failed;
+    int              write_failed;  // -errno of the first failed write (EIO if unknown), else 0
     double           dpi;    // px per inch (PNG pHYs)
     char             software[128];  // PNG Software / PDF Creator, "" = none
 };
@@ -45,8 +45,10 @@ const char* pdr_format_ext(pdr_format fmt)
 static cairo_status_t write_file(void* closure, const unsigned char* data, unsigned int n)
 {
     pdr_canvas* c = closure;
+    errno = 0;
     if (fwrite(data, 1, n, c->file.fp) != n) {
-        c->write_failed = 1;
+        // the cause (ENOSPC, EFBIG), not Cairo's bare "error while writing"
+        if (!c->write_failed) c->write_failed = errno ? -errno : -EIO;
         return CAIRO_STATUS_WRITE_ERROR;
     }
     return CAIRO_STATUS_SUCCESS;
@@ -212,8 +214,10 @@ static int store_svg(pdr_canvas* c)
         done = j;
         i = j - 1;
     }
-    fwrite(s + done, 1, n - done, c->file.fp);
-    return ferror(c->file.fp) ? -EIO : 0;
+    errno = 0;
+    size_t last = fwrite(s + done, 1, n - done, c->file.fp);
+    if (last == n - done && !ferror(c->file.fp)) return 0;
+    return errno ? -errno : -EIO;
 }
 
 int pdr_canvas_close(pdr_canvas* c, char* err, size_t errlen)
@@ -222,16 +226,17 @@ int pdr_canvas_close(pdr_canvas* c, char* err, size_t errlen)
     const char* what = NULL;
     cairo_status_t st = cairo_status(c->cr);
     if (c->fmt == PDR_FORMAT_PNG && st == CAIRO_STATUS_SUCCESS) {
+        int wr;
         cairo_surface_flush(c->surf);
         // libpng directly: cairo's own writer uses zlib's default level,
         // which made PNG figures the slowest output by far.
         pdr_png_meta meta = { c->software[0] ? c->software : NULL, c->dpi };
-        if (pdr_png_write_stream_meta(c->file.fp, c->file.path, cairo_image_surface_get_data(c->surf),
+        if ((wr = pdr_png_write_stream_meta(c->file.fp, c->file.path, cairo_image_surface_get_data(c->surf),
                                       cairo_image_surface_get_width(c->surf),
                                       cairo_image_surface_get_height(c->surf),
                                       cairo_image_surface_get_stride(c->surf),
-                                      PDR_PNG_FAST | PDR_PNG_CAIRO, &meta, err, errlen) < 0) {
-            c->write_failed = 1;
+                                      PDR_PNG_FAST | PDR_PNG_CAIRO, &meta, err, errlen)) < 0) {
+            c->write_failed = wr;
             st = CAIRO_STATUS_WRITE_ERROR;
         }
     }
@@ -240,8 +245,8 @@ int pdr_canvas_close(pdr_canvas* c, char* err, size_t errlen)
     cairo_surface_finish(c->surf);
     if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(c->surf);
     if (st != CAIRO_STATUS_SUCCESS) {
-        r = c->write_failed ? -EIO : -ENOMEM;
-        what = c->write_failed ? strerror(EIO) : cairo_status_to_string(st);
+        r = c->write_failed ? c->write_failed : -ENOMEM;
+        what = c->write_failed ? strerror(-c->write_failed) : cairo_status_to_string(st);
     } else if (c->fmt == PDR_FORMAT_SVG) {
         if (c->svg.failed) {
             r = -ENOMEM;

@@ -1,4 +1,6 @@
 #include "cli/cmd_compare.h"
+#include "cli/cli.h"
+#include "pd_error.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -146,7 +148,7 @@ static void print_pair(FILE* o, const pdc_pair* p)
     if (p->message[0]) fprintf(o, "        %s\n", p->message);
 }
 
-int pd_cmd_compare(int argc, char** argv)
+int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
 {
     static const struct option longopts[] = {
         { "tolerance",     required_argument, NULL, OPT_TOLERANCE },
@@ -263,7 +265,7 @@ int pd_cmd_compare(int argc, char** argv)
             break;
         case 'h':
             fputs(usage_text, stdout);
-            return 0;
+            return pd_cli_check_stdout(cli);
         case ':':
             return usage_error("option '%s' needs a value", argv[optind - 1]);
         default:
@@ -293,7 +295,7 @@ int pd_cmd_compare(int argc, char** argv)
     pdc_result res;
     char err[512];
     int r = pdc_compare(expected, actual, &s, &res, err, sizeof err);
-    int code = r < 0 ? 2 : pdc_result_exit_code(&res);
+    int code = r < 0 ? pd_cli_exit(r) : pdc_result_exit_code(&res);
     for (int i = 0; i < res.npair; i++) {
         const pdc_pair* p = &res.pair[i];
         // New files are listed with -v or when they fail (--strict); the summary counts them.
@@ -327,7 +329,7 @@ int pd_cmd_compare(int argc, char** argv)
             // Keep stdout parseable even when nothing could be compared.
             // (valid UTF-8 too: the message may quote a file name).
             char* clean = pdc_utf8_clean(err);
-            fputs("{ \"passed\": false, \"exit_code\": 2, \"error\": \"", stdout);
+            fprintf(stdout, "{ \"passed\": false, \"exit_code\": %d, \"error\": \"", code);
             for (const char* q = clean ? clean : "out of memory"; *q; q++) {
                 if (*q == '"' || *q == '\\') fputc('\\', stdout);
                 if ((unsigned char)*q >= 0x20) fputc(*q, stdout);
@@ -337,8 +339,7 @@ int pd_cmd_compare(int argc, char** argv)
         } else {
             char* txt = pdc_result_json(&res, &s);
             if (!txt) {
-                fputs("pendulum compare: out of memory\n", stderr);
-                code = 2;
+                code = pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
             } else {
                 fputs(txt, stdout);
                 fputc('\n', stdout);
@@ -347,13 +348,7 @@ int pd_cmd_compare(int argc, char** argv)
         }
     }
     // A full disk or a closed pipe on stdout is a failure, not silence.
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        int e = errno;
-        fprintf(stderr, "pendulum compare: writing to standard output failed: %s\n",
-                e ? strerror(e) : "I/O error");
-        code = 2;
-        clearerr(stdout);
-    }
+    if (pd_cli_check_stdout(cli)) code = PD_EXIT_OUTPUT;
     pdc_result_free(&res);
     return code;
 }

@@ -6,6 +6,8 @@
 #ifndef PD_CMD_COMPARE_H
 #define PD_CMD_COMPARE_H
 
-int pd_cmd_compare(int argc, char** argv);
+#include "cli/cli.h"
+
+int pd_cmd_compare(pd_cli* cli, int argc, char** argv);
 
 #endif

@@ -1,4 +1,7 @@
 #include "cli/cmd_plot.h"
+#include "cli/cli.h"
+#include "figures/figures.h"
+#include "pd_config.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -9,14 +12,13 @@
 
 #include "io/afile.h"
 #include "figures/figure_path.h"
-#include "pd_config.h"
 #include "pd_error.h"
 #include "plot/plot.h"
 #include "data/rundir.h"
 #include "scenario/scenario.h"
 #include "plot/text.h"
 
-enum { EXIT_INPUT = 2, EXIT_RENDER = 4, MAX_RUNS = 64 };
+enum { MAX_RUNS = 64 };
 
 static const char usage_text[] =
     "Usage: pendulum plot DIR1 [DIR2 ...] [-o DIR] [--label LABEL]... [-f LIST]\n"
@@ -207,7 +209,7 @@ static const char* base_name(const char* dir)
     return s;
 }
 
-int pd_cmd_plot(int argc, char** argv)
+int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
 {
     static const struct option opts[] = {
         { "output", required_argument, NULL, 'o' }, { "label", required_argument, NULL, 'l' },
@@ -226,67 +228,70 @@ int pd_cmd_plot(int argc, char** argv)
         case 'l':
             if (nlabel == MAX_RUNS) {
                 fprintf(stderr, "pendulum plot: at most %d labels\n", MAX_RUNS);
-                return EXIT_INPUT;
+                return PD_EXIT_INPUT;
             }
             labels[nlabel++] = optarg;
             break;
         case 'f':
             if (parse_formats(optarg, &formats) < 0) {
                 fprintf(stderr, "pendulum plot: --format '%s': expected a comma list of png, svg, pdf\n", optarg);
-                return EXIT_INPUT;
+                return PD_EXIT_INPUT;
             }
             break;
         case 'h': fputs(usage_text, stdout); return 0;
         default:
             fprintf(stderr, "pendulum plot: unknown option '%s'\n(see pendulum plot --help)\n", argv[optind - 1]);
-            return EXIT_INPUT;
+            return PD_EXIT_INPUT;
         }
     }
     int nrun = argc - optind;
     if (nrun < 1) {
         fprintf(stderr, "pendulum plot: no run directory given\n(see pendulum plot --help)\n");
-        return EXIT_INPUT;
+        return PD_EXIT_INPUT;
     }
     if (nrun > MAX_RUNS) {
         fprintf(stderr, "pendulum plot: %d runs; at most %d\n", nrun, MAX_RUNS);
-        return EXIT_INPUT;
+        return PD_EXIT_INPUT;
     }
     if (nlabel && nlabel != nrun) {
         fprintf(stderr, "pendulum plot: %d labels for %d runs (give one --label per run, or none)\n", nlabel, nrun);
-        return EXIT_INPUT;
+        return PD_EXIT_INPUT;
     }
     if (!*outdir) {
         fprintf(stderr, "pendulum plot: --output: empty directory name\n");
-        return EXIT_INPUT;
+        return PD_EXIT_INPUT;
     }
     plot_ctx c = { nrun, calloc((size_t)nrun, sizeof(pd_run_files)), NULL, NULL };
     const char* lab[MAX_RUNS];
     c.label = lab;
     int code = 0;
     char err[1024] = "";
-    if (!c.run) {
-        fprintf(stderr, "pendulum plot: out of memory\n");
-        return EXIT_RENDER;
-    }
+    if (!c.run) return pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
     // Everything read and checked before the first write.
     for (int j = 0; j < nrun; j++) {
         int r = pd_run_files_read(&c.run[j], argv[optind + j], err, sizeof err);
         if (r < 0) {
-            fprintf(stderr, "pendulum plot: %s\n", err);
-            code = r == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;
+            code = pd_cli_fail(cli, r, err);
             goto done;
         }
         lab[j] = nlabel ? labels[j] : base_name(argv[optind + j]);
     }
-    if (pdr_mkdirs(outdir) < 0) {
-        fprintf(stderr, "pendulum plot: %s: cannot create the directory: %s\n", outdir, strerror(errno));
-        code = EXIT_INPUT;
+    int mr = pdr_mkdirs(outdir);
+    if (mr < 0) {
+        code = pd_cli_fail(cli, pd_err_errno(-mr, err, sizeof err, "%s: cannot create the directory", outdir), err);
         goto done;
     }
+    char font[512], warn[1200];
+    int fallback;
+    mr = pd_figures_font(cli->font_file, font, sizeof font, &fallback, warn, sizeof warn, err, sizeof err);
+    if (mr < 0) {
+        code = pd_cli_fail(cli, mr, err);
+        goto done;
+    }
+    if (warn[0]) fprintf(cli->err, "pendulum plot: %s\n", warn);
     char terr[256];
-    if (pdr_text_create(&c.text, PD_FONT_FILE, terr, sizeof terr) < 0) {
-        fprintf(stderr, "pendulum plot: %s\n", terr);
-        code = EXIT_RENDER;
+    if ((mr = pdr_text_create(&c.text, font, terr, sizeof terr)) < 0) {
+        code = pd_cli_fail(cli, pd_err_from_render(mr), terr);
         goto done;
     }
     static const char* const fname[3] = { "diagnostics", "energy", "path" };
@@ -295,17 +300,18 @@ int pd_cmd_plot(int argc, char** argv)
         pdp_figure* f = NULL;
         int r = build[k](&c, &f);
         if (r < 0) {
-            fprintf(stderr, "pendulum plot: %s: %s\n", fname[k], strerror(-r));
-            code = EXIT_RENDER;
+            snprintf(err, sizeof err, "%s: %s", fname[k], strerror(-r));
+            code = pd_cli_fail(cli, pd_err_from_render(r), err);
         }
         for (int fmt = 0; fmt < 3 && !code; fmt++) {
             if (!(formats & 1u << fmt)) continue;
             char path[4200];
             snprintf(path, sizeof path, "%s/%s.%s", outdir, fname[k], pdr_format_ext((pdr_format)fmt));
             r = pdp_figure_write(f, path, (pdr_format)fmt, err, sizeof err);
+            // after the first write nothing is "bad input" (exit 2 means nothing was written)
             if (r < 0) {
-                fprintf(stderr, "pendulum plot: %s\n", err);
-                code = r == -ENOMEM ? EXIT_RENDER : EXIT_INPUT;
+                int cls = pd_err_from_errno(-r);
+                code = pd_cli_fail(cli, cls == PD_ERR_INPUT && (k || fmt) ? PD_ERR_OUTPUT : cls, err);
             }
         }
         pdp_figure_destroy(f);

@@ -14,6 +14,8 @@
 #ifndef PD_CMD_PLOT_H
 #define PD_CMD_PLOT_H
 
-int pd_cmd_plot(int argc, char** argv);
+#include "cli/cli.h"
+
+int pd_cmd_plot(pd_cli* cli, int argc, char** argv);
 
 #endif

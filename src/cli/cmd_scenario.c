@@ -1,4 +1,5 @@
 #include "cli/cmd_scenario.h"
+#include "cli/cli.h"
 
 #include <ctype.h>
 #include <dirent.h>
@@ -13,7 +14,8 @@
 #include "pd_config.h"
 #include "scenario/scenario.h"
 
-enum { EXIT_USAGE = 2 };
+/* every failure of `scenario` is its input (a name, a file) */
+enum { EXIT_USAGE = PD_EXIT_INPUT };
 
 static const char usage_text[] =
     "Usage: pendulum scenario [--keys | --list | --man | NAME]\n"
@@ -373,8 +375,9 @@ static int print_man(void)
 
 /* ---------------------------------------------------------------- main -- */
 
-int pd_cmd_scenario(int argc, char** argv)
+int pd_cmd_scenario(pd_cli* cli, int argc, char** argv)
 {
+    (void)cli;  // prints the scenario itself: nothing of the context applies
     enum { OPT_MAN = 256 };
     static const struct option opts[] = {
         {"keys", no_argument, NULL, 'k'}, {"list", no_argument, NULL, 'l'},

@@ -12,6 +12,8 @@
 #ifndef PD_CMD_SCENARIO_H
 #define PD_CMD_SCENARIO_H
 
-int pd_cmd_scenario(int argc, char** argv);
+#include "cli/cli.h"
+
+int pd_cmd_scenario(pd_cli* cli, int argc, char** argv);
 
 #endif

@@ -1,4 +1,5 @@
 #include "cli/cmd_study.h"
+#include "cli/cli.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -16,7 +17,6 @@
 #include "study/study.h"
 #include "study/study_figures.h"
 
-enum { EXIT_INPUT = 2, EXIT_SOLVER = 3, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
 
 static const char usage_study[] =
     "Usage: pendulum study KIND [SCENARIO.ini] [-o DIR] [--set SECTION.KEY=VALUE]... [options]\n"
@@ -81,24 +81,13 @@ static int write_file(const char* path, int (*fn)(const void*, const void*, FILE
         if ((r = fn(a, b, f.fp)) < 0) pdr_afile_abort(&f);
         else r = pdr_afile_commit(&f);
     }
-    if (r < 0) snprintf(err, errlen, "%.900s: cannot write: %s", path, strerror(-r));
+    if (r < 0) r = pd_err_errno(-r, err, errlen, "%.900s: cannot write", path);
     return r;
 }
 
 static int w_csv(const void* a, const void* b, FILE* fp) { (void)b; return pd_study_write_csv(a, fp); }
 static int w_json(const void* a, const void* b, FILE* fp) { return pd_study_write_json(a, b, fp); }
 static int w_wp(const void* a, const void* b, FILE* fp) { (void)b; return pd_study_wp_write_csv(a, fp); }
-
-static int exit_code(int rc)
-{
-    switch (rc) {
-    case PD_OK:              return 0;
-    case PD_ERR_INPUT:       return EXIT_INPUT;
-    case PD_ERR_SOLVER:      return EXIT_SOLVER;
-    case PD_ERR_INTERRUPTED: return EXIT_INTERRUPTED;
-    default:                 return EXIT_RENDER;
-    }
-}
 
 static void print_study(const pd_study* st)
 {
@@ -126,8 +115,9 @@ static void print_wp(const pd_study_wp* wp)
         }
 }
 
-int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
+int pd_cmd_study(pd_cli* cli, int argc, char** argv)
 {
+    const volatile sig_atomic_t* cancel = cli->cancel;
     static const struct option opts[] = {
         { "output", required_argument, NULL, 'o' }, { "set", required_argument, NULL, 's' },
         { "rtol", required_argument, NULL, 'r' },   { "repeats", required_argument, NULL, 'n' },
@@ -140,7 +130,7 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
     int nset = 0, quiet = 0, repeats = 3, ntol = 0, c;
     double tols[PD_STUDY_MAX_TOLS];
     const char* range = "1e-3:1e-11";
-    if (!set) return EXIT_RENDER;
+    if (!set) return pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
     optind = 1;
     opterr = 0;
     int rc = PD_ERR_INPUT;
@@ -164,7 +154,7 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
             repeats = (int)v;
             break;
         }
-        case 'q': quiet = 1; break;
+        case 'q': quiet = cli->quiet = 1; break;
         case 'h': fputs(usage_study, stdout); rc = 0; goto out;
         default:
             fprintf(stderr, "pendulum study: unknown option or missing value: '%s' (see pendulum study --help)\n",
@@ -204,10 +194,8 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
     if (rc == 0) rc = pd_outdir_prepare(sc.dir, err, sizeof err);
     if (rc == 0) {
         snprintf(dir, sizeof dir, "%s/study", sc.dir);
-        if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-            snprintf(err, sizeof err, "%.900s: cannot create directory: %s", dir, strerror(errno));
-            rc = PD_ERR_INPUT;
-        }
+        if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+            rc = pd_err_errno(errno, err, sizeof err, "%.900s: cannot create directory", dir);
     }
     if (rc < 0) goto fail;
     if (do_f) {
@@ -216,9 +204,9 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
         if (!quiet) print_study(&st);
         char path[4300];
         snprintf(path, sizeof path, "%s/formulations.csv", dir);
-        if ((rc = write_file(path, w_csv, &st, NULL, err, sizeof err)) < 0) { rc = PD_ERR_INPUT; goto fail; }
+        if ((rc = write_file(path, w_csv, &st, NULL, err, sizeof err)) < 0) goto fail;
         snprintf(path, sizeof path, "%s/formulations.json", dir);
-        if ((rc = write_file(path, w_json, &st, &sc, err, sizeof err)) < 0) { rc = PD_ERR_INPUT; goto fail; }
+        if ((rc = write_file(path, w_json, &st, &sc, err, sizeof err)) < 0) goto fail;
     }
     if (do_t) {
         rc = pd_study_tolerances(&sc, tols, ntol, repeats, cancel, &wp, err, sizeof err);
@@ -226,17 +214,17 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
         if (!quiet) print_wp(&wp);
         char path[4300];
         snprintf(path, sizeof path, "%s/work_precision.csv", dir);
-        if ((rc = write_file(path, w_wp, &wp, NULL, err, sizeof err)) < 0) { rc = PD_ERR_INPUT; goto fail; }
+        if ((rc = write_file(path, w_wp, &wp, NULL, err, sizeof err)) < 0) goto fail;
     }
-    rc = pd_study_figures_write(do_f ? &st : NULL, do_t ? &wp : NULL, &sc, dir, err, sizeof err);
+    rc = pd_study_figures_write(do_f ? &st : NULL, do_t ? &wp : NULL, &sc, dir, cli->font_file, err, sizeof err);
     if (rc == 0 && !quiet) printf("  output in %s/\n", dir);
 fail:
-    if (rc < 0) fprintf(stderr, "pendulum study: %s\n", err[0] ? err : "out of memory");
+    if (rc < 0) rc = pd_cli_fail(cli, rc, err);
     pd_study_free(&st);
     pd_study_wp_free(&wp);
     pd_scenario_free(&sc);
 out:
     free(outset);
     free((void*)set);
-    return rc > 0 ? rc : exit_code(rc);
+    return pd_cli_exit(rc);
 }

@@ -5,8 +5,9 @@
 #ifndef PD_CMD_STUDY_H
 #define PD_CMD_STUDY_H
 
-#include <signal.h>
+#include "cli/cli.h"
 
-int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel);
+
+int pd_cmd_study(pd_cli* cli, int argc, char** argv);
 
 #endif

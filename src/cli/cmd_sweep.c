@@ -29,16 +29,7 @@
 #include "sweep/sweep.h"
 #include "plot/text.h"
 
-enum { EXIT_OK = 0, EXIT_INPUT = 2, EXIT_RENDER = 4, EXIT_INTERRUPTED = 130 };
-
-/* A signal handler can only talk through a static flag. */
-static volatile sig_atomic_t g_stop;
-
-static void on_sigint(int sig)
-{
-    (void)sig;
-    g_stop = 1;
-}
+#include "cli/cli.h"
 
 static const char usage[] =
     "Usage: pendulum sweep SWEEP.ini [-o DIR] [-j N] [--shard K/N] [--set S.K=V]... [-q]\n"
@@ -64,15 +55,15 @@ static int write_json(const char* path, json_object* o, char* err, size_t errlen
     pdr_afile f;
     int r = txt ? pdr_afile_open(&f, path) : -ENOMEM;
     if (r == 0) {
+        errno = 0;
         if (fputs(txt, f.fp) < 0 || fputc('\n', f.fp) < 0) {
+            r = errno ? -errno : -EIO;
             pdr_afile_abort(&f);
-            r = -EIO;
         } else {
             r = pdr_afile_commit(&f);
         }
     }
-    if (r < 0) snprintf(err, errlen, "%s: cannot write: %s", path, strerror(-r));
-    return r < 0 ? PD_ERR_INPUT : 0;
+    return r < 0 ? pd_err_errno(-r, err, errlen, "%s: cannot write", path) : 0;
 }
 
 static void hash_text(uint64_t h, char* buf, size_t n) { snprintf(buf, n, "%016" PRIx64, h); }
@@ -179,28 +170,29 @@ static int write_summary(const pd_sweep_def* d, const char* dir, long failed, lo
     return rc;
 }
 
-static int figures(const pd_sweep_def* d, const char* dir, const char* table, size_t len, int quiet)
+static int figures(pd_cli* c, const pd_sweep_def* d, const char* dir, const char* table, size_t len)
 {
     char fdir[4200], err[1024] = "";
     snprintf(fdir, sizeof fdir, "%.4000s/figures", dir);
     int nfig = 0;
-    int r = pd_sweep_figures(d, table, len, fdir, &nfig, err, sizeof err);
+    int r = pd_sweep_figures(d, table, len, fdir, c->font_file, &nfig, err, sizeof err);
     pdr_text_release_globals();
     if (r < 0) {
-        fprintf(stderr, "pendulum sweep: figures: %s\n", err);
-        return EXIT_RENDER;
+        char msg[1100];
+        snprintf(msg, sizeof msg, "figures: %s", err);
+        return pd_cli_fail(c, r, msg);
     }
-    if (!quiet && nfig) printf("pendulum sweep: %d figure files in %s/\n", nfig, fdir);
-    return EXIT_OK;
+    if (!c->quiet && nfig) fprintf(c->out, "pendulum sweep: %d figure files in %s/\n", nfig, fdir);
+    return PD_EXIT_OK;
 }
 
 typedef struct options {
+    pd_cli*      cli;
     const char*  ini;
     const char*  dir;
     const char*  merge;
     int          jobs;
     int          shard, nshard;
-    int          quiet;
     int          nset;
     const char** set;
 } options;
@@ -212,11 +204,10 @@ static int run_sweep(const options* o)
     int rc = pd_sweep_def_load(&d, o->ini, o->nset, o->set, err, sizeof err);
     if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, err, sizeof err);
     if (rc < 0) {
-        fprintf(stderr, "pendulum sweep: %s\n", err);
         pd_sweep_def_free(&d);
-        return rc == PD_ERR_NOMEM ? EXIT_RENDER : EXIT_INPUT;
+        return pd_cli_fail(o->cli, rc, err);
     }
-    int code = EXIT_INPUT;
+    int code = PD_EXIT_INPUT;
     char dir[4096], work[4096], journal[4200], meta[4200], rundir[4200];
     unsigned char* done = NULL;
     long* idx = NULL;
@@ -250,7 +241,7 @@ static int run_sweep(const options* o)
         hash_text(d.hash, h, sizeof h);
         const char* oh = old ? jstr(old, "hash") : NULL;
         if (!oh || strcmp(oh, h) != 0) {
-            fprintf(stderr, "pendulum sweep: %s holds %s (%s); use another -o DIR or remove it\n", work,
+            fprintf(o->cli->err, "pendulum sweep: %s holds %s (%s); use another -o DIR or remove it\n", work,
                     oh ? "another sweep" : "unreadable metadata", meta);
             goto done;
         }
@@ -261,18 +252,17 @@ static int run_sweep(const options* o)
     done = calloc((size_t)d.count, 1);
     idx = malloc(sizeof(long) * (size_t)d.count);
     if (!done || !idx) {
-        fprintf(stderr, "pendulum sweep: out of memory\n");
-        code = EXIT_RENDER;
+        code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
         goto done;
     }
     long prior = 0;
     long whole = old ? pd_sweep_journal_scan(journal, d.count, done, &prior) : 0;
     if (whole < 0) {
-        fprintf(stderr, "pendulum sweep: %s: not a journal of this sweep (a row of an unknown run)\n", journal);
+        fprintf(o->cli->err, "pendulum sweep: %s: not a journal of this sweep (a row of an unknown run)\n", journal);
         goto done;
     }
-    if (pd_outdir_prepare(work, err, sizeof err) < 0) {
-        fprintf(stderr, "pendulum sweep: %s\n", err);
+    if ((rc = pd_outdir_prepare(work, err, sizeof err)) < 0) {
+        code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
     long n = 0, skipped = 0;
@@ -282,31 +272,30 @@ static int run_sweep(const options* o)
         if (done[i]) skipped++;
         else idx[n++] = i;
     }
-    if (!o->quiet)
-        printf("pendulum sweep: %ld runs%s, %ld to do on %d worker%s%s", pm.runs, o->nshard ? " in this shard" : "",
+    if (!o->cli->quiet)
+        fprintf(o->cli->out, "pendulum sweep: %ld runs%s, %ld to do on %d worker%s%s", pm.runs, o->nshard ? " in this shard" : "",
                n, o->jobs, o->jobs == 1 ? "" : "s", skipped ? "" : "\n");
-    if (!o->quiet && skipped) printf(" (skipped %ld runs already finished)\n", skipped);
+    if (!o->cli->quiet && skipped) fprintf(o->cli->out, " (skipped %ld runs already finished)\n", skipped);
     // Drop a torn last row before appending.
     if (old && truncate(journal, whole) < 0 && errno != ENOENT) {
-        fprintf(stderr, "pendulum sweep: %s: %s\n", journal, strerror(errno));
+        code = pd_cli_fail(o->cli, pd_err_errno(errno, err, sizeof err, "%s", journal), err);
         goto done;
     }
     pm.done = skipped;
     json_object* mj = meta_json(&d, &pm);
     rc = write_json(meta, mj, err, sizeof err);
     json_object_put(mj);
-    if (rc < 0 || !(jf = fopen(journal, "ab"))) {
-        fprintf(stderr, "pendulum sweep: %s\n", rc < 0 ? err : strerror(errno));
+    if (rc == 0 && !(jf = fopen(journal, "ab"))) rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
+    if (rc == 0 && d.keep != PD_KEEP_SUMMARY) rc = pd_outdir_prepare(rundir, err, sizeof err);
+    if (rc < 0) {
+        code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
-    if (d.keep != PD_KEEP_SUMMARY && pd_outdir_prepare(rundir, err, sizeof err) < 0) {
-        fprintf(stderr, "pendulum sweep: %s\n", err);
-        goto done;
-    }
-    pd_sweep_pool_settings ps = { o->jobs, rundir, &g_stop, !o->quiet && isatty(2) };
+    pd_sweep_pool_settings ps = { o->jobs, rundir, o->cli->cancel, pd_cli_progress, o->cli,
+                                  o->cli->font_file };
     pd_sweep_pool_stats st;
     rc = pd_sweep_pool_run(&d, idx, n, jf, &ps, &st);
-    if (fclose(jf) != 0 && rc == 0) rc = PD_ERR_INPUT;
+    if (fclose(jf) != 0 && rc == 0) rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
     jf = NULL;
     pm.done = skipped + st.done;
     pm.complete = pm.done == pm.runs;
@@ -317,36 +306,35 @@ static int run_sweep(const options* o)
     mj = meta_json(&d, &pm);
     int r2 = write_json(meta, mj, err, sizeof err);
     json_object_put(mj);
-    if (!o->quiet && st.done)
-        printf("pendulum sweep: %ld runs in %.2f s (%.0f runs/s), %ld failed\n", st.done, st.wall,
+    if (!o->cli->quiet && st.done)
+        fprintf(o->cli->out, "pendulum sweep: %ld runs in %.2f s (%.0f runs/s), %ld failed\n", st.done, st.wall,
                st.wall > 0 ? st.done / st.wall : 0, st.failed);
     if (rc == PD_ERR_INTERRUPTED) {
-        fprintf(stderr, "pendulum sweep: interrupted: %ld of %ld runs finished, rows kept in %s; rerun to resume\n",
-                pm.done, pm.runs, journal);
-        code = EXIT_INTERRUPTED;
+        snprintf(err, sizeof err, "interrupted: %ld of %ld runs finished, rows kept in %.1900s; rerun to resume",
+                 pm.done, pm.runs, journal);
+        code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
     if (rc < 0 || r2 < 0) {
-        fprintf(stderr, "pendulum sweep: %s\n", r2 < 0 ? err : "out of memory or write error");
-        code = EXIT_RENDER;
+        code = pd_cli_fail(o->cli, rc < 0 ? rc : r2, rc < 0 && !err[0] ? NULL : err);
         goto done;
     }
     if (o->nshard) {
-        if (!o->quiet) printf("pendulum sweep: shard %d-of-%d complete in %s/\n", o->shard, o->nshard, work);
-        code = EXIT_OK;
+        if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: shard %d-of-%d complete in %s/\n", o->shard, o->nshard, work);
+        code = PD_EXIT_OK;
         goto done;
     }
     size_t len = 0;
     long failed = 0;
     const char* js[1] = { journal };
-    if (pd_sweep_assemble(&d, 1, js, dir, &table, &len, &failed, err, sizeof err) < 0 ||
-        write_summary(&d, dir, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
-                      pm.done - (old ? 0 : skipped), err, sizeof err) < 0) {
-        fprintf(stderr, "pendulum sweep: %s\n", err);
+    if ((rc = pd_sweep_assemble(&d, 1, js, dir, &table, &len, &failed, err, sizeof err)) < 0 ||
+        (rc = write_summary(&d, dir, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
+                            pm.done - (old ? 0 : skipped), err, sizeof err)) < 0) {
+        code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
-    if (!o->quiet) printf("pendulum sweep: %s/sweep.csv (%ld runs, %ld failed)\n", dir, d.count, failed);
-    code = figures(&d, dir, table, len, o->quiet);
+    if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: %s/sweep.csv (%ld runs, %ld failed)\n", dir, d.count, failed);
+    code = figures(o->cli, &d, dir, table, len);
 done:
     if (jf) fclose(jf);
     if (old) json_object_put(old);
@@ -364,8 +352,8 @@ static int merge(const options* o)
     snprintf(sdir, sizeof sdir, "%s/shards", dir);
     DIR* dh = opendir(sdir);
     if (!dh) {
-        fprintf(stderr, "pendulum sweep: --merge %s: no shards (%s: %s)\n", dir, sdir, strerror(errno));
-        return EXIT_INPUT;
+        fprintf(o->cli->err, "pendulum sweep: --merge %s: no shards (%s: %s)\n", dir, sdir, strerror(errno));
+        return PD_EXIT_INPUT;
     }
     int N = 0, mixed = 0;
     struct dirent* e;
@@ -378,11 +366,11 @@ static int merge(const options* o)
     }
     closedir(dh);
     if (!N || mixed) {
-        fprintf(stderr, "pendulum sweep: --merge %s: %s\n", dir,
+        fprintf(o->cli->err, "pendulum sweep: --merge %s: %s\n", dir,
                 mixed ? "shards of different counts N in shards/ (K-of-N): remove the stale ones" : "no shard directories K-of-N in shards/");
-        return EXIT_INPUT;
+        return PD_EXIT_INPUT;
     }
-    int code = EXIT_INPUT;
+    int code = PD_EXIT_INPUT;
     char** journals = calloc((size_t)N, sizeof(char*));
     json_object* first = NULL;
     pd_sweep_def d;
@@ -426,11 +414,11 @@ static int merge(const options* o)
         else json_object_put(m);
     }
     if (!journals) {
-        fprintf(stderr, "pendulum sweep: out of memory\n");
+        code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
         goto done;
     }
     if (problems[0]) {
-        fprintf(stderr, "pendulum sweep: --merge %s: %s; nothing merged\n", dir, problems);
+        fprintf(o->cli->err, "pendulum sweep: --merge %s: %s; nothing merged\n", dir, problems);
         goto done;
     }
     // The definition, as the shards ran it.
@@ -443,7 +431,7 @@ static int merge(const options* o)
     int rc = ini && file && set ? pd_sweep_def_parse(&d, file, ini, strlen(ini), nset, set, err, sizeof err) : PD_ERR_INPUT;
     free((void*)set);
     if (rc < 0) {
-        fprintf(stderr, "pendulum sweep: --merge %s: shard metadata unusable: %s\n", dir, err[0] ? err : "no sweep text");
+        fprintf(o->cli->err, "pendulum sweep: --merge %s: shard metadata unusable: %s\n", dir, err[0] ? err : "no sweep text");
         goto done;
     }
     d.max_links = (int)jnum(first, "max_links");
@@ -452,14 +440,17 @@ static int merge(const options* o)
     d.dpi = jnum(first, "dpi");
     size_t len = 0;
     long failed = 0;
-    if (pd_sweep_assemble(&d, N, (const char* const*)journals, dir, &table, &len, &failed, err, sizeof err) < 0 ||
-        write_summary(&d, dir, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err) < 0) {
-        fprintf(stderr, "pendulum sweep: --merge %s: %s\n", dir, err);
+    if ((rc = pd_sweep_assemble(&d, N, (const char* const*)journals, dir, &table, &len, &failed, err,
+                                sizeof err)) < 0 ||
+        (rc = write_summary(&d, dir, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
+        char msg[2200];
+        snprintf(msg, sizeof msg, "--merge %s: %s", dir, err);
+        code = pd_cli_fail(o->cli, rc, msg);
         goto done;
     }
-    if (!o->quiet) printf("pendulum sweep: merged %d shards into %s/sweep.csv (%ld runs, %ld failed)\n", N, dir,
+    if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: merged %d shards into %s/sweep.csv (%ld runs, %ld failed)\n", N, dir,
                           d.count, failed);
-    code = figures(&d, dir, table, len, o->quiet);
+    code = figures(o->cli, &d, dir, table, len);
 done:
     for (int k = 0; journals && k < N; k++) free(journals[k]);
     free(journals);
@@ -469,7 +460,7 @@ done:
     return code;
 }
 
-int pd_cmd_sweep(int argc, char** argv)
+int pd_cmd_sweep(pd_cli* cli, int argc, char** argv)
 {
     static const struct option opts[] = {
         { "output", required_argument, NULL, 'o' }, { "jobs", required_argument, NULL, 'j' },
@@ -479,11 +470,12 @@ int pd_cmd_sweep(int argc, char** argv)
     };
     options o;
     memset(&o, 0, sizeof o);
+    o.cli = cli;
     long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     o.jobs = ncpu > 0 ? (int)ncpu : 1;
     o.set = calloc((size_t)argc + 1, sizeof(char*));
-    if (!o.set) return EXIT_INPUT;
-    int rc = EXIT_INPUT, c;
+    if (!o.set) return pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
+    int rc = PD_EXIT_INPUT, c;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "o:j:s:qh", opts, NULL)) != -1) {
@@ -493,7 +485,7 @@ int pd_cmd_sweep(int argc, char** argv)
         case 'j': {
             long j = strtol(optarg, &end, 10);
             if (*end || end == optarg || j < 1 || j > 1024) {
-                fprintf(stderr, "pendulum sweep: -j %s: expected a number of workers, 1 to 1024\n", optarg);
+                fprintf(cli->err, "pendulum sweep: -j %s: expected a number of workers, 1 to 1024\n", optarg);
                 goto done;
             }
             o.jobs = (int)j;
@@ -503,7 +495,7 @@ int pd_cmd_sweep(int argc, char** argv)
             int k, n;
             char tail;
             if (sscanf(optarg, "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n || n > 100000) {
-                fprintf(stderr, "pendulum sweep: --shard %s: expected K/N with 0 <= K < N\n", optarg);
+                fprintf(cli->err, "pendulum sweep: --shard %s: expected K/N with 0 <= K < N\n", optarg);
                 goto done;
             }
             o.shard = k;
@@ -512,30 +504,25 @@ int pd_cmd_sweep(int argc, char** argv)
         }
         case 'M': o.merge = optarg; break;
         case 's': o.set[o.nset++] = optarg; break;
-        case 'q': o.quiet = 1; break;
-        case 'h': fputs(usage, stdout); rc = 0; goto done;
+        case 'q': cli->quiet = 1; break;
+        case 'h': fputs(usage, cli->out); rc = 0; goto done;
         default:
-            fprintf(stderr, "pendulum sweep: unknown option or missing value: '%s' (see pendulum sweep --help)\n",
+            fprintf(cli->err, "pendulum sweep: unknown option or missing value: '%s' (see pendulum sweep --help)\n",
                     argv[optind - 1]);
             goto done;
         }
     }
     if (o.merge) {
         if (optind < argc || o.nshard || o.nset) {
-            fprintf(stderr, "pendulum sweep: --merge DIR takes no sweep file, --shard or --set\n");
+            fprintf(cli->err, "pendulum sweep: --merge DIR takes no sweep file, --shard or --set\n");
             goto done;
         }
     } else if (argc - optind != 1) {
-        fprintf(stderr, "pendulum sweep: %s\n", argc - optind ? "more than one sweep file given" : "no sweep file given (see pendulum sweep --help)");
+        fprintf(cli->err, "pendulum sweep: %s\n", argc - optind ? "more than one sweep file given" : "no sweep file given (see pendulum sweep --help)");
         goto done;
     } else {
         o.ini = argv[optind];
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);  // a cluster's preemption: stop as for SIGINT
     rc = o.merge ? merge(&o) : run_sweep(&o);
 done:
     free((void*)o.set);

@@ -8,6 +8,8 @@
 #ifndef PD_CMD_SWEEP_H
 #define PD_CMD_SWEEP_H
 
-int pd_cmd_sweep(int argc, char** argv);
+#include "cli/cli.h"
+
+int pd_cmd_sweep(pd_cli* cli, int argc, char** argv);
 
 #endif

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli/cli.h"
 #include "cli/cmd_compare.h"
 #include "cli/module_path.h"
 #include "pd_config.h"
@@ -24,7 +25,9 @@ int main(int argc, char** argv)
     }
     if (argc >= 2 && !strcmp(argv[1], "compare")) {
         setvbuf(stdout, NULL, _IOLBF, 0);
-        return pd_cmd_compare(argc - 1, argv + 1);
+        signal(SIGXFSZ, SIG_IGN);  // as pd_main: past the size limit a write fails (EFBIG)
+        pd_cli cli = { .cmd = "compare", .out = stdout, .err = stderr };
+        return pd_cmd_compare(&cli, argc - 1, argv + 1);
     }
     // Loading the module takes a while; a SIGINT (TERM, HUP) meanwhile must
     // reach the module's handler, not be lost (SIGINT is ignored in
@@ -41,7 +44,7 @@ int main(int argc, char** argv)
     int (*full_main)(int, char**) = h ? (int (*)(int, char**))dlsym(h, "pd_main") : NULL;
     if (!full_main) {
         fprintf(stderr, "pendulum: %s\n", h ? "the module has no pd_main" : err);
-        return 2;
+        return PD_EXIT_INPUT;
     }
     return full_main(argc, argv);
 }

@@ -30,12 +30,12 @@ typedef struct fig_ctx {
     size_t                  errlen;
 } fig_ctx;
 
-/* Maps the plot layer's errno-style codes onto the program's: Cairo and
- * Pango failing (-ENOMEM) is rendering; a file that cannot be made or
- * written, or a size out of range, is the user's input. */
+/* Writing a figure fails as its file does (pd_err_from_errno: a full disk
+ * or the file-size limit is an output error, a bad place the user's input);
+ * a size out of range is input too. */
 static int map_err(int r)
 {
-    return r == -ENOMEM ? PD_ERR_RENDER : PD_ERR_INPUT;
+    return pd_err_is_class(r) ? r : pd_err_from_errno(-r);
 }
 
 static int render_fail(fig_ctx* c, const char* what, int r)
@@ -389,6 +389,25 @@ static char* make_alert(const pd_figures_input* in)
     return s;
 }
 
+int pd_figures_font(const char* requested, char* used, size_t usedlen, int* fallback,
+                    char* warn, size_t warnlen, char* err, size_t errlen)
+{
+    char fam[128];
+    int fr = pdr_text_font_resolve(requested, "DejaVu Sans", used, usedlen, fam, sizeof fam);
+    *fallback = fr == 1;
+    if (warn && warnlen) warn[0] = 0;
+    if (fr < 0) {
+        snprintf(err, errlen, "%.400s: cannot load font file, and fontconfig has no match for"
+                 " DejaVu Sans (install fonts-dejavu-core)", requested);
+        return PD_ERR_RENDER;
+    }
+    if (*fallback && warn)
+        snprintf(warn, warnlen, "warning: %.400s: cannot load font file; drawing with"
+                 " fontconfig's match for DejaVu Sans instead (%s, %.400s): figures and frames"
+                 " are not byte-reproducible", requested, fam, used);
+    return 0;
+}
+
 int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
                      char* err, size_t errlen)
 {
@@ -413,7 +432,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     int r = 0, e;
     // The font first: a run that cannot draw leaves no empty figures/.
     char terr[256];
-    e = pdr_text_create(&c.text, in->font_file ? in->font_file : PD_FONT_FILE, terr, sizeof terr);
+    e = pdr_text_create(&c.text, in->font_file, terr, sizeof terr);
     if (e < 0) {
         snprintf(err, errlen, "%s", terr);
         r = PD_ERR_RENDER;
@@ -422,8 +441,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     snprintf(path, plen, "%s/figures", outdir);
     // One level only: the output directory itself was checked by the caller.
     if (mkdir(path, 0777) != 0 && errno != EEXIST) {
-        snprintf(err, errlen, "%s: cannot create directory: %s", path, strerror(errno));
-        r = PD_ERR_INPUT;
+        r = pd_err_errno(errno, err, errlen, "%s: cannot create directory", path);
         goto done;
     }
     if (in->stopped_early && !(c.alert = make_alert(in))) {

@@ -27,11 +27,20 @@ typedef struct pd_figures_input {
     const char*              stopped_early;   // NULL, or why the run ended before tf
     int                      nsection;
     const pd_report_section* section;         // summary page (nsection)
-    const char*              font_file;       // NULL = PD_FONT_FILE
+    const char*              font_file;       // the font's file (pd_figures_font)
 } pd_figures_input;
 
+/* The font file every drawing command draws with: requested (the command
+ * context's: PENDULUM_FONT_FILE, else the build's) when it loads, else
+ * fontconfig's match for DejaVu Sans — *fallback = 1 and warn says so, for
+ * the output then depends on the machine.  0, or PD_ERR_RENDER with err
+ * naming the file. */
+int pd_figures_font(const char* requested, char* used, size_t usedlen, int* fallback,
+                    char* warn, size_t warnlen, char* err, size_t errlen);
+
 /* Writes the figures in s->formats into <outdir>/figures/ and <outdir>/report.pdf.
- * Returns 0, PD_ERR_INPUT (unwritable) or PD_ERR_RENDER with err set. */
+ * Returns 0, PD_ERR_INPUT (unwritable place), PD_ERR_OUTPUT (a write failed:
+ * disk, quota, file-size limit), PD_ERR_NOMEM or PD_ERR_RENDER with err set. */
 int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
                      char* err, size_t errlen);
 

@@ -138,9 +138,9 @@ static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
 }
 
 typedef struct progress {
+    const pd_anim_input* in;
     double start;     // s, monotonic, when the first frame was asked for
-    double shown_at;  // s, when the line was last printed
-    int    shown;     // frames in the line last printed, -1 = none
+    int    shown;     // frames in the line last handed on, -1 = none
 } progress;
 
 static double mono_s(void)
@@ -154,19 +154,18 @@ static void on_progress(void* user, int done, int total)
 {
     progress* p = user;
     double now = mono_s();
-    // The rate counts from the first frame, not from the GL set-up; ten
-    // updates a second are plenty for a terminal.
+    // The rate counts from the first frame, not from the GL set-up.
     if (p->shown < 0) p->start = now;
-    if (done == p->shown || (done != total && p->shown >= 0 && now - p->shown_at < 0.1)) return;
+    if (done == p->shown) return;
     p->shown = done;
-    p->shown_at = now;
     double el = now - p->start;
     double fps = el > 0 ? done / el : 0;
+    char line[128];
     if (fps > 0)
-        printf("\rframes %d/%d  %.0f fps  ETA %.1f s   ", done, total, fps, (total - done) / fps);
+        snprintf(line, sizeof line, "frames %d/%d  %.0f fps  ETA %.1f s", done, total, fps, (total - done) / fps);
     else
-        printf("\rframes %d/%d   ", done, total);
-    fflush(stdout);
+        snprintf(line, sizeof line, "frames %d/%d", done, total);
+    p->in->progress(p->in->progress_user, line, done == total);
 }
 
 /* Can a file be created next to `path`?  Tried with the temporary name, so
@@ -348,8 +347,8 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.samples = s->msaa > 1 ? s->msaa : 1;
     fs.font_file = in->font_file;
     if (s->preset && *s->preset) fs.video.preset = s->preset;
-    progress pr = { .shown = -1 };
-    int show = !quiet && isatty(STDOUT_FILENO);
+    progress pr = { .in = in, .shown = -1 };
+    int show = !quiet && in->progress;
     if (show) {
         fs.progress = on_progress;
         fs.progress_user = &pr;
@@ -358,15 +357,12 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     pdr_frames_stats fst;
     char msg[512] = "";
     r = pdr_frames_run(&fs, src_frame, &a, &fst, msg, sizeof msg);
-    if (show) {
-        printf("\n");
-        fflush(stdout);
-    }
+    if (show) in->progress(in->progress_user, NULL, 1);
     st->frames = fst.frames;
     snprintf(st->note, sizeof st->note, "%s", fst.note);
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s", msg);
-        code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : PD_ERR_RENDER;
+        code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : pd_err_from_render(r);
         goto fail;
     }
     if (s->frames) remove_stale_frames(frames_dir, in->nframe);

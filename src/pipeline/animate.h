@@ -18,6 +18,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include "pipeline/progress.h"
 #include "scenario/scenario.h"
 
 typedef struct pd_anim_input {
@@ -29,6 +30,8 @@ typedef struct pd_anim_input {
     const double* mass;    // kg (nlink), for the disc sizes; NULL = all equal
     const volatile sig_atomic_t* cancel;  // stop between frames when non-zero (may be NULL)
     const char*   font_file;  // overlay font file (required)
+    pd_progress_fn* progress;  // "frames 12/300  41 fps  ETA 7.0 s" lines (may be NULL)
+    void*         progress_user;
 } pd_anim_input;
 
 typedef struct pd_anim_stats {
@@ -42,8 +45,10 @@ int pd_frame_times(double t0, double tf, int fps, double** t, int* n);
 /* The same at speed s: t0 + k*s/fps, the last at tf. */
 int pd_frame_times_speed(double t0, double tf, int fps, double speed, double** t, int* n);
 /* Writes <outdir>/frames/frame_%04d.png (if s->frames) and <outdir>/animation.<ext>
- * for each of s->anim_formats (if s->video).  Returns 0, PD_ERR_INPUT, PD_ERR_RENDER or PD_ERR_INTERRUPTED
- * (frames written so far stay; the unfinished video is removed) with err set. */
+ * for each of s->anim_formats (if s->video).  Returns 0, PD_ERR_INPUT, PD_ERR_RENDER,
+ * PD_ERR_OUTPUT, PD_ERR_NOMEM or PD_ERR_INTERRUPTED (frames written so far stay; the
+ * unfinished video is removed) with err set.  quiet: no progress lines even with
+ * in->progress. */
 int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir,
                int quiet, pd_anim_stats* st, char* err, size_t errlen);
 

@@ -147,35 +147,24 @@ void pd_pipeline_result_free(pd_pipeline_result* res)
 /* After the first write no failure may say "bad input" (exit 2 means
  * nothing was written): an unwritable place or a full disk found by a
  * stage is an output error. */
-static int output_code(int r, const char* msg)
+static int output_code(int r)
 {
-    static const int write_errnos[] = { ENOSPC, EDQUOT, EFBIG, EIO, EROFS, EACCES, EPERM };
-    if (r == PD_ERR_INPUT) return PD_ERR_OUTPUT;
-    if (r == PD_ERR_RENDER)
-        for (size_t i = 0; i < sizeof write_errnos / sizeof write_errnos[0]; i++)
-            if (strstr(msg, strerror(write_errnos[i]))) return PD_ERR_OUTPUT;
-    return r;
+    return r == PD_ERR_INPUT ? PD_ERR_OUTPUT : r;
 }
 
-/* The integration's progress line on a terminal, ten updates a second. */
+/* The integration's progress line, for the caller's printer. */
 typedef struct progress_line {
-    FILE*  fp;
-    double t0, tf;     // s
-    double start;      // s, monotonic
-    double shown_at;   // s, monotonic
-    int    shown;      // printed at least once
+    const pd_pipeline_settings* ps;
+    double                      t0, tf;  // s
 } progress_line;
 
 static void on_progress(void* user, double t, long steps)
 {
     progress_line* p = user;
-    double now = now_s();
-    if (now - p->start < 0.2 || now - p->shown_at < 0.1) return;
-    p->shown_at = now;
-    p->shown = 1;
-    fprintf(p->fp, "\rintegrating: t = %.6g of %.6g s (%.0f %%), %ld steps   ", t, p->tf,
-            100.0 * (t - p->t0) / (p->tf - p->t0), steps);
-    fflush(p->fp);
+    char line[160];
+    snprintf(line, sizeof line, "integrating: t = %.6g of %.6g s (%.0f %%), %ld steps", t, p->tf,
+             100.0 * (t - p->t0) / (p->tf - p->t0), steps);
+    p->ps->progress(p->ps->progress_user, line, 0);
 }
 
 /* The figures stage: both figures and report.pdf.  Returns the stage's code. */
@@ -242,21 +231,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
                 "velocity offset %.3g)\n", res->start.pos_offset, res->start.vel_offset);
     if (want_figs || want_anim) {
         // One font for figures and frames, chosen before anything is written.
-        const char* want = ps->font_file ? ps->font_file : PD_FONT_FILE;
-        char fam[128];
-        int fr = pdr_text_font_resolve(want, "DejaVu Sans", res->font_used, sizeof res->font_used,
-                                       fam, sizeof fam);
-        if (fr < 0) {
-            snprintf(err, errlen, "%.400s: cannot load font file, and fontconfig has no match for"
-                     " DejaVu Sans (install fonts-dejavu-core)", want);
-            rc = PD_ERR_RENDER;
-            goto fail;
-        }
-        res->font_fallback = fr == 1;
-        if (res->font_fallback && ps->errlog)
-            fprintf(ps->errlog, "pendulum: warning: %s: cannot load font file; drawing with"
-                    " fontconfig's match for DejaVu Sans instead (%s, %s): figures and frames"
-                    " are not byte-reproducible\n", want, fam, res->font_used);
+        char warn[1200];
+        rc = pd_figures_font(ps->font_file, res->font_used, sizeof res->font_used, &res->font_fallback,
+                             warn, sizeof warn, err, errlen);
+        if (rc < 0) goto fail;
+        if (warn[0] && ps->errlog) fprintf(ps->errlog, "pendulum: %s\n", warn);
     }
     if ((rc = pd_preflight_start(m, sc, y0, yp0, err, errlen)) < 0) goto fail;
     if (writes) {
@@ -320,15 +299,15 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
     rs.max_total_steps = sc->max_total_steps;
-    progress_line pl = { ps->log, sc->t0, sc->tf, now_s(), 0, 0 };
-    if (ps->progress && ps->log && isatty(fileno(ps->log))) {
+    progress_line pl = { ps, sc->t0, sc->tf };
+    if (ps->progress) {
         rs.progress = on_progress;
         rs.progress_user = &pl;
     }
     t0 = now_s();
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;
-    if (pl.shown) fprintf(ps->log, "\n");
+    if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
     if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
     if (ps->errlog) {
@@ -367,17 +346,18 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
     if (want_figs && !stopped) {
         t0 = now_s();
-        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen), err);
+        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen));
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
         pd_anim_input ai = { .nlink = m->nlink, .length = m->length, .nframe = sk.nframe_got, .t = tf_frames,
-                             .q = frame_q, .mass = m->mass, .cancel = ps->cancel, .font_file = res->font_used };
+                             .q = frame_q, .mass = m->mass, .cancel = ps->cancel, .font_file = res->font_used,
+                             .progress = ps->progress, .progress_user = ps->progress_user };
         pd_anim_stats as;
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
-        int r = output_code(pd_animate(&ai, sc, out, !ps->progress, &as, msg, sizeof msg), msg);
+        int r = output_code(pd_animate(&ai, sc, out, !ps->progress, &as, msg, sizeof msg));
         res->timing[PD_T_ANIMATION] = now_s() - t0;
         pd_outdir_unstage(msg);
         if (r < 0) {
@@ -396,7 +376,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
                                 NULL, NULL };
         memcpy(si.timing, res->timing, sizeof si.timing);
         if (res->font_fallback) {
-            si.font_requested = ps->font_file ? ps->font_file : PD_FONT_FILE;
+            si.font_requested = ps->font_file;
             si.font_used = res->font_used;
         }
         rc = write_output(out, "summary.json", summary_writer, &si, err, errlen);

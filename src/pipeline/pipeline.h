@@ -13,8 +13,8 @@
  * Errors: the return value is the run's PD_* code (pd_error.h) — 0,
  * PD_ERR_INPUT (nothing written), PD_ERR_SOLVER (partial data written and
  * kept in the result, res->run says where and why), PD_ERR_RENDER,
- * PD_ERR_NOMEM or PD_ERR_INTERRUPTED — and err holds one line for anything
- * but a solver stop.  Messages meant for the user go to the settings' log
+ * PD_ERR_NOMEM, PD_ERR_OUTPUT or PD_ERR_INTERRUPTED — and err holds one line
+ * for anything but a solver stop.  Messages meant for the user go to the settings' log
  * streams, never to stdout/stderr directly.
  */
 #ifndef PD_PIPELINE_H
@@ -30,17 +30,19 @@
 #include "model/start.h"
 #include "data/summary.h"
 #include "data/trajectory.h"
+#include "pipeline/progress.h"
 
 typedef struct pd_pipeline_settings {
     int   data;           // write trajectory.csv and summary.json (default 1)
     int   figures;        // draw figures and report.pdf, in the scenario's formats (default 1)
     int   animation;      // frames / video as the scenario's [output] asks (default 1)
     int   keep_traj;      // keep the samples in the result (default 0)
-    int   progress;       // progress line on a terminal (default 0)
+    pd_progress_fn* progress;  // the integration's and the frames' progress lines (default NULL)
+    void* progress_user;  // progress's first argument
     FILE* log;            // notes and the closing summary; NULL = silent (default NULL)
     FILE* errlog;         // warnings and errors; NULL = silent (default NULL)
     const volatile sig_atomic_t* cancel;  // stop cleanly when non-zero (may be NULL)
-    const char* font_file;  // figures' and frames' font; NULL = PD_FONT_FILE.  If it
+    const char* font_file;  // figures' and frames' font (required when drawing).  If it
                             // cannot be loaded, fontconfig's DejaVu Sans is used with
                             // a warning (output then not byte-reproducible)
     int   flips;          // record link flips as run events (default 0)

@@ -194,12 +194,13 @@ static int write_pair(pdp_figure* a, pdp_figure* b, const char* path, pdr_format
 }
 
 int pd_study_figures_write(const pd_study* st, const pd_study_wp* wp, const pd_scenario* sc, const char* dir,
+                           const char* font_file,
                            char* err, size_t errlen)
 {
     pdr_text* text = NULL;
     pdp_figure *ff = NULL, *wt = NULL, *ws = NULL;
     char terr[256], path[4200];
-    int r = pdr_text_create(&text, PD_FONT_FILE, terr, sizeof terr);
+    int r = pdr_text_create(&text, font_file, terr, sizeof terr);
     if (r < 0) {
         snprintf(err, errlen, "study figures: %s", terr);
         return PD_ERR_RENDER;
@@ -252,7 +253,7 @@ int pd_study_figures_write(const pd_study* st, const pd_study_wp* wp, const pd_s
     rc = 0;
     goto done;
 io:
-    rc = r == -EIO || r == -ENOMEM ? PD_ERR_RENDER : PD_ERR_INPUT;
+    rc = pd_err_is_class(r) ? r : pd_err_from_errno(-r);
 done:
     pdp_figure_destroy(ff);
     pdp_figure_destroy(wt);

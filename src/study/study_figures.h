@@ -19,6 +19,7 @@
 /* st or wp may be NULL (that study is left out).  Returns 0, PD_ERR_INPUT
  * (unwritable) or PD_ERR_RENDER with err set. */
 int pd_study_figures_write(const pd_study* st, const pd_study_wp* wp, const pd_scenario* sc, const char* dir,
+                           const char* font_file,
                            char* err, size_t errlen);
 
 #endif

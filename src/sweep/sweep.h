@@ -25,6 +25,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "pipeline/progress.h"
 #include "scenario/scenario.h"
 
 #define PD_SWEEP_MAX_KEYS  16
@@ -87,7 +88,8 @@ int  pd_sweep_scenario(const pd_sweep_def* d, long i, const char* outdir, pd_sce
 /* Builds every run's scenario once (of shard K of N when nshard > 0): the
  * first bad one is an input error naming the run and its values.  Sets
  * max_links (over the links key's values when it varies, else the base
- * scenario's), formats, fig_width, dpi. */
+ * scenario's), formats, fig_width, dpi.  Each run's memory budget is checked
+ * as `pendulum run` checks it (pd_preflight_memory). */
 int  pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t errlen);
 
 /* ---- sweep_pool.c ---- */
@@ -95,7 +97,9 @@ typedef struct pd_sweep_pool_settings {
     int          jobs;        // worker threads
     const char*  rundir;      // parent of per-run directories (keep = data|all)
     const volatile sig_atomic_t* cancel;  // stop taking runs when non-zero
-    int          progress;    // a progress line on stderr
+    pd_progress_fn* progress; // the runs-done line (called under the pool's lock; may be NULL)
+    void*        progress_user;
+    const char*  font_file;   // the runs' font, when they draw (keep = all)
 } pd_sweep_pool_settings;
 
 typedef struct pd_sweep_pool_stats {
@@ -130,6 +134,6 @@ int  pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journal
 /* ---- sweep_fig.c ---- */
 /* Figures of the table (rows in index order, columns as the header) into dir. */
 int  pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const char* dir,
-                      int* nfig, char* err, size_t errlen);
+                      const char* font_file, int* nfig, char* err, size_t errlen);
 
 #endif

@@ -6,6 +6,7 @@
  * [sweep] alone.  A run's scenario is the file, then the command line's
  * scenario overrides, then the run's values, as if given with --set.
  */
+#include "pipeline/preflight.h"
 #include "sweep/sweep.h"
 
 #include <ctype.h>
@@ -516,6 +517,9 @@ int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t err
     }
     for (long i = nshard > 0 ? shard : 0; i < d->count; i += nshard > 0 ? nshard : 1) {
         rc = pd_sweep_scenario(d, i, NULL, &sc, msg, sizeof msg);
+        // the run's memory budget too: refused here, before anything is written
+        if (rc == 0)
+            rc = pd_preflight_memory(&sc, d->keep == PD_KEEP_ALL, d->keep == PD_KEEP_ALL, msg, sizeof msg);
         pd_scenario_free(&sc);
         if (rc < 0) {
             char vals[512] = "";

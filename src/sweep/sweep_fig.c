@@ -8,7 +8,6 @@
  * evenly spaced numbers over their positions.  Other sweeps (zip, random,
  * three or more keys) have no figures: the table is the result.
  */
-#include "pd_config.h"
 #include "sweep/sweep.h"
 
 #include <math.h>
@@ -131,14 +130,14 @@ static int write_all(pdp_figure* f, const pd_sweep_def* d, const char* dir, cons
         char path[4096];
         snprintf(path, sizeof path, "%s/%s.%s", dir, base, pdr_format_ext(fm[k].fmt));
         int r = pdp_figure_write(f, path, fm[k].fmt, err, errlen);
-        if (r < 0) return PD_ERR_RENDER;
+        if (r < 0) return pd_err_from_render(r);
         (*nfig)++;
     }
     return 0;
 }
 
-int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const char* dir, int* nfig,
-                     char* err, size_t errlen)
+int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const char* dir,
+                     const char* font_file, int* nfig, char* err, size_t errlen)
 {
     *nfig = 0;
     // The varied keys: those of more than one value.
@@ -166,12 +165,12 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
         line[i] = p + 1;
         p = memchr(p + 1, '\n', (size_t)(csv + len - p - 1));
     }
-    if (pdr_mkdirs(dir) < 0) {
-        snprintf(err, errlen, "%s: cannot create the figures directory", dir);
-        rc = PD_ERR_INPUT;
+    int mr = pdr_mkdirs(dir);
+    if (mr < 0) {
+        rc = pd_err_errno(-mr, err, errlen, "%s: cannot create the figures directory", dir);
         goto fail;
     }
-    if (pdr_text_create(&text, PD_FONT_FILE, err, errlen) < 0) {
+    if (pdr_text_create(&text, font_file, err, errlen) < 0) {
         rc = PD_ERR_RENDER;
         goto fail;
     }

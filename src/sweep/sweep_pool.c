@@ -200,6 +200,7 @@ static void* worker(void* arg)
             ps.animation = d->keep == PD_KEEP_ALL;
             ps.flips = 1;
             ps.stop_at_flip = d->stop_at_flip;
+            ps.font_file = P->ps->font_file;
             rc = pd_pipeline_run(&sc, &ps, &res, err, sizeof err);
         }
         pd_scenario_free(&sc);
@@ -220,8 +221,10 @@ static void* worker(void* arg)
         P->st.total += t1 - t0;
         if (P->ps->progress && t1 - P->last_progress > 1) {
             P->last_progress = t1;
-            fprintf(stderr, "\rpendulum sweep: %ld of %ld runs (%.0f runs/s)  ", P->st.done, P->n,
-                    P->st.done / (t1 - P->t_begin));
+            char msg[160];
+            snprintf(msg, sizeof msg, "pendulum sweep: %ld of %ld runs (%.0f runs/s)", P->st.done, P->n,
+                     P->st.done / (t1 - P->t_begin));
+            P->ps->progress(P->ps->progress_user, msg, 0);
         }
         int stop = P->rc != 0;
         pthread_mutex_unlock(&P->lock);
@@ -256,7 +259,7 @@ int pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* jour
     free(th);
     pthread_mutex_destroy(&P.lock);
     P.st.wall = now_s() - P.t_begin;
-    if (ps->progress && P.st.done) fprintf(stderr, "\n");
+    if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
     *st = P.st;
     if (P.rc) return P.rc;
     if (P.st.done < n && ps->cancel && *ps->cancel) return PD_ERR_INTERRUPTED;

@@ -1,0 +1,115 @@
+#include "cli/cli.h"
+
+#include <getopt.h>
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "pd_error.h"
+
+/* One row per class: the same cause exits with the same code and is named
+ * with the same words by every command (doc/ARCHITECTURE.md). */
+static const struct {
+    int         err;    // PD_ERR_* class
+    int         code;   // enum pd_exit
+    const char* words;
+} exit_table[] = {
+    { PD_OK,              PD_EXIT_OK,          "ok" },
+    { PD_ERR_INPUT,       PD_EXIT_INPUT,       "bad input" },
+    { PD_ERR_SOLVER,      PD_EXIT_SOLVER,      "solver failure" },
+    { PD_ERR_RENDER,      PD_EXIT_RENDER,      "rendering failure" },
+    { PD_ERR_NOMEM,       PD_EXIT_RENDER,      "out of memory" },
+    { PD_ERR_OUTPUT,      PD_EXIT_OUTPUT,      "output error" },
+    { PD_ERR_INTERRUPTED, PD_EXIT_INTERRUPTED, "interrupted" },
+};
+enum { NROW = sizeof exit_table / sizeof exit_table[0] };
+
+int pd_cli_exit(int rc)
+{
+    if (rc > 0) return rc;
+    int cls = pd_err_is_class(rc) || rc == 0 ? rc : pd_err_from_errno(-rc);
+    for (int i = 0; i < NROW; i++)
+        if (exit_table[i].err == cls) return exit_table[i].code;
+    return PD_EXIT_RENDER;  // a class added to pd_error.h without a row
+}
+
+const char* pd_cli_exit_words(int code)
+{
+    if (code == PD_EXIT_DIFF) return "difference found";
+    for (int i = 0; i < NROW; i++)
+        if (exit_table[i].code == code) return exit_table[i].words;
+    return "failure";
+}
+
+int pd_cli_fail(const pd_cli* c, int rc, const char* msg)
+{
+    int code = pd_cli_exit(rc);
+    if (c->err) {
+        const char* what = msg && msg[0] ? msg : pd_cli_exit_words(code);
+        fprintf(c->err, "pendulum%s%s: %s\n", c->cmd ? " " : "", c->cmd ? c->cmd : "", what);
+    }
+    return code;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int pd_cli_check_stdout(const pd_cli* c)
+{
+    errno = 0;
+    int flush_failed = fflush(c->out) != 0;
+    int e = errno;
+    if (!flush_failed && !ferror(c->out)) return 0;
+    // An earlier failed write leaves only the error flag, not its cause.
+    fprintf(c->err, "pendulum%s%s: cannot write to standard output: %s\n", c->cmd ? " " : "",
+            c->cmd ? c->cmd : "", flush_failed && e ? strerror(e) : "a write failed");
+    clearerr(c->out);
+    return PD_EXIT_OUTPUT;
+}
+
+int pd_cli_progress_on(const pd_cli* c)
+{
+    return !c->quiet && c->err && isatty(fileno(c->err));
+}
+
+void pd_cli_progress(void* cli, const char* line, int final)
+{
+    pd_cli* c = cli;
+    if (!pd_cli_progress_on(c)) return;
+    double now = now_s();
+    if (!c->begun_at) c->begun_at = now;
+    // Short stages print nothing; long ones a line ten times a second.
+    if (!final && (now - c->begun_at < 0.2 || now - c->shown_at < 0.1)) return;
+    if (line) {
+        fprintf(c->err, "\r%s   ", line);
+        c->shown = 1;
+        c->shown_at = now;
+    }
+    if (final) {
+        if (c->shown) fputc('\n', c->err);
+        c->shown = 0;
+        c->begun_at = 0;
+    }
+    fflush(c->err);
+}
+
+void pd_cli_bad_option(const pd_cli* c, int ch, char** argv)
+{
+    const char* arg = argv[optind - 1];
+    const char* cmd = c->cmd;
+    if (ch == ':')
+        fprintf(c->err, "pendulum %s: option '%s' needs a value (see pendulum %s --help)\n", cmd,
+                arg, cmd);
+    else if (optopt && strncmp(arg, "--", 2) != 0)
+        fprintf(c->err, "pendulum %s: unknown option '-%c' (see pendulum %s --help)\n", cmd,
+                optopt, cmd);
+    else
+        fprintf(c->err, "pendulum %s: unknown option '%.*s' (see pendulum %s --help)\n", cmd,
+                (int)strcspn(arg, "="), arg, cmd);
+}
