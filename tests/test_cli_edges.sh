@@ -81,11 +81,16 @@ for p in chromium clang python3-matplotlib man-db; do
 done
 grep -q 'cat .ci/packages .ci/packages-test' "$SRC/.ci/run"; ok $? ".ci/run installs both lists"
 ! grep -nE '\]\(\.\./|`\.\./' "$SRC/README.md"; ok $? "README links no file outside the repository"
-for f in $(grep -oE '`(tests|src|render|assets|doc|completion|bench)/[A-Za-z0-9_./-]+`' "$SRC/README.md" | tr -d '`' | sort -u); do
-  case $f in *'*'*|*'{'*) continue;; esac
-  [ -e "$SRC/$f" ] || [ -e "$SRC/${f%/}" ] || { echo "# README names missing $f"; false; } || ok 1 "README: $f exists"
+for md in "$SRC/README.md" "$SRC"/doc/*.md "$SRC/bench/README.md"; do   # the README and the manual it points to
+  for f in $(grep -oE '`(tests|src|render|assets|doc|completion|bench|tools)/[A-Za-z0-9_./-]+`' "$md" | tr -d '`' | sort -u); do
+    case $f in *'*'*|*'{'*) continue;; esac
+    [ -e "$SRC/$f" ] || [ -e "$SRC/${f%/}" ] || { echo "# ${md#"$SRC"/} names missing $f"; false; } || ok 1 "${md#"$SRC"/}: $f exists"
+  done
+  for l in $(grep -oE '\]\([^)#: ]+' "$md" | cut -c3- | sort -u); do   # links and pictures, relative to the file: inside the repository, existing
+    r=$(realpath -m "$(dirname "$md")/$l"); case $r in "$(realpath "$SRC")"/*) [ -e "$r" ];; *) false;; esac || ok 1 "${md#"$SRC"/} links $l: missing or outside the repository"
+  done
 done
-ok 0 "README's repository paths checked"
+ok 0 "repository paths and links of README.md, doc/*.md, bench/README.md checked"
 
 # --- font fallback ------------------------------------------------------------------
 short="--set solver.tf=1 --no-video"

@@ -48,14 +48,13 @@ ok $? "printed default: every key of --keys, each after its comment line"
 grep -qx '; mass at the end of each link \[kg\], range: > 0; one value for all links or N values' "$T/d.ini"
 ok $? "printed default: comment gives meaning, unit and range"
 
-# README's key table names every fixed key in its section's rows.
-missing=0
+# The key reference, pendulum-scenario(5) (`scenario --man`), names every key of --keys in its section.
+"$PD" scenario --man > "$T/man.scd"; missing=0
 while read -r key def unit; do
   sec=${key%%.*}; name=${key#*.}
-  case $name in *'<'*) continue;; esac
-  grep -E "^\| $sec \| " "$SRC/README.md" | grep -qE "(\| |, )$name(,| \|)" || { missing=$((missing+1)); echo "# README lacks $key"; }
+  S="## [$sec]" K="*${name//_/\\_}* = " awk '$0 == ENVIRON["S"] {s = 1; next} /^#/ {s = 0} s && index($0, ENVIRON["K"]) == 1 {f = 1} END {exit !f}' "$T/man.scd" || { missing=$((missing+1)); echo "# pendulum-scenario(5) lacks $key"; }
 done < "$T/keys"
-[ $missing = 0 ]; ok $? "README's key table lists every key of --keys ($missing missing)"
+[ $missing = 0 ]; ok $? "pendulum-scenario(5) lists every key of --keys in its section ($missing missing)"
 
 # It runs, to exactly the embedded default's resolved scenario and trajectory.
 "$PD" run -o "$T/emb" $NOANIM; r1=$?

@@ -94,12 +94,12 @@ cp -r "$T/sh" "$T/inc"; rm -f "$T/inc/sweep.csv"; head -3 "$T/sh/shards/2-of-3/r
 [ $rc = 2 ] && grep -q 'shard 2-of-3 incomplete (3 of 8 runs)' "$T/err" && [ ! -e "$T/inc/sweep.csv" ]
 ok $? "an incomplete shard: exit 2 naming it"
 
-# The README's GNU parallel one-liner, as written there.
+# The GNU parallel one-liner of doc/sweep.md, as written there.
 if command -v parallel >/dev/null 2>&1; then
-    line=$(grep -m1 '^    parallel -j 4 pendulum sweep' "${PD_SOURCE_ROOT:?}/README.md" | sed 's/^    //')
+    line=$(grep -m1 '^    parallel -j 4 pendulum sweep' "${PD_SOURCE_ROOT:?}/doc/sweep.md" | sed 's/^    //')
     line=${line//pendulum sweep/\"\$PD\" sweep}; line=${line//SWEEP.ini/\"\$T\/s.ini\"}; line=${line//DIR/\"\$T\/par\"}
     [ -n "$line" ] && PARALLEL=--will-cite eval "$line" >/dev/null 2>&1 && cmp -s "$T/j1/sweep.csv" "$T/par/sweep.csv"
-    ok $? "the README's GNU parallel one-liner gives the single-process table"
+    ok $? "doc/sweep.md's GNU parallel one-liner gives the single-process table"
 else
     n=$((n+1)); echo "ok $n - GNU parallel one-liner # SKIP parallel not installed (Debian package parallel)"
 fi
