@@ -64,7 +64,7 @@ static inline void csv_free(csv_table* t)
 static inline const char* test_data_path(const char* file, char* buf, size_t n)
 {
     const char* dir = getenv("PD_TEST_DATA");
-    snprintf(buf, n, "%s/%s", dir ? dir : "tests/data", file);
+    snprintf(buf, n, "%s/%s", dir ? dir : "tests/reference", file);
     return buf;
 }
 

@@ -1,7 +1,7 @@
 # Every test speaks TAP; the reference data live outside the repository's
-# src tree, in tests/data (copied from the shared reference set).
+# src tree, in tests/reference (copied from the shared reference set).
 test_env = environment()
-test_env.set('PD_TEST_DATA', meson.current_source_dir() / 'data')
+test_env.set('PD_TEST_DATA', meson.current_source_dir() / 'reference')
 test_env.set('PD_SOURCE_ROOT', meson.project_source_root())
 test_env.set('PD_PENDULUM', pendulum_exe.full_path())
 test_env.set('LSAN_OPTIONS', 'print_suppressions=0:suppressions=' + meson.current_source_dir() / 'lsan.supp')
