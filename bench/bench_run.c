@@ -13,7 +13,7 @@
 #include <time.h>
 
 #include "bench_util.h"
-#include "../tests/csv.h"
+#include "csv.h"
 #include "bench_formulations.h"
 #include "model/formulation.h"
 #include "model/model.h"

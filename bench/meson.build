@@ -3,7 +3,7 @@
 # --- run ------------------------------------------------------------------------
 # IDA's settings, then every formulation and method (bench_formulations.c, issue #9)
 bench_run = executable('bench_run', 'bench_run.c', 'bench_formulations.c', dependencies: pd_dep,
-                       include_directories: include_directories('../tests'))
+                       include_directories: include_directories('../tests/lib'))
 benchmark('run', bench_run, env: test_env, timeout: 900)
 
 

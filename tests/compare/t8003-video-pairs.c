@@ -1,4 +1,4 @@
-/* test_compare_video — render/video/video_read.h and video pairs in
+/* t8003-video-pairs — render/video/video_read.h and video pairs in
  * render/compare/compare.h: videos made here with libavcodec (lossless), one frame
  * altered, frame count / size / rate mismatches, broken files, the report's
  * frames, and the CLI on videos. */

@@ -1,4 +1,4 @@
-/* test_compare_report — the HTML report as a browser shows it.  Headless
+/* t8004-report — the HTML report as a browser shows it.  Headless
  * Chromium loads index.html from disk: a screenshot must show the page and
  * the three images of the failing pair (their distinctive colours, the diff's
  * magenta block), and the DOM after load must report every <img> with its

@@ -1,4 +1,4 @@
-/* test_compare_cli — `pendulum compare` through pd_cmd_compare, in-process:
+/* t8005-compare-cli — `pendulum compare` through pd_cmd_compare, in-process:
  * exit codes, messages, option parsing, --json, --diff, --report, the
  * manifest, --update / --generate, --junit, and the bounds of issue #14
  * (argv[1] = compare_cli, for the /dev/full check). */

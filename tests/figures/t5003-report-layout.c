@@ -1,4 +1,4 @@
-/* test_report_layout — report.pdf's summary page read back with poppler:
+/* t5003-report-layout — report.pdf's summary page read back with poppler:
  * the values of all four sections start in one column, the validity
  * warnings of a run that passes 90 degrees three times stay on the one
  * summary page (each on a line of its own, the shared explanation once),

@@ -1,4 +1,4 @@
-/* test_compare — render/compare/compare.h on images and directories with known
+/* t8001-compare — render/compare/compare.h on images and directories with known
  * differences: exact metrics, verdicts, messages, diff image, JSON, report. */
 #include "compare/compare.h"
 #include "compare_util.h"

@@ -14,7 +14,7 @@ TAP output.  Argument: the build directory."""
 import json, os, re, shlex, subprocess, sys, tempfile
 
 build = sys.argv[1]
-root = os.environ.get('PD_SOURCE_ROOT') or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+root = os.environ.get('PD_SOURCE_ROOT') or os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 n = failed = 0
 
 

@@ -1,4 +1,4 @@
-/* test_scenario — defaults, files, --set overrides, per-link resolution,
+/* t2001-scenario — defaults, files, --set overrides, per-link resolution,
  * JSON, and a table of malformed inputs that must each fail with a message
  * naming the origin, the key and the value. */
 #include <errno.h>

@@ -1,4 +1,4 @@
-/* test_compare_features — issue #11's rules on known pixels: 16-bit depth,
+/* t8002-features — issue #11's rules on known pixels: 16-bit depth,
  * masks (image and manifest rectangles), the anti-aliasing-tolerant diff,
  * SVG and PDF pages, the hash library, and the video size limit. */
 #include "compare/compare.h"

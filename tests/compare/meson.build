@@ -1,0 +1,21 @@
+# --- compare (render/compare, `pendulum compare`) -------------------------------------
+# compare_cli is `pendulum compare` on its own, until src/cli/main.c dispatches to it.
+compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
+foreach t : ['t8001-compare', 't8002-features', 't8003-video-pairs']
+  test(t, executable(t, t + '.c', dependencies: [pd_dep, test_lib_dep]),
+       protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+endforeach
+# Opens the HTML report in headless Chromium (TAP SKIP when it is missing).
+test('t8004-report', executable('t8004-report', 't8004-report.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8005-compare-cli', executable('t8005-compare-cli', 't8005-compare-cli.c', dependencies: [pd_dep, test_lib_dep]),
+     args: [compare_cli], protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# The RMS against matplotlib's compare_images() (TAP SKIP without python3-matplotlib).
+test('t8006-matplotlib', python3, args: [files('t8006-matplotlib.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# Verdicts and RMS against pytest-mpl's on its own baselines (TAP SKIP without it).
+test('t8007-pytest-mpl', python3, args: [files('t8007-pytest-mpl.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+# JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
+test('t8008-junit', python3, args: [files('t8008-junit.py'), compare_cli, files('../junit.xsd')],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')

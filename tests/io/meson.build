@@ -1,0 +1,3 @@
+# --- PNG files (render/io) -------------------------------------------------------------
+test('t5801-png-fast', executable('t5801-png-fast', 't5801-png-fast.c', dependencies: [pdr_test_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, suite: 'io')

@@ -1,0 +1,6 @@
+# --- scenario, and `pendulum scenario` ----------------------------------------------
+test('t2001-scenario', executable('t2001-scenario', 't2001-scenario.c',
+                                  dependencies: [pd_scenario_test_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, suite: 'scenario')
+test('t2101-scenario-cli', find_program('t2101-scenario-cli.sh'), protocol: 'tap', env: test_env, timeout: 300,
+     depends: pendulum_exe, suite: 'scenario')

@@ -1,0 +1,8 @@
+# --- sweeps (src/sweep, src/cli/cmd_sweep.c) ------------------------------------------
+test('t7101-sweep', executable('t7101-sweep', 't7101-sweep.c', dependencies: [pd_dep, m_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'sweep')
+test('t7201-sweep-cli', find_program('t7201-sweep-cli.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, suite: 'sweep')
+# A real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch.
+test('t7202-slurm', find_program('t7202-slurm.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, is_parallel: false, suite: 'sweep')
