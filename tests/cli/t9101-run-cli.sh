@@ -2,16 +2,8 @@
 # `pendulum run` end to end through the CLI: the default run's files, the
 # solver-failure path, and bad input (exit 2, one message naming the
 # problem, nothing written).  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-SRC=${PD_SOURCE_ROOT:?}
-T=$(mktemp -d)
-trap 'chmod -R u+w "$T" 2>/dev/null; rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-check() { local d=$1; shift; "$@" >/dev/null 2>&1; ok $? "$d"; }
+. "$(dirname "$0")/../lib/test-lib.sh"
 
-NOANIM="--no-frames --no-video --no-figures"
 
 # --- the default run -------------------------------------------------------
 "$PD" --version | grep -q '^pendulum [0-9]'; ok $? "--version"
@@ -74,7 +66,7 @@ if command -v script >/dev/null; then
   script -qc "'$PD' run -o '$T/tty' --no-figures --set solver.tf=2 -q" /dev/null > "$T/ttyq.out" 2>&1
   ! grep -aq 'frames' "$T/ttyq.out"; ok $? "terminal with -q: no progress line"
 else
-  n=$((n+1)); echo "ok $n - progress line # SKIP script(1) missing"
+  skip "progress line" "script(1) missing"
 fi
 "$PD" run -o "$T/pipe" --no-figures --set solver.tf=2 | cat > "$T/pipe.out"
 ! grep -aq 'frames [0-9]' "$T/pipe.out"; ok $? "stdout not a terminal: no progress line"
@@ -162,6 +154,4 @@ bad "initial key beyond links" "x3" -- --set initial.x3=1.0
 bad "dpi 0" "dpi" "0" -- --set figures.dpi=0
 bad "bad bool" "frames" "maybe" -- --set output.frames=maybe
 bad "empty --set value" "tf" -- --set solver.tf=
-exit_code=0; [ $failed = 0 ] || exit_code=1
-echo "1..$n"
-exit $exit_code
+finish

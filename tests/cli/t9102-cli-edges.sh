@@ -2,19 +2,12 @@
 # Rough edges of the command line (issue #13): fewer links than the embedded
 # default's, named bad options, one "Usage:" spelling, every option in its
 # command's --help, and the font fallback (PENDULUM_FONT_FILE).  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-SRC=${PD_SOURCE_ROOT:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-NOANIM="--no-frames --no-video --no-figures -q"
+. "$(dirname "$0")/../lib/test-lib.sh"
 unset PENDULUM_FONT_FILE
 
 # --- fewer links than the embedded default describes ----------------------------
 for links in 1; do
-  "$PD" run --set model.links=$links -o "$T/l$links" $NOANIM 2>"$T/e"; rc=$?
+  "$PD" run --set model.links=$links -o "$T/l$links" $Q 2>"$T/e"; rc=$?
   [ $rc = 0 ] && python3 -c '
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -23,12 +16,12 @@ assert s["scenario"]["initial"]["position_keys"] == ["x1", "y1"]' "$T/l$links/su
     && head -1 "$T/l$links/trajectory.csv" | grep -q '^t,x1,y1,x1d,y1d,'
   ok $? "--set model.links=$links on the embedded default runs (exit $rc) $(head -c 200 "$T/e")"
 done
-"$PD" run --set model.links=3 -o "$T/l3" $NOANIM; ok $? "--set model.links=3 on the embedded default runs"
+"$PD" run --set model.links=3 -o "$T/l3" $Q; ok $? "--set model.links=3 on the embedded default runs"
 printf '[initial]\nx2 = 1.0\n' > "$T/mine.ini"
-"$PD" run "$T/mine.ini" --set model.links=1 -o "$T/m1" $NOANIM 2>"$T/e"; rc=$?
+"$PD" run "$T/mine.ini" --set model.links=1 -o "$T/m1" $Q 2>"$T/e"; rc=$?
 [ $rc = 2 ] && grep -qF "mine.ini:2: [initial] x2 = '1.0': link 2 does not exist" "$T/e" && [ ! -e "$T/m1" ]
 ok $? "a user's file naming a missing link stays an error: $(cat "$T/e")"
-"$PD" run --set model.links=1 --set initial.y2=0 -o "$T/m2" $NOANIM 2>"$T/e"; rc=$?
+"$PD" run --set model.links=1 --set initial.y2=0 -o "$T/m2" $Q 2>"$T/e"; rc=$?
 [ $rc = 2 ] && grep -qF "y2" "$T/e" && grep -qF "does not exist" "$T/e"
 ok $? "--set of a missing link stays an error: $(cat "$T/e")"
 
@@ -115,5 +108,4 @@ FONTCONFIG_FILE="$T/empty.conf" PENDULUM_FONT_FILE="$T/missing.ttf" "$PD" run -o
   && ! grep -q success "$T/o" && [ ! -e "$T/f3" ]
 ok $? "no font at all: exit $rc before writing anything: $(cat "$T/e")"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

@@ -3,11 +3,8 @@
 # json-c, nettle, zlib (and libdl/libpthread on older glibc); --version and a
 # PNG compare do not load pendulum-full.so, a video compare and `run` do.
 # (Timing is bench_start's job, not a test's.)
-set -u
-PD=${PD_PENDULUM:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-echo "1..5"
+. "$(dirname "$0")/../lib/test-lib.sh"
+plan 5
 needed=$(readelf -d "$PD" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p' | tr '\n' ' ')
 bad=""
 for lib in $needed; do
@@ -17,18 +14,19 @@ for lib in $needed; do
     *) bad="$bad $lib" ;;
   esac
 done
-if [ -z "$bad" ] && [ -n "$needed" ]; then echo "ok 1 - launcher needs only: $needed"; else echo "not ok 1 - launcher also needs:$bad"; fi
+if [ -z "$bad" ] && [ -n "$needed" ]; then ok 0 "launcher needs only: $needed"; else ok 1 "launcher also needs:$bad"; fi
 loads() { LD_DEBUG=files "$@" 2>&1 >/dev/null | grep -c 'file=.*pendulum-full.so' ; }
-n=$(loads "$PD" --version)
-if [ "$n" -eq 0 ]; then echo "ok 2 - --version does not load the module"; else echo "not ok 2 - --version loads the module"; fi
+nl=$(loads "$PD" --version)
+if [ "$nl" -eq 0 ]; then ok 0 "--version does not load the module"; else ok 1 "--version loads the module"; fi
 "$PD" run -o "$T/out" -q --no-video --no-figures --set solver.tf=0.2 > /dev/null 2>&1
 f=$(ls "$T/out/frames" | head -n 1)
-n=$(loads "$PD" compare "$T/out/frames/$f" "$T/out/frames/$f")
-if [ -n "$f" ] && [ "$n" -eq 0 ]; then echo "ok 3 - a PNG compare does not load the module"; else echo "not ok 3 - PNG compare: module loaded $n times (frame '$f')"; fi
+nl=$(loads "$PD" compare "$T/out/frames/$f" "$T/out/frames/$f")
+if [ -n "$f" ] && [ "$nl" -eq 0 ]; then ok 0 "a PNG compare does not load the module"; else ok 1 "PNG compare: module loaded $nl times (frame '$f')"; fi
 ffmpeg -loglevel error -y -f lavfi -i testsrc2=s=32x24:d=0.2:r=10 -c:v ffv1 "$T/v.mkv" 2>/dev/null
-n=$(loads "$PD" compare "$T/v.mkv" "$T/v.mkv")
+nl=$(loads "$PD" compare "$T/v.mkv" "$T/v.mkv")
 "$PD" compare "$T/v.mkv" "$T/v.mkv" > /dev/null 2>&1
 code=$?
-if [ -f "$T/v.mkv" ] && [ "$n" -ge 1 ] && [ $code -eq 0 ]; then echo "ok 4 - a video compare loads the module and passes"; else echo "not ok 4 - video compare: loaded $n, exit $code"; fi
-n=$(loads "$PD" run --help)
-if [ "$n" -ge 1 ]; then echo "ok 5 - run loads the module"; else echo "not ok 5 - run did not load the module"; fi
+if [ -f "$T/v.mkv" ] && [ "$nl" -ge 1 ] && [ $code -eq 0 ]; then ok 0 "a video compare loads the module and passes"; else ok 1 "video compare: loaded $nl, exit $code"; fi
+nl=$(loads "$PD" run --help)
+if [ "$nl" -ge 1 ]; then ok 0 "run loads the module"; else ok 1 "run did not load the module"; fi
+finish

@@ -6,16 +6,10 @@
 # option of each --help; every installed example scenario runs; LICENSE is
 # installed; bash completion completes subcommands, options and --set keys.
 # TAP output.
-set -u
+. "$(dirname "$0")/../lib/test-lib.sh"
 MESON=${PD_MESON:?PD_MESON not set}
 BUILD=${PD_BUILD_ROOT:?}
-SRC=${PD_SOURCE_ROOT:?}
 PREFIX=${PD_PREFIX:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-finish() { echo "1..$n"; [ $failed = 0 ]; exit $?; }
 
 D="$T/dest"
 "$MESON" install -C "$BUILD" --destdir "$D" --no-rebuild --quiet >"$T/install.log" 2>&1
@@ -137,7 +131,7 @@ if [ -f /usr/share/bash-completion/bash_completion ]; then
   complete_words pendulum scenario "" > "$T/c5"
   grep -qx seed "$T/c5"; ok $? "completion: scenario NAME offers the installed examples"
 else
-  echo "ok $((n+1)) # SKIP bash-completion not installed (package bash-completion)"; n=$((n+1))
+  skip "completion" "bash-completion not installed (package bash-completion)"
 fi
 
 finish

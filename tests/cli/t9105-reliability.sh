@@ -5,17 +5,9 @@
 # the file contract under every exit (5), input never silently ignored (6),
 # long work bounded and shown (7), stdout errors and UTF-8 JSON.
 # Every run has a timeout: a hang is a failure, not a stuck test.  TAP.
-set -u
-PD=${PD_PENDULUM:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-skip() { n=$((n+1)); echo "ok $n - $1 # SKIP $2"; }
-NOANIM="--no-frames --no-video --no-figures"
+. "$(dirname "$0")/../lib/test-lib.sh"
 json() { python3 -c "import json,sys; s=json.load(open(sys.argv[1], encoding='utf-8')); sys.exit(0 if ($2) else 1)" "$1" 2>/dev/null; }
 rows() { echo $(( $(wc -l < "$1") - 1 )); }
-no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 # run NAME ARGS...: runs with a 120 s timeout into $T/NAME, rc in $rc, stderr in $T/NAME.err
 run() { local name=$1; shift; rm -rf "$T/$name"; timeout 120 "$PD" run -q -o "$T/$name" "$@" 2>"$T/$name.err" >/dev/null; rc=$?; }
 msg() { head -c 220 "$T/$1.err" | tr '\n' ' '; }
@@ -171,5 +163,4 @@ timeout 60 "$PD" run -q -o "$d" $NOANIM; rc=$?
 [ $rc = 0 ] && python3 -c "import json,sys; json.loads(open(sys.argv[1],'rb').read().decode('utf-8'))" "$d/summary.json"
 ok $? "a directory name with invalid UTF-8: summary.json is valid UTF-8 JSON (rc $rc)"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

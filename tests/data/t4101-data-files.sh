@@ -3,13 +3,7 @@
 # float64 array per CSV column, equal to the CSV's values to the bit, the
 # zip's CRCs check out (zipfile.testzip); data = npz writes no CSV; a bad
 # value is exit 2.  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-Q="-q --no-frames --no-video --no-figures"
+. "$(dirname "$0")/../lib/test-lib.sh"
 
 "$PD" run $Q -o "$T/both" --set output.data=both --set solver.samples=1001 --set model.links=3 --set model.friction=0.2
 ok $? "data = both: run exits 0"
@@ -19,7 +13,7 @@ for py in python3 /usr/bin/python3; do
   if command -v "$py" >/dev/null && "$py" -c 'import numpy' 2>/dev/null; then NP=$py; break; fi
 done
 if [ -z "$NP" ]; then
-  n=$((n+1)); echo "ok $n - numpy.load check # SKIP no python3 with numpy (apt-get install python3-numpy)"
+  skip "numpy.load check" "no python3 with numpy (apt-get install python3-numpy)"
 else
 "$NP" - "$T/both" <<'PY'
 import csv, sys, zipfile
@@ -47,5 +41,4 @@ ok $? "trajectory.npz byte-identical run to run"
 "$PD" run $Q -o "$T/bad" --set output.data=hdf5 2>"$T/msg"; rc=$?
 [ $rc = 2 ] && grep -q "output.data" "$T/msg" && grep -q "csv, npz, both" "$T/msg" && [ ! -e "$T/bad" ]
 ok $? "data = hdf5: exit 2 naming the key and the choices ($(head -1 "$T/msg"))"
-echo "1..$n"
-[ $failed = 0 ]
+finish

@@ -3,12 +3,7 @@
 # summary.json, the energy balance with friction on stdout and in the JSON,
 # units, and the version stamped in summary.json, PNG (tEXt Software, pHYs
 # from [figures] dpi) and PDF (/Creator).  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+. "$(dirname "$0")/../lib/test-lib.sh"
 VERSION=$("$PD" --version | awk '{print $2}')
 
 "$PD" run -o "$T/fr" --no-frames --no-video --set model.friction=0.5 --set figures.dpi=150 >"$T/stdout" 2>&1
@@ -57,5 +52,4 @@ ok $? "report.pdf and diagnostics.pdf: /Creator"
 "$PD" run -o "$T/nf" --no-frames --no-video --no-figures >"$T/stdout0" 2>&1
 ! grep -q 'dissipated' "$T/stdout0"; ok $? "no friction: no balance line on stdout"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

@@ -4,13 +4,7 @@
 # (a short row, a non-number, broken JSON, a missing column, a missing
 # directory, label count) are exit 2 naming the file and line, with nothing
 # written.  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-Q="-q --no-frames --no-video --no-figures"
+. "$(dirname "$0")/../lib/test-lib.sh"
 
 "$PD" run $Q -o "$T/f0" && "$PD" run $Q -o "$T/f5" --set model.friction=0.5
 ok $? "two runs"
@@ -67,5 +61,4 @@ with open(sys.argv[1], "w", newline="") as f:
 PY
 bad "friction without dissipated" "nodiss/trajectory.csv:1: no column 'dissipated'" "$T/nodiss"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

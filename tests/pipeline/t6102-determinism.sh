@@ -2,12 +2,7 @@
 # Same input, same output: three runs of the default scenario give
 # byte-identical CSV, JSON (but for the "timings_s" key), PNG/SVG/PDF figures,
 # report.pdf and PNG frames, and identical decoded video frames.
-set -u
-PD=${PD_PENDULUM:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+. "$(dirname "$0")/../lib/test-lib.sh"
 
 # Each run in its own directory with the same relative output path, so the
 # resolved scenario in summary.json is the same too.
@@ -35,5 +30,4 @@ for r in 2 3; do
   [ "$(wc -l < "$T/m1")" = 151 ] && cmp -s "$T/m1" "$T/m$r"
   ok $? "decoded video frames identical (1 vs $r)"
 done
-echo "1..$n"
-[ $failed = 0 ]
+finish

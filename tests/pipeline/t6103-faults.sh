@@ -5,13 +5,8 @@
 # file present is complete and valid, and no temporary is left behind except
 # by SIGKILL (which no program can clean up after; those are hidden
 # dot-files that readers of frame_*.png etc. never match).
-set -u
-PD=${PD_PENDULUM:?}
-T=$(mktemp -d)
-trap 'umount "$T/small" 2>/dev/null; rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-skip() { n=$((n+1)); echo "ok $n - $1 # SKIP $2"; }
+. "$(dirname "$0")/../lib/test-lib.sh"
+at_exit 'umount "$T/small" 2>/dev/null'
 
 csv_complete() {  # header + rows, every row with the header's column count
   awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad || NR<2}' "$1"
@@ -47,7 +42,6 @@ wait_started() {
   done
   return 1
 }
-no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 
 # --- full disk via RLIMIT_FSIZE: writes past 16 KiB fail with EFBIG ---------
 o="$T/fsize"
@@ -131,5 +125,4 @@ for f in "$o"/*.json; do [ -e "$f" ] || continue; json_valid "$f" || good=1; don
 if [ -d "$o/frames" ]; then frames_complete "$o/frames" >/dev/null || good=1; fi
 ok $good "SIGKILL: every visible output file is complete (only hidden temporaries may remain)"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

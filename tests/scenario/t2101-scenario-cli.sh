@@ -3,14 +3,7 @@
 # same resolved values as the embedded one, with a comment line (unit,
 # range) before every key; --keys lists every key of the table; example
 # names and option misuse fail with one line and exit 2.  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-SRC=${PD_SOURCE_ROOT:?}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-NOANIM="--no-frames --no-video --no-figures -q"
+. "$(dirname "$0")/../lib/test-lib.sh"
 
 "$PD" scenario > "$T/d.ini"; ok $? "scenario exits 0"
 "$PD" scenario --keys > "$T/keys"; ok $? "scenario --keys exits 0"
@@ -58,8 +51,8 @@ done < "$T/keys"
 [ $missing = 0 ]; ok $? "README's key table lists every key of --keys ($missing missing)"
 
 # It runs, to exactly the embedded default's resolved scenario and trajectory.
-"$PD" run -o "$T/emb" $NOANIM; r1=$?
-"$PD" run "$T/d.ini" -o "$T/prt" $NOANIM; r2=$?
+"$PD" run -o "$T/emb" $Q; r1=$?
+"$PD" run "$T/d.ini" -o "$T/prt" $Q; r2=$?
 [ $r1 = 0 ] && [ $r2 = 0 ] && cmp -s "$T/emb/trajectory.csv" "$T/prt/trajectory.csv" \
   && python3 -c '
 import json, sys
@@ -91,5 +84,4 @@ bad "two modes" "exclude each other" -- --keys --list
 bad "two names" "unexpected argument" -- seed tiny
 "$PD" scenario --help | head -1 | grep -q '^Usage: pendulum scenario'; ok $? "scenario --help"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

@@ -3,12 +3,7 @@
 # work-precision sweep on a short run; files, their contents, determinism
 # apart from the timing column, the energy balance with friction, and bad
 # input (exit 2, nothing written).  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+. "$(dirname "$0")/../lib/test-lib.sh"
 
 SHORT="--set solver.tf=2 --set solver.samples=201 --set output.formats=png,pdf"
 
@@ -121,5 +116,4 @@ bad "--rtol above 1" tolerances --rtol 10:1e-3
 bad "--repeats 1" tolerances --repeats 1
 bad "bad scenario value" formulations --set solver.formulation=index2
 bad "missing scenario" formulations "$T/nope.ini"
-echo "1..$n"
-exit $((failed > 0))
+finish

@@ -5,13 +5,9 @@
 # runs (also after a torn last row), SIGINT keeps the finished rows (exit
 # 130) and a rerun completes them, failed runs are rows, keep = data,
 # figures for one and two varied keys.  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-T=$(mktemp -d)
+. "$(dirname "$0")/../lib/test-lib.sh"
 pid=
-trap '[ -n "$pid" ] && kill "$pid" 2>/dev/null; rm -rf "$T"' EXIT
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
+at_exit '[ -n "$pid" ] && kill "$pid" 2>/dev/null'
 
 cat > "$T/s.ini" <<'INI'
 [solver]
@@ -101,7 +97,7 @@ if command -v parallel >/dev/null 2>&1; then
     [ -n "$line" ] && PARALLEL=--will-cite eval "$line" >/dev/null 2>&1 && cmp -s "$T/j1/sweep.csv" "$T/par/sweep.csv"
     ok $? "the README's GNU parallel one-liner gives the single-process table"
 else
-    n=$((n+1)); echo "ok $n - GNU parallel one-liner # SKIP parallel not installed (Debian package parallel)"
+    skip "GNU parallel one-liner" "parallel not installed (Debian package parallel)"
 fi
 
 # --- failed runs, keep = data ---------------------------------------------------
@@ -154,5 +150,4 @@ timeout -s KILL 60 "$PD" sweep "$PD_SOURCE_ROOT/assets/scenarios/flip_map.ini" -
 [ $rc = 0 ] && grep -q '^252,.*,true,' "$T/fold/shards/252-of-10000/rows.csv"
 ok $? "folded start (flip map run 252): finishes and succeeds (rc $rc)"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish

@@ -7,23 +7,18 @@
 # equals the single-process run byte for byte.  The daemons it started are
 # stopped by PID (also on failure), the directory removed.  A visible SKIP
 # only when the daemons cannot be started here.  TAP output.
-set -u
-PD=${PD_PENDULUM:?PD_PENDULUM not set}
-SRC=${PD_SOURCE_ROOT:?PD_SOURCE_ROOT not set}
+TEST_TMPROOT=/tmp   # T in /tmp, wherever $TMPDIR points: the daemons keep their files there
+. "$(dirname "$0")/../lib/test-lib.sh"
 PD=$(readlink -f "$PD")
-n=0; failed=0
-ok() { n=$((n+1)); if [ "$1" = 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; failed=$((failed+1)); fi; }
-skip() { echo "1..0 # SKIP $1"; exit 0; }
 
-[ "$(id -u)" = 0 ] || skip "needs root to run slurmd"
+[ "$(id -u)" = 0 ] || skip_all "needs root to run slurmd"
 for b in munged slurmctld slurmd sbatch sinfo squeue scancel runuser; do
-    command -v $b >/dev/null 2>&1 || [ -x /usr/sbin/$b ] || skip "$b not installed (Debian packages slurm-wlm munge)"
+    command -v $b >/dev/null 2>&1 || [ -x /usr/sbin/$b ] || skip_all "$b not installed (Debian packages slurm-wlm munge)"
 done
-[ -r /etc/munge/munge.key ] || skip "no /etc/munge/munge.key (package munge)"
-id munge >/dev/null 2>&1 || skip "no munge user"
+[ -r /etc/munge/munge.key ] || skip_all "no /etc/munge/munge.key (package munge)"
+id munge >/dev/null 2>&1 || skip_all "no munge user"
 PATH=$PATH:/usr/sbin
 
-T=$(mktemp -d /tmp/pd-slurm.XXXXXX)
 chmod 755 "$T"
 stop_daemons() {
     # Jobs first (their steps are children of slurmd), then the daemons by PID.
@@ -36,7 +31,7 @@ stop_daemons() {
         kill -9 "$p" 2>/dev/null
     done
 }
-trap 'stop_daemons; rm -rf "$T"' EXIT
+at_exit stop_daemons
 
 host=$(hostname -s)
 base=$((20000 + $$ % 20000))
@@ -75,17 +70,17 @@ export SLURM_CONF=$T/slurm.conf
 
 runuser -u munge -- munged --force --socket="$T/munge/munge.sock" --key-file="$T/munge/munge.key" \
     --pid-file="$T/munge/munged.pid" --log-file="$T/munge/munged.log" --seed-file="$T/munge/munged.seed" \
-    >/dev/null 2>&1 || skip "munged does not start: $(tail -1 "$T/munge/munged.log" 2>/dev/null)"
+    >/dev/null 2>&1 || skip_all "munged does not start: $(tail -1 "$T/munge/munged.log" 2>/dev/null)"
 for i in $(seq 1 50); do [ -S "$T/munge/munge.sock" ] && break; sleep 0.1; done
-slurmctld -c >/dev/null 2>&1 || skip "slurmctld does not start: $(tail -1 "$T/slurmctld.log" 2>/dev/null)"
-slurmd >/dev/null 2>&1 || skip "slurmd does not start: $(tail -1 "$T/slurmd.log" 2>/dev/null)"
+slurmctld -c >/dev/null 2>&1 || skip_all "slurmctld does not start: $(tail -1 "$T/slurmctld.log" 2>/dev/null)"
+slurmd >/dev/null 2>&1 || skip_all "slurmd does not start: $(tail -1 "$T/slurmd.log" 2>/dev/null)"
 state=
 for i in $(seq 1 150); do
     state=$(timeout 5 sinfo -h -o %t 2>/dev/null | head -1)
     [ "$state" = idle ] && break
     sleep 0.2
 done
-[ "$state" = idle ] || skip "the node does not come up (sinfo: '${state}'; $(tail -1 "$T/slurmd.log" 2>/dev/null))"
+[ "$state" = idle ] || skip_all "the node does not come up (sinfo: '${state}'; $(tail -1 "$T/slurmd.log" 2>/dev/null))"
 ok 0 "private Slurm up: munged, slurmctld, slurmd; node idle"
 
 # A small flip map: 6 x 5 starts, 3 shards.
@@ -128,5 +123,4 @@ cmp -s "$T/single/sweep.csv" "$T/cl/sweep.csv"; ok $? "cluster sweep.csv byte-id
 [ -f "$T/cl/figures/heatmap_first_flip_t.png" ]; ok $? "the merge drew the flip-time heatmap"
 "$PD" sweep --merge "$T/cl" -q && cmp -s "$T/single/sweep.csv" "$T/cl/sweep.csv"; ok $? "merging again by hand: same table"
 
-echo "1..$n"
-[ $failed = 0 ]
+finish
