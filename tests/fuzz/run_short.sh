@@ -1,12 +1,12 @@
 #!/bin/sh
 # Builds the fuzzers with clang and runs each briefly from a copy of its seed
-# corpus: the scenario reader, the PNG loader and the video reader, 20 s each
-# by default (FUZZ_SECONDS sets each one's time; the total stays <= 60 s in
-# CI).  Non-zero exit if any finds anything.
+# corpus: the scenario reader, the PNG loader and the video reader, SECONDS
+# each — the first argument, else FUZZ_SECONDS, else 20 (CI passes 20: one
+# minute of fuzzing in all).  Non-zero exit if any finds anything.
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${BUILD_FUZZ:-$root/build-fuzz}
-secs=${FUZZ_SECONDS:-20}
+secs=${1:-${FUZZ_SECONDS:-20}}
 if [ ! -f "$build/build.ninja" ]; then
     CC=clang meson setup "$build" "$root" -Dfuzz=true
 fi
