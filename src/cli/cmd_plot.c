@@ -1,6 +1,7 @@
 #include "cli/cmd_plot.h"
 #include "cli/cli.h"
 #include "figures/figures.h"
+#include "pipeline/outdir.h"
 #include "pd_config.h"
 
 #include <errno.h>
@@ -266,6 +267,7 @@ int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
     c.label = lab;
     int code = 0;
     char err[1024] = "";
+    pd_outdir od = { .lock_fd = -1 };
     if (!c.run) return pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
     // Everything read and checked before the first write.
     for (int j = 0; j < nrun; j++) {
@@ -276,9 +278,12 @@ int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
         }
         lab[j] = nlabel ? labels[j] : base_name(argv[optind + j]);
     }
-    int mr = pdr_mkdirs(outdir);
+    // The figures directory is written as every command writes one
+    // (outdir.h): locked, staged, committed as one set.
+    static const char* const planned[] = { "diagnostics.png", "energy.png", "path.png", NULL };
+    int mr = pd_outdir_open(&od, outdir, planned, err, sizeof err);
     if (mr < 0) {
-        code = pd_cli_fail(cli, pd_err_errno(-mr, err, sizeof err, "%s: cannot create the directory", outdir), err);
+        code = pd_cli_fail(cli, mr, err);
         goto done;
     }
     char font[512], warn[1200];
@@ -306,17 +311,21 @@ int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
         for (int fmt = 0; fmt < 3 && !code; fmt++) {
             if (!(formats & 1u << fmt)) continue;
             char path[4200];
-            snprintf(path, sizeof path, "%s/%s.%s", outdir, fname[k], pdr_format_ext((pdr_format)fmt));
+            snprintf(path, sizeof path, "%s/%s.%s", od.stage, fname[k], pdr_format_ext((pdr_format)fmt));
             r = pdp_figure_write(f, path, (pdr_format)fmt, err, sizeof err);
             // after the first write nothing is "bad input" (exit 2 means nothing was written)
             if (r < 0) {
+                pd_outdir_unstage(err);
                 int cls = pd_err_from_errno(-r);
                 code = pd_cli_fail(cli, cls == PD_ERR_INPUT && (k || fmt) ? PD_ERR_OUTPUT : cls, err);
             }
         }
         pdp_figure_destroy(f);
     }
+    // what is complete stays
+    if (od.stage && (mr = pd_outdir_commit(&od, err, sizeof err)) < 0 && !code) code = pd_cli_fail(cli, mr, err);
 done:
+    pd_outdir_close(&od);
     for (int j = 0; j < nrun; j++) pd_run_files_free(&c.run[j]);
     free(c.run);
     pdr_text_destroy(c.text);

@@ -10,9 +10,9 @@
 #include <sys/stat.h>
 
 #include "io/afile.h"
-#include "pipeline/files.h"
 #include "model/formulation.h"
 #include "pd_error.h"
+#include "pipeline/outdir.h"
 #include "scenario/scenario.h"
 #include "study/study.h"
 #include "study/study_figures.h"
@@ -134,6 +134,7 @@ int pd_cmd_study(pd_cli* cli, int argc, char** argv)
     optind = 1;
     opterr = 0;
     int rc = PD_ERR_INPUT;
+    pd_outdir od = { .lock_fd = -1 };
     while ((c = getopt_long(argc, argv, "o:s:qh", opts, NULL)) != -1) {
         switch (c) {
         case 'o':
@@ -190,12 +191,15 @@ int pd_cmd_study(pd_cli* cli, int argc, char** argv)
     if (rc == 0) rc = pd_scenario_load(&sc, optind < argc ? argv[optind] : NULL, err, sizeof err);
     for (int i = 0; rc == 0 && i < nset; i++) rc = pd_scenario_set(&sc, set[i], err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&sc, err, sizeof err);
-    char dir[4200];
-    if (rc == 0) rc = pd_outdir_prepare(sc.dir, err, sizeof err);
+    // DIR/study is the study's own output directory, written through the
+    // contract every command shares (outdir.h): locked, staged, committed.
+    static const char* const planned[] = { "formulations.csv", "formulations.json", "work_precision.csv",
+                                           "report.pdf", NULL };
+    char final_dir[4200], dir[4200];
     if (rc == 0) {
-        snprintf(dir, sizeof dir, "%s/study", sc.dir);
-        if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-            rc = pd_err_errno(errno, err, sizeof err, "%.900s: cannot create directory", dir);
+        snprintf(final_dir, sizeof final_dir, "%s/study", sc.dir);
+        rc = pd_outdir_open(&od, final_dir, planned, err, sizeof err);
+        if (rc == 0) snprintf(dir, sizeof dir, "%s", od.stage);
     }
     if (rc < 0) goto fail;
     if (do_f) {
@@ -217,9 +221,20 @@ int pd_cmd_study(pd_cli* cli, int argc, char** argv)
         if ((rc = write_file(path, w_wp, &wp, NULL, err, sizeof err)) < 0) goto fail;
     }
     rc = pd_study_figures_write(do_f ? &st : NULL, do_t ? &wp : NULL, &sc, dir, cli->font_file, err, sizeof err);
-    if (rc == 0 && !quiet) printf("  output in %s/\n", dir);
+    // what is complete stays, as after a run's failure past its first write
+    if (od.stage) {
+        char cerr[512];
+        int cr = pd_outdir_commit(&od, cerr, sizeof cerr);
+        if (cr < 0 && rc == 0) {
+            rc = cr;
+            snprintf(err, sizeof err, "%s", cerr);
+        }
+    }
+    if (rc == 0 && !quiet) printf("  output in %s/\n", final_dir);
 fail:
+    pd_outdir_unstage(err);
     if (rc < 0) rc = pd_cli_fail(cli, rc, err);
+    pd_outdir_close(&od);
     pd_study_free(&st);
     pd_study_wp_free(&wp);
     pd_scenario_free(&sc);

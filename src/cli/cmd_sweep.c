@@ -24,8 +24,8 @@
 #include <unistd.h>
 
 #include "io/afile.h"
-#include "pipeline/files.h"
 #include "pd_error.h"
+#include "pipeline/outdir.h"
 #include "sweep/sweep.h"
 #include "plot/text.h"
 
@@ -177,6 +177,8 @@ static int figures(pd_cli* c, const pd_sweep_def* d, const char* dir, const char
     int nfig = 0;
     int r = pd_sweep_figures(d, table, len, fdir, c->font_file, &nfig, err, sizeof err);
     pdr_text_release_globals();
+    pd_outdir_unstage(fdir);
+    pd_outdir_unstage(err);
     if (r < 0) {
         char msg[1100];
         snprintf(msg, sizeof msg, "figures: %s", err);
@@ -208,6 +210,13 @@ static int run_sweep(const options* o)
         return pd_cli_fail(o->cli, rc, err);
     }
     int code = PD_EXIT_INPUT;
+    // The sweep's results (table, summary, figures) are staged and committed
+    // as a run's are; the journal and metadata beside them are its resumable
+    // working state, kept under the same lock.  A shard locks its own work
+    // directory, so the shards of one sweep run side by side.
+    static const char* const planned[] = { "sweep.csv", "sweep.json", "figures/", NULL };
+    static const char* const planned_shard[] = { NULL };
+    pd_outdir od = { .lock_fd = -1 };
     char dir[4096], work[4096], journal[4200], meta[4200], rundir[4200];
     unsigned char* done = NULL;
     long* idx = NULL;
@@ -261,7 +270,7 @@ static int run_sweep(const options* o)
         fprintf(o->cli->err, "pendulum sweep: %s: not a journal of this sweep (a row of an unknown run)\n", journal);
         goto done;
     }
-    if ((rc = pd_outdir_prepare(work, err, sizeof err)) < 0) {
+    if ((rc = pd_outdir_open(&od, work, o->nshard ? planned_shard : planned, err, sizeof err)) < 0) {
         code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
@@ -327,15 +336,18 @@ static int run_sweep(const options* o)
     size_t len = 0;
     long failed = 0;
     const char* js[1] = { journal };
-    if ((rc = pd_sweep_assemble(&d, 1, js, dir, &table, &len, &failed, err, sizeof err)) < 0 ||
-        (rc = write_summary(&d, dir, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
+    if ((rc = pd_sweep_assemble(&d, 1, js, od.stage, &table, &len, &failed, err, sizeof err)) < 0 ||
+        (rc = write_summary(&d, od.stage, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
                             pm.done - (old ? 0 : skipped), err, sizeof err)) < 0) {
+        pd_outdir_unstage(err);
         code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
     if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: %s/sweep.csv (%ld runs, %ld failed)\n", dir, d.count, failed);
-    code = figures(o->cli, &d, dir, table, len);
+    code = figures(o->cli, &d, od.stage, table, len);
+    if ((rc = pd_outdir_commit(&od, err, sizeof err)) < 0) code = pd_cli_fail(o->cli, rc, err);
 done:
+    pd_outdir_close(&od);
     if (jf) fclose(jf);
     if (old) json_object_put(old);
     free(done);
@@ -371,6 +383,8 @@ static int merge(const options* o)
         return PD_EXIT_INPUT;
     }
     int code = PD_EXIT_INPUT;
+    static const char* const planned[] = { "sweep.csv", "sweep.json", "figures/", NULL };
+    pd_outdir od = { .lock_fd = -1 };
     char** journals = calloc((size_t)N, sizeof(char*));
     json_object* first = NULL;
     pd_sweep_def d;
@@ -440,9 +454,11 @@ static int merge(const options* o)
     d.dpi = jnum(first, "dpi");
     size_t len = 0;
     long failed = 0;
-    if ((rc = pd_sweep_assemble(&d, N, (const char* const*)journals, dir, &table, &len, &failed, err,
+    if ((rc = pd_outdir_open(&od, dir, planned, err, sizeof err)) < 0 ||
+        (rc = pd_sweep_assemble(&d, N, (const char* const*)journals, od.stage, &table, &len, &failed, err,
                                 sizeof err)) < 0 ||
-        (rc = write_summary(&d, dir, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
+        (rc = write_summary(&d, od.stage, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
+        pd_outdir_unstage(err);
         char msg[2200];
         snprintf(msg, sizeof msg, "--merge %s: %s", dir, err);
         code = pd_cli_fail(o->cli, rc, msg);
@@ -450,8 +466,10 @@ static int merge(const options* o)
     }
     if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: merged %d shards into %s/sweep.csv (%ld runs, %ld failed)\n", N, dir,
                           d.count, failed);
-    code = figures(o->cli, &d, dir, table, len);
+    code = figures(o->cli, &d, od.stage, table, len);
+    if ((rc = pd_outdir_commit(&od, err, sizeof err)) < 0) code = pd_cli_fail(o->cli, rc, err);
 done:
+    pd_outdir_close(&od);
     for (int k = 0; journals && k < N; k++) free(journals[k]);
     free(journals);
     if (first) json_object_put(first);

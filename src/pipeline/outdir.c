@@ -373,3 +373,35 @@ void pd_outdir_unstage(char* msg)
     static const char tag[] = "/" STAGE_NAME;
     for (char* p; (p = strstr(msg, tag));) memmove(p, p + sizeof tag - 1, strlen(p + sizeof tag - 1) + 1);
 }
+
+int pd_outdir_prepare(const char* dir, char* err, size_t errlen)
+{
+    struct stat st;
+    if (!dir[0]) {
+        snprintf(err, errlen, "output directory: [output] dir = '': empty path");
+        return PD_ERR_INPUT;
+    }
+    if (stat(dir, &st) == 0 && !S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "output directory '%s' exists and is not a directory", dir);
+        return PD_ERR_INPUT;
+    }
+    int r = pdr_mkdirs(dir);
+    if (r < 0) return pd_err_errno(-r, err, errlen, "output directory '%s' cannot be created", dir);
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "output directory '%s' is not a directory", dir);
+        return PD_ERR_INPUT;
+    }
+    // access(W_OK) is not enough for root or read-only mounts: try a file.
+    char probe[4096];
+    char path[4096];
+    snprintf(path, sizeof path, "%s/.probe", dir);
+    if (pdr_afile_tmpname(path, probe, sizeof probe) < 0) {
+        snprintf(err, errlen, "output directory '%s': path too long", dir);
+        return PD_ERR_INPUT;
+    }
+    int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0666);
+    if (fd < 0) return pd_err_errno(errno, err, errlen, "output directory '%s' is not writable", dir);
+    close(fd);
+    unlink(probe);
+    return 0;
+}

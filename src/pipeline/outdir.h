@@ -23,6 +23,10 @@
  * stays).  pd_outdir_close() releases the lock and, if this open created
  * DIR and nothing was committed, removes it again: no empty folders.
  * Functions return 0 or a PD_* code with one line in err.
+ *
+ * Every command that writes a directory of results — run, sweep, study,
+ * plot — writes it through this contract.  pd_outdir_prepare() is for the
+ * parent of directories that are themselves opened so (a sweep's runs/).
  */
 #ifndef PD_OUTDIR_H
 #define PD_OUTDIR_H
@@ -49,6 +53,9 @@ int  pd_outdir_commit(pd_outdir* od, char* err, size_t errlen);
 /* Discards the stage (if still there), releases the lock, removes DIR if
  * this open created it and nothing was committed.  Safe on a zeroed od. */
 void pd_outdir_close(pd_outdir* od);
+/* Creates dir if missing (with parents) and checks it is a writable
+ * directory.  0, or a PD_* code with a message naming the path and why. */
+int  pd_outdir_prepare(const char* dir, char* err, size_t errlen);
 /* Removes the stage's part from the paths in a message, in place: the user
  * knows the files by their final names. */
 void pd_outdir_unstage(char* msg);

@@ -9,7 +9,6 @@
 #include "io/afile.h"
 #include "pipeline/animate.h"
 #include "figures/figures.h"
-#include "pipeline/files.h"
 #include "pd_config.h"
 #include "pipeline/outdir.h"
 #include "data/npz.h"

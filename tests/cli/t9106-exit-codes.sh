@@ -130,4 +130,25 @@ ok $? "SIGHUP: sweep and run both say 'interrupted'"
 stop HUP study_HUP "$T/i_study" "$PD" study tolerances -q -o "$T/i_study" --set solver.tf=200
 echo "# plot, compare, scenario finish in well under a second: their interrupt is the default action"
 
+# --- one output-directory contract: a directory another process holds is refused ------
+if command -v flock >/dev/null; then
+  for c in run sweep study plot; do
+    d="$T/lock_$c"; [ $c = study ] && d="$T/lock_study/study"
+    mkdir -p "$d"; : > "$d/.pendulum.lock"
+    flock "$d/.pendulum.lock" sleep 30 & holder=$!
+    sleep 0.3
+    case $c in
+      run)   "$PD" run -q -o "$d" $NOANIM --set solver.tf=0.5 ;;
+      sweep) "$PD" sweep "$T/s.ini" -q -o "$d" ;;
+      study) "$PD" study formulations -q -o "$T/lock_study" --set solver.tf=0.5 ;;
+      plot)  "$PD" plot "$T/r1" -o "$d" ;;
+    esac >/dev/null 2>"$T/lock_$c.err"; rc=$?
+    kill $holder 2>/dev/null; wait $holder 2>/dev/null
+    [ $rc = 2 ] && grep -q "in use\|lock\|pid" "$T/lock_$c.err" && [ -z "$(ls "$d")" ]
+    ok $? "$c into a locked directory: exit 2, refused, nothing written (got $rc: $(head -c 160 "$T/lock_$c.err"))"
+  done
+else
+  skip "locked output directories" "no flock(1)"
+fi
+
 finish
