@@ -49,16 +49,16 @@ static int time_figures(const pd_figures_input* in, unsigned formats, const char
 {
     pd_scenario s;
     memset(&s, 0, sizeof s);
-    s.fig_width = 800;
-    s.fig_height = 900;
-    s.torque_height = 300;
-    s.dpi = 100;
-    s.formats = formats;
+    s.figures.width = 800;
+    s.figures.height = 900;
+    s.figures.torque_height = 300;
+    s.figures.dpi = 100;
+    s.output.formats = formats;
     double t[REPS];
     char err[512];
     for (int r = 0; r < REPS; r++) {
         double t0 = bench_now();
-        if (pd_figures_write(in, &s, dir, err, sizeof err) != 0) {
+        if (pd_figures_write(in, &s.figures, s.output.formats, dir, err, sizeof err) != 0) {
             fprintf(stderr, "bench_figures: %s\n", err);
             return -1;
         }

@@ -107,13 +107,13 @@ int bench_formulations(int repeats, int full)
         return 1;
     }
     pd_model m;
-    pd_model_init(&m, sc.links, sc.mass, sc.length, sc.gravity, sc.friction, sc.spring);
+    pd_model_init(&m, sc.model.links, sc.model.mass, sc.model.length, sc.model.gravity, sc.model.friction, sc.model.spring);
     double* y0 = malloc(sizeof(double) * (size_t)m.ny);
     double* yp0 = malloc(sizeof(double) * (size_t)m.ny);
     double* tref = malloc(sizeof(double) * (size_t)ref.nrow);
     double* tm = malloc(sizeof(double) * (size_t)repeats);
     pd_start_report rep;
-    if (pd_start(&m, sc.pos, sc.vel, y0, yp0, &rep, err, sizeof err) < 0) {
+    if (pd_start(&m, sc.initial.pos, sc.initial.vel, y0, yp0, &rep, err, sizeof err) < 0) {
         fprintf(stderr, "bench_run (formulations): start: %s\n", err);
         return 1;
     }
@@ -134,8 +134,8 @@ int bench_formulations(int repeats, int full)
                 pd_run_default_settings(&s);
                 s.formulation = f;
                 s.method = meth;
-                s.t0 = sc.t0;
-                s.tf = sc.tf;
+                s.t0 = sc.solver.t0;
+                s.tf = sc.solver.tf;
                 s.rtol = s.atol = p->tol;
                 // index3 is tried for what it is (IDA cannot integrate it): a bounded attempt.
                 s.max_steps = f == PD_FORM_INDEX3 ? 5000 : 500000;

@@ -63,14 +63,14 @@ int main(void)
                          .font_file = PD_FONT_FILE };
     pd_scenario s;
     memset(&s, 0, sizeof s);
-    s.fps = 15;
-    s.width = 320;
-    s.height = 300;
-    s.trail = 1.0;
-    s.crf = 18;
-    s.preset = "veryfast";
-    s.frames = 1;
-    s.video = 1;
+    s.animation.fps = 15;
+    s.animation.width = 320;
+    s.animation.height = 300;
+    s.animation.trail = 1.0;
+    s.animation.crf = 18;
+    s.animation.preset = "veryfast";
+    s.output.frames = 1;
+    s.output.video = 1;
 
     char out1[4200], out2[4200], path1[4300], path2[4300], err[512] = "";
     snprintf(out1, sizeof out1, "%s/a", root);
@@ -85,7 +85,7 @@ int main(void)
     FILE* fp = fopen(stale, "w");
     if (fp) fclose(fp);
 
-    int r = pd_animate(&in, &s, out1, 1, &st, err, sizeof err);
+    int r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out1, 1, &st, err, sizeof err);
     ok(r == 0, "pd_animate returns 0 (%d: %s)", r, err);
     ok(st.frames == nframe, "%d frames reported (got %d)", nframe, st.frames);
     snprintf(path1, sizeof path1, "%s/frames", out1);
@@ -97,12 +97,12 @@ int main(void)
     snprintf(path1, sizeof path1, "%s/frames/frame_%04d.png", out1, nframe - 1);
     pdr_image img;
     r = pdr_png_read(path1, &img, err, sizeof err);
-    ok(r == 0 && img.width == s.width && img.height == s.height, "last frame is %dx%d (%dx%d)",
-       s.width, s.height, img.width, img.height);
+    ok(r == 0 && img.width == s.animation.width && img.height == s.animation.height, "last frame is %dx%d (%dx%d)",
+       s.animation.width, s.animation.height, img.width, img.height);
     pdr_image_free(&img);
 
     // another directory (created with its parent), same content
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == 0, "second run into a new nested directory (%d: %s)", r, err);
     int same = 1;
     for (int k = 0; k < nframe; k++) {
@@ -116,42 +116,42 @@ int main(void)
     ok(same_file(path1, path2), "animation.mp4 byte-identical across runs");
 
     // only the video
-    s.frames = 0;
+    s.output.frames = 0;
     snprintf(out2, sizeof out2, "%s/v", root);
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     snprintf(path2, sizeof path2, "%s/frames", out2);
     ok(r == 0 && access(path2, F_OK) != 0, "frames=0: no frames directory (%d)", r);
-    s.frames = 1;
+    s.output.frames = 1;
 
     // an output below a regular file cannot be created (root ignores modes)
     snprintf(out2, sizeof out2, "%s/a/animation.mp4/sub", root);
     err[0] = '\0';
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == PD_ERR_INPUT, "unwritable output: PD_ERR_INPUT (got %d)", r);
     ok(strstr(err, "animation.mp4/sub") != NULL, "message names the path: %s", err);
-    s.frames = 0;
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    s.output.frames = 0;
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == PD_ERR_INPUT, "unwritable video only: PD_ERR_INPUT (got %d): %s", r, err);
-    s.frames = 1;
+    s.output.frames = 1;
 
     // settings x264 cannot take are input errors, found before any drawing
-    s.preset = "warp-speed";
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    s.animation.preset = "warp-speed";
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == PD_ERR_INPUT && strstr(err, "warp-speed"), "unknown preset: %s", err);
-    s.preset = "veryfast";
-    s.crf = 99;
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    s.animation.preset = "veryfast";
+    s.animation.crf = 99;
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == PD_ERR_INPUT && strstr(err, "99"), "crf 99: %s", err);
-    s.crf = 18;
-    r = pd_animate(&in, &s, "", 1, &st, err, sizeof err);
+    s.animation.crf = 18;
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, "", 1, &st, err, sizeof err);
     ok(r == PD_ERR_INPUT, "empty output directory: %s", err);
 
     // larger than any GL framebuffer: a rendering failure, nothing half-written
-    s.width = 40000;
-    s.height = 8;
+    s.animation.width = 40000;
+    s.animation.height = 8;
     snprintf(out2, sizeof out2, "%s/big", root);
     err[0] = '\0';
-    r = pd_animate(&in, &s, out2, 1, &st, err, sizeof err);
+    r = pd_animate(&in, &s.animation, s.output.frames, s.output.video, out2, 1, &st, err, sizeof err);
     ok(r == PD_ERR_RENDER, "GL failure: PD_ERR_RENDER (got %d): %s", r, err);
     ok(strlen(err) > 0, "with a message");
     snprintf(path2, sizeof path2, "%s/animation.mp4", out2);

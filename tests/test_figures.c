@@ -70,11 +70,11 @@ static void free_traj(run_data* d)
 static void scenario(pd_scenario* s, unsigned formats)
 {
     memset(s, 0, sizeof(*s));
-    s->fig_width = 800;
-    s->fig_height = 900;
-    s->torque_height = 300;
-    s->dpi = 100;
-    s->formats = formats;
+    s->figures.width = 800;
+    s->figures.height = 900;
+    s->figures.torque_height = 300;
+    s->figures.dpi = 100;
+    s->output.formats = formats;
 }
 
 static const char* const keys[] = { "links", "solver", "rtol", "steps" };
@@ -94,7 +94,7 @@ static void input(pd_figures_input* in, run_data* d, const pd_report_section* se
 
 static int write_to(const pd_figures_input* in, const pd_scenario* s, const char* dir, char* err)
 {
-    return pd_figures_write(in, s, dir, err, 512);
+    return pd_figures_write(in, &s->figures, s->output.formats, dir, err, 512);
 }
 
 static const char* const names[] = { "diagnostics", "torque_direction" };
@@ -296,7 +296,7 @@ int main(void)
     ok(r == PD_ERR_INPUT && strstr(err, "/nonexistent-dir/out/figures"),
        "missing output directory: PD_ERR_INPUT naming it (%s)", err);
     scenario(&s, PD_FMT_PNG);
-    s.fig_width = 0;
+    s.figures.width = 0;
     ft_tmpdir(dir2, sizeof dir2, "fig10");
     r = write_to(&in, &s, dir2, err);
     ok(r == PD_ERR_INPUT && err[0], "zero figure width: PD_ERR_INPUT (%s)", err);

@@ -59,8 +59,8 @@ int main(void)
     struct stat st;
     ok(a.rc == 0 && b.rc == 0 && a.res.run.success, "both runs succeed (%d, %d)", a.rc, b.rc);
     ok(stat(outdir, &st) != 0, "a run without outputs creates no directory");
-    ok(a.res.traj.nrow == sc.samples, "samples kept (%d of %d)", a.res.traj.nrow, sc.samples);
-    ok(a.res.y_end && a.res.t_end == sc.tf, "final state at tf (%.17g)", a.res.t_end);
+    ok(a.res.traj.nrow == sc.solver.samples, "samples kept (%d of %d)", a.res.traj.nrow, sc.solver.samples);
+    ok(a.res.y_end && a.res.t_end == sc.solver.tf, "final state at tf (%.17g)", a.res.t_end);
     int same = a.res.run.stats.steps == b.res.run.stats.steps && a.res.y_end && b.res.y_end &&
                memcmp(a.res.y_end, b.res.y_end, sizeof(double) * (size_t)a.res.model.ny) == 0;
     ok(same, "two threads at once give identical results (%ld steps)", a.res.run.stats.steps);
@@ -79,7 +79,7 @@ int main(void)
     job c = { &sc, { 0 }, 0 };
     worker(&c);
     ok(c.rc == PD_ERR_SOLVER && !c.res.run.success, "solver stop is PD_ERR_SOLVER (%d)", c.rc);
-    ok(c.res.traj.nrow > 0 && c.res.traj.nrow < sc.samples, "partial samples kept (%d)", c.res.traj.nrow);
+    ok(c.res.traj.nrow > 0 && c.res.traj.nrow < sc.solver.samples, "partial samples kept (%d)", c.res.traj.nrow);
     ok(strstr(c.res.run.message, "t = ") != NULL, "message says where: %s", c.res.run.message);
     pd_pipeline_result_free(&c.res);
     pd_scenario_free(&sc);

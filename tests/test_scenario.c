@@ -59,28 +59,28 @@ static int load_text(ctx* c, pd_scenario* s, const char* name, const char* text,
 /* The first field where a and b differ, or NULL. */
 static const char* differ(const pd_scenario* a, const pd_scenario* b)
 {
-    if (a->links != b->links) return "links";
-    for (int i = 0; i < a->links; i++) {
-        if (a->mass[i] != b->mass[i]) return "mass";
-        if (a->length[i] != b->length[i]) return "length";
+    if (a->model.links != b->model.links) return "links";
+    for (int i = 0; i < a->model.links; i++) {
+        if (a->model.mass[i] != b->model.mass[i]) return "mass";
+        if (a->model.length[i] != b->model.length[i]) return "length";
     }
-    for (int i = 0; i < 2 * a->links; i++) {
-        if (a->pos[i] != b->pos[i]) return "pos";
-        if (a->vel[i] != b->vel[i]) return "vel";
+    for (int i = 0; i < 2 * a->model.links; i++) {
+        if (a->initial.pos[i] != b->initial.pos[i]) return "pos";
+        if (a->initial.vel[i] != b->initial.vel[i]) return "vel";
     }
-    if (a->gravity != b->gravity || a->friction != b->friction || a->spring != b->spring)
+    if (a->model.gravity != b->model.gravity || a->model.friction != b->model.friction || a->model.spring != b->model.spring)
         return "model";
-    if (a->t0 != b->t0 || a->tf != b->tf || a->rtol != b->rtol || a->atol != b->atol
-        || a->samples != b->samples || a->max_steps != b->max_steps)
+    if (a->solver.t0 != b->solver.t0 || a->solver.tf != b->solver.tf || a->solver.rtol != b->solver.rtol || a->solver.atol != b->solver.atol
+        || a->solver.samples != b->solver.samples || a->solver.max_steps != b->solver.max_steps)
         return "solver";
-    if (a->fps != b->fps || a->width != b->width || a->height != b->height
-        || a->trail != b->trail || a->crf != b->crf || strcmp(a->preset, b->preset) != 0)
+    if (a->animation.fps != b->animation.fps || a->animation.width != b->animation.width || a->animation.height != b->animation.height
+        || a->animation.trail != b->animation.trail || a->animation.crf != b->animation.crf || strcmp(a->animation.preset, b->animation.preset) != 0)
         return "animation";
-    if (a->fig_width != b->fig_width || a->fig_height != b->fig_height
-        || a->torque_height != b->torque_height || a->dpi != b->dpi)
+    if (a->figures.width != b->figures.width || a->figures.height != b->figures.height
+        || a->figures.torque_height != b->figures.torque_height || a->figures.dpi != b->figures.dpi)
         return "figures";
-    if (strcmp(a->dir, b->dir) != 0 || a->formats != b->formats || a->frames != b->frames
-        || a->video != b->video)
+    if (strcmp(a->output.dir, b->output.dir) != 0 || a->output.formats != b->output.formats || a->output.frames != b->output.frames
+        || a->output.video != b->output.video)
         return "output";
     return NULL;
 }
@@ -89,28 +89,28 @@ static void test_defaults(void)
 {
     pd_scenario s;
     ok(pd_scenario_default(&s) == 0, "pd_scenario_default succeeds");
-    ok(s.links == 2, "links = 2");
-    ok(s.mass[0] == 1.0 && s.mass[1] == 1.0, "mass = 1, 1");
-    ok(s.length[0] == 2.0 && s.length[1] == 2.0, "length = 2, 2");
-    ok(s.gravity == 9.81 && s.friction == 0.0 && s.spring == 17.5,
+    ok(s.model.links == 2, "links = 2");
+    ok(s.model.mass[0] == 1.0 && s.model.mass[1] == 1.0, "mass = 1, 1");
+    ok(s.model.length[0] == 2.0 && s.model.length[1] == 2.0, "length = 2, 2");
+    ok(s.model.gravity == 9.81 && s.model.friction == 0.0 && s.model.spring == 17.5,
        "gravity 9.81, friction 0, spring 17.5");
     int pos_ok = 1;
-    for (int i = 0; i < 4; i++) pos_ok &= s.pos[i] == SQRT2;
+    for (int i = 0; i < 4; i++) pos_ok &= s.initial.pos[i] == SQRT2;
     ok(pos_ok, "x_i = y_i = 1.4142135623730951 (l_i/sqrt 2, exactly the seed's digits)");
-    ok(s.vel[0] == 1 && s.vel[1] == -1 && s.vel[2] == 1 && s.vel[3] == -1, "rates 1, -1");
-    ok(s.t0 == 0 && s.tf == 10 && s.rtol == 1e-10 && s.atol == 1e-10, "t0 0, tf 10, tol 1e-10");
-    ok(s.samples == 500 && s.max_steps == 100000, "samples 500, max_steps 100000");
-    ok(s.fps == 15 && s.width == 700 && s.height == 700 && s.trail == 2.0,
+    ok(s.initial.vel[0] == 1 && s.initial.vel[1] == -1 && s.initial.vel[2] == 1 && s.initial.vel[3] == -1, "rates 1, -1");
+    ok(s.solver.t0 == 0 && s.solver.tf == 10 && s.solver.rtol == 1e-10 && s.solver.atol == 1e-10, "t0 0, tf 10, tol 1e-10");
+    ok(s.solver.samples == 500 && s.solver.max_steps == 100000, "samples 500, max_steps 100000");
+    ok(s.animation.fps == 15 && s.animation.width == 700 && s.animation.height == 700 && s.animation.trail == 2.0,
        "fps 15, 700x700, trail 2");
-    ok(s.crf == 18 && strcmp(s.preset, "veryfast") == 0, "crf 18, preset veryfast");
-    ok(s.fig_width == 800 && s.fig_height == 900 && s.torque_height == 300 && s.dpi == 100,
+    ok(s.animation.crf == 18 && strcmp(s.animation.preset, "veryfast") == 0, "crf 18, preset veryfast");
+    ok(s.figures.width == 800 && s.figures.height == 900 && s.figures.torque_height == 300 && s.figures.dpi == 100,
        "figures 800x900, torque 300, dpi 100");
-    ok(strcmp(s.dir, "out") == 0 && s.formats == (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
-       && s.frames == 1 && s.video == 1, "output out, png+svg+pdf, frames, video");
+    ok(strcmp(s.output.dir, "out") == 0 && s.output.formats == (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
+       && s.output.frames == 1 && s.output.video == 1, "output out, png+svg+pdf, frames, video");
     ok(strcmp(s.source, "<default>") == 0, "source is <default>");
     pd_scenario_free(&s);
     pd_scenario_free(&s);
-    ok(s.priv == NULL && s.mass == NULL, "free clears the struct and may be repeated");
+    ok(s.priv == NULL && s.model.mass == NULL, "free clears the struct and may be repeated");
 }
 
 static void test_seed(void)
@@ -163,13 +163,13 @@ static void test_overrides(ctx* c)
         rc = pd_scenario_set(&s, sets[i], err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
     ok(rc == 0, "--set overrides apply (%s)", err);
-    ok(s.tf == 30, "the later --set wins (tf = %g)", s.tf);
-    ok(s.mass[0] == 1.5 && s.mass[1] == 1.5, "one mass applies to every link");
-    ok(strcmp(s.preset, "fast") == 0, "preset = fast");
-    ok(s.formats == 0, "empty formats means none");
-    ok(s.video == 0 && s.frames == 1, "video = no, frames untouched");
-    ok(s.samples == 1000, "samples = 1e3 is the integer 1000 (%d)", s.samples);
-    ok(s.dpi == 72 && s.fig_width == 800, "figures.dpi = 72");
+    ok(s.solver.tf == 30, "the later --set wins (tf = %g)", s.solver.tf);
+    ok(s.model.mass[0] == 1.5 && s.model.mass[1] == 1.5, "one mass applies to every link");
+    ok(strcmp(s.animation.preset, "fast") == 0, "preset = fast");
+    ok(s.output.formats == 0, "empty formats means none");
+    ok(s.output.video == 0 && s.output.frames == 1, "video = no, frames untouched");
+    ok(s.solver.samples == 1000, "samples = 1e3 is the integer 1000 (%d)", s.solver.samples);
+    ok(s.figures.dpi == 72 && s.figures.width == 800, "figures.dpi = 72");
     pd_scenario_free(&s);
 
     /* A file over the defaults, then --set over the file. */
@@ -178,13 +178,13 @@ static void test_overrides(ctx* c)
     rc = pd_scenario_load(&s, path, err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "solver.t0=1", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.tf == 5 && s.t0 == 1 && s.formats == (PD_FMT_SVG | PD_FMT_PDF) && s.frames == 0,
+    ok(rc == 0 && s.solver.tf == 5 && s.solver.t0 == 1 && s.output.formats == (PD_FMT_SVG | PD_FMT_PDF) && s.output.frames == 0,
        "file values over defaults, --set over the file (%s)", err);
     /* Two files may give the same key; the second wins. */
     const char* second = put_text(c, "second.ini", "[solver]\ntf = 7\n");
     rc = pd_scenario_load(&s, second, err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.tf == 7, "a second file overrides the first without a duplicate error");
+    ok(rc == 0 && s.solver.tf == 7, "a second file overrides the first without a duplicate error");
     pd_scenario_free(&s);
 }
 
@@ -195,9 +195,9 @@ static void test_links(ctx* c)
     int rc = load_text(c, &s, "three.ini",
                        "[model]\nlinks = 3\nmass = 1, 2, 3\nlength = 0.5,1,1.5\n", err, sizeof err);
     ok(rc == 0, "per-link lists load (%s)", err);
-    ok(rc == 0 && s.mass[0] == 1 && s.mass[1] == 2 && s.mass[2] == 3, "mass list per link");
-    ok(rc == 0 && s.length[2] == 1.5, "length list per link");
-    ok(rc == 0 && s.pos[4] == 1.5 * M_SQRT1_2 && s.pos[5] == 1.5 * M_SQRT1_2 && s.pos[0] == 0.5 * M_SQRT1_2,
+    ok(rc == 0 && s.model.mass[0] == 1 && s.model.mass[1] == 2 && s.model.mass[2] == 3, "mass list per link");
+    ok(rc == 0 && s.model.length[2] == 1.5, "length list per link");
+    ok(rc == 0 && s.initial.pos[4] == 1.5 * M_SQRT1_2 && s.initial.pos[5] == 1.5 * M_SQRT1_2 && s.initial.pos[0] == 0.5 * M_SQRT1_2,
        "positions not given default to l_i/sqrt 2");
     pd_scenario_free(&s);
 
@@ -206,10 +206,10 @@ static void test_links(ctx* c)
     rc = pd_scenario_load(&s, NULL, err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "model.links=3", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.links == 3, "--set model.links=3 over the seed (%s)", err);
-    ok(rc == 0 && s.pos[4] == SQRT2 && s.pos[5] == SQRT2 && s.vel[4] == 1 && s.vel[5] == -1,
+    ok(rc == 0 && s.model.links == 3, "--set model.links=3 over the seed (%s)", err);
+    ok(rc == 0 && s.initial.pos[4] == SQRT2 && s.initial.pos[5] == SQRT2 && s.initial.vel[4] == 1 && s.initial.vel[5] == -1,
        "x3 = y3 = 1.4142135623730951, x3d = 1, y3d = -1");
-    ok(rc == 0 && s.mass[2] == 1 && s.length[2] == 2, "link 3 has mass 1 and length 2");
+    ok(rc == 0 && s.model.mass[2] == 1 && s.model.length[2] == 2, "link 3 has mass 1 and length 2");
     pd_scenario_free(&s);
 
     /* A list longer than links is fine once --set raises links. */
@@ -218,17 +218,17 @@ static void test_links(ctx* c)
     rc = pd_scenario_load(&s, path, err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "model.links=3", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.mass[2] == 3, "lists are matched against links only in finish (%s)", err);
+    ok(rc == 0 && s.model.mass[2] == 3, "lists are matched against links only in finish (%s)", err);
     pd_scenario_free(&s);
 
     rc = load_text(c, &s, "init.ini", "[initial]\nx2 = 0.5\ny2d = 3\n", err, sizeof err);
-    ok(rc == 0 && s.pos[2] == 0.5 && s.pos[3] == SQRT2 && s.vel[3] == 3 && s.vel[2] == 1,
+    ok(rc == 0 && s.initial.pos[2] == 0.5 && s.initial.pos[3] == SQRT2 && s.initial.vel[3] == 3 && s.initial.vel[2] == 1,
        "given initial keys replace only their own defaults (%s)", err);
     pd_scenario_free(&s);
 
     rc = load_text(c, &s, "cont.ini", "[model]\nlinks = 4\nmass = 1, ; first\n  2\n  3, 4\n",
                    err, sizeof err);
-    ok(rc == 0 && s.mass[0] == 1 && s.mass[1] == 2 && s.mass[2] == 3 && s.mass[3] == 4,
+    ok(rc == 0 && s.model.mass[0] == 1 && s.model.mass[1] == 2 && s.model.mass[2] == 3 && s.model.mass[3] == 4,
        "a list continues on indented lines (%s)", err);
     pd_scenario_free(&s);
 
@@ -239,7 +239,7 @@ static void test_links(ctx* c)
         o += (size_t)snprintf(text + o, sizeof text - o, "%s%.17g%s", i % 4 ? "" : "\n  ",
                               1.0 + i / 7.0, i + 1 < PD_MAX_LINKS ? "," : "\n");
     rc = load_text(c, &s, "max.ini", text, err, sizeof err);
-    ok(rc == 0 && s.links == PD_MAX_LINKS && s.length[PD_MAX_LINKS - 1] == 1.0 + 63 / 7.0,
+    ok(rc == 0 && s.model.links == PD_MAX_LINKS && s.model.length[PD_MAX_LINKS - 1] == 1.0 + 63 / 7.0,
        "%d links with a 17-digit length list (%s)", PD_MAX_LINKS, err);
     pd_scenario_free(&s);
 }
@@ -257,27 +257,27 @@ static void test_forms(ctx* c)
     pd_scenario_free(&s);
     rc = load_text(c, &s, "crlf.ini", "\xef\xbb\xbf; caf\xc3\xa9\r\n[model]\r\nlinks = 3\r\n",
                    err, sizeof err);
-    ok(rc == 0 && s.links == 3, "BOM, UTF-8 comment and CRLF line ends (%s)", err);
+    ok(rc == 0 && s.model.links == 3, "BOM, UTF-8 comment and CRLF line ends (%s)", err);
     pd_scenario_free(&s);
     rc = load_text(c, &s, "forms.ini",
                    "[solver]\nsamples = 500.0\nt0 = 1e-320\nmax_steps : 7\n"
                    "[output]\nvideo = TRUE\nframes = 0\nformats = pdf,png,pdf\n", err, sizeof err);
-    ok(rc == 0 && s.samples == 500 && s.t0 > 0 && s.max_steps == 7 && s.video == 1
-       && s.frames == 0 && s.formats == (PD_FMT_PDF | PD_FMT_PNG),
+    ok(rc == 0 && s.solver.samples == 500 && s.solver.t0 > 0 && s.solver.max_steps == 7 && s.output.video == 1
+       && s.output.frames == 0 && s.output.formats == (PD_FMT_PDF | PD_FMT_PNG),
        "500.0 as integer, underflow to a denormal, ':' pairs, bool words (%s)", err);
     pd_scenario_free(&s);
     pd_scenario_free(&d);
 
     rc = load_text(c, &s, "sizes.ini", "[output]\nmax_memory = 1.5GiB\n[solver]\nmax_total_steps = 1e3\n"
                    "[model] ; a comment after a section\nlinks = 3\n", err, sizeof err);
-    ok(rc == 0 && s.max_memory == 1.5 * 1024 * 1024 * 1024 && s.max_total_steps == 1000 && s.links == 3,
+    ok(rc == 0 && s.output.max_memory == 1.5 * 1024 * 1024 * 1024 && s.solver.max_total_steps == 1000 && s.model.links == 3,
        "max_memory 1.5GiB, max_total_steps 1e3, a comment after [section] (%s)", err);
     pd_scenario_free(&s);
 
     pd_scenario_default(&s);
     rc = pd_scenario_load_string(&s, "[model]\nlinks=5\n", "text", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.links == 5 && strcmp(s.source, "text") == 0, "pd_scenario_load_string");
+    ok(rc == 0 && s.model.links == 5 && strcmp(s.source, "text") == 0, "pd_scenario_load_string");
     rc = pd_scenario_load_string(&s, "[model]\nlinks=x\n", "text", err, sizeof err);
     ok(rc < 0 && strstr(err, "text:2: [model] links = 'x'"), "its messages name origin:line (%s)", err);
     pd_scenario_free(&s);
@@ -484,16 +484,16 @@ static void test_media_keys(void)
     pd_scenario s;
     char err[512] = "";
     int rc = pd_scenario_default(&s);
-    ok(rc == 0 && s.anim_formats == PD_ANIM_MP4 && s.gif_width == 400 && s.speed == 1.0 && s.t_start == 0.0
-           && s.t_end == 10.0 && !s.trail_all && s.data_files == PD_DATA_CSV,
+    ok(rc == 0 && s.animation.formats == PD_ANIM_MP4 && s.animation.gif_width == 400 && s.animation.speed == 1.0 && s.animation.t_start == 0.0
+           && s.animation.t_end == 10.0 && !s.animation.trail_all && s.output.data_files == PD_DATA_CSV,
        "defaults: formats mp4, gif_width 400, speed 1, t_start/t_end = t0/tf, trail last, data csv");
     const char* set[] = { "animation.formats=GIF, webm ,apng", "animation.speed=0.25", "animation.t_start=2",
                           "animation.t_end=4.5", "animation.trail_masses=all", "output.data=both",
                           "animation.gif_width=320" };
     for (size_t i = 0; rc == 0 && i < sizeof set / sizeof *set; i++) rc = pd_scenario_set(&s, set[i], err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.anim_formats == (PD_ANIM_GIF | PD_ANIM_WEBM | PD_ANIM_APNG) && s.speed == 0.25 && s.t_start == 2
-           && s.t_end == 4.5 && s.trail_all && s.data_files == (PD_DATA_CSV | PD_DATA_NPZ) && s.gif_width == 320,
+    ok(rc == 0 && s.animation.formats == (PD_ANIM_GIF | PD_ANIM_WEBM | PD_ANIM_APNG) && s.animation.speed == 0.25 && s.animation.t_start == 2
+           && s.animation.t_end == 4.5 && s.animation.trail_all && s.output.data_files == (PD_DATA_CSV | PD_DATA_NPZ) && s.animation.gif_width == 320,
        "formats (any case, spaces), speed, range, trail_masses, data, gif_width resolve (%s)", err);
     json_object* o = json_object_new_object();
     pd_scenario_to_json(&s, o);
@@ -735,11 +735,11 @@ static void test_angles(void)
     if (r == 0) r = pd_scenario_set(&s, "initial.omega2=-90", err, sizeof err);
     if (r == 0) r = pd_scenario_finish(&s, err, sizeof err);
     ok(r == 0, "theta1 in a file, omega2 by --set, [sweep] passed over (%s)", err);
-    ok(fabs(s.pos[0] + 2) < 1e-15 && fabs(s.pos[1]) < 1e-15 && s.vel[0] == 0 && s.vel[1] == 0,
+    ok(fabs(s.initial.pos[0] + 2) < 1e-15 && fabs(s.initial.pos[1]) < 1e-15 && s.initial.vel[0] == 0 && s.initial.vel[1] == 0,
        "theta1 = -90: link 1 to the left, at rest");
     // Link 2 keeps its default position (45 degrees up-right); omega about it.
-    double w = -M_PI / 2, x = s.pos[2], y = s.pos[3];
-    ok(fabs(s.vel[2] + w * y) < 1e-15 && fabs(s.vel[3] - w * x) < 1e-15, "omega2 = -90 deg/s turns link 2 clockwise");
+    double w = -M_PI / 2, x = s.initial.pos[2], y = s.initial.pos[3];
+    ok(fabs(s.initial.vel[2] + w * y) < 1e-15 && fabs(s.initial.vel[3] - w * x) < 1e-15, "omega2 = -90 deg/s turns link 2 clockwise");
     pd_scenario_free(&s);
     pd_scenario_default(&s);
     r = pd_scenario_load_string(&s, "[initial]\nx2 = 1\ntheta2 = 10\n", "b.ini", err, sizeof err);
@@ -773,15 +773,15 @@ static void test_formulation_keys(void)
     pd_scenario s;
     char err[512] = "";
     pd_scenario_default(&s);
-    ok(s.formulation == PD_FORM_HA_INDEX1 && s.method == PD_METHOD_BDF, "default formulation ha-index1, method bdf");
+    ok(s.solver.formulation == PD_FORM_HA_INDEX1 && s.solver.method == PD_METHOD_BDF, "default formulation ha-index1, method bdf");
     int rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.formulation == PD_FORM_MINIMAL && s.method == PD_METHOD_ADAMS, "minimal with adams: %s", err);
+    ok(rc == 0 && s.solver.formulation == PD_FORM_MINIMAL && s.solver.method == PD_METHOD_ADAMS, "minimal with adams: %s", err);
     rc = pd_scenario_set(&s, "solver.formulation=ode-projection", err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "solver.method=erk", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-    ok(rc == 0 && s.formulation == PD_FORM_ODE_PROJECTION && s.method == PD_METHOD_ERK, "ode-projection with erk: %s", err);
+    ok(rc == 0 && s.solver.formulation == PD_FORM_ODE_PROJECTION && s.solver.method == PD_METHOD_ERK, "ode-projection with erk: %s", err);
     rc = pd_scenario_set(&s, "solver.formulation=minimal", err, sizeof err);
     if (rc == 0) rc = pd_scenario_set(&s, "solver.method=adams", err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
@@ -798,13 +798,13 @@ static void test_formulation_keys(void)
         rc = pd_scenario_set(&s, set, err, sizeof err);
         if (rc == 0) rc = pd_scenario_set(&s, "solver.method=bdf", err, sizeof err);
         if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-        ok(rc == 0 && s.formulation == f, "formulation %s with bdf", pd_formulation_names[f]);
+        ok(rc == 0 && s.solver.formulation == f, "formulation %s with bdf", pd_formulation_names[f]);
         // method = auto: bdf for IDA, erk for the ODE family.
         rc = pd_scenario_set(&s, "solver.method=auto", err, sizeof err);
         if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
         int want = f == PD_FORM_ODE_PROJECTION || f == PD_FORM_MINIMAL ? PD_METHOD_ERK : PD_METHOD_BDF;
-        ok(rc == 0 && s.method == want, "formulation %s with method auto is %s (got %s): %s",
-           pd_formulation_names[f], pd_method_names[want], rc == 0 ? pd_method_names[s.method] : "error", err);
+        ok(rc == 0 && s.solver.method == want, "formulation %s with method auto is %s (got %s): %s",
+           pd_formulation_names[f], pd_method_names[want], rc == 0 ? pd_method_names[s.solver.method] : "error", err);
     }
     // Strong friction makes the chain stiff: auto takes bdf for the ODEs too.
     static const struct { const char* friction; const char* tf; int method; } stiff[] = {
@@ -819,8 +819,8 @@ static void test_formulation_keys(void)
         if (rc == 0) rc = pd_scenario_set(&s, stiff[i].friction, err, sizeof err);
         if (rc == 0) rc = pd_scenario_set(&s, stiff[i].tf, err, sizeof err);
         if (rc == 0) rc = pd_scenario_finish(&s, err, sizeof err);
-        ok(rc == 0 && s.method == stiff[i].method, "minimal, %s, %s: method auto is %s (%s)", stiff[i].friction,
-           stiff[i].tf, pd_method_names[stiff[i].method], rc == 0 ? pd_method_names[s.method] : err);
+        ok(rc == 0 && s.solver.method == stiff[i].method, "minimal, %s, %s: method auto is %s (%s)", stiff[i].friction,
+           stiff[i].tf, pd_method_names[stiff[i].method], rc == 0 ? pd_method_names[s.solver.method] : err);
     }
     pd_scenario_free(&s);
 }

@@ -35,7 +35,7 @@ static void test_expansion(void)
        strcmp(pd_sweep_value_text(&d, 98, 0, b, sizeof b), "50") == 0, "grid order: the first key varies slowest");
     pd_scenario sc;
     r = pd_sweep_scenario(&d, 13, NULL, &sc, err, sizeof err);
-    ok(r == 0 && sc.spring == 5 && sc.rtol == 1e-7 && sc.tf == 1, "run 13: spring 5, rtol 1e-7, the file's tf");
+    ok(r == 0 && sc.model.spring == 5 && sc.solver.rtol == 1e-7 && sc.solver.tf == 1, "run 13: spring 5, rtol 1e-7, the file's tf");
     pd_scenario_free(&sc);
     pd_sweep_def_free(&d);
 
@@ -43,7 +43,7 @@ static void test_expansion(void)
     r = parse(&d, "[sweep]\nmode = zip\nmodel.spring = 7, 8, 9\nmodel.gravity = 1,  2,3\n", 2, sets, err, sizeof err);
     ok(r == 0 && d.mode == PD_SWEEP_ZIP && d.count == 3, "zip of two lists of 3: 3 runs");
     r = pd_sweep_scenario(&d, 2, NULL, &sc, err, sizeof err);
-    ok(r == 0 && sc.spring == 3 && sc.gravity == 3 && sc.tf == 2,
+    ok(r == 0 && sc.model.spring == 3 && sc.model.gravity == 3 && sc.solver.tf == 2,
        "--set sweep.KEY replaces the file's list; other --set apply to every run");
     pd_scenario_free(&sc);
     ok(d.nset == 1 && strcmp(d.set[0], "solver.tf=2") == 0, "only the scenario override is kept for the runs");
@@ -118,10 +118,10 @@ static void test_angles(void)
                                     "a.ini", err, sizeof err);
     if (r == 0) r = pd_scenario_finish(&sc, err, sizeof err);
     ok(r == 0, "theta/omega keys load (%s)", err);
-    ok(fabs(sc.pos[0] - 2) < 1e-15 && fabs(sc.pos[1]) < 1e-15 && fabs(sc.pos[2]) < 1e-15 && fabs(sc.pos[3] - 1) < 1e-15,
+    ok(fabs(sc.initial.pos[0] - 2) < 1e-15 && fabs(sc.initial.pos[1]) < 1e-15 && fabs(sc.initial.pos[2]) < 1e-15 && fabs(sc.initial.pos[3] - 1) < 1e-15,
        "theta1 = 90: link 1 horizontal to the right; theta2 = 180: link 2 straight up");
-    ok(sc.vel[0] == 0 && sc.vel[1] == 0, "a link placed by angle without a rate starts at rest");
-    ok(fabs(sc.vel[2] + 1) < 1e-12 && fabs(sc.vel[3]) < 1e-12, "omega2 = 1 rad/s at the top: moving left at 1 m/s");
+    ok(sc.initial.vel[0] == 0 && sc.initial.vel[1] == 0, "a link placed by angle without a rate starts at rest");
+    ok(fabs(sc.initial.vel[2] + 1) < 1e-12 && fabs(sc.initial.vel[3]) < 1e-12, "omega2 = 1 rad/s at the top: moving left at 1 m/s");
     pd_scenario_free(&sc);
     pd_scenario_default(&sc);
     r = pd_scenario_load_string(&sc, "[initial]\ntheta1 = 30\ny1 = 1\n", "b.ini", err, sizeof err);

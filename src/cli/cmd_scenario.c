@@ -123,7 +123,7 @@ static int print_default(void)
         comment_line(stdout, &k);
         // A key the embedded default leaves unset is shown commented out,
         // with the default that then applies.
-        int links = strstr(k.name, "<i>") ? s.links : 1;
+        int links = strstr(k.name, "<i>") ? s.model.links : 1;
         for (int link = 1; link <= links; link++) {
             instance(k.name, link, name, sizeof name);
             const char* v = pd_scenario_value(&s, k.section, name);

@@ -201,9 +201,9 @@ int pd_cmd_study(int argc, char** argv, const volatile sig_atomic_t* cancel)
     for (int i = 0; rc == 0 && i < nset; i++) rc = pd_scenario_set(&sc, set[i], err, sizeof err);
     if (rc == 0) rc = pd_scenario_finish(&sc, err, sizeof err);
     char dir[4200];
-    if (rc == 0) rc = pd_outdir_prepare(sc.dir, err, sizeof err);
+    if (rc == 0) rc = pd_outdir_prepare(sc.output.dir, err, sizeof err);
     if (rc == 0) {
-        snprintf(dir, sizeof dir, "%s/study", sc.dir);
+        snprintf(dir, sizeof dir, "%s/study", sc.output.dir);
         if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
             snprintf(err, sizeof err, "%.900s: cannot create directory: %s", dir, strerror(errno));
             rc = PD_ERR_INPUT;

@@ -228,7 +228,7 @@ static int run_sweep(const options* o)
     } else {
         pd_scenario sc;
         pd_sweep_scenario(&d, -1, NULL, &sc, err, sizeof err);
-        snprintf(dir, sizeof dir, "%s", sc.dir);
+        snprintf(dir, sizeof dir, "%s", sc.output.dir);
         pd_scenario_free(&sc);
     }
     if (o->nshard) {

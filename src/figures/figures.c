@@ -23,7 +23,7 @@
 
 typedef struct fig_ctx {
     const pd_figures_input* in;
-    const pd_scenario*      s;
+    const pd_scenario_figures* fig;  // sizes and dpi
     pdr_text*               text;
     char*                   alert;    // stopped-early line (markup) or NULL
     char*                   err;
@@ -67,9 +67,9 @@ static int absent(const double* v, int n)
 static void settings(const fig_ctx* c, pdp_figure_settings* fs, double height)
 {
     pdp_figure_default_settings(fs);
-    fs->width = c->s->fig_width;
+    fs->width = c->fig->width;
     fs->height = height;
-    fs->dpi = c->s->dpi;
+    fs->dpi = c->fig->dpi;
     fs->alert = c->alert;
     fs->xlabel = "Time [s]";
     fs->software = "pendulum " PD_VERSION;
@@ -81,7 +81,7 @@ static int build_diagnostics(fig_ctx* c, pdp_figure** out)
     int n = tr->nrow, N = tr->nlink;
     const double* t = tr->col[tr->c_t];
     pdp_figure_settings fs;
-    settings(c, &fs, c->s->fig_height);
+    settings(c, &fs, c->fig->height);
     pdp_figure* f;
     int r = pdp_figure_create(&f, c->text, &fs);
     if (r < 0) return r;
@@ -171,7 +171,7 @@ static int build_torque(fig_ctx* c, pdp_figure** out)
     int n = tr->nrow, nj = tr->njoint;
     const double* t = tr->col[tr->c_t];
     pdp_figure_settings fs;
-    double h = c->s->torque_height * (1 + EXTRA_JOINT_SHARE * (nj > 1 ? nj - 1 : 0));
+    double h = c->fig->torque_height * (1 + EXTRA_JOINT_SHARE * (nj > 1 ? nj - 1 : 0));
     settings(c, &fs, h);
     fs.title = "Switching of torque direction";
     pdp_figure* f;
@@ -241,7 +241,7 @@ static int summary_break(fig_ctx* c, page* pg, double need, double font)
 
 static int draw_summary(fig_ctx* c, pdr_canvas* cv, double w, double h)
 {
-    double pt = c->s->dpi / 72.0, font = SUMMARY_PT * pt, big = SUMMARY_TITLE_PT * pt;
+    double pt = c->fig->dpi / 72.0, font = SUMMARY_PT * pt, big = SUMMARY_TITLE_PT * pt;
     double head = SUMMARY_HEAD_PT * pt;
     int r = pdr_canvas_new_page(cv, w, h);
     if (r < 0) return r;
@@ -341,7 +341,7 @@ static int build_path(fig_ctx* c, pdp_figure** out)
     }
     pd_path_run run = { NULL, tr->nrow, tr->nlink, tr->col[tr->c_t], X, Y };
     pdp_figure_settings fs;
-    settings(c, &fs, c->s->fig_width);
+    settings(c, &fs, c->fig->width);
     return pd_path_figure(out, c->text, &fs, &run, 1);
 }
 
@@ -389,8 +389,8 @@ static char* make_alert(const pd_figures_input* in)
     return s;
 }
 
-int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
-                     char* err, size_t errlen)
+int pd_figures_write(const pd_figures_input* in, const pd_scenario_figures* fig, unsigned formats,
+                     const char* outdir, char* err, size_t errlen)
 {
     char dummy[8];
     if (!err || errlen == 0) {
@@ -398,7 +398,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
         errlen = sizeof dummy;
     }
     err[0] = 0;
-    if (!in || !in->traj || !s || !outdir) {
+    if (!in || !in->traj || !fig || !outdir) {
         snprintf(err, errlen, "missing input");
         return PD_ERR_INPUT;
     }
@@ -408,7 +408,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
         snprintf(err, errlen, "out of memory");
         return PD_ERR_RENDER;
     }
-    fig_ctx c = { in, s, NULL, NULL, err, errlen };
+    fig_ctx c = { in, fig, NULL, NULL, err, errlen };
     pdp_figure *diag = NULL, *torque = NULL, *pathf = NULL;
     int r = 0, e;
     // The font first: a run that cannot draw leaves no empty figures/.
@@ -433,26 +433,26 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const cha
     if ((e = build_diagnostics(&c, &diag)) < 0 || (e = pdp_figure_status(diag)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
         snprintf(err, errlen, "diagnostics: %s (figure %dx%d px at %g dpi)",
-                 strerror(-e), s->fig_width, s->fig_height, s->dpi);
+                 strerror(-e), fig->width, fig->height, fig->dpi);
         goto done;
     }
     if ((e = build_torque(&c, &torque)) < 0 || (e = pdp_figure_status(torque)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
         snprintf(err, errlen, "torque direction: %s (figure %dx%d px at %g dpi)",
-                 strerror(-e), s->fig_width, s->torque_height, s->dpi);
+                 strerror(-e), fig->width, fig->torque_height, fig->dpi);
         goto done;
     }
     if ((e = build_path(&c, &pathf)) < 0 || (e = pdp_figure_status(pathf)) < 0) {
         r = e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
-        snprintf(err, errlen, "figures: path: %s (figure %dx%d px at %g dpi)", strerror(-e), s->fig_width,
-                 s->fig_width, s->dpi);
+        snprintf(err, errlen, "figures: path: %s (figure %dx%d px at %g dpi)", strerror(-e), fig->width,
+                 fig->width, fig->dpi);
         goto done;
     }
     static const struct { unsigned bit; pdr_format fmt; } fmts[3] = {
         { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
     };
     for (int i = 0; i < 3; i++) {
-        if (!(s->formats & fmts[i].bit)) continue;
+        if (!(formats & fmts[i].bit)) continue;
         const char* ext = pdr_format_ext(fmts[i].fmt);
         snprintf(path, plen, "%s/figures/diagnostics.%s", outdir, ext);
         if ((e = pdp_figure_write(diag, path, fmts[i].fmt, err, errlen)) < 0) {

@@ -30,9 +30,10 @@ typedef struct pd_figures_input {
     const char*              font_file;       // NULL = PD_FONT_FILE
 } pd_figures_input;
 
-/* Writes the figures in s->formats into <outdir>/figures/ and <outdir>/report.pdf.
+/* Writes the figures in formats (enum pd_format bits, [output] formats) at
+ * the sizes of fig into <outdir>/figures/ and <outdir>/report.pdf.
  * Returns 0, PD_ERR_INPUT (unwritable) or PD_ERR_RENDER with err set. */
-int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
-                     char* err, size_t errlen);
+int pd_figures_write(const pd_figures_input* in, const pd_scenario_figures* fig, unsigned formats,
+                     const char* outdir, char* err, size_t errlen);
 
 #endif

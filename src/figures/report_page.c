@@ -78,22 +78,22 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
     if (!p->first || !p->section) goto fail;
 
     p->first[0] = p->nline;
-    r |= line(p, "links", "%d", s->links);
-    join(buf, sizeof buf, s->mass, s->links, "%g");
+    r |= line(p, "links", "%d", s->model.links);
+    join(buf, sizeof buf, s->model.mass, s->model.links, "%g");
     r |= line(p, "mass", "%s kg", buf);
-    join(buf, sizeof buf, s->length, s->links, "%g");
+    join(buf, sizeof buf, s->model.length, s->model.links, "%g");
     r |= line(p, "length", "%s m", buf);
-    r |= line(p, "gravity", "%g m/s²", s->gravity);
-    r |= line(p, "friction", "%g N s/m", s->friction);
-    r |= line(p, "spring", "%g N m/rad", s->spring);
+    r |= line(p, "gravity", "%g m/s²", s->model.gravity);
+    r |= line(p, "friction", "%g N s/m", s->model.friction);
+    r |= line(p, "spring", "%g N m/rad", s->model.spring);
 
     p->first[1] = p->nline;
-    for (int i = 0; i < s->links; i++) {
+    for (int i = 0; i < s->model.links; i++) {
         char key[64];
         snprintf(key, sizeof key, "x%d, y%d", i + 1, i + 1);
-        r |= line(p, key, "%.10g, %.10g m", s->pos[2 * i], s->pos[2 * i + 1]);
+        r |= line(p, key, "%.10g, %.10g m", s->initial.pos[2 * i], s->initial.pos[2 * i + 1]);
         snprintf(key, sizeof key, "x%dd, y%dd", i + 1, i + 1);
-        r |= line(p, key, "%.10g, %.10g m/s", s->vel[2 * i], s->vel[2 * i + 1]);
+        r |= line(p, key, "%.10g, %.10g m/s", s->initial.vel[2 * i], s->initial.vel[2 * i + 1]);
     }
     r |= line(p, "projection", st->projected ? "applied (position offset %.3g, velocity offset %.3g)"
                                              : "none needed (offsets %.3g, %.3g)",
@@ -101,11 +101,11 @@ int pd_report_page_build(pd_report_page* p, const pd_summary_input* in)
     r |= line(p, "initial |F|, |Wᵀq'|, |d/dt Wᵀu|", "%.3g, %.3g, %.3g", st->res_F, st->res_Wq, st->res_Wu_dot);
 
     p->first[2] = p->nline;
-    r |= line(p, "time span", "[%g, %g] s, %d samples", s->t0, s->tf, s->samples);
+    r |= line(p, "time span", "[%g, %g] s, %d samples", s->solver.t0, s->solver.tf, s->solver.samples);
     // One line for both: the page holds the summary of a run with several
     // warnings, and every line counts.
-    r |= line(p, "tolerances, formulation", "rtol %g, atol %g; %s (%s)", s->rtol, s->atol,
-              pd_formulation_names[s->formulation], pd_method_names[s->method]);
+    r |= line(p, "tolerances, formulation", "rtol %g, atol %g; %s (%s)", s->solver.rtol, s->solver.atol,
+              pd_formulation_names[s->solver.formulation], pd_method_names[s->solver.method]);
     r |= line(p, "result", "%s", rd->success ? "reached tf" : rd->message);
     r |= line(p, "steps", "%ld", rd->stats.steps);
     r |= line(p, "residual / jacobian evaluations", "%ld / %ld", rd->stats.residual_evals,

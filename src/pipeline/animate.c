@@ -210,12 +210,12 @@ static int escape_percent(const char* s, char* out, size_t size)
     return 0;
 }
 
-int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir,
-               int quiet, pd_anim_stats* st, char* err, size_t errlen)
+int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int frames, int video,
+               const char* outdir, int quiet, pd_anim_stats* st, char* err, size_t errlen)
 {
     double t_start = mono_s();
     memset(st, 0, sizeof(*st));
-    if (!s->frames && !s->video) return 0;
+    if (!frames && !video) return 0;
     if (in->nlink < 1 || in->nframe < 1 || !in->t || !in->q || !in->length) {
         if (err) snprintf(err, errlen, "animate: nothing to draw (%d links, %d frames)",
                           in->nlink, in->nframe);
@@ -225,30 +225,30 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
         if (err) snprintf(err, errlen, "animate: empty output directory name");
         return PD_ERR_INPUT;
     }
-    if (s->fps < 1 || s->width < 1 || s->height < 1) {
-        if (err) snprintf(err, errlen, "animation.fps = %d, size %dx%d: out of range", s->fps,
-                          s->width, s->height);
+    if (an->fps < 1 || an->width < 1 || an->height < 1) {
+        if (err) snprintf(err, errlen, "animation.fps = %d, size %dx%d: out of range", an->fps,
+                          an->width, an->height);
         return PD_ERR_INPUT;
     }
-    if (s->video && s->preset && *s->preset && !pdv_preset_known(s->preset)) {
+    if (video && an->preset && *an->preset && !pdv_preset_known(an->preset)) {
         if (err) snprintf(err, errlen, "animation.preset = '%s': not an x264 preset "
                           "(ultrafast, superfast, veryfast, faster, fast, medium, slow, ...)",
-                          s->preset);
+                          an->preset);
         return PD_ERR_INPUT;
     }
-    if (s->video && (s->crf < 0 || s->crf > 51)) {
-        if (err) snprintf(err, errlen, "animation.crf = %d: out of range 0..51", s->crf);
+    if (video && (an->crf < 0 || an->crf > 51)) {
+        if (err) snprintf(err, errlen, "animation.crf = %d: out of range 0..51", an->crf);
         return PD_ERR_INPUT;
     }
     int r = 0, code = PD_ERR_INPUT;
     char frames_dir[4096], video_path[4096], probe[4096 + 32], esc[4096], pattern[4096];
     char more_path[PDR_MAX_VIDEO - 1][4096];
-    anim_src a = { .in = in, .trail = s->trail > 0 ? s->trail : 0, .speed = s->speed > 0 ? s->speed : 1.0,
-                   .ntrails = s->trail_all ? in->nlink : 1 };
+    anim_src a = { .in = in, .trail = an->trail > 0 ? an->trail : 0, .speed = an->speed > 0 ? an->speed : 1.0,
+                   .ntrails = an->trail_all ? in->nlink : 1 };
     static const struct { unsigned bit; const char* ext; } vfmt[4] = {
         { PD_ANIM_MP4, "mp4" }, { PD_ANIM_WEBM, "webm" }, { PD_ANIM_GIF, "gif" }, { PD_ANIM_APNG, "apng" },
     };
-    unsigned afmt = s->anim_formats ? s->anim_formats : PD_ANIM_MP4;
+    unsigned afmt = an->formats ? an->formats : PD_ANIM_MP4;
     int nvideo = 0, toolong = 0;
     for (int i = 0; i < 4; i++) {
         if (!(afmt & vfmt[i].bit)) continue;
@@ -267,7 +267,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
 
     // Unwritable places are the user's to fix (exit 2), so find them before
     // any drawing; later failures are rendering failures.
-    if (s->frames) {
+    if (frames) {
         r = pdr_mkdirs(frames_dir);
         if (r == 0) {
             snprintf(probe, sizeof probe, "%s/frame_0000.png", frames_dir);
@@ -279,7 +279,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
             return PD_ERR_INPUT;
         }
     }
-    if (s->video) {
+    if (video) {
         snprintf(probe, sizeof probe, "%s", outdir);
         r = pdr_mkdirs(probe);
         for (int i = 0; i < nvideo && r == 0; i++) {
@@ -329,8 +329,8 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
 
     pdr_frames_settings fs;
     pdr_frames_default_settings(&fs);
-    fs.width = s->width;
-    fs.height = s->height;
+    fs.width = an->width;
+    fs.height = an->height;
     fs.nframe = in->nframe;
     fs.xmin = -half;
     fs.xmax = half;
@@ -338,16 +338,16 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
     fs.ymax = half;
     fs.xlabel = "<i>x</i> (m)";
     fs.ylabel = "<i>y</i> (m)";
-    fs.png_pattern = s->frames ? pattern : NULL;
-    fs.video_path = s->video ? video_path : NULL;
-    for (int i = 1; i < nvideo; i++) fs.more_video[i - 1] = s->video ? more_path[i - 1] : NULL;
-    fs.video.out_width = s->gif_width;
+    fs.png_pattern = frames ? pattern : NULL;
+    fs.video_path = video ? video_path : NULL;
+    for (int i = 1; i < nvideo; i++) fs.more_video[i - 1] = video ? more_path[i - 1] : NULL;
+    fs.video.out_width = an->gif_width;
     fs.video.comment = "pendulum " PD_VERSION;
-    fs.video.fps = s->fps;
-    fs.video.crf = s->crf;
-    fs.samples = s->msaa > 1 ? s->msaa : 1;
+    fs.video.fps = an->fps;
+    fs.video.crf = an->crf;
+    fs.samples = an->msaa > 1 ? an->msaa : 1;
     fs.font_file = in->font_file;
-    if (s->preset && *s->preset) fs.video.preset = s->preset;
+    if (an->preset && *an->preset) fs.video.preset = an->preset;
     progress pr = { .shown = -1 };
     int show = !quiet && isatty(STDOUT_FILENO);
     if (show) {
@@ -369,7 +369,7 @@ int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir
         code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : PD_ERR_RENDER;
         goto fail;
     }
-    if (s->frames) remove_stale_frames(frames_dir, in->nframe);
+    if (frames) remove_stale_frames(frames_dir, in->nframe);
     free(a.pts);
     free(a.radius);
     free(a.trail_xy);

@@ -41,10 +41,11 @@ typedef struct pd_anim_stats {
 int pd_frame_times(double t0, double tf, int fps, double** t, int* n);
 /* The same at speed s: t0 + k*s/fps, the last at tf. */
 int pd_frame_times_speed(double t0, double tf, int fps, double speed, double** t, int* n);
-/* Writes <outdir>/frames/frame_%04d.png (if s->frames) and <outdir>/animation.<ext>
- * for each of s->anim_formats (if s->video).  Returns 0, PD_ERR_INPUT, PD_ERR_RENDER or PD_ERR_INTERRUPTED
+/* Draws as the [animation] section an says and writes <outdir>/frames/frame_%04d.png
+ * (if frames, [output] frames) and <outdir>/animation.<ext> for each of an->formats
+ * (if video, [output] video).  Returns 0, PD_ERR_INPUT, PD_ERR_RENDER or PD_ERR_INTERRUPTED
  * (frames written so far stay; the unfinished video is removed) with err set. */
-int pd_animate(const pd_anim_input* in, const pd_scenario* s, const char* outdir,
-               int quiet, pd_anim_stats* st, char* err, size_t errlen);
+int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int frames, int video,
+               const char* outdir, int quiet, pd_anim_stats* st, char* err, size_t errlen);
 
 #endif

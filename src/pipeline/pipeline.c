@@ -182,7 +182,7 @@ static void on_progress(void* user, double t, long steps)
 static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
                          const char* out, char* err, size_t errlen)
 {
-    pd_figures_input fi = { .traj = &res->traj, .friction = sc->friction, .njoint = res->model.njoint,
+    pd_figures_input fi = { .traj = &res->traj, .friction = sc->model.friction, .njoint = res->model.njoint,
                             .nswitch = res->digest.nswitch,
                             .switch_t = (const double* const*)res->digest.switch_t,
                             .stopped_early = res->run.success ? NULL : res->run.reason };
@@ -196,7 +196,7 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
     fi.section = page.section;
     char msg[1024] = "";
     fi.font_file = res->font_used;
-    int r = pd_figures_write(&fi, sc, out, msg, sizeof msg);
+    int r = pd_figures_write(&fi, &sc->figures, sc->output.formats, out, msg, sizeof msg);
     pd_report_page_free(&page);
     pd_outdir_unstage(msg);
     if (r < 0) {
@@ -219,22 +219,24 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (errlen) err[0] = 0;
     pd_model* m = &res->model;
     pd_traj* tr = &res->traj;
-    int want_anim = ps->animation && (sc->frames || sc->video);
-    int want_figs = ps->figures && sc->formats;
+    const pd_scenario_model* mo = &sc->model;
+    const pd_scenario_solver* sv = &sc->solver;
+    int want_anim = ps->animation && (sc->output.frames || sc->output.video);
+    int want_figs = ps->figures && sc->output.formats;
     int writes = ps->data || want_figs || want_anim;
     pd_outdir od = { .lock_fd = -1 };
-    const char* out = sc->dir;  // where the stages write: the output directory's stage
+    const char* out = sc->output.dir;  // where the stages write: the output directory's stage
 
     if ((rc = pd_preflight_memory(sc, want_figs, want_anim, err, errlen)) < 0) goto fail;
     rc = PD_ERR_NOMEM;
 
-    if (pd_model_init(m, sc->links, sc->mass, sc->length, sc->gravity, sc->friction, sc->spring) < 0) goto fail;
+    if (pd_model_init(m, mo->links, mo->mass, mo->length, mo->gravity, mo->friction, mo->spring) < 0) goto fail;
     y0 = malloc(sizeof(double) * (size_t)m->ny);
     yp0 = malloc(sizeof(double) * (size_t)m->ny);
     res->y_end = malloc(sizeof(double) * (size_t)m->ny);
     if (!y0 || !yp0 || !res->y_end) goto fail;
     double t0 = now_s();
-    rc = pd_start(m, sc->pos, sc->vel, y0, yp0, &res->start, err, errlen);
+    rc = pd_start(m, sc->initial.pos, sc->initial.vel, y0, yp0, &res->start, err, errlen);
     if (rc < 0) goto fail;
     res->timing[PD_T_START] = now_s() - t0;
     if (ps->log && res->start.projected)
@@ -263,40 +265,41 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         const char* planned[16];
         int np = 0;
         if (ps->data) {
-            if (sc->data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
-            if (sc->data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
+            if (sc->output.data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
+            if (sc->output.data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
             planned[np++] = "switches.csv";
             planned[np++] = "summary.json";
         }
         if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
-        if (want_anim && sc->frames) planned[np++] = "frames/";
-        if (want_anim && sc->video) {
-            unsigned af = sc->anim_formats ? sc->anim_formats : PD_ANIM_MP4;
+        if (want_anim && sc->output.frames) planned[np++] = "frames/";
+        if (want_anim && sc->output.video) {
+            unsigned af = sc->animation.formats ? sc->animation.formats : PD_ANIM_MP4;
             if (af & PD_ANIM_MP4) planned[np++] = "animation.mp4";
             if (af & PD_ANIM_WEBM) planned[np++] = "animation.webm";
             if (af & PD_ANIM_GIF) planned[np++] = "animation.gif";
             if (af & PD_ANIM_APNG) planned[np++] = "animation.apng";
         }
         planned[np] = NULL;
-        if ((rc = pd_outdir_open(&od, sc->dir, planned, err, errlen)) < 0) goto fail;
+        if ((rc = pd_outdir_open(&od, sc->output.dir, planned, err, errlen)) < 0) goto fail;
         out = od.stage;
     }
 
     // Output times: the samples, and the animation's frame times, both from
     // the one integration.
     rc = PD_ERR_NOMEM;
-    ts = malloc(sizeof(double) * (size_t)sc->samples);
-    if (!ts || pd_traj_init(tr, m->nlink, sc->samples) < 0) goto fail;
-    for (int k = 0; k < sc->samples; k++) ts[k] = sc->t0 + (sc->tf - sc->t0) * k / (sc->samples - 1);
-    ts[sc->samples - 1] = sc->tf;
-    pd_run_stream streams[2] = { { ts, sc->samples }, { NULL, 0 } };
+    ts = malloc(sizeof(double) * (size_t)sv->samples);
+    if (!ts || pd_traj_init(tr, m->nlink, sv->samples) < 0) goto fail;
+    for (int k = 0; k < sv->samples; k++) ts[k] = sv->t0 + (sv->tf - sv->t0) * k / (sv->samples - 1);
+    ts[sv->samples - 1] = sv->tf;
+    pd_run_stream streams[2] = { { ts, sv->samples }, { NULL, 0 } };
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
-        if ((rc = pd_frame_times_speed(sc->t_start, sc->t_end, sc->fps, sc->speed, &tf_frames, &nframe)) < 0) {
+        const pd_scenario_animation* an = &sc->animation;
+        if ((rc = pd_frame_times_speed(an->t_start, an->t_end, an->fps, an->speed, &tf_frames, &nframe)) < 0) {
             if (rc == PD_ERR_INPUT)
                 snprintf(err, errlen, "frame times: t_start = %.17g, t_end = %.17g at fps = %d, speed = %g"
-                         " give no usable frames (at most %d)", sc->t_start, sc->t_end, sc->fps, sc->speed,
+                         " give no usable frames (at most %d)", an->t_start, an->t_end, an->fps, an->speed,
                          PD_MAX_FRAMES);
             goto fail;
         }
@@ -309,18 +312,18 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     sink sk = { m, tr, frame_q, 0, &res->run };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
-    rs.t0 = sc->t0;
-    rs.tf = sc->tf;
-    rs.rtol = sc->rtol;
-    rs.atol = sc->atol;
-    rs.max_steps = sc->max_steps;
-    rs.formulation = sc->formulation;
-    rs.method = sc->method;
+    rs.t0 = sv->t0;
+    rs.tf = sv->tf;
+    rs.rtol = sv->rtol;
+    rs.atol = sv->atol;
+    rs.max_steps = sv->max_steps;
+    rs.formulation = sv->formulation;
+    rs.method = sv->method;
     rs.cancel = ps->cancel;
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
-    rs.max_total_steps = sc->max_total_steps;
-    progress_line pl = { ps->log, sc->t0, sc->tf, now_s(), 0, 0 };
+    rs.max_total_steps = sv->max_total_steps;
+    progress_line pl = { ps->log, sv->t0, sv->tf, now_s(), 0, 0 };
     if (ps->progress && ps->log && isatty(fileno(ps->log))) {
         rs.progress = on_progress;
         rs.progress_user = &pl;
@@ -351,11 +354,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rc = pd_digest_make(&res->digest, m, tr, &res->run);
     if (rc < 0) goto fail;
     if (ps->data) {
-        if (sc->data_files & PD_DATA_CSV) {
+        if (sc->output.data_files & PD_DATA_CSV) {
             rc = write_output(out, "trajectory.csv", csv_writer, tr, err, errlen);
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
-        if (sc->data_files & PD_DATA_NPZ) {
+        if (sc->output.data_files & PD_DATA_NPZ) {
             rc = write_output(out, "trajectory.npz", npz_writer, tr, err, errlen);
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
@@ -377,7 +380,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
-        int r = output_code(pd_animate(&ai, sc, out, !ps->progress, &as, msg, sizeof msg), msg);
+        int r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
+                                       &as, msg, sizeof msg), msg);
         res->timing[PD_T_ANIMATION] = now_s() - t0;
         pd_outdir_unstage(msg);
         if (r < 0) {
@@ -403,7 +407,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
     }
     if (od.stage && (rc = pd_outdir_commit(&od, err, errlen)) < 0) goto fail;
-    if (ps->log) print_summary(ps->log, res, sc->dir, writes, stage_rc < 0 ? err : NULL);
+    if (ps->log) print_summary(ps->log, res, sc->output.dir, writes, stage_rc < 0 ? err : NULL);
     rc = run_rc ? run_rc : cancelled(ps) ? PD_ERR_INTERRUPTED : stage_rc;
     if (rc == PD_ERR_INTERRUPTED && ps->errlog) fprintf(ps->errlog, "pendulum: interrupted; complete files kept\n");
     if (rc == PD_ERR_SOLVER || rc == PD_ERR_INTERRUPTED) snprintf(err, errlen, "%s", res->run.message);

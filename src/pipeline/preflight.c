@@ -51,18 +51,18 @@ double pd_preflight_auto_budget(double* from)
 void pd_preflight_estimate(const pd_scenario* sc, int figures, int animation, pd_preflight_need* need)
 {
     const double d = sizeof(double);
-    double n = sc->links, ny = 8.0 * n, samples = sc->samples;
+    double n = sc->model.links, ny = 8.0 * n, samples = sc->solver.samples;
     memset(need, 0, sizeof *need);
     need->traj = samples * (10 * n + 4 + 1) * d;
-    if (animation && (sc->frames || sc->video)) {
-        double nframe = floor((sc->tf - sc->t0) * sc->fps) + 2;
-        double px = (double)sc->width * sc->height * 4;
-        need->frames = nframe * (2 * n + 1) * d + FRAME_SLOTS * FRAME_BUFFERS * px * sc->msaa;
+    if (animation && (sc->output.frames || sc->output.video)) {
+        double nframe = floor((sc->solver.tf - sc->solver.t0) * sc->animation.fps) + 2;
+        double px = (double)sc->animation.width * sc->animation.height * 4;
+        need->frames = nframe * (2 * n + 1) * d + FRAME_SLOTS * FRAME_BUFFERS * px * sc->animation.msaa;
     }
-    if (figures && sc->formats) {
+    if (figures && sc->output.formats) {
         // Series are drawn from the samples, with a column or so per link
         // of working copies (measured); a few surfaces.
-        double px = (double)sc->fig_width * (sc->fig_height + sc->torque_height) * 4;
+        double px = (double)sc->figures.width * (sc->figures.height + sc->figures.torque_height) * 4;
         need->figures = samples * (n + 4) * d + 4 * px;
     }
     need->solver = 6 * ny * ny * d + 64 * ny * d;
@@ -84,7 +84,7 @@ int pd_preflight_memory(const pd_scenario* sc, int figures, int animation, char*
 {
     pd_preflight_need need;
     pd_preflight_estimate(sc, figures, animation, &need);
-    double from = 0, budget = sc->max_memory > 0 ? sc->max_memory : pd_preflight_auto_budget(&from);
+    double from = 0, budget = sc->output.max_memory > 0 ? sc->output.max_memory : pd_preflight_auto_budget(&from);
     if (need.total <= budget) return 0;
     char t[32], b[32], f[32], tr[32], fr[32], fg[32];
     human(t, sizeof t, need.total);
@@ -94,7 +94,7 @@ int pd_preflight_memory(const pd_scenario* sc, int figures, int animation, char*
     human(fr, sizeof fr, need.frames);
     human(fg, sizeof fg, need.figures);
     char what[128];
-    if (sc->max_memory > 0) snprintf(what, sizeof what, "%s", b);
+    if (sc->output.max_memory > 0) snprintf(what, sizeof what, "%s", b);
     else snprintf(what, sizeof what, "auto = %s, half of %s usable", b, f);
     const char* big = need.traj >= need.frames && need.traj >= need.figures
                           ? "lower [solver] samples or [model] links"
@@ -105,8 +105,8 @@ int pd_preflight_memory(const pd_scenario* sc, int figures, int animation, char*
                             "empty";
     snprintf(err, errlen, "this run would hold about %s, above [output] max_memory (%s): samples %s "
              "([solver] samples = %d rows of %d doubles for [model] links = %d), frames %s, figures %s; "
-             "%s, or raise [output] max_memory", t, what, tr, sc->samples, 10 * sc->links + 5,
-             sc->links, fr, fg, big);
+             "%s, or raise [output] max_memory", t, what, tr, sc->solver.samples, 10 * sc->model.links + 5,
+             sc->model.links, fr, fg, big);
     return PD_ERR_INPUT;
 }
 
@@ -120,14 +120,14 @@ int pd_preflight_start(const pd_model* m, const pd_scenario* sc, const double* y
     int finite = 1;
     for (int i = 0; i < m->ny; i++) finite &= isfinite(y0[i]) && isfinite(yp0[i]);
     for (int i = 0; finite && i < 2 * m->nq; i++) {
-        double w = yp0[i] / (sc->rtol * fabs(y0[i]) + sc->atol);
+        double w = yp0[i] / (sc->solver.rtol * fabs(y0[i]) + sc->solver.atol);
         norm += w * w;
     }
     if (finite && isfinite(norm) && norm < 1e300) return 0;
     snprintf(err, errlen, "the model's scales are beyond double precision: the initial rates are %s "
              "(gravity = %g, spring = %g, friction = %g, with the [model] masses and lengths and "
              "[solver] atol = %g); lower [model] gravity, spring or friction, or bring mass and "
-             "length nearer 1", finite ? "too large to integrate" : "not finite", sc->gravity,
-             sc->spring, sc->friction, sc->atol);
+             "length nearer 1", finite ? "too large to integrate" : "not finite", sc->model.gravity,
+             sc->model.spring, sc->model.friction, sc->solver.atol);
     return PD_ERR_INPUT;
 }

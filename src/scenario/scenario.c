@@ -43,12 +43,12 @@ int pd_scn_slot_store(state* st, int k, const char* value, char* origin, int loa
 
 void pd_scn_free_fields(pd_scenario* s)
 {
-    free(s->mass);
-    free(s->length);
-    free(s->pos);
-    free(s->vel);
-    free(s->preset);
-    free(s->dir);
+    free(s->model.mass);
+    free(s->model.length);
+    free(s->initial.pos);
+    free(s->initial.vel);
+    free(s->animation.preset);
+    free(s->output.dir);
 }
 
 const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name)

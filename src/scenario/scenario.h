@@ -67,49 +67,73 @@ enum pd_data_file {
     PD_DATA_NPZ = 1 << 1,   // trajectory.npz
 };
 
-typedef struct pd_scenario {
-    /* [model] */
+/* [model] */
+typedef struct pd_scenario_model {
     int     links;        // number of links N
     double* mass;         // kg, per link (links)
     double* length;       // m, per link (links)
     double  gravity;      // m/s^2
     double  friction;     // N s/m, on each link's relative velocity
     double  spring;       // N m/rad, between consecutive links
-    /* [initial] x_i, y_i relative to P_{i-1}, and their rates (also given
-     * as theta<i>/omega<i>: degrees from the downward vertical, ccw) */
+} pd_scenario_model;
+
+/* [initial] x_i, y_i relative to P_{i-1}, and their rates (also given as
+ * theta<i>/omega<i>: degrees from the downward vertical, ccw) */
+typedef struct pd_scenario_initial {
     double* pos;          // m, (x1, y1, x2, y2, ...) (2*links)
     double* vel;          // m/s, (x1d, y1d, ...) (2*links)
-    /* [solver] */
+} pd_scenario_initial;
+
+/* [solver] */
+typedef struct pd_scenario_solver {
     double  t0, tf;       // s
-    double  rtol, atol;
+    double  rtol, atol;   // relative; in the units of each state
     int     samples;      // output rows on [t0, tf]
     long    max_steps;    // IDA steps allowed per output interval
     long    max_total_steps;  // IDA steps allowed for the whole run
-    int     formulation;  // enum pd_formulation (formulation.h)
+    int     formulation;  // enum pd_formulation (model/formulation.h)
     int     method;       // enum pd_method, `auto` resolved for the formulation
-    /* [animation] */
-    int     fps;
+} pd_scenario_solver;
+
+/* [animation] */
+typedef struct pd_scenario_animation {
+    int     fps;          // 1/s, frames per played s (per simulated s at speed 1)
     int     width, height;  // px
     double  trail;        // s of trail behind the last mass, 0 = off
     int     crf;          // x264 constant rate factor
     char*   preset;       // x264 preset name
     int     msaa;         // GL samples per pixel: 1 (shapes antialias themselves), 2 or 4
-    unsigned anim_formats; // enum pd_anim_format bits (video files when `video`)
+    unsigned formats;     // enum pd_anim_format bits (video files when output.video)
     int     gif_width;    // px of the GIF and APNG (height keeps the aspect)
     double  speed;        // simulated s per played s (0.25 = four times slower)
     double  t_start, t_end;  // s, the simulated range shown (default t0, tf)
     int     trail_all;    // trail behind every mass (1) or the last only (0)
-    /* [figures] */
-    int     fig_width, fig_height;  // px of the diagnostics figure
-    int     torque_height;          // px of the torque-direction figure
-    double  dpi;
-    /* [output] */
-    char*   dir;
+} pd_scenario_animation;
+
+/* [figures] */
+typedef struct pd_scenario_figures {
+    int     width, height;  // px of the diagnostics figure
+    int     torque_height;  // px of the torque-direction figure
+    double  dpi;            // px/in
+} pd_scenario_figures;
+
+/* [output] */
+typedef struct pd_scenario_output {
+    char*   dir;          // the output directory
     unsigned formats;     // enum pd_format bits
     int     frames;       // write PNG frames
-    int     video;        // write the animation files of anim_formats
+    int     video;        // write the animation files of animation.formats
     unsigned data_files;  // enum pd_data_file bits
     double  max_memory;   // bytes a run may hold; 0 = auto (see budget.h)
+} pd_scenario_output;
+
+typedef struct pd_scenario {
+    pd_scenario_model     model;
+    pd_scenario_initial   initial;
+    pd_scenario_solver    solver;
+    pd_scenario_animation animation;
+    pd_scenario_figures   figures;
+    pd_scenario_output    output;
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)

@@ -115,81 +115,81 @@ static struct json_object* section(struct json_object* o, const char* key)
 
 int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
 {
-    if (!s || !s->mass || !s->length || !s->pos || !s->vel || !s->preset || !s->dir || !obj
-        || !json_object_is_type(obj, json_type_object))
+    if (!s || !s->model.mass || !s->model.length || !s->initial.pos || !s->initial.vel || !s->animation.preset
+        || !s->output.dir || !obj || !json_object_is_type(obj, json_type_object))
         return PD_ERR_INPUT;
-    int n = s->links;
+    int n = s->model.links;
     struct json_object* o;
     int rc = 0;
     if (!(o = section(obj, "model"))) return PD_ERR_NOMEM;
     rc |= put(o, "links", json_object_new_int(n));
-    rc |= put(o, "mass", jreal_array(s->mass, n));
-    rc |= put(o, "length", jreal_array(s->length, n));
-    rc |= put(o, "gravity", jreal(s->gravity));
-    rc |= put(o, "friction", jreal(s->friction));
-    rc |= put(o, "spring", jreal(s->spring));
+    rc |= put(o, "mass", jreal_array(s->model.mass, n));
+    rc |= put(o, "length", jreal_array(s->model.length, n));
+    rc |= put(o, "gravity", jreal(s->model.gravity));
+    rc |= put(o, "friction", jreal(s->model.friction));
+    rc |= put(o, "spring", jreal(s->model.spring));
     if (!(o = section(obj, "initial"))) return PD_ERR_NOMEM;
     rc |= put(o, "position_keys", jinitial_keys(n, 0));
-    rc |= put(o, "position", jreal_array(s->pos, 2 * n));
+    rc |= put(o, "position", jreal_array(s->initial.pos, 2 * n));
     rc |= put(o, "velocity_keys", jinitial_keys(n, 2));
-    rc |= put(o, "velocity", jreal_array(s->vel, 2 * n));
+    rc |= put(o, "velocity", jreal_array(s->initial.vel, 2 * n));
     /* The same start as theta<i>/omega<i> would give it: each link's
      * absolute angle from the downward vertical and its rate, degrees. */
     double* ang = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1));
     if (!ang) return PD_ERR_NOMEM;
     for (int i = 0; i < n; i++) {
-        double x = s->pos[2 * i], y = s->pos[2 * i + 1], r2 = x * x + y * y;
+        double x = s->initial.pos[2 * i], y = s->initial.pos[2 * i + 1], r2 = x * x + y * y;
         ang[i] = atan2(x, -y) * 180 / M_PI;
-        ang[n + i] = r2 > 0 ? (x * s->vel[2 * i + 1] - y * s->vel[2 * i]) / r2 * 180 / M_PI : 0;
+        ang[n + i] = r2 > 0 ? (x * s->initial.vel[2 * i + 1] - y * s->initial.vel[2 * i]) / r2 * 180 / M_PI : 0;
     }
     rc |= put(o, "theta_deg", jreal_array(ang, n));
     rc |= put(o, "omega_deg_s", jreal_array(ang + n, n));
     free(ang);
     if (!(o = section(obj, "solver"))) return PD_ERR_NOMEM;
-    rc |= put(o, "t0", jreal(s->t0));
-    rc |= put(o, "tf", jreal(s->tf));
-    rc |= put(o, "rtol", jreal(s->rtol));
-    rc |= put(o, "atol", jreal(s->atol));
-    rc |= put(o, "samples", json_object_new_int(s->samples));
-    rc |= put(o, "max_steps", json_object_new_int64(s->max_steps));
-    rc |= put(o, "max_total_steps", json_object_new_int64(s->max_total_steps));
-    rc |= put(o, "formulation", json_object_new_string(pd_formulation_names[s->formulation]));
-    rc |= put(o, "method", json_object_new_string(pd_method_names[s->method]));
+    rc |= put(o, "t0", jreal(s->solver.t0));
+    rc |= put(o, "tf", jreal(s->solver.tf));
+    rc |= put(o, "rtol", jreal(s->solver.rtol));
+    rc |= put(o, "atol", jreal(s->solver.atol));
+    rc |= put(o, "samples", json_object_new_int(s->solver.samples));
+    rc |= put(o, "max_steps", json_object_new_int64(s->solver.max_steps));
+    rc |= put(o, "max_total_steps", json_object_new_int64(s->solver.max_total_steps));
+    rc |= put(o, "formulation", json_object_new_string(pd_formulation_names[s->solver.formulation]));
+    rc |= put(o, "method", json_object_new_string(pd_method_names[s->solver.method]));
     if (!(o = section(obj, "animation"))) return PD_ERR_NOMEM;
-    rc |= put(o, "fps", json_object_new_int(s->fps));
-    rc |= put(o, "width", json_object_new_int(s->width));
-    rc |= put(o, "height", json_object_new_int(s->height));
-    rc |= put(o, "trail", jreal(s->trail));
-    rc |= put(o, "crf", json_object_new_int(s->crf));
-    rc |= put(o, "msaa", json_object_new_int(s->msaa));
-    rc |= put(o, "preset", json_object_new_string(s->preset));
+    rc |= put(o, "fps", json_object_new_int(s->animation.fps));
+    rc |= put(o, "width", json_object_new_int(s->animation.width));
+    rc |= put(o, "height", json_object_new_int(s->animation.height));
+    rc |= put(o, "trail", jreal(s->animation.trail));
+    rc |= put(o, "crf", json_object_new_int(s->animation.crf));
+    rc |= put(o, "msaa", json_object_new_int(s->animation.msaa));
+    rc |= put(o, "preset", json_object_new_string(s->animation.preset));
     struct json_object* af = json_object_new_array();
     for (size_t i = 0; af && i < COUNT(pd_scn_anim_formats); i++)
-        if (s->anim_formats & pd_scn_anim_formats[i].bit)
+        if (s->animation.formats & pd_scn_anim_formats[i].bit)
             rc |= push(af, json_object_new_string(pd_scn_anim_formats[i].name));
     rc |= put(o, "formats", af);
-    rc |= put(o, "gif_width", json_object_new_int(s->gif_width));
-    rc |= put(o, "speed", jreal(s->speed));
-    rc |= put(o, "t_start", jreal(s->t_start));
-    rc |= put(o, "t_end", jreal(s->t_end));
-    rc |= put(o, "trail_masses", json_object_new_string(s->trail_all ? "all" : "last"));
+    rc |= put(o, "gif_width", json_object_new_int(s->animation.gif_width));
+    rc |= put(o, "speed", jreal(s->animation.speed));
+    rc |= put(o, "t_start", jreal(s->animation.t_start));
+    rc |= put(o, "t_end", jreal(s->animation.t_end));
+    rc |= put(o, "trail_masses", json_object_new_string(s->animation.trail_all ? "all" : "last"));
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
-    rc |= put(o, "width", json_object_new_int(s->fig_width));
-    rc |= put(o, "height", json_object_new_int(s->fig_height));
-    rc |= put(o, "torque_height", json_object_new_int(s->torque_height));
-    rc |= put(o, "dpi", jreal(s->dpi));
+    rc |= put(o, "width", json_object_new_int(s->figures.width));
+    rc |= put(o, "height", json_object_new_int(s->figures.height));
+    rc |= put(o, "torque_height", json_object_new_int(s->figures.torque_height));
+    rc |= put(o, "dpi", jreal(s->figures.dpi));
     if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
-    rc |= put(o, "dir", jtext(s->dir));
+    rc |= put(o, "dir", jtext(s->output.dir));
     struct json_object* f = json_object_new_array();
     for (size_t i = 0; f && i < COUNT(pd_scn_fig_formats); i++)
-        if (s->formats & pd_scn_fig_formats[i].bit)
+        if (s->output.formats & pd_scn_fig_formats[i].bit)
             rc |= push(f, json_object_new_string(pd_scn_fig_formats[i].name));
     rc |= put(o, "formats", f);
-    rc |= put(o, "frames", json_object_new_boolean(s->frames));
-    rc |= put(o, "video", json_object_new_boolean(s->video));
-    if (s->max_memory > 0) rc |= put(o, "max_memory", json_object_new_int64((int64_t)s->max_memory));
+    rc |= put(o, "frames", json_object_new_boolean(s->output.frames));
+    rc |= put(o, "video", json_object_new_boolean(s->output.video));
+    if (s->output.max_memory > 0) rc |= put(o, "max_memory", json_object_new_int64((int64_t)s->output.max_memory));
     else rc |= put(o, "max_memory", json_object_new_string("auto"));
-    rc |= put(o, "data", json_object_new_string(s->data_files == PD_DATA_CSV ? "csv"
-                                                : s->data_files == PD_DATA_NPZ ? "npz" : "both"));
+    rc |= put(o, "data", json_object_new_string(s->output.data_files == PD_DATA_CSV ? "csv"
+                                                : s->output.data_files == PD_DATA_NPZ ? "npz" : "both"));
     return rc ? PD_ERR_NOMEM : 0;
 }

@@ -55,11 +55,11 @@ static int configure(pd_scenario* sc, int form, int method, const char* rtol, co
 
 static void save(const pd_scenario* sc, saved* s)
 {
-    snprintf(s->form, sizeof s->form, "%s", pd_formulation_names[sc->formulation]);
-    snprintf(s->method, sizeof s->method, "%s", pd_method_names[sc->method]);
-    snprintf(s->rtol, sizeof s->rtol, "%.17g", sc->rtol);
-    snprintf(s->atol, sizeof s->atol, "%.17g", sc->atol);
-    snprintf(s->max_steps, sizeof s->max_steps, "%ld", sc->max_steps);
+    snprintf(s->form, sizeof s->form, "%s", pd_formulation_names[sc->solver.formulation]);
+    snprintf(s->method, sizeof s->method, "%s", pd_method_names[sc->solver.method]);
+    snprintf(s->rtol, sizeof s->rtol, "%.17g", sc->solver.rtol);
+    snprintf(s->atol, sizeof s->atol, "%.17g", sc->solver.atol);
+    snprintf(s->max_steps, sizeof s->max_steps, "%ld", sc->solver.max_steps);
 }
 
 static void restore(pd_scenario* sc, const saved* s)
@@ -181,9 +181,9 @@ int pd_study_formulations(pd_scenario* sc, const volatile sig_atomic_t* cancel, 
     save(sc, &sv);
     int rc = budget(sc, &sv, err, errlen);
     if (rc < 0) return rc;
-    st->rtol = sc->rtol;
-    st->atol = sc->atol;
-    st->friction = sc->friction;
+    st->rtol = sc->solver.rtol;
+    st->atol = sc->solver.atol;
+    st->friction = sc->model.friction;
     pd_pipeline_result ref, res;
     rc = reference(sc, cancel, &ref, st->reference, sizeof st->reference, err, errlen);
     if (rc < 0) goto done;
@@ -223,7 +223,7 @@ int pd_study_formulations(pd_scenario* sc, const volatile sig_atomic_t* cancel, 
         e->t_reached = res.run.t;
         e->stats = res.run.stats;
         e->time_s = res.timing[PD_T_INTEGRATION];
-        r = measure(e, &res, &ref.traj, sc->friction);
+        r = measure(e, &res, &ref.traj, sc->model.friction);
         pd_pipeline_result_free(&res);
         if (r < 0) goto done;
     }

@@ -31,12 +31,12 @@ static void escape(const char* s, char* out, size_t n)
     out[o] = 0;
 }
 
-static void fig_settings(const pd_scenario* sc, pdp_figure_settings* fs, double w, double h)
+static void fig_settings(const pd_scenario_figures* fig, pdp_figure_settings* fs, double w, double h)
 {
     pdp_figure_default_settings(fs);
     fs->width = w;
     fs->height = h;
-    fs->dpi = sc->dpi;
+    fs->dpi = fig->dpi;
 }
 
 static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_text* text, pdp_figure** out)
@@ -46,7 +46,7 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
     // The key lives in the title (one colour per formulation): seven entries
     // and the failure reasons do not fit in a panel's corner.
     size_t o = (size_t)snprintf(title, sizeof title, "Formulations side by side: %d link%s, rtol = atol = %s\n",
-                                sc->links, sc->links == 1 ? "" : "s", tol);
+                                sc->model.links, sc->model.links == 1 ? "" : "s", tol);
     int on_line = 0;
     for (int i = 0; i < st->nentry && o < sizeof title; i++) {
         const pd_study_entry* e = &st->entry[i];
@@ -74,7 +74,7 @@ static int build_formulations(const pd_study* st, const pd_scenario* sc, pdr_tex
     snprintf(dpos_title, sizeof dpos_title, "Position difference to the reference, max over coordinates\n"
              "reference: %s", ref);
     pdp_figure_settings fs;
-    fig_settings(sc, &fs, sc->fig_width, sc->fig_height * 1.25);
+    fig_settings(&sc->figures, &fs, sc->figures.width, sc->figures.height * 1.25);
     fs.title = title;
     fs.xlabel = xlabel;
     int r = pdp_figure_create(out, text, &fs);
@@ -126,7 +126,7 @@ static int build_wp(const pd_study_wp* wp, const pd_scenario* sc, pdr_text* text
                                            : "Work-precision: error against integration time (median of %d)",
              wp->repeats);
     pdp_figure_settings fs;
-    fig_settings(sc, &fs, sc->fig_width, sc->fig_height);
+    fig_settings(&sc->figures, &fs, sc->figures.width, sc->figures.height);
     fs.title = title;
     fs.xlabel = by_steps ? "log<sub>10</sub> steps" : "log<sub>10</sub> (integration time / ms)";
     int r = pdp_figure_create(out, text, &fs);
@@ -217,7 +217,7 @@ int pd_study_figures_write(const pd_study* st, const pd_study_wp* wp, const pd_s
         { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
     };
     for (int i = 0; i < 3; i++) {
-        if (!(sc->formats & fmts[i].bit)) continue;
+        if (!(sc->output.formats & fmts[i].bit)) continue;
         const char* ext = pdr_format_ext(fmts[i].fmt);
         if (ff) {
             snprintf(path, sizeof path, "%s/formulations.%s", dir, ext);

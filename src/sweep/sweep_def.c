@@ -494,10 +494,10 @@ int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t err
     char msg[1024];
     int rc = pd_sweep_scenario(d, -1, NULL, &sc, msg, sizeof msg);
     if (rc == 0) {
-        d->formats = sc.formats;
-        d->fig_width = sc.fig_width;
-        d->dpi = sc.dpi;
-        d->max_links = sc.links;
+        d->formats = sc.output.formats;
+        d->fig_width = sc.figures.width;
+        d->dpi = sc.figures.dpi;
+        d->max_links = sc.model.links;
     }
     pd_scenario_free(&sc);
     if (rc < 0) {

@@ -46,23 +46,23 @@ static int finite_all(const double* v, int n)
 
 static void check_resolved(const pd_scenario* s)
 {
-    int n = s->links;
+    int n = s->model.links;
     int good = n >= 1 && n <= PD_MAX_LINKS
-               && finite_positive(s->mass, n) && finite_positive(s->length, n)
-               && finite_all(s->pos, 2 * n) && finite_all(s->vel, 2 * n)
-               && s->gravity >= 0 && s->friction >= 0 && s->spring >= 0
-               && isfinite(s->t0) && isfinite(s->tf) && s->tf > s->t0
-               && s->rtol > 0 && s->atol > 0
-               && s->samples >= 2 && s->samples <= PD_MAX_SAMPLES && s->max_steps >= 1
-               && s->fps >= 1 && (s->tf - s->t0) * s->fps + 1 <= PD_MAX_FRAMES
-               && s->width >= 16 && s->height >= 16
-               && (double)s->width * s->height <= PD_MAX_PIXELS
-               && (double)s->fig_width * s->fig_height <= PD_MAX_PIXELS
-               && (double)s->fig_width * s->torque_height <= PD_MAX_PIXELS
-               && s->trail >= 0 && isfinite(s->trail) && s->dpi > 0
-               && s->crf >= 0 && s->crf <= 51 && s->preset && s->dir && s->dir[0]
-               && s->formats <= (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
-               && (s->frames == 0 || s->frames == 1) && (s->video == 0 || s->video == 1);
+               && finite_positive(s->model.mass, n) && finite_positive(s->model.length, n)
+               && finite_all(s->initial.pos, 2 * n) && finite_all(s->initial.vel, 2 * n)
+               && s->model.gravity >= 0 && s->model.friction >= 0 && s->model.spring >= 0
+               && isfinite(s->solver.t0) && isfinite(s->solver.tf) && s->solver.tf > s->solver.t0
+               && s->solver.rtol > 0 && s->solver.atol > 0
+               && s->solver.samples >= 2 && s->solver.samples <= PD_MAX_SAMPLES && s->solver.max_steps >= 1
+               && s->animation.fps >= 1 && (s->solver.tf - s->solver.t0) * s->animation.fps + 1 <= PD_MAX_FRAMES
+               && s->animation.width >= 16 && s->animation.height >= 16
+               && (double)s->animation.width * s->animation.height <= PD_MAX_PIXELS
+               && (double)s->figures.width * s->figures.height <= PD_MAX_PIXELS
+               && (double)s->figures.width * s->figures.torque_height <= PD_MAX_PIXELS
+               && s->animation.trail >= 0 && isfinite(s->animation.trail) && s->figures.dpi > 0
+               && s->animation.crf >= 0 && s->animation.crf <= 51 && s->animation.preset && s->output.dir && s->output.dir[0]
+               && s->output.formats <= (PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF)
+               && (s->output.frames == 0 || s->output.frames == 1) && (s->output.video == 0 || s->output.video == 1);
     if (!good) {
         fprintf(stderr, "finish() accepted values outside the contract\n");
         abort();
