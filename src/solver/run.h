@@ -1,4 +1,5 @@
-/* run — the IDA driver.
+/* run — integrating the model: IDAS for the DAE family (run_ida.c), CVODE
+ * and ARKODE for the ODE family (run_ode.c).
  *
  * Integrates the model's DAE from a consistent (y0, y0') with SUNDIALS IDA
  * (dense LU, the analytic iteration matrix) and delivers states at any number
