@@ -293,8 +293,6 @@ int main(void)
     sb.preset = "ludicrous";
     r = pdv_encoder_open(&e, c, &sb, err, sizeof err);
     ok(r < 0 && !e && strstr(err, "ludicrous"), "unknown preset refused, no fallback: %s", err);
-    ok(pdv_preset_known("medium") && pdv_preset_known("ultrafast") && !pdv_preset_known("Medium"),
-       "preset names as x264 spells them");
 
     unlink(a);
     unlink(b);

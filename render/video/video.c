@@ -49,16 +49,6 @@ void pdv_default_settings(pdv_settings* s)
     s->comment = NULL;
 }
 
-int pdv_preset_known(const char* name)
-{
-    static const char* const presets[] = { "ultrafast", "superfast", "veryfast", "faster",
-                                           "fast", "medium", "slow", "slower", "veryslow",
-                                           "placebo" };
-    for (size_t i = 0; name && i < sizeof presets / sizeof *presets; i++)
-        if (strcmp(name, presets[i]) == 0) return 1;
-    return 0;
-}
-
 static void set_err(char* err, size_t errlen, const char* what, const char* path, int r)
 {
     char msg[AV_ERROR_MAX_STRING_SIZE] = "";
@@ -162,11 +152,6 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
                           s->width, s->height, s->fps);
         return AVERROR(EINVAL);
     }
-    // A mistyped preset is the caller's error, not a reason to fall back.
-    if (s->preset && *s->preset && !pdv_preset_known(s->preset)) {
-        if (err) snprintf(err, errlen, "%s: unknown x264 preset '%s'", path, s->preset);
-        return AVERROR(EINVAL);
-    }
     if (s->crf < 0 || s->crf > 51) {
         if (err) snprintf(err, errlen, "%s: crf %d out of range 0..51", path, s->crf);
         return AVERROR(EINVAL);
@@ -231,6 +216,18 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
     static const char* const default_codec[] = { "libx264", "libvpx-vp9", "gif", "apng" };
     const char* want = s->codec && *s->codec ? s->codec : default_codec[e->kind];
     r = open_codec(e, want, s);
+    if (r == AVERROR(EINVAL) && strcmp(want, "libx264") == 0 && s->preset && *s->preset) {
+        // A preset libx264 does not know is the caller's error, not a reason
+        // to fall back; libx264 opening without it says that was the cause.
+        pdv_settings plain = *s;
+        plain.preset = NULL;
+        if (open_codec(e, want, &plain) == 0) {
+            char what[96];
+            snprintf(what, sizeof what, "libx264 refused the preset '%.40s'", s->preset);
+            set_err(err, errlen, what, path, r);
+            goto fail;
+        }
+    }
     if (r < 0 && e->kind != K_MP4) {
         set_err(err, errlen, e->kind == K_WEBM ? "VP9 encoder (libvpx-vp9) unusable" : "APNG encoder unusable",
                 path, r);

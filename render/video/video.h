@@ -19,7 +19,9 @@
  * are not), and codec and muxer run bit-exact (no version tag).  H.264 wants
  * even sizes, so an odd width or height is padded by one repeated edge
  * column/row.  Without libx264 (absent or failing to open) the encoder falls
- * back to MPEG-4 Part 2 and says so in pdv_encoder_note().  One encoder per
+ * back to MPEG-4 Part 2 and says so in pdv_encoder_note(); a preset libx264
+ * refuses fails the open instead (the caller's names, not a reason to fall
+ * back; the list of presets is the caller's to keep).  One encoder per
  * thread.  Functions return 0 or a negative AVERROR/errno code and write a
  * message into err.
  */
@@ -35,7 +37,7 @@ typedef struct pdv_settings {
     int         width, height;  // px of the frames passed in (any size >= 1)
     int         fps;            // frames per second
     int         crf;            // x264 constant rate factor, 0..51 (lower = better)
-    const char* preset;         // x264 preset, e.g. "veryfast", "medium"
+    const char* preset;         // x264 preset, e.g. "veryfast"; libx264 refuses unknown ones
     const char* codec;          // encoder name, NULL = "libx264"
     int         quiet;          // lower libav's (process-wide) log level to errors
     int         out_width;      // GIF/APNG width, px (height keeps the aspect); 0 = frame width
@@ -43,8 +45,6 @@ typedef struct pdv_settings {
 } pdv_settings;
 
 void pdv_default_settings(pdv_settings* s);
-/* 1 if name is one of x264's presets (ultrafast ... placebo). */
-int  pdv_preset_known(const char* name);
 /* The container follows the extension of path (.mp4 if unknown). */
 int  pdv_encoder_open(pdv_encoder** e, const char* path, const pdv_settings* s,
                       char* err, size_t errlen);

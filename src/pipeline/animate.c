@@ -230,10 +230,9 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
                           an->width, an->height);
         return PD_ERR_INPUT;
     }
-    if (video && an->preset && *an->preset && !pdv_preset_known(an->preset)) {
-        if (err) snprintf(err, errlen, "animation.preset = '%s': not an x264 preset "
-                          "(ultrafast, superfast, veryfast, faster, fast, medium, slow, ...)",
-                          an->preset);
+    if (video && an->preset && *an->preset && !pd_scenario_preset_known(an->preset)) {
+        if (err) snprintf(err, errlen, "animation.preset = '%s': not an x264 preset ("
+                          PD_X264_PRESET_NAMES ")", an->preset);
         return PD_ERR_INPUT;
     }
     if (video && (an->crf < 0 || an->crf > 51)) {

@@ -49,6 +49,12 @@
 /* Shortest tf - t0, s. */
 #define PD_MIN_SPAN     1e-100
 
+/* x264's speed presets, fastest first: the values [animation] preset takes.
+ * The one list: the check, the key's documented range and the messages use
+ * it; render/video hands the name to libx264 as given. */
+#define PD_X264_PRESET_NAMES "ultrafast, superfast, veryfast, faster, fast, medium, slow," \
+                             " slower, veryslow, placebo"
+
 enum pd_format {
     PD_FMT_PNG = 1 << 0,
     PD_FMT_SVG = 1 << 1,
@@ -179,6 +185,9 @@ typedef struct pd_key_info {
 int  pd_scenario_key_info(int i, pd_key_info* out);
 /* The text key section.name was last given (NULL if unknown or unset). */
 const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name);
+
+/* 1 if name is one of PD_X264_PRESET_NAMES, spelled as x264 does. */
+int  pd_scenario_preset_known(const char* name);
 
 /* The embedded default, byte for byte assets/scenarios/seed.ini. */
 extern const char pd_seed_ini[];

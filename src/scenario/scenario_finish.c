@@ -20,11 +20,6 @@
 #include "model/formulation.h"
 #include "pd_error.h"
 
-static const char* const x264_presets[] = {
-    "ultrafast", "superfast", "veryfast", "faster", "fast",
-    "medium", "slow", "slower", "veryslow", "placebo",
-};
-
 /* Values re-parsed from the slots; a failure names the slot's origin.  One
  * getter per value type, all the same but for the parser. */
 #define DEFINE_GETTER(name, type, parser)                                              \
@@ -335,11 +330,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     NEED(trail >= 0, KEY_TRAIL, "must not be negative");
     TRY(get_int(st, KEY_CRF, &crf, err, errlen));
     NEED(crf >= 0 && crf <= MAX_CRF, KEY_CRF, "must be between 0 and %d", MAX_CRF);
-    int preset_ok = 0;
-    for (size_t i = 0; i < COUNT(x264_presets); i++)
-        preset_ok |= strcmp(st->keys[KEY_PRESET].value, x264_presets[i]) == 0;
-    NEED(preset_ok, KEY_PRESET, "not an x264 preset (ultrafast, superfast, veryfast, faster, fast,"
-         " medium, slow, slower, veryslow, placebo)");
+    NEED(pd_scenario_preset_known(st->keys[KEY_PRESET].value), KEY_PRESET,
+         "not an x264 preset (" PD_X264_PRESET_NAMES ")");
 
     /* [figures] */
     TRY(get_int(st, KEY_FIG_WIDTH, &fig_w, err, errlen));

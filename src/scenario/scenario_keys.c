@@ -63,8 +63,7 @@ static const struct key_def {
     [KEY_CRF]           = {"animation", "crf", T_INT, "18", "", "0..51",
                            "x264 constant rate factor (lower is better and larger)"},
     [KEY_PRESET]        = {"animation", "preset", T_TEXT, "veryfast", "",
-                           "ultrafast, superfast, veryfast, faster, fast, medium, slow,"
-                           " slower, veryslow, placebo", "x264 speed preset"},
+                           PD_X264_PRESET_NAMES, "x264 speed preset"},
     [KEY_MSAA]          = {"animation", "msaa", T_INT, "1", "samples/px", "1, 2 or 4",
                            "GL multisampling (1 = off; the shapes antialias themselves)"},
     [KEY_FIG_WIDTH]     = {"figures", "width", T_INT, "800", "px",

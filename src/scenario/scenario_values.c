@@ -323,3 +323,15 @@ int pd_scn_check_line_form(enum vtype type, const char* text, char* why, size_t 
     free(head);
     return rc;
 }
+
+int pd_scenario_preset_known(const char* name)
+{
+    size_t n = name ? strlen(name) : 0;
+    for (const char* p = PD_X264_PRESET_NAMES; n > 0 && *p;) {
+        size_t len = strcspn(p, ", ");
+        if (len == n && memcmp(p, name, n) == 0) return 1;
+        p += len;
+        p += strspn(p, ", ");
+    }
+    return 0;
+}
