@@ -9,6 +9,7 @@
 
 #include "io/afile.h"
 #include "figures/figure_path.h"
+#include "figures/figures.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "plot/plot.h"
@@ -184,20 +185,6 @@ static int build_path(const plot_ctx* c, pdp_figure** out)
     return r;
 }
 
-static int parse_formats(const char* s, unsigned* out)
-{
-    *out = 0;
-    char buf[64];
-    snprintf(buf, sizeof buf, "%s", s);
-    for (char* tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-        if (!strcmp(tok, "png")) *out |= 1u << PDR_FORMAT_PNG;
-        else if (!strcmp(tok, "svg")) *out |= 1u << PDR_FORMAT_SVG;
-        else if (!strcmp(tok, "pdf")) *out |= 1u << PDR_FORMAT_PDF;
-        else return -1;
-    }
-    return *out ? 0 : -1;
-}
-
 static const char* base_name(const char* dir)
 {
     size_t n = strlen(dir);
@@ -217,7 +204,7 @@ int pd_cmd_plot(int argc, char** argv)
     const char* outdir = "plot";
     const char* labels[MAX_RUNS];
     int nlabel = 0, ch;
-    unsigned formats = 1u << PDR_FORMAT_PNG | 1u << PDR_FORMAT_SVG | 1u << PDR_FORMAT_PDF;
+    unsigned formats = PD_FMT_PNG | PD_FMT_SVG | PD_FMT_PDF;  // enum pd_format bits
     optind = 1;
     opterr = 0;
     while ((ch = getopt_long(argc, argv, "o:l:f:h", opts, NULL)) != -1) {
@@ -230,12 +217,16 @@ int pd_cmd_plot(int argc, char** argv)
             }
             labels[nlabel++] = optarg;
             break;
-        case 'f':
-            if (parse_formats(optarg, &formats) < 0) {
-                fprintf(stderr, "pendulum plot: --format '%s': expected a comma list of png, svg, pdf\n", optarg);
+        case 'f': {
+            // The names [output] formats takes, read the same way.
+            char why[256] = "";
+            if (pd_scenario_parse_formats(optarg, &formats, why, sizeof why) < 0 || !formats) {
+                fprintf(stderr, "pendulum plot: --format '%s': %s\n", optarg,
+                        why[0] ? why : "expected a comma list of png, svg, pdf");
                 return EXIT_INPUT;
             }
             break;
+        }
         case 'h': fputs(usage_text, stdout); return 0;
         default:
             fprintf(stderr, "pendulum plot: unknown option '%s'\n(see pendulum plot --help)\n", argv[optind - 1]);
@@ -298,11 +289,12 @@ int pd_cmd_plot(int argc, char** argv)
             fprintf(stderr, "pendulum plot: %s: %s\n", fname[k], strerror(-r));
             code = EXIT_RENDER;
         }
-        for (int fmt = 0; fmt < 3 && !code; fmt++) {
-            if (!(formats & 1u << fmt)) continue;
+        for (int i = 0; i < PD_FIGURE_NFORMATS && !code; i++) {
+            if (!(formats & pd_figure_formats[i].bit)) continue;
+            pdr_format fmt = pd_figure_formats[i].fmt;
             char path[4200];
-            snprintf(path, sizeof path, "%s/%s.%s", outdir, fname[k], pdr_format_ext((pdr_format)fmt));
-            r = pdp_figure_write(f, path, (pdr_format)fmt, err, sizeof err);
+            snprintf(path, sizeof path, "%s/%s.%s", outdir, fname[k], pdr_format_ext(fmt));
+            r = pdp_figure_write(f, path, fmt, err, sizeof err);
             if (r < 0) {
                 fprintf(stderr, "pendulum plot: %s\n", err);
                 code = r == -ENOMEM ? EXIT_RENDER : EXIT_INPUT;

@@ -21,6 +21,10 @@
 #define SUMMARY_TITLE_PT 16.0
 #define SUMMARY_HEAD_PT  12.0
 
+const pd_figure_format pd_figure_formats[PD_FIGURE_NFORMATS] = {
+    { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
+};
+
 typedef struct fig_ctx {
     const pd_figures_input* in;
     const pd_scenario_figures* fig;  // sizes and dpi
@@ -448,10 +452,8 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario_figures* fig,
                  fig->width, fig->dpi);
         goto done;
     }
-    static const struct { unsigned bit; pdr_format fmt; } fmts[3] = {
-        { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
-    };
-    for (int i = 0; i < 3; i++) {
+    const pd_figure_format* fmts = pd_figure_formats;
+    for (int i = 0; i < PD_FIGURE_NFORMATS; i++) {
         if (!(formats & fmts[i].bit)) continue;
         const char* ext = pdr_format_ext(fmts[i].fmt);
         snprintf(path, plen, "%s/figures/diagnostics.%s", outdir, ext);

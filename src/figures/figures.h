@@ -9,6 +9,17 @@
 #include <stddef.h>
 #include "scenario/scenario.h"
 #include "data/trajectory.h"
+#include "plot/canvas.h"
+
+/* The figure file formats in the order they are written: each enum
+ * pd_format bit ([output] formats, pd_scenario_parse_formats()) with the
+ * render format that writes it. */
+typedef struct pd_figure_format {
+    unsigned   bit;    // enum pd_format
+    pdr_format fmt;
+} pd_figure_format;
+#define PD_FIGURE_NFORMATS 3
+extern const pd_figure_format pd_figure_formats[PD_FIGURE_NFORMATS];
 
 /* One section of the report's summary page: title and key/value lines. */
 typedef struct pd_report_section {

@@ -186,6 +186,11 @@ int  pd_scenario_key_info(int i, pd_key_info* out);
 /* The text key section.name was last given (NULL if unknown or unset). */
 const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name);
 
+/* A comma list of figure format names (png, svg, pdf; any case, blanks
+ * around entries) as enum pd_format bits, read as [output] formats is: the
+ * one mapping of those names.  An empty list gives 0 bits.  0, or
+ * PD_ERR_INPUT with why saying which entry is wrong. */
+int  pd_scenario_parse_formats(const char* text, unsigned* bits, char* why, size_t size);
 /* 1 if name is one of PD_X264_PRESET_NAMES, spelled as x264 does. */
 int  pd_scenario_preset_known(const char* name);
 

@@ -35,7 +35,7 @@ DEFINE_GETTER(get_int, long, pd_scn_parse_int)
 DEFINE_GETTER(get_real, double, pd_scn_parse_real)
 DEFINE_GETTER(get_bool, int, pd_scn_parse_bool)
 DEFINE_GETTER(get_list, list, pd_scn_parse_list)
-DEFINE_GETTER(get_formats, unsigned, pd_scn_parse_formats)
+DEFINE_GETTER(get_formats, unsigned, pd_scenario_parse_formats)
 DEFINE_GETTER(get_anim_formats, unsigned, pd_scn_parse_anim_formats)
 #undef DEFINE_GETTER
 

@@ -97,7 +97,6 @@ int pd_scn_parse_real(const char* text, double* out, char* why, size_t size);
 int pd_scn_parse_int(const char* text, long* out, char* why, size_t size);
 int pd_scn_parse_bool(const char* text, int* out, char* why, size_t size);
 int pd_scn_parse_list(const char* text, list* out, char* why, size_t size);
-int pd_scn_parse_formats(const char* text, unsigned* out, char* why, size_t size);
 int pd_scn_parse_anim_formats(const char* text, unsigned* out, char* why, size_t size);
 /* [output] max_memory: bytes, 0 for auto; -1 if malformed or below 1 MiB. */
 int pd_scn_parse_size(const char* text, double* out);

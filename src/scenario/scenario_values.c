@@ -222,7 +222,7 @@ static int parse_format_list(const char* text, const format_name* names, size_t 
     return rc;
 }
 
-int pd_scn_parse_formats(const char* text, unsigned* out, char* why, size_t size)
+int pd_scenario_parse_formats(const char* text, unsigned* out, char* why, size_t size)
 {
     return parse_format_list(text, pd_scn_fig_formats, N_FIG_FORMATS, "a format", out, why, size);
 }
@@ -281,7 +281,7 @@ int pd_scn_check_form(enum vtype type, const char* text, char* why, size_t size)
     case T_INT:     return pd_scn_parse_int(text, &i, why, size);
     case T_REAL:    return pd_scn_parse_real(text, &r, why, size);
     case T_BOOL:    return pd_scn_parse_bool(text, &b, why, size);
-    case T_FORMATS: return pd_scn_parse_formats(text, &f, why, size);
+    case T_FORMATS: return pd_scenario_parse_formats(text, &f, why, size);
     case T_TEXT:
         for (const char* p = text; *p; p++) {
             if ((unsigned char)*p < 0x20 || *p == 0x7f) {

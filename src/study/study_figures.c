@@ -9,6 +9,7 @@
 #include <cairo.h>
 #include <stdint.h>
 
+#include "figures/figures.h"
 #include "plot/canvas.h"
 #include "pd_config.h"
 #include "pd_error.h"
@@ -213,10 +214,8 @@ int pd_study_figures_write(const pd_study* st, const pd_study_wp* wp, const pd_s
         snprintf(err, errlen, "study figures: work-precision: %s", strerror(-r));
         goto done;
     }
-    static const struct { unsigned bit; pdr_format fmt; } fmts[3] = {
-        { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF },
-    };
-    for (int i = 0; i < 3; i++) {
+    const pd_figure_format* fmts = pd_figure_formats;
+    for (int i = 0; i < PD_FIGURE_NFORMATS; i++) {
         if (!(sc->output.formats & fmts[i].bit)) continue;
         const char* ext = pdr_format_ext(fmts[i].fmt);
         if (ff) {

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "figures/figures.h"
 #include "io/afile.h"
 #include "plot/canvas.h"
 #include "pd_error.h"
@@ -124,9 +125,8 @@ static void axis(const pd_sweep_key* key, double* c, double ext[2], char* label,
 static int write_all(pdp_figure* f, const pd_sweep_def* d, const char* dir, const char* base, int* nfig,
                      char* err, size_t errlen)
 {
-    static const struct { unsigned bit; pdr_format fmt; } fm[3] = {
-        { PD_FMT_PNG, PDR_FORMAT_PNG }, { PD_FMT_SVG, PDR_FORMAT_SVG }, { PD_FMT_PDF, PDR_FORMAT_PDF } };
-    for (int k = 0; k < 3; k++) {
+    const pd_figure_format* fm = pd_figure_formats;
+    for (int k = 0; k < PD_FIGURE_NFORMATS; k++) {
         if (!(d->formats & fm[k].bit)) continue;
         char path[4096];
         snprintf(path, sizeof path, "%s/%s.%s", dir, base, pdr_format_ext(fm[k].fmt));
