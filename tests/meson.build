@@ -161,3 +161,7 @@ test('test_png_fast', executable('test_png_fast', 'test_png_fast.c', dependencie
 # --- the house: layers, includes, headers (tools/layers) ---------------------------
 test('test_layers', python3, args: [files('test_layers.py'), meson.project_build_root()],
      protocol: 'tap', env: test_env, timeout: 300)
+
+# Every file a comment cites exists (src/, render/, tests/, bench/).
+test('test_cited_files', python3, args: [files('test_cited_files.py'), meson.project_source_root()],
+     protocol: 'tap')

@@ -1,4 +1,4 @@
-/* run_read — a finished run read back from its directory, for `pendulum
+/* rundir — a finished run read back from its directory, for `pendulum
  * plot`: trajectory.csv (every column, by name) and summary.json (links,
  * friction, the energy balance).
  *

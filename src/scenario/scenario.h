@@ -130,7 +130,7 @@ typedef struct pd_scenario_output {
     int     frames;       // write PNG frames
     int     video;        // write the animation files of animation.formats
     unsigned data_files;  // enum pd_data_file bits
-    double  max_memory;   // bytes a run may hold; 0 = auto (see budget.h)
+    double  max_memory;   // bytes a run may hold; 0 = auto (see pipeline/preflight.h)
 } pd_scenario_output;
 
 typedef struct pd_scenario {

@@ -1,4 +1,4 @@
-/* run_events — what both integrator families (run.c: IDA; run_ode.c:
+/* run_events — what both integrator families (run_ida.c: IDA; run_ode.c:
  * CVODE/ARKODE) watch and record: the root functions (torque direction per
  * joint, right angles with a spring, link flips on request) and the run's
  * event list.

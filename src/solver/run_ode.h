@@ -1,4 +1,4 @@
-/* run_cvode — pd_run() for the ODE family (ode-projection, minimal).
+/* run_ode — pd_run() for the ODE family (ode-projection, minimal).
  *
  * Same contract as pd_run() (run.h): consistent start in ha-index1's layout
  * in, states at every requested time out in that layout (NaN where the
