@@ -197,7 +197,7 @@ int pd_cmd_study(pd_cli* cli, int argc, char** argv)
                                            "report.pdf", NULL };
     char final_dir[4200], dir[4200];
     if (rc == 0) {
-        snprintf(final_dir, sizeof final_dir, "%s/study", sc.dir);
+        snprintf(final_dir, sizeof final_dir, "%s/study", sc.output.dir);
         rc = pd_outdir_open(&od, final_dir, planned, err, sizeof err);
         if (rc == 0) snprintf(dir, sizeof dir, "%s", od.stage);
     }

@@ -9,6 +9,17 @@
 #include <stddef.h>
 #include "scenario/scenario.h"
 #include "data/trajectory.h"
+#include "plot/canvas.h"
+
+/* The figure file formats in the order they are written: each enum
+ * pd_format bit ([output] formats, pd_scenario_parse_formats()) with the
+ * render format that writes it. */
+typedef struct pd_figure_format {
+    unsigned   bit;    // enum pd_format
+    pdr_format fmt;
+} pd_figure_format;
+#define PD_FIGURE_NFORMATS 3
+extern const pd_figure_format pd_figure_formats[PD_FIGURE_NFORMATS];
 
 /* One section of the report's summary page: title and key/value lines. */
 typedef struct pd_report_section {
@@ -38,10 +49,11 @@ typedef struct pd_figures_input {
 int pd_figures_font(const char* requested, char* used, size_t usedlen, int* fallback,
                     char* warn, size_t warnlen, char* err, size_t errlen);
 
-/* Writes the figures in s->formats into <outdir>/figures/ and <outdir>/report.pdf.
+/* Writes the figures in formats (enum pd_format bits, [output] formats) at
+ * the sizes of fig into <outdir>/figures/ and <outdir>/report.pdf.
  * Returns 0, PD_ERR_INPUT (unwritable place), PD_ERR_OUTPUT (a write failed:
  * disk, quota, file-size limit), PD_ERR_NOMEM or PD_ERR_RENDER with err set. */
-int pd_figures_write(const pd_figures_input* in, const pd_scenario* s, const char* outdir,
-                     char* err, size_t errlen);
+int pd_figures_write(const pd_figures_input* in, const pd_scenario_figures* fig, unsigned formats,
+                     const char* outdir, char* err, size_t errlen);
 
 #endif

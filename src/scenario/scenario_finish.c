@@ -20,11 +20,6 @@
 #include "model/formulation.h"
 #include "pd_error.h"
 
-static const char* const x264_presets[] = {
-    "ultrafast", "superfast", "veryfast", "faster", "fast",
-    "medium", "slow", "slower", "veryslow", "placebo",
-};
-
 /* Values re-parsed from the slots; a failure names the slot's origin.  One
  * getter per value type, all the same but for the parser. */
 #define DEFINE_GETTER(name, type, parser)                                              \
@@ -40,7 +35,7 @@ DEFINE_GETTER(get_int, long, pd_scn_parse_int)
 DEFINE_GETTER(get_real, double, pd_scn_parse_real)
 DEFINE_GETTER(get_bool, int, pd_scn_parse_bool)
 DEFINE_GETTER(get_list, list, pd_scn_parse_list)
-DEFINE_GETTER(get_formats, unsigned, pd_scn_parse_formats)
+DEFINE_GETTER(get_formats, unsigned, pd_scenario_parse_formats)
 DEFINE_GETTER(get_anim_formats, unsigned, pd_scn_parse_anim_formats)
 #undef DEFINE_GETTER
 
@@ -335,11 +330,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     NEED(trail >= 0, KEY_TRAIL, "must not be negative");
     TRY(get_int(st, KEY_CRF, &crf, err, errlen));
     NEED(crf >= 0 && crf <= MAX_CRF, KEY_CRF, "must be between 0 and %d", MAX_CRF);
-    int preset_ok = 0;
-    for (size_t i = 0; i < COUNT(x264_presets); i++)
-        preset_ok |= strcmp(st->keys[KEY_PRESET].value, x264_presets[i]) == 0;
-    NEED(preset_ok, KEY_PRESET, "not an x264 preset (ultrafast, superfast, veryfast, faster, fast,"
-         " medium, slow, slower, veryslow, placebo)");
+    NEED(pd_scenario_preset_known(st->keys[KEY_PRESET].value), KEY_PRESET,
+         "not an x264 preset (" PD_X264_PRESET_NAMES ")");
 
     /* [figures] */
     TRY(get_int(st, KEY_FIG_WIDTH, &fig_w, err, errlen));
@@ -367,46 +359,46 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     if (!preset || !dir) goto nomem;
 
     pd_scn_free_fields(s);
-    s->links = (int)links;
-    s->mass = mass;
-    s->length = length;
-    s->gravity = gravity;
-    s->friction = friction;
-    s->spring = spring;
-    s->pos = pos;
-    s->vel = vel;
-    s->t0 = t0;
-    s->tf = tf;
-    s->rtol = rtol;
-    s->atol = atol;
-    s->samples = (int)samples;
-    s->max_steps = max_steps;
-    s->max_total_steps = max_total_steps;
-    s->max_memory = max_memory;
-    s->formulation = formulation;
-    s->method = method;
-    s->fps = (int)fps;
-    s->width = (int)width;
-    s->height = (int)height;
-    s->trail = trail;
-    s->crf = (int)crf;
-    s->msaa = (int)msaa;
-    s->preset = preset;
-    s->fig_width = (int)fig_w;
-    s->fig_height = (int)fig_h;
-    s->torque_height = (int)torque_h;
-    s->dpi = dpi;
-    s->dir = dir;
-    s->formats = formats;
-    s->frames = frames;
-    s->video = video;
-    s->anim_formats = anim_formats;
-    s->gif_width = (int)gif_width;
-    s->speed = speed;
-    s->t_start = t_start;
-    s->t_end = t_end;
-    s->trail_all = trail_all;
-    s->data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
+    s->model.links = (int)links;
+    s->model.mass = mass;
+    s->model.length = length;
+    s->model.gravity = gravity;
+    s->model.friction = friction;
+    s->model.spring = spring;
+    s->initial.pos = pos;
+    s->initial.vel = vel;
+    s->solver.t0 = t0;
+    s->solver.tf = tf;
+    s->solver.rtol = rtol;
+    s->solver.atol = atol;
+    s->solver.samples = (int)samples;
+    s->solver.max_steps = max_steps;
+    s->solver.max_total_steps = max_total_steps;
+    s->output.max_memory = max_memory;
+    s->solver.formulation = formulation;
+    s->solver.method = method;
+    s->animation.fps = (int)fps;
+    s->animation.width = (int)width;
+    s->animation.height = (int)height;
+    s->animation.trail = trail;
+    s->animation.crf = (int)crf;
+    s->animation.msaa = (int)msaa;
+    s->animation.preset = preset;
+    s->figures.width = (int)fig_w;
+    s->figures.height = (int)fig_h;
+    s->figures.torque_height = (int)torque_h;
+    s->figures.dpi = dpi;
+    s->output.dir = dir;
+    s->output.formats = formats;
+    s->output.frames = frames;
+    s->output.video = video;
+    s->animation.formats = anim_formats;
+    s->animation.gif_width = (int)gif_width;
+    s->animation.speed = speed;
+    s->animation.t_start = t_start;
+    s->animation.t_end = t_end;
+    s->animation.trail_all = trail_all;
+    s->output.data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
     return 0;
 
 nomem:
