@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
-#include "cli/cmd_compare.h"
 #include "cli/cmd_plot.h"
 #include "cli/cmd_run.h"
 #include "cli/cmd_scenario.h"
@@ -70,7 +69,6 @@ static const struct command {
     { "sweep",    pd_cmd_sweep,    1 },
     { "study",    pd_cmd_study,    1 },
     { "plot",     pd_cmd_plot,     1 },
-    { "compare",  pd_cmd_compare,  0 },  // the launcher's; here for a module loaded alone
 };
 
 /* The whole command line; the light launcher (launcher.c) calls it from
