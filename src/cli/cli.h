@@ -12,6 +12,7 @@
 #define PD_CLI_H
 
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 
 enum pd_exit {
@@ -31,6 +32,7 @@ typedef struct pd_cli {
     int                          quiet;      // -q: nothing but errors
     FILE*                        out;        // results and the run's log (stdout)
     FILE*                        err;        // messages (stderr)
+    char                         font_used[512];  // the resolved font (pd_cli_font), "" = not yet
     double                       shown_at;   // s, monotonic, of the last progress line
     double                       begun_at;   // s, monotonic, of the first progress call
     int                          shown;      // a progress line is on the terminal
@@ -44,6 +46,12 @@ const char* pd_cli_exit_words(int code);
 /* Prints "pendulum CMD: MSG" (or the class's words when msg is empty) on the
  * message stream and returns pd_cli_exit(rc). */
 int         pd_cli_fail(const pd_cli* c, int rc, const char* msg);
+
+/* The font file the command draws with (src/cli/font.c; not in the light
+ * launcher): font_file when it loads, else fontconfig's DejaVu Sans with a
+ * warning on the message stream, once per context.  NULL, with err set,
+ * when neither loads. */
+const char* pd_cli_font(pd_cli* c, char* err, size_t errlen);
 
 /* The one progress printer, for pd_progress_fn: an updating line on the
  * message stream when it is a terminal and not -q, ten updates a second;

@@ -276,14 +276,11 @@ int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
         code = pd_cli_fail(cli, mr, err);
         goto done;
     }
-    char font[512], warn[1200];
-    int fallback;
-    mr = pd_figures_font(cli->font_file, font, sizeof font, &fallback, warn, sizeof warn, err, sizeof err);
-    if (mr < 0) {
-        code = pd_cli_fail(cli, mr, err);
+    const char* font = pd_cli_font(cli, err, sizeof err);
+    if (!font) {
+        code = pd_cli_fail(cli, PD_ERR_RENDER, err);
         goto done;
     }
-    if (warn[0]) fprintf(cli->err, "pendulum plot: %s\n", warn);
     char terr[256];
     if ((mr = pdr_text_create(&c.text, font, terr, sizeof terr)) < 0) {
         code = pd_cli_fail(cli, pd_err_from_render(mr), terr);

@@ -220,7 +220,9 @@ int pd_cmd_study(pd_cli* cli, int argc, char** argv)
         snprintf(path, sizeof path, "%s/work_precision.csv", dir);
         if ((rc = write_file(path, w_wp, &wp, NULL, err, sizeof err)) < 0) goto fail;
     }
-    rc = pd_study_figures_write(do_f ? &st : NULL, do_t ? &wp : NULL, &sc, dir, cli->font_file, err, sizeof err);
+    const char* font = pd_cli_font(cli, err, sizeof err);
+    rc = font ? pd_study_figures_write(do_f ? &st : NULL, do_t ? &wp : NULL, &sc, dir, font, err, sizeof err)
+              : PD_ERR_RENDER;
     // what is complete stays, as after a run's failure past its first write
     if (od.stage) {
         char cerr[512];

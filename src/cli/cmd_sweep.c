@@ -175,7 +175,8 @@ static int figures(pd_cli* c, const pd_sweep_def* d, const char* dir, const char
     char fdir[4200], err[1024] = "";
     snprintf(fdir, sizeof fdir, "%.4000s/figures", dir);
     int nfig = 0;
-    int r = pd_sweep_figures(d, table, len, fdir, c->font_file, &nfig, err, sizeof err);
+    const char* font = pd_cli_font(c, err, sizeof err);
+    int r = font ? pd_sweep_figures(d, table, len, fdir, font, &nfig, err, sizeof err) : PD_ERR_RENDER;
     pdr_text_release_globals();
     pd_outdir_unstage(fdir);
     pd_outdir_unstage(err);

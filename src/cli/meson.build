@@ -1,6 +1,6 @@
 # cli: the process — argv, environment, signals, stdout/stderr, exit codes.
 pd_cli_lib = static_library('pd_cli',
-  files('cli.c', 'cmd_compare.c', 'cmd_plot.c', 'cmd_run.c', 'cmd_scenario.c', 'cmd_study.c', 'cmd_sweep.c'),
+  files('cli.c', 'font.c', 'cmd_compare.c', 'cmd_plot.c', 'cmd_run.c', 'cmd_scenario.c', 'cmd_study.c', 'cmd_sweep.c'),
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
   dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])
 pd_cli_dep = declare_dependency(link_with: pd_cli_lib, dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])

@@ -17,3 +17,6 @@ test('t9105-reliability', find_program('t9105-reliability.sh'), protocol: 'tap',
 # one exit table: every command driven into every class (src/cli/cli.h)
 test('t9106-exit-codes', find_program('t9106-exit-codes.sh'), protocol: 'tap', env: test_env,
      timeout: 600, depends: [pendulum_exe, pendulum_module], suite: 'cli')
+# one command context: the font (PENDULUM_FONT_FILE, its fallback) for every command that draws
+test('t9107-font', find_program('t9107-font.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: [pendulum_exe, pendulum_module], suite: 'cli')
