@@ -17,9 +17,11 @@ pdc_core_dep = declare_dependency(include_directories: layer_inc['tests'],
 # zlib) that runs --version and compare itself and loads everything else,
 # main.c included, from pendulum-full.so beside it (build tree) or in
 # libdir/pendulum (installed).
+# The module exports the launcher's decoders (pdc_codecs_builtin, looked up
+# with dlsym by codecs_dl.c), which nothing in it calls: linked whole.
 pendulum_module = shared_module('pendulum-full', 'main.c',
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
-  dependencies: pd_cli_dep,
+  dependencies: pd_cli_dep, link_whole: pdr_codecs_lib,
   name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')
 pendulum_exe = executable('pendulum', 'launcher.c', 'cli.c', 'cmd_compare.c', 'module_path.c', 'codecs_dl.c',
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
