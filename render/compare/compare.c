@@ -290,6 +290,7 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
                  expected, dir_e ? "directory" : "file", actual, dir_a ? "directory" : "file");
         return -EINVAL;
     }
+    if ((r = pdc_check_outputs(s, expected, actual, c->err, c->errlen)) < 0) return r;
     if ((r = prepare(c, expected, dir_e)) < 0) return r;
     if (dir_e) {
         res->directories = 1;
@@ -315,7 +316,6 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
         pdc_count_pair(res, p);
         r = c->fatal;
     }
-    (void)s;
     return r;
 }
 

@@ -39,7 +39,12 @@
  * frame count or frame rate fails.  Video, SVG and PDF decoding go through
  * compare_codecs.h (a loadable module in the light `pendulum` binary).
  *
- * Files written (diff, report, baselines) go through afile.h.  Functions
+ * Files written (diff, report, junit, hashes, baselines) go through afile.h.
+ * Before anything is written, the outputs are checked against the inputs
+ * (compare_paths.c): an output that is EXPECTED, ACTUAL, the mask or the
+ * manifest, or lies inside EXPECTED or ACTUAL, is refused (-EINVAL), and
+ * update / generate refuse a destination that a symbolic link takes out of
+ * EXPECTED (or the generate directory).  Functions
  * return 0 or a negative code with a one-line message in err.
  */
 #ifndef PDC_COMPARE_H

@@ -222,7 +222,17 @@ static int already_copied(const pdc_result* res, int upto, const pdc_pair* p)
     return 0;
 }
 
-int pdc_update_baselines(pdc_ctx* c, pdc_result* res)
+/* One copy of update / generate, or with dry its check alone: a baseline
+ * lands inside its root (EXPECTED, the generate directory), links resolved. */
+static int place(int dry, const char* role, const char* root, const char* src, const char* dst,
+                 char* msg, size_t len)
+{
+    if (dry) return root ? pdc_check_inside(role, root, dst, msg, len) : 0;
+    return pdc_copy_file(src, dst, msg, len);
+}
+
+/* Copies (dry 0) or checks (dry 1) every file update / generate writes. */
+static int update_pass(pdc_ctx* c, pdc_result* res, int dry)
 {
     const pdc_settings* s = c->s;
     char msg[1024];
@@ -230,32 +240,42 @@ int pdc_update_baselines(pdc_ctx* c, pdc_result* res)
         pdc_pair* p = &res->pair[i];
         if (!p->actual[0] || p->status == PDC_MISSING || p->status == PDC_ERROR) continue;
         int failing = p->status == PDC_DIFFER || p->status == PDC_NEW;
-        if (already_copied(res, i, p)) {
+        if (!dry && already_copied(res, i, p)) {
             p->updated = failing || s->generate_dir;
             continue;
         }
         char* rel = file_of(p);
         if (!rel) return pdc_fatal(c, -ENOMEM, "out of memory");
-        int r = 0;
+        int r = 0, done = 0;
+        const char* eroot = res->directories ? res->expected : NULL;
         if (s->generate_dir) {
             char* dst = pdc_path_join(s->generate_dir, res->directories ? rel : p->name);
-            r = dst ? pdc_copy_file(p->actual, dst, msg, sizeof msg) : -ENOMEM;
+            r = dst ? place(dry, "--generate", s->generate_dir, p->actual, dst, msg, sizeof msg) : -ENOMEM;
             free(dst);
-            if (r == 0) p->updated = 1;
+            done = r == 0;
         }
         if (r == 0 && s->update && failing && p->expected[0]) {
-            r = pdc_copy_file(p->actual, p->expected, msg, sizeof msg);
-            if (r == 0) p->updated = 1;
+            r = place(dry, "--update", eroot, p->actual, p->expected, msg, sizeof msg);
+            done = r == 0;
         } else if (r == 0 && s->update && failing && res->directories && res->expected) {
             char* dst = pdc_path_join(res->expected, rel);
-            r = dst ? pdc_copy_file(p->actual, dst, msg, sizeof msg) : -ENOMEM;
+            r = dst ? place(dry, "--update", eroot, p->actual, dst, msg, sizeof msg) : -ENOMEM;
             free(dst);
-            if (r == 0) p->updated = 1;
+            done = r == 0;
         }
         free(rel);
         if (r == -ENOMEM) return pdc_fatal(c, r, "out of memory");
         if (r < 0) return pdc_fatal(c, r, msg);
-        if (p->updated) res->nupdated++;
+        if (!dry && done) p->updated = 1;
+        if (!dry && p->updated) res->nupdated++;
     }
     return 0;
+}
+
+int pdc_update_baselines(pdc_ctx* c, pdc_result* res)
+{
+    // Every destination is checked before the first copy: a refusal leaves
+    // nothing half updated.
+    int r = update_pass(c, res, 1);
+    return r < 0 ? r : update_pass(c, res, 0);
 }

@@ -94,6 +94,19 @@ void  pdc_hashlib_free(pdc_hashlib* lib);
 /* SHA-256 of the decoded pixels (size, depth, RGBA rows), 64 hex digits + NUL. */
 void  pdc_image_hash(const pdr_image* img, char hex[65]);
 
+/* compare_paths.c: the one check of outputs against inputs.  -EINVAL with
+ * the words in err when an output file (junit, diff, write_hashes) or
+ * directory (report_dir, generate_dir) is an input file (EXPECTED, ACTUAL,
+ * the mask, the manifest; by name after resolving links, or by device and
+ * inode) or lies inside an input directory: it would overwrite a baseline or
+ * become part of the next comparison.  Called before anything is written. */
+int   pdc_check_outputs(const pdc_settings* s, const char* expected, const char* actual,
+                        char* err, size_t errlen);
+/* -EINVAL unless dst, links resolved (its nearest existing ancestor when it
+ * does not exist yet), is root or below it: a symlinked subdirectory or file
+ * of root may point inside root but not out of it.  role names the option. */
+int   pdc_check_inside(const char* role, const char* root, const char* dst, char* err, size_t errlen);
+
 /* Baselines (compare_hash.c): copies ACTUAL files per s->update / s->generate_dir. */
 int   pdc_update_baselines(pdc_ctx* c, pdc_result* res);
 

@@ -7,7 +7,7 @@ pdr_compare_ext = [jsonc_dep, nettle_dep, thread_dep]
 pdr_compare_lib = static_library('pdr_compare',
   files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c', 'compare_walk.c',
         'compare_manifest.c', 'compare_video.c', 'compare_hash.c', 'compare_report.c',
-        'compare_junit.c'),
+        'compare_junit.c', 'compare_paths.c'),
   include_directories: layer_inc['render/compare'], implicit_include_directories: false,
   dependencies: [pdr_io_dep] + pdr_compare_ext)
 pdr_compare_dep = declare_dependency(link_with: pdr_compare_lib, dependencies: [pdr_io_dep] + pdr_compare_ext)
