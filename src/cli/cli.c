@@ -1,6 +1,8 @@
 #include "cli/cli.h"
 
 #include <getopt.h>
+#include <stdarg.h>
+#include <stdlib.h>
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -48,9 +50,62 @@ int pd_cli_fail(const pd_cli* c, int rc, const char* msg)
     int code = pd_cli_exit(rc);
     if (c->err) {
         const char* what = msg && msg[0] ? msg : pd_cli_exit_words(code);
-        fprintf(c->err, "pendulum%s%s: %s\n", c->cmd ? " " : "", c->cmd ? c->cmd : "", what);
+        pd_cli_textf(c->err, "pendulum%s%s: %s\n", c->cmd ? " " : "", c->cmd ? c->cmd : "", what);
     }
     return code;
+}
+
+/* Length of the valid UTF-8 sequence at s (n bytes left) that is not a C1
+ * control, or 0. */
+static int utf8_printable(const unsigned char* s, size_t n)
+{
+    unsigned c = s[0];
+    int len = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c < 0xe0 ? 2 : 0;
+    if (!len || (size_t)len > n) return 0;
+    unsigned cp = c & (0x7f >> len);
+    for (int i = 1; i < len; i++) {
+        if ((s[i] & 0xc0) != 0x80) return 0;
+        cp = cp << 6 | (s[i] & 0x3f);
+    }
+    static const unsigned min[5] = { 0, 0, 0x80, 0x800, 0x10000 };
+    if (cp < min[len] || cp > 0x10ffff || (cp >= 0xd800 && cp < 0xe000)) return 0;
+    if (cp < 0xa0) return 0;  // C1 controls
+    return len;
+}
+
+int pd_cli_vtextf(FILE* o, const char* fmt, va_list ap)
+{
+    va_list ap2;
+    va_copy(ap2, ap);
+    int n = vsnprintf(NULL, 0, fmt, ap2);
+    va_end(ap2);
+    char* s = n < 0 ? NULL : malloc((size_t)n + 1);
+    if (!s) return -1;
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    const unsigned char* u = (const unsigned char*)s;
+    for (size_t i = 0; i < (size_t)n;) {
+        unsigned c = u[i];
+        int len = c >= 0x80 ? utf8_printable(u + i, (size_t)n - i) : (c >= 0x20 && c != 0x7f);
+        if (c == '\n' && i + 1 == (size_t)n) len = 1;
+        if (len) {
+            fwrite(u + i, 1, (size_t)len, o);
+            i += (size_t)len;
+        } else {
+            fprintf(o, "\\x%02x", c);
+            i++;
+        }
+    }
+    free(s);
+    return n;
+}
+
+int pd_cli_textf(FILE* o, const char* fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = pd_cli_vtextf(o, fmt, ap);
+    va_end(ap);
+    return n;
 }
 
 static double now_s(void)
@@ -104,12 +159,12 @@ void pd_cli_bad_option(const pd_cli* c, int ch, char** argv)
     const char* arg = argv[optind - 1];
     const char* cmd = c->cmd;
     if (ch == ':')
-        fprintf(c->err, "pendulum %s: option '%s' needs a value (see pendulum %s --help)\n", cmd,
+        pd_cli_textf(c->err, "pendulum %s: option '%s' needs a value (see pendulum %s --help)\n", cmd,
                 arg, cmd);
     else if (optopt && strncmp(arg, "--", 2) != 0)
-        fprintf(c->err, "pendulum %s: unknown option '-%c' (see pendulum %s --help)\n", cmd,
+        pd_cli_textf(c->err, "pendulum %s: unknown option '-%c' (see pendulum %s --help)\n", cmd,
                 optopt, cmd);
     else
-        fprintf(c->err, "pendulum %s: unknown option '%.*s' (see pendulum %s --help)\n", cmd,
+        pd_cli_textf(c->err, "pendulum %s: unknown option '%.*s' (see pendulum %s --help)\n", cmd,
                 (int)strcspn(arg, "="), arg, cmd);
 }

@@ -12,6 +12,7 @@
 #define PD_CLI_H
 
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 
 enum pd_exit {
@@ -44,6 +45,16 @@ const char* pd_cli_exit_words(int code);
 /* Prints "pendulum CMD: MSG" (or the class's words when msg is empty) on the
  * message stream and returns pd_cli_exit(rc). */
 int         pd_cli_fail(const pd_cli* c, int rc, const char* msg);
+
+/* The one way text that may quote a name reaches a terminal: printf into o
+ * with every byte that could steer a terminal escaped as \xHH — C0 controls
+ * (ESC, CR, BS, tab, a newline inside a name) and DEL, the C1 controls
+ * U+0080..U+009F (CSI and friends), and bytes that are not valid UTF-8.
+ * Only a newline ending the formatted text stays a newline.  Backslashes are
+ * left as they are.  (JSON, XML and HTML outputs escape by their own rules.)
+ * Returns what vfprintf would, or -1. */
+int         pd_cli_textf(FILE* o, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+int         pd_cli_vtextf(FILE* o, const char* fmt, va_list ap);
 
 /* The one progress printer, for pd_progress_fn: an updating line on the
  * message stream when it is a terminal and not -q, ten updates a second;

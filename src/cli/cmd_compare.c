@@ -87,7 +87,7 @@ static int usage_error(const char* fmt, ...)
     va_list ap;
     va_start(ap, fmt);
     fputs("pendulum compare: ", stderr);
-    vfprintf(stderr, fmt, ap);
+    pd_cli_vtextf(stderr, fmt, ap);
     fputs(" (see pendulum compare --help)\n", stderr);
     va_end(ap);
     return 2;
@@ -137,7 +137,7 @@ static int parse_max_pixels(const char* s, pdc_settings* st)
 static void print_pair(FILE* o, const pdc_pair* p)
 {
     static const char* const tag[] = { "pass", "DIFFER", "MISSING", "new", "ERROR" };
-    fprintf(o, "%-7s %s", tag[p->status], p->name);
+    pd_cli_textf(o, "%-7s %s", tag[p->status], p->name);
     if (p->has_metrics) {
         fprintf(o, "  rms %.4f  max %d  pixels %ld (%.3g%%)", p->m.rms, p->m.max_diff,
                 p->m.diff_pixels, p->m.diff_fraction * 100);
@@ -145,7 +145,7 @@ static void print_pair(FILE* o, const pdc_pair* p)
             fprintf(o, "  frames %d/%d, %d failing", p->frames_compared, p->frames_e, p->nfail_frame);
     }
     fputc('\n', o);
-    if (p->message[0]) fprintf(o, "        %s\n", p->message);
+    if (p->message[0]) pd_cli_textf(o, "        %s\n", p->message);
 }
 
 int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
@@ -306,11 +306,11 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         const pdc_pair* p = &res.pair[i];
         if (!p->updated) continue;
         if (s.update && (p->status == PDC_DIFFER || p->status == PDC_NEW))
-            fprintf(text, "%s %s (%s%s%s)\n", p->status == PDC_NEW ? "added" : "updated", p->expected,
+            pd_cli_textf(text, "%s %s (%s%s%s)\n", p->status == PDC_NEW ? "added" : "updated", p->expected,
                     pdc_status_name(p->status), p->has_metrics ? ", was " : "",
                     p->has_metrics ? p->message : "");
         else if (s.generate_dir)
-            fprintf(text, "generated %s/%s\n", s.generate_dir, p->name);
+            pd_cli_textf(text, "generated %s/%s\n", s.generate_dir, p->name);
     }
     if (res.directories && r == 0)
         fprintf(text, "pendulum compare: %d pairs: %d pass, %d differ, %d missing, %d new%s, "
@@ -318,12 +318,12 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
                 res.npair, res.npass, res.ndiffer, res.nmissing, res.nnew,
                 s.strict ? " (failing: --strict)" : "", res.nerror, res.nignored,
                 res.nupdated ? "; baselines updated" : "");
-    if (r == 0 && s.junit_path) fprintf(text, "junit: %s\n", s.junit_path);
-    if (r == 0 && s.write_hashes) fprintf(text, "hashes: %s\n", s.write_hashes);
+    if (r == 0 && s.junit_path) pd_cli_textf(text, "junit: %s\n", s.junit_path);
+    if (r == 0 && s.write_hashes) pd_cli_textf(text, "hashes: %s\n", s.write_hashes);
     if (r == 0 && s.diff_path && !res.directories && res.npair == 1 && !res.pair[0].has_metrics)
-        fprintf(text, "no diff image written to %s: nothing to compare pixel by pixel\n", s.diff_path);
-    if (r < 0) fprintf(stderr, "pendulum compare: %s\n", err);
-    else if (s.report_dir) fprintf(text, "report: %s/index.html\n", s.report_dir);
+        pd_cli_textf(text, "no diff image written to %s: nothing to compare pixel by pixel\n", s.diff_path);
+    if (r < 0) pd_cli_textf(stderr, "pendulum compare: %s\n", err);
+    else if (s.report_dir) pd_cli_textf(text, "report: %s/index.html\n", s.report_dir);
     if (json) {
         if (r < 0) {
             // Keep stdout parseable even when nothing could be compared.
