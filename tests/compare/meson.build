@@ -19,3 +19,6 @@ test('t8007-pytest-mpl', python3, args: [files('t8007-pytest-mpl.py'), compare_c
 # JUnit XML through junitparser and against tests/junit.xsd (TAP SKIP without them).
 test('t8008-junit', python3, args: [files('t8008-junit.py'), compare_cli, files('../junit.xsd')],
      protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# Outputs never damage what they point at: devices, FIFOs, symlinks, outputs inside the inputs, escaped names.
+test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, suite: 'compare')
