@@ -30,6 +30,7 @@
 #include "plot/text.h"
 
 #include "cli/cli.h"
+#include "data/build_id.h"
 
 static const char usage[] =
     "Usage: pendulum sweep SWEEP.ini [-o DIR] [-j N] [--shard K/N] [--set S.K=V]... [-q]\n"
@@ -84,6 +85,8 @@ static json_object* meta_json(const pd_sweep_def* d, const part_meta* pm)
     char h[32];
     hash_text(d->hash, h, sizeof h);
     json_object_object_add(o, "file", json_object_new_string(d->path));
+    // The build that ran the rows: a resume and a merge refuse another's.
+    json_object_object_add(o, "build", json_object_new_string(pd_build_id()));
     json_object_object_add(o, "hash", json_object_new_string(h));
     json_object_object_add(o, "ini", json_object_new_string_len(d->ini, (int)d->ini_len));
     json_object* set = json_object_new_array();
@@ -120,15 +123,21 @@ static const char* jstr(json_object* o, const char* k)
                ? json_object_get_string(v) : NULL;
 }
 
-/* sweep.json: the definition, counts, failures and timings. */
-static int write_summary(const pd_sweep_def* d, const char* dir, long failed, long skipped, int jobs,
-                         int nshard, double wall, double integration, double total, long ran, char* err,
-                         size_t errlen)
+/* What a build id from a file is called in a message. */
+static const char* build_words(const char* b) { return b ? b : "none recorded (a build before build ids)"; }
+
+/* sweep.json: the definition, counts, failures and timings; the build that
+ * ran the rows (build) and, for a merge, the one that merged them. */
+static int write_summary(const pd_sweep_def* d, const char* dir, const char* build, long failed, long skipped,
+                         int jobs, int nshard, double wall, double integration, double total, long ran,
+                         char* err, size_t errlen)
 {
     static const char* const modes[] = { "grid", "zip", "random" };
     static const char* const keeps[] = { "summary", "data", "all" };
     static const char* const kinds[] = { "linspace", "logspace", "list" };
     json_object* o = json_object_new_object();
+    json_object_object_add(o, "build", json_object_new_string(build));
+    if (nshard) json_object_object_add(o, "merged_by", json_object_new_string(pd_build_id()));
     json_object* def = json_object_new_object();
     json_object_object_add(def, "file", json_object_new_string(d->path));
     json_object* keys = json_object_new_array();
@@ -254,6 +263,16 @@ static int run_sweep(const options* o)
                     oh ? "another sweep" : "unreadable metadata", meta);
             goto done;
         }
+        // ... and only with the build that ran its rows.
+        const char* ob = jstr(old, "build");
+        if (!ob || strcmp(ob, pd_build_id()) != 0) {
+            char msg[5000];
+            snprintf(msg, sizeof msg,
+                     "%.4000s was written by build %s, this is build %s: resume it with that build, "
+                     "or use another -o DIR or remove it", meta, build_words(ob), pd_build_id());
+            code = pd_cli_fail(o->cli, PD_ERR_INPUT, msg);
+            goto done;
+        }
         pm.wall = jnum(old, "wall_s");
         pm.integration = jnum(old, "integration_s");
         pm.total = jnum(old, "run_total_s");
@@ -337,7 +356,7 @@ static int run_sweep(const options* o)
     long failed = 0;
     const char* js[1] = { journal };
     if ((rc = pd_sweep_assemble(&d, 1, js, od.stage, &table, &len, &failed, err, sizeof err)) < 0 ||
-        (rc = write_summary(&d, od.stage, failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
+        (rc = write_summary(&d, od.stage, pd_build_id(), failed, skipped, o->jobs, 0, pm.wall, pm.integration, pm.total,
                             pm.done - (old ? 0 : skipped), err, sizeof err)) < 0) {
         pd_outdir_unstage(err);
         code = pd_cli_fail(o->cli, rc, err);
@@ -367,7 +386,7 @@ static int merge(const options* o)
         fprintf(o->cli->err, "pendulum sweep: --merge %s: no shards (%s: %s)\n", dir, sdir, strerror(errno));
         return PD_EXIT_INPUT;
     }
-    int N = 0, mixed = 0;
+    int N = 0, mixed = 0, first_k = 0;
     struct dirent* e;
     while ((e = readdir(dh))) {
         int k, n;
@@ -412,9 +431,21 @@ static int merge(const options* o)
         if (done && pd_sweep_journal_scan(jp, count, done, &rows) < 0) rows = -1;
         free(done);
         const char* h = jstr(m, "hash");
+        const char* b = jstr(m, "build");
         if (first && (!h || !jstr(first, "hash") || strcmp(h, jstr(first, "hash")) != 0)) {
             po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
                                    "%sshard %d-of-%d is of another sweep", po ? "; " : "", k, N);
+        } else if (!b || (first && jstr(first, "build") && strcmp(b, jstr(first, "build")) != 0)) {
+            // The shards of one sweep all come from one build (not
+            // necessarily this one: merging only assembles their rows).
+            if (first)
+                po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
+                                       "%sshard %d-of-%d is of build %s, shard %d-of-%d of build %s", po ? "; " : "",
+                                       k, N, build_words(b), first_k, N, jstr(first, "build"));
+            else
+                po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
+                                       "%sshard %d-of-%d is of build %s, this is build %s", po ? "; " : "", k, N,
+                                       build_words(b), pd_build_id());
         } else if (runs != expect || rows != expect) {
             po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
                                    "%sshard %d-of-%d incomplete (%ld of %ld runs)", po ? "; " : "", k, N,
@@ -424,7 +455,10 @@ static int merge(const options* o)
         integ += jnum(m, "integration_s");
         total += jnum(m, "run_total_s");
         ran += (long)jnum(m, "done");
-        if (!first) first = m;
+        if (!first) {
+            first = m;
+            first_k = k;
+        }
         else json_object_put(m);
     }
     if (!journals) {
@@ -457,7 +491,7 @@ static int merge(const options* o)
     if ((rc = pd_outdir_open(&od, dir, planned, err, sizeof err)) < 0 ||
         (rc = pd_sweep_assemble(&d, N, (const char* const*)journals, od.stage, &table, &len, &failed, err,
                                 sizeof err)) < 0 ||
-        (rc = write_summary(&d, od.stage, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
+        (rc = write_summary(&d, od.stage, jstr(first, "build"), failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
         pd_outdir_unstage(err);
         char msg[2200];
         snprintf(msg, sizeof msg, "--merge %s: %s", dir, err);

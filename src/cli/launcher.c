@@ -15,12 +15,13 @@
 #include "cli/cli.h"
 #include "cli/cmd_compare.h"
 #include "cli/module_path.h"
+#include "data/build_id.h"
 #include "pd_config.h"
 
 int main(int argc, char** argv)
 {
     if (argc >= 2 && (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V"))) {
-        printf("pendulum %s\n", PD_VERSION);
+        printf("pendulum %s (build %s)\n", PD_VERSION, pd_build_id());
         return fflush(stdout) == 0 ? 0 : 2;
     }
     if (argc >= 2 && !strcmp(argv[1], "compare")) {

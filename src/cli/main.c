@@ -53,7 +53,7 @@ static const char usage_main[] =
     "\n"
     "Options:\n"
     "  -h, --help                this text (`pendulum COMMAND --help` for a command)\n"
-    "  -V, --version             print the version\n"
+    "  -V, --version             print the version and the build (version-gCOMMIT)\n"
     "\n"
     "Exit codes: 0 ok, 1 difference found (compare), 2 bad input or usage,\n"
     "3 solver failure (partial result kept), 4 rendering/encoding failure,\n"

@@ -23,4 +23,5 @@ pendulum_module = shared_module('pendulum-full', 'main.c',
   name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')
 pendulum_exe = executable('pendulum', 'launcher.c', 'cli.c', 'cmd_compare.c', 'module_path.c', 'codecs_dl.c',
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
+  link_with: pd_build_id_lib,
   dependencies: [pdr_io_dep, pdr_compare_dep, dl_dep], install: true)

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "data/build_id.h"
 #include "pd_config.h"
 #include "pd_error.h"
 
@@ -93,6 +94,7 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     const pd_digest* d = in->digest;
     json_object* o = json_object_new_object();
     json_object_object_add(o, "software", json_object_new_string("pendulum " PD_VERSION));
+    json_object_object_add(o, "build", json_object_new_string(pd_build_id()));
     json_object_object_add(o, "success", json_object_new_boolean(rd->success));
     json_object_object_add(o, "message", json_object_new_string(rd->message));
     json_object_object_add(o, "t_end", json_object_new_double(rd->t));
