@@ -124,7 +124,7 @@ static const char* jstr(json_object* o, const char* k)
 }
 
 /* What a build id from a file is called in a message. */
-static const char* build_words(const char* b) { return b ? b : "none recorded (a build before build ids)"; }
+static const char* build_words(const char* b) { return b ? b : "(none recorded: from before build ids)"; }
 
 /* sweep.json: the definition, counts, failures and timings; the build that
  * ran the rows (build) and, for a merge, the one that merged them. */

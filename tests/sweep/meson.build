@@ -6,3 +6,6 @@ test('t7201-sweep-cli', find_program('t7201-sweep-cli.sh'), protocol: 'tap', env
 # A real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch.
 test('t7202-slurm', find_program('t7202-slurm.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: pendulum_exe, is_parallel: false, suite: 'sweep')
+# The build id in the outputs; no resume or merge across builds (issue #23).
+test('t7203-build-id', find_program('t7203-build-id.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'sweep')
