@@ -7,7 +7,9 @@
  * runs i with i mod N = K (neighbouring runs, often of similar cost, spread
  * over all shards).  The metadata keep the sweep file's text and overrides,
  * so --merge needs only DIR, and a hash of them, so a rerun resumes only the
- * same sweep.
+ * same sweep; and the build id (data/build_id.h), so a rerun resumes only
+ * with the same build and --merge takes only shards of one build (which
+ * need not be this binary's: merging only assembles rows).
  */
 #include "cli/cmd_sweep.h"
 
