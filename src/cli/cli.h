@@ -29,7 +29,7 @@ enum pd_exit {
 typedef struct pd_cli {
     const char*                  cmd;        // the command's name, for messages ("run")
     const char*                  font_file;  // PENDULUM_FONT_FILE if set, else PD_FONT_FILE
-    const volatile sig_atomic_t* cancel;     // non-zero once a stop signal arrived
+    const volatile sig_atomic_t* cancel;     // non-zero once a stop signal arrived (NULL: none)
     int                          quiet;      // -q: nothing but errors
     FILE*                        out;        // results and the run's log (stdout)
     FILE*                        err;        // messages (stderr)

@@ -289,6 +289,11 @@ int pd_cmd_plot(pd_cli* cli, int argc, char** argv)
     static const char* const fname[3] = { "diagnostics", "energy", "path" };
     int (*const build[3])(const plot_ctx*, pdp_figure**) = { build_diagnostics, build_energy, build_path };
     for (int k = 0; k < 3 && !code; k++) {
+        // a stop signal ends the command between figures; what is complete stays
+        if (cli->cancel && *cli->cancel) {
+            code = pd_cli_fail(cli, PD_ERR_INTERRUPTED, "interrupted; complete figures kept");
+            break;
+        }
         pdp_figure* f = NULL;
         int r = build[k](&c, &f);
         if (r < 0) {

@@ -503,6 +503,10 @@ static int merge(const options* o)
     }
     if (!o->cli->quiet) fprintf(o->cli->out, "pendulum sweep: merged %d shards into %s/sweep.csv (%ld runs, %ld failed)\n", N, dir,
                           d.count, failed);
+    if (o->cli->cancel && *o->cli->cancel) {
+        code = pd_cli_fail(o->cli, PD_ERR_INTERRUPTED, "interrupted before the merged table was committed");
+        goto done;
+    }
     code = figures(o->cli, &d, od.stage, table, len);
     if ((rc = pd_outdir_commit(&od, err, sizeof err)) < 0) code = pd_cli_fail(o->cli, rc, err);
 done:

@@ -103,7 +103,8 @@ done
 grep -q "interrupted" "$T/sweep_HUP.err" && grep -q "interrupted" "$T/run_HUP.err"
 ok $? "SIGHUP: sweep and run both say 'interrupted'"
 stop HUP study_HUP "$T/i_study" "$PD" study tolerances -q -o "$T/i_study" --set solver.tf=200
-echo "# plot, compare, scenario finish in well under a second: their interrupt is the default action"
+echo "# plot checks the flag between figures and --merge before its commit, each in well under a second here;"
+echo "# compare and scenario keep the default action (the launcher runs compare without the module's handlers)"
 
 # --- one output-directory contract: a directory another process holds is refused ------
 if command -v flock >/dev/null; then
