@@ -17,12 +17,7 @@ NOANIM="--no-frames --no-video"
 
 # A finished run for plot, a small sweep, a study scenario.
 "$PD" run -q -o "$T/r1" --no-frames --no-video --no-figures --set solver.tf=0.5 --set solver.samples=20
-# sweep_ini NAME TF SPRINGS: a sweep over [model] spring, PNG figures only
-sweep_ini() {
-  printf '[solver]\ntf = %s\nsamples = 2\n[output]\nformats = png\nframes = false\nvideo = false\n[sweep]\nmodel.spring = %s\n' \
-    "$2" "$3" > "$T/$1.ini"
-}
-sweep_ini s 0.5 "0, 1"
+sweep_ini "$T/s.ini" 0.5 "model.spring = 0, 1"
 G="$SRC/tests/golden/default/frames"
 
 # --- bad input: 2, nothing written ---------------------------------------------------
@@ -57,7 +52,7 @@ expect 5 run_efbig lim "$PD" run -q -o "$T/o_run" $NOANIM
 has run_efbig "File too large"
 expect 5 study_efbig lim "$PD" study formulations -q -o "$T/o_study" --set solver.tf=1
 has study_efbig "File too large"
-sweep_ini big 0.5 0:4:40
+sweep_ini "$T/big.ini" 0.5 "model.spring = 0:4:40"
 expect 5 sweep_efbig lim "$PD" sweep "$T/big.ini" -q -o "$T/o_sweep"
 has sweep_efbig "File too large"
 expect 5 plot_efbig lim "$PD" plot "$T/r1" -o "$T/o_plot"
@@ -86,7 +81,7 @@ has study_budget "max_memory"
 echo "# plot, compare, scenario hold no run's memory: no budget (their inputs are bounded by their readers)"
 
 # --- interrupt: 130 for SIGINT, SIGTERM and SIGHUP alike ----------------------------------
-sweep_ini slow 30 0:60:40
+sweep_ini "$T/slow.ini" 30 "model.spring = 0:60:40"
 # stop SIG NAME CMD...: starts CMD, waits for WAITFILE, sends SIG, checks 130
 stop() {
   local sig=$1 name=$2 wait_for=$3; shift 3

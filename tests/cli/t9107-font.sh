@@ -9,7 +9,7 @@ mono=$(dirname "$(grep -m1 -o "'[^']*DejaVuSans.ttf'" "$SRC/meson_options.txt" |
 [ -r "$mono" ] || skip_all "no $mono (fonts-dejavu-core)"
 
 "$PD" run -q -o "$T/r" --no-frames --no-video --no-figures --set solver.tf=0.5 --set solver.samples=20
-printf '[solver]\ntf = 0.5\nsamples = 2\n[output]\nformats = png\nframes = false\nvideo = false\n[sweep]\nmodel.spring = 0, 1, 2\n' > "$T/s.ini"
+sweep_ini "$T/s.ini" 0.5 "model.spring = 0, 1, 2"
 
 # draw CMD TAG: runs CMD's drawing with the environment as it is, into $T/TAG
 draw() {

@@ -13,7 +13,7 @@
 # process, unmount).  TEST_TMPROOT set before sourcing puts T under it
 # instead of $TMPDIR or /tmp.  NOANIM and Q are the options of a run without
 # frames, video and figures, Q also quiet.  no_temps DIR: no write
-# temporary (.*.tmp.*) left in DIR.
+# temporary (.*.tmp.*) left in DIR.  sweep_ini writes a small sweep file.
 set -u
 PD=${PD_PENDULUM:?PD_PENDULUM not set}
 SRC=${PD_SOURCE_ROOT:?PD_SOURCE_ROOT not set}
@@ -27,6 +27,14 @@ skip() { n=$((n+1)); echo "ok $n - $1 # SKIP $2"; }
 skip_all() { echo "1..0 # SKIP $1"; exit 0; }
 plan() { _tl_plan=$1; echo "1..$1"; }
 finish() { [ -n "$_tl_plan" ] || echo "1..$n"; [ $failed = 0 ]; exit $?; }
+
+# sweep_ini FILE TF [SWEEP-LINE]...: a sweep of two samples per run and PNG
+# figures only, over the [sweep] lines given ("model.spring = 0, 1").
+sweep_ini() {
+  local f=$1 tf=$2; shift 2
+  printf '[solver]\ntf = %s\nsamples = 2\n[output]\nformats = png\nframes = false\nvideo = false\n[sweep]\n' "$tf" > "$f"
+  printf '%s\n' "$@" >> "$f"
+}
 
 no_temps() { [ -z "$(find "$1" -name '.*.tmp.*' 2>/dev/null)" ]; }
 

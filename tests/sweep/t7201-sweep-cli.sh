@@ -9,18 +9,7 @@
 pid=
 at_exit '[ -n "$pid" ] && kill "$pid" 2>/dev/null'
 
-cat > "$T/s.ini" <<'INI'
-[solver]
-tf = 1
-samples = 2
-[output]
-formats = png
-frames = false
-video = false
-[sweep]
-model.spring = 0:55:12
-model.gravity = 9.81, 3.7
-INI
+sweep_ini "$T/s.ini" 1 "model.spring = 0:55:12" "model.gravity = 9.81, 3.7"
 
 "$PD" sweep --help | grep -q -- '--shard K/N'; ok $? "sweep --help"
 "$PD" sweep -q 2>/dev/null; [ $? = 2 ]; ok $? "no sweep file: exit 2"

@@ -14,18 +14,7 @@ V=$(printf '%s\n' "$ver" | awk '{print $2}')
 case "$B" in "$V"-g[0-9a-f]*|"$V"-src-[0-9a-f]*) true ;; *) false ;; esac
 ok $? "--version prints the version and the build id ($ver)"
 
-cat > "$T/s.ini" <<'INI'
-[solver]
-tf = 0.5
-samples = 2
-[output]
-formats = png
-frames = false
-video = false
-[sweep]
-model.spring = 1, 2, 3, 4
-keep = data
-INI
+sweep_ini "$T/s.ini" 0.5 "model.spring = 1, 2, 3, 4" "keep = data"
 
 # --- the id in the outputs ----------------------------------------------------
 "$PD" sweep "$T/s.ini" -o "$T/a" -j 1 -q; ok $? "a sweep exits 0"
