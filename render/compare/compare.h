@@ -147,6 +147,7 @@ typedef struct pdc_pair {
     char*       reason;          // the manifest line's reason (owned, NULL if none)
     int         hash_state;      // 0 no hash library; 1 hash matched; 2 mismatched; 3 not in the library
     char        hash[65];        // SHA-256 of ACTUAL's decoded pixels, hex ("" if none)
+    int         generated;       // 1: copied into the --generate directory (the verdict stands)
     int         updated;         // 1: copied into EXPECTED (update) 
     // videos only
     int         frames_e;        // frames decoded from expected

@@ -218,7 +218,7 @@ static char* file_of(const pdc_pair* p)
 static int already_copied(const pdc_result* res, int upto, const pdc_pair* p)
 {
     for (int i = 0; i < upto; i++)
-        if (res->pair[i].updated && strcmp(res->pair[i].actual, p->actual) == 0) return 1;
+        if ((res->pair[i].updated || res->pair[i].generated) && strcmp(res->pair[i].actual, p->actual) == 0) return 1;
     return 0;
 }
 
@@ -241,33 +241,37 @@ static int update_pass(pdc_ctx* c, pdc_result* res, int dry)
         if (!p->actual[0] || p->status == PDC_MISSING || p->status == PDC_ERROR) continue;
         int failing = p->status == PDC_DIFFER || p->status == PDC_NEW;
         if (!dry && already_copied(res, i, p)) {
-            p->updated = failing || s->generate_dir;
+            p->updated = failing && s->update;
+            p->generated = s->generate_dir != NULL;
             continue;
         }
         char* rel = file_of(p);
         if (!rel) return pdc_fatal(c, -ENOMEM, "out of memory");
-        int r = 0, done = 0;
+        int r = 0, upd = 0, gen = 0;
         const char* eroot = res->directories ? res->expected : NULL;
         if (s->generate_dir) {
             char* dst = pdc_path_join(s->generate_dir, res->directories ? rel : p->name);
             r = dst ? place(dry, "--generate", s->generate_dir, p->actual, dst, msg, sizeof msg) : -ENOMEM;
             free(dst);
-            done = r == 0;
+            gen = r == 0;
         }
         if (r == 0 && s->update && failing && p->expected[0]) {
             r = place(dry, "--update", eroot, p->actual, p->expected, msg, sizeof msg);
-            done = r == 0;
+            upd = r == 0;
         } else if (r == 0 && s->update && failing && res->directories && res->expected) {
             char* dst = pdc_path_join(res->expected, rel);
             r = dst ? place(dry, "--update", eroot, p->actual, dst, msg, sizeof msg) : -ENOMEM;
             free(dst);
-            done = r == 0;
+            upd = r == 0;
         }
         free(rel);
         if (r == -ENOMEM) return pdc_fatal(c, r, "out of memory");
         if (r < 0) return pdc_fatal(c, r, msg);
-        if (!dry && done) p->updated = 1;
-        if (!dry && p->updated) res->nupdated++;
+        // Only a baseline replaced in EXPECTED (--update) passes its pair;
+        // a copy into the --generate directory leaves the verdict as it was.
+        if (!dry && upd) p->updated = 1;
+        if (!dry && gen) p->generated = 1;
+        if (!dry && (p->updated || p->generated)) res->nupdated++;
     }
     return 0;
 }

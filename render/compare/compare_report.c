@@ -88,6 +88,7 @@ static json_object* pair_json(const pdc_pair* p)
         json_object_object_add(o, "hash_library", hs[p->hash_state] ? json_object_new_string(hs[p->hash_state]) : NULL);
     }
     if (p->updated) json_object_object_add(o, "updated", json_object_new_boolean(1));
+    if (p->generated) json_object_object_add(o, "generated", json_object_new_boolean(1));
     if (p->kind == PDC_VIDEO) {
         json_object* v = json_object_new_object();
         json_object_object_add(v, "frames_expected", json_object_new_int(p->frames_e));

@@ -304,12 +304,11 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     }
     for (int i = 0; r == 0 && i < res.npair; i++) {
         const pdc_pair* p = &res.pair[i];
-        if (!p->updated) continue;
-        if (s.update && (p->status == PDC_DIFFER || p->status == PDC_NEW))
+        if (p->updated && s.update && (p->status == PDC_DIFFER || p->status == PDC_NEW))
             pd_cli_textf(text, "%s %s (%s%s%s)\n", p->status == PDC_NEW ? "added" : "updated", p->expected,
                     pdc_status_name(p->status), p->has_metrics ? ", was " : "",
                     p->has_metrics ? p->message : "");
-        else if (s.generate_dir)
+        if (p->generated && s.generate_dir)
             pd_cli_textf(text, "generated %s/%s\n", s.generate_dir, p->name);
     }
     if (res.directories && r == 0)

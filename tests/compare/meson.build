@@ -22,3 +22,6 @@ test('t8008-junit', python3, args: [files('t8008-junit.py'), compare_cli, files(
 # Outputs never damage what they point at: devices, FIFOs, symlinks, outputs inside the inputs, escaped names.
 test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap', env: test_env,
      timeout: 120, suite: 'compare')
+# --generate writes baselines elsewhere: the verdict stands (issue 23)
+test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
