@@ -37,6 +37,7 @@ fc_dep      = dependency('fontconfig')
 ft_dep      = dependency('freetype2')
 png_dep     = dependency('libpng')
 zlib_dep    = dependency('zlib')    # CRC-32 of the .npz entries
+deflate_dep = dependency('libdeflate')  # png_fast's Adler-32 and CRC-32
 osmesa_dep  = dependency('osmesa')
 gl_dep      = dependency('gl', required: false)
 avcodec_dep  = dependency('libavcodec')

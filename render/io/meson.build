@@ -1,6 +1,6 @@
 # io: atomic output files, PNG in and out.  Light: the `pendulum` launcher
 # links it (with compare's core) and nothing heavier.
-pdr_io_ext = [png_dep, zlib_dep, m_dep]
+pdr_io_ext = [png_dep, zlib_dep, deflate_dep, m_dep]  # libdeflate: png_fast's checksums
 pdr_io_lib = static_library('pdr_io', files('afile.c', 'pngio.c', 'png_fast.c'),
   include_directories: layer_inc['render/io'], implicit_include_directories: false,
   dependencies: pdr_io_ext)

@@ -3,7 +3,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <zlib.h>
+#include <libdeflate.h>
 
 typedef struct bits {
     uint8_t* out;   // compressed bytes
@@ -113,8 +113,8 @@ static int chunk(FILE* fp, const char* type, const uint8_t* data, size_t n)
     uint8_t h[8];
     be32(h, (uint32_t)n);
     memcpy(h + 4, type, 4);
-    uLong crc = crc32(0L, (const Bytef*)type, 4);
-    if (n) crc = crc32_z(crc, data, n);
+    uint32_t crc = libdeflate_crc32(0, type, 4);
+    if (n) crc = libdeflate_crc32(crc, data, n);
     uint8_t t[4];
     be32(t, (uint32_t)crc);
     if (fwrite(h, 1, 8, fp) != 8 || (n && fwrite(data, 1, n, fp) != n) || fwrite(t, 1, 4, fp) != 4)
@@ -149,7 +149,7 @@ int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int
     b.out[b.n++] = 0x01;  // fastest; (0x78 * 256 + 0x01) % 31 == 0
     put_bits(&b, 1, 1);   // BFINAL
     put_bits(&b, 1, 2);   // BTYPE = fixed Huffman
-    uLong adler = adler32(0L, NULL, 0);
+    uint32_t adler = 1;  // Adler-32's initial value
     int prevbyte = -1;
     memset(prevrow, 0, row);
     for (int y = 0; y < height; y++) {
@@ -171,7 +171,7 @@ int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int
         uint8_t* t = prevrow;
         prevrow = rawrow;
         rawrow = t;
-        adler = adler32_z(adler, cur, row);
+        adler = libdeflate_adler32(adler, cur, row);
         encode(&b, c, cur, row, &prevbyte);
     }
     put_bits(&b, c->lit[256], c->litlen[256]);  // end of block

@@ -5,7 +5,8 @@
  * repeats the one before.  The encoder writes one deflate block with the
  * fixed Huffman codes (RFC 1951), coding each run of a repeated byte as a
  * match at distance 1 and everything else as literals, into a zlib stream
- * (Adler-32) in a single IDAT chunk (CRC-32 from zlib).  No search, no
+ * (Adler-32) in a single IDAT chunk; both checksums from libdeflate (SIMD:
+ * zlib's adler32 was 5 % of the default run).  No search, no
  * tables to build: same pixels, same bytes, any reader decodes it.  Images
  * fully opaque are stored as RGB, else RGBA.
  */
