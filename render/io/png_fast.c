@@ -122,16 +122,29 @@ static int chunk(FILE* fp, const char* type, const uint8_t* data, size_t n)
     return 0;
 }
 
+/* RGBA -> RGB, one 4-byte store a pixel (d needs one byte of slack past
+ * 3 * width); 1 if every alpha is 255. */
+static int pack_rgb(uint8_t* d, const uint8_t* s, int width)
+{
+    uint32_t all = 0xffffffffu;
+    for (int x = 0; x < width; x++, d += 3, s += 4) {
+        uint32_t p;
+        memcpy(&p, s, 4);
+        memcpy(d, &p, 4);
+        all &= p;
+    }
+    uint8_t a[4];
+    memcpy(a, &all, 4);
+    return a[3] == 255;
+}
+
 int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int stride)
 {
     if (width < 1 || height < 1) return -EINVAL;
+    // Opaque until a row says otherwise (then it starts over as RGBA): the
+    // alpha test rides on the RGB packing instead of a pass of its own.
     int opaque = 1;
-    for (int y = 0; y < height && opaque; y++)
-        for (int x = 0; x < width; x++)
-            if (rgba[(size_t)y * (size_t)stride + 4 * (size_t)x + 3] != 255) {
-                opaque = 0;
-                break;
-            }
+again:;
     const int bpp = opaque ? 3 : 4;
     const size_t row = (size_t)width * (size_t)bpp + 1;
     const size_t raw = row * (size_t)height;
@@ -139,8 +152,8 @@ int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int
     size_t cap = raw + raw / 8 + 64;
     codes* c = malloc(sizeof *c);
     uint8_t* cur = malloc(row);
-    uint8_t* prevrow = calloc(1, row);
-    uint8_t* rawrow = malloc(row);
+    uint8_t* prevrow = calloc(1, row + 3);  // + 3: pack_rgb's last 4-byte store
+    uint8_t* rawrow = malloc(row + 3);
     bits b = { malloc(cap), 0, 0, 0 };
     int r = -ENOMEM;
     if (!c || !cur || !prevrow || !rawrow || !b.out) goto done;
@@ -156,11 +169,14 @@ int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int
         const uint8_t* s = rgba + (size_t)y * (size_t)stride;
         rawrow[0] = 0;
         if (opaque) {
-            uint8_t* d = rawrow + 1;
-            for (int x = 0; x < width; x++, d += 3, s += 4) {
-                d[0] = s[0];
-                d[1] = s[1];
-                d[2] = s[2];
+            if (!pack_rgb(rawrow + 1, s, width)) {
+                opaque = 0;
+                free(c);
+                free(cur);
+                free(prevrow);
+                free(rawrow);
+                free(b.out);
+                goto again;
             }
         } else {
             memcpy(rawrow + 1, s, (size_t)width * 4);
