@@ -14,7 +14,7 @@ pdc_core_dep = declare_dependency(include_directories: layer_inc['tests'],
                                   dependencies: [pdr_io_dep, pdr_compare_dep])
 
 # Fast start: `pendulum` is a light launcher (libc, libpng, json-c, nettle,
-# zlib) that runs --version and compare itself and loads everything else,
+# zlib, libdeflate) that runs --version and compare itself and loads everything else,
 # main.c included, from pendulum-full.so beside it (build tree) or in
 # libdir/pendulum (installed).
 # The module exports the launcher's decoders (pdc_codecs_builtin, looked up

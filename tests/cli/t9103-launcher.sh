@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The light `pendulum` launcher: its ELF needs only libc, libm, libpng,
-# json-c, nettle, zlib (and libdl/libpthread on older glibc); --version and a
+# json-c, nettle, zlib, libdeflate (png_fast's checksums; no dependencies of its
+# own) (and libdl/libpthread on older glibc); --version and a
 # PNG compare do not load pendulum-full.so, a video compare and `run` do.
 # (Timing is bench_start's job, not a test's.)
 . "$(dirname "$0")/../lib/test-lib.sh"
@@ -9,7 +10,7 @@ needed=$(readelf -d "$PD" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p' | tr '\
 bad=""
 for lib in $needed; do
   case $lib in
-    libc.so.*|libm.so.*|libpng16.so.*|libjson-c.so.*|libnettle.so.*|libz.so.*|libdl.so.*|libpthread.so.*) ;;
+    libc.so.*|libm.so.*|libpng16.so.*|libjson-c.so.*|libnettle.so.*|libz.so.*|libdeflate.so.*|libdl.so.*|libpthread.so.*) ;;
     libasan.so.*|libubsan.so.*) ;;  # sanitizer runtimes of an -Db_sanitize build
     *) bad="$bad $lib" ;;
   esac
