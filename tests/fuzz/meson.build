@@ -18,24 +18,19 @@ fuzz_scenario = executable('fuzz_scenario', 'fuzz_scenario.c',
   link_args: fuzz_flags,
   dependencies: [inih_dep, jsonc_dep, m_dep])
 
-# PNG loader (pngio.c) with the compare core's hash and metrics: libpng,
-# json-c and nettle only.
-fuzz_png_lib = static_library('pdr_png_fuzz',
-  files('../../render/io/pngio.c', '../../render/io/png_fast.c', '../../render/io/afile.c', '../../render/compare/compare_metrics.c',
-        '../../render/compare/compare_hash.c', '../../render/compare/compare_walk.c',
-        '../../render/compare/compare.c', '../../render/compare/compare_manifest.c',
-        '../../render/compare/compare_result.c', '../../render/compare/compare_image.c',
-        '../../render/compare/compare_video.c', '../../render/compare/compare_report.c',
-        '../../render/compare/compare_junit.c', 'fuzz_codecs_none.c'),
+# PNG loader (pngio.c) with the compare core's hash and metrics: render/io
+# and render/compare's core from their own source lists (so the fuzzer
+# cannot drift from the libraries), no codecs.
+fuzz_png_lib = static_library('pdr_png_fuzz', pdr_io_src + pdr_compare_src + files('fuzz_codecs_none.c'),
   include_directories: layer_inc['tests'], implicit_include_directories: false,
   c_args: fuzz_lib_flags,
-  dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+  dependencies: pdr_io_ext + pdr_compare_ext)
 fuzz_png = executable('fuzz_png', 'fuzz_png.c',
   include_directories: layer_inc['tests'], implicit_include_directories: false,
   link_with: fuzz_png_lib,
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
-  dependencies: [png_dep, zlib_dep, jsonc_dep, nettle_dep, m_dep, thread_dep])
+  dependencies: pdr_io_ext + pdr_compare_ext)
 
 # Video reader (video_read.c) on libavformat / libavcodec / libswscale.
 fuzz_video_lib = static_library('pdv_read_fuzz', files('../../render/video/video_read.c'),
