@@ -229,6 +229,11 @@ void pd_scn_unknown_key_why(const char* section, const char* name, char* why, si
 {
     if (!*section) {
         snprintf(why, size, "key outside any [section]");
+    } else if (strcmp(section, "sweep") == 0) {
+        // `pendulum sweep` reads its [sweep] from the same file (and tells
+        // the reader to pass it over); a run is one scenario
+        snprintf(why, size, "a [sweep] section is for `pendulum sweep FILE`, which runs every point of it;"
+                 " `pendulum run` takes one scenario");
     } else if (!pd_scn_known_section(section)) {
         size_t o = (size_t)snprintf(why, size, "unknown section (known:");
         for (size_t i = 0; i < COUNT(section_names) && o < size; i++)

@@ -32,6 +32,8 @@ expect 2 plot_input  "$PD" plot "$T/nonexistent" -o "$T/bi_plot"
 has plot_input "nonexistent"
 expect 2 compare_input "$PD" compare "$T/nonexistent.png" "$G/frame_0000.png"
 has compare_input "nonexistent"
+expect 2 run_sweepfile "$PD" run -q -o "$T/bi_swf" "$T/s.ini"
+has run_sweepfile "pendulum sweep FILE"
 expect 2 scenario_input "$PD" scenario no_such_example
 has scenario_input "no_such_example"
 
