@@ -156,6 +156,24 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
             " fontconfig's match for DejaVu Sans, so they depend on this machine's fonts"));
         json_object_object_add(o, "font_fallback", ff);
     }
+    // The tangent dynamics (issue 19): only when asked, so other runs'
+    // summaries stay as they were.
+    if (in->scenario->tangent.lyapunov) {
+        json_object* an = NULL;
+        if (!json_object_object_get_ex(o, "analysis", &an)) {
+            an = json_object_new_object();
+            json_object_object_add(o, "analysis", an);
+        }
+        json_object_object_add(an, "lyapunov_max", isfinite(rd->lyap_max) ? json_object_new_double(rd->lyap_max) : NULL);
+        json_object_object_add(an, "ftle", isfinite(rd->ftle) ? json_object_new_double(rd->ftle) : NULL);
+        json_object_object_add(an, "lyapunov_interval_s", json_object_new_double(rd->t - in->scenario->solver.t0));
+        json_object_object_add(an, "lyapunov_renormalisations", json_object_new_int(rd->nrenorm));
+        json_object_object_add(an, "lyapunov_metric", json_object_new_string(
+            "Euclidean in the minimal coordinates (theta_i [rad], omega_i [rad/s]) of the constraint"
+            " manifold; lyapunov_max: Benettin's renormalised tangent vector v0 = (1,...,1)/sqrt(2N);"
+            " ftle: ln of the largest singular value of the state-transition matrix over [t0, t_end],"
+            " divided by t_end - t0"));
+    }
     // Units of everything above and of the data files' columns.
     static const char* const units[][2] = {
         { "t", "s" }, { "t_end", "s" }, { "x_i, y_i", "m (link i's end relative to the end of link i-1)" },
@@ -164,7 +182,8 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
         { "omega_i", "deg/s" }, { "lam_i, nu_i", "integrated multipliers (see README)" },
         { "constraint_i", "m^2" }, { "kinetic, potential, spring, total, dissipated", "J" },
         { "max_abs_constraint", "m^2" }, { "energy_deviation", "J" }, { "torque_switch_times", "s" },
-        { "timings_s", "s" },
+        { "timings_s", "s" }, { "analysis.lyapunov_max, analysis.ftle", "1/s" },
+        { "d<state>/d<param>", "state unit per parameter unit (rad, rad/s, kg, m, m/s^2, N s/m, N m/rad)" },
     };
     json_object* un = json_object_new_object();
     for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)

@@ -15,6 +15,7 @@
 #include "pd_error.h"
 #include "pipeline/preflight.h"
 #include "figures/report_page.h"
+#include "figures/figure_tangent.h"
 #include "plot/text.h"
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s)
@@ -45,7 +46,15 @@ typedef struct sink {
     double*         frame_q;     // (nframe * nq)
     int             nframe_got;
     const pd_run_data* rd;       // the run's dissipated work at the output being delivered
+    pd_sens_table*  sens;        // sensitivities at the samples (NULL if none)
 } sink;
+
+static void on_sens(void* user, int k, double t, const double* s)
+{
+    (void)k;
+    sink* sk = user;
+    pd_sens_table_append(sk->sens, sk->m, t, s);
+}
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
@@ -82,11 +91,30 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 }
 
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+/* trajectory.npz: the trajectory's columns, then the sensitivities' (their
+ * t is the trajectory's). */
+typedef struct npz_arg {
+    const pd_traj*       tr;
+    const pd_sens_table* sens;
+} npz_arg;
 static int npz_writer(const void* arg, FILE* fp)
 {
-    const pd_traj* tr = arg;
-    return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
+    const npz_arg* a = arg;
+    const pd_traj* tr = a->tr;
+    int ns = a->sens->ncol > 1 ? a->sens->ncol - 1 : 0, n = tr->ncol + ns;
+    const char** name = malloc(sizeof(char*) * (size_t)n);
+    const double** col = malloc(sizeof(double*) * (size_t)n);
+    int r = -ENOMEM;
+    if (name && col) {
+        for (int c = 0; c < tr->ncol; c++) name[c] = tr->name[c], col[c] = tr->col[c];
+        for (int c = 0; c < ns; c++) name[tr->ncol + c] = a->sens->name[1 + c], col[tr->ncol + c] = a->sens->col[1 + c];
+        r = pd_npz_write(fp, n, name, col, tr->nrow);
+    }
+    free(name);
+    free(col);
+    return r;
 }
+static int sens_writer(const void* st, FILE* fp) { return pd_sens_table_write_csv(st, fp); }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 
 /* switches.csv: one row per torque switch found by root finding, in time
@@ -138,6 +166,7 @@ void pd_pipeline_result_free(pd_pipeline_result* res)
     pd_digest_free(&res->digest);
     pd_run_data_free(&res->run);
     pd_traj_free(&res->traj);
+    pd_sens_table_free(&res->sens);
     pd_model_free(&res->model);
     free(res->y_end);
     memset(res, 0, sizeof *res);
@@ -245,6 +274,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         if (ps->data) {
             if (sc->output.data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
             if (sc->output.data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
+            if (sc->tangent.nsens > 0) planned[np++] = "sensitivity.csv";
             planned[np++] = "switches.csv";
             planned[np++] = "summary.json";
         }
@@ -287,7 +317,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-    sink sk = { m, tr, frame_q, 0, &res->run };
+    sink sk = { m, tr, frame_q, 0, &res->run, NULL };
+    if (sc->tangent.nsens > 0) {
+        if (pd_sens_table_init(&res->sens, m, sc->tangent.nsens, sc->tangent.sens, sv->samples) < 0) goto fail;
+        sk.sens = &res->sens;
+    }
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sv->t0;
@@ -301,6 +335,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
     rs.max_total_steps = sv->max_total_steps;
+    rs.nsens = sc->tangent.nsens;
+    rs.sens = sc->tangent.sens;
+    rs.sens_out = on_sens;
+    rs.sens_user = &sk;
+    rs.lyapunov = sc->tangent.lyapunov;
     progress_line pl = { ps, sv->t0, sv->tf };
     if (ps->progress) {
         rs.progress = on_progress;
@@ -337,7 +376,12 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
         if (sc->output.data_files & PD_DATA_NPZ) {
-            rc = write_output(out, "trajectory.npz", npz_writer, tr, err, errlen);
+            npz_arg na = { tr, &res->sens };
+            rc = write_output(out, "trajectory.npz", npz_writer, &na, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        if (sc->tangent.nsens > 0) {
+            rc = write_output(out, "sensitivity.csv", sens_writer, &res->sens, err, errlen);
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
         rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
@@ -349,6 +393,16 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (want_figs && !stopped) {
         t0 = now_s();
         stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen));
+        if (stage_rc == 0 && (sc->tangent.nsens > 0 || sc->tangent.lyapunov)) {
+            char msg[1024] = "";
+            pd_tangent_figures_input ti = { &res->sens, &res->run, sc->tangent.lyapunov, res->font_used };
+            stage_rc = output_code(pd_tangent_figures_write(&ti, &sc->figures, sc->output.formats, out, msg, sizeof msg));
+            pd_outdir_unstage(msg);
+            if (stage_rc < 0) {
+                snprintf(err, errlen, "figures: %s", msg);
+                if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
+            }
+        }
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {

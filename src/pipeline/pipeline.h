@@ -30,6 +30,7 @@
 #include "model/start.h"
 #include "data/summary.h"
 #include "data/trajectory.h"
+#include "data/sensitivity.h"
 #include "pipeline/progress.h"
 
 typedef struct pd_pipeline_settings {
@@ -61,6 +62,7 @@ typedef struct pd_pipeline_result {
     double*         y_end;               // state at the last sample (model.ny); NULL if none
     double          t_end;               // time of y_end, s
     double          timing[PD_NTIMING];  // s; < 0 = stage not run
+    pd_sens_table   sens;                // [analysis] sensitivities at the samples (empty if none)
     char            font_used[512];      // the font file drawn with ("" = none needed)
     int             font_fallback;       // font_used is fontconfig's match, not font_file
 } pd_pipeline_result;

@@ -32,6 +32,8 @@
 
 #include <stddef.h>
 
+#include "model/model_sens.h"
+
 #define PD_MAX_LINKS    64
 #define PD_MAX_SAMPLES  10000000
 #define PD_MAX_FRAMES   100000
@@ -133,6 +135,13 @@ typedef struct pd_scenario_output {
     double  max_memory;   // bytes a run may hold; 0 = auto (see pipeline/preflight.h)
 } pd_scenario_output;
 
+/* [analysis] sensitivities, lyapunov: the tangent dynamics (issue 19) */
+typedef struct pd_scenario_tangent {
+    int     nsens;        // sensitivity parameters, 0 = none
+    pd_sens_param sens[PD_SENS_MAX(PD_MAX_LINKS)];  // canonical order (model_sens.h) (nsens)
+    int     lyapunov;     // Lyapunov exponent and FTLE wanted
+} pd_scenario_tangent;
+
 typedef struct pd_scenario {
     pd_scenario_model     model;
     pd_scenario_initial   initial;
@@ -140,6 +149,7 @@ typedef struct pd_scenario {
     pd_scenario_animation animation;
     pd_scenario_figures   figures;
     pd_scenario_output    output;
+    pd_scenario_tangent   tangent;
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)

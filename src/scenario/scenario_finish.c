@@ -354,6 +354,24 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     static const char* const data_choice[] = { "csv", "npz", "both", NULL };
     TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
+    /* [analysis] sensitivities, lyapunov */
+    int lyapunov = 0;
+    TRY(get_bool(st, KEY_LYAPUNOV, &lyapunov, err, errlen));
+    pd_sens_param sens[PD_SENS_MAX(PD_MAX_LINKS)];
+    char swhy[256];
+    int nsens = pd_sens_parse(st->keys[KEY_SENSITIVITIES].value, (int)links, sens, swhy, sizeof swhy);
+    NEED(nsens >= 0, KEY_SENSITIVITIES, "%s", swhy);
+    if ((nsens > 0 || lyapunov) && pd_formulation_is_ode(formulation)) {
+        int k = nsens > 0 ? KEY_SENSITIVITIES : KEY_LYAPUNOV;
+        const char* why = "the tangent dynamics are integrated by IDAS; use formulation = ha-index1, "
+                          "ggl or index1";
+        if (later(st, KEY_FORMULATION, k) == k)
+            NEED(0, k, "is not available with formulation = %s (%s): %s", st->keys[KEY_FORMULATION].value,
+                 origin_of(st, KEY_FORMULATION), why);
+        NEED(0, KEY_FORMULATION, "cannot give [analysis] %s (%s): %s", nsens > 0 ? "sensitivities" : "lyapunov",
+             origin_of(st, k), why);
+    }
+
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
     if (!preset || !dir) goto nomem;
@@ -398,6 +416,9 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->animation.t_start = t_start;
     s->animation.t_end = t_end;
     s->animation.trail_all = trail_all;
+    s->tangent.nsens = nsens;
+    memcpy(s->tangent.sens, sens, sizeof(pd_sens_param) * (size_t)nsens);
+    s->tangent.lyapunov = lyapunov;
     s->output.data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
     return 0;
 

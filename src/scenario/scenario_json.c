@@ -191,5 +191,13 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     else rc |= put(o, "max_memory", json_object_new_string("auto"));
     rc |= put(o, "data", json_object_new_string(s->output.data_files == PD_DATA_CSV ? "csv"
                                                 : s->output.data_files == PD_DATA_NPZ ? "npz" : "both"));
+    if (!(o = section(obj, "analysis"))) return PD_ERR_NOMEM;
+    struct json_object* sv = json_object_new_array();
+    for (int i = 0; sv && i < s->tangent.nsens; i++) {
+        char name[32];
+        rc |= push(sv, json_object_new_string(pd_sens_name(&s->tangent.sens[i], name, sizeof name)));
+    }
+    rc |= put(o, "sensitivities", sv);
+    rc |= put(o, "lyapunov", json_object_new_boolean(s->tangent.lyapunov));
     return rc ? PD_ERR_NOMEM : 0;
 }

@@ -123,10 +123,22 @@ static const struct key_def {
                            "which masses leave a trail"},
     [KEY_DATA]          = {"output", "data", T_TEXT, "csv", "", "csv, npz or both",
                            "trajectory file format: trajectory.csv and/or numpy's trajectory.npz"},
+    [KEY_SENSITIVITIES] = {"analysis", "sensitivities", T_TEXT, "", "",
+                           "empty, or a comma list of initial (every theta<i>, omega<i>), model"
+                           " (every mass<i>, length<i>, gravity, friction, spring) and those names;"
+                           " IDA formulations only",
+                           "forward sensitivities d<state>/d<param> (IDAS, error-controlled):"
+                           " sensitivity.csv, trajectory.npz, figures/sensitivity; per rad, rad/s,"
+                           " kg, m, m/s^2, N s/m, N m/rad, at fixed initial angles and rates"},
+    [KEY_LYAPUNOV]      = {"analysis", "lyapunov", T_BOOL, "0", "",
+                           "1/0, true/false, yes/no, on/off; IDA formulations only",
+                           "largest Lyapunov exponent (Benettin) and FTLE over [t0, tf] from the"
+                           " tangent dynamics, metric Euclidean in (theta [rad], omega [rad/s]):"
+                           " summary.json analysis.lyapunov_max, analysis.ftle, figures/lyapunov"},
 };
 
 static const char* const section_names[] = {
-    "model", "initial", "solver", "animation", "figures", "output",
+    "model", "initial", "solver", "animation", "figures", "output", "analysis",
 };
 
 /* Component suffixes of the [initial] keys, in slot order. */

@@ -5,10 +5,12 @@
  */
 #include "solver/run.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "model/formulation.h"
+#include "pd_error.h"
 #include "solver/run_ida.h"
 #include "solver/run_ode.h"
 
@@ -37,6 +39,7 @@ void pd_run_data_free(pd_run_data* rd)
 {
     free(rd->event);
     free(rd->y_end);
+    free(rd->lyap_hist);
     memset(rd, 0, sizeof(*rd));
 }
 
@@ -44,7 +47,15 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
            int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
            pd_run_data* rd)
 {
-    if (pd_formulation_is_ode(s->formulation))
+    if (pd_formulation_is_ode(s->formulation)) {
+        if (s->nsens > 0 || s->lyapunov) {
+            memset(rd, 0, sizeof *rd);
+            snprintf(rd->message, sizeof rd->message, "sensitivities and Lyapunov exponents need an "
+                     "IDA formulation (ha-index1, ggl, index1), not %s",
+                     pd_formulation_names[s->formulation]);
+            return PD_ERR_INPUT;
+        }
         return pd_run_cvode(m, s, y0, yp0, nstream, streams, fn, user, rd);
+    }
     return pd_run_ida(m, s, y0, yp0, nstream, streams, fn, user, rd);
 }

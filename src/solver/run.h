@@ -27,6 +27,7 @@
 
 #include <signal.h>
 #include "model/model.h"
+#include "model/model_sens.h"
 
 typedef struct pd_run_settings {
     double t0, tf;          // s
@@ -44,6 +45,16 @@ typedef struct pd_run_settings {
     int    chain_solver;    // IDA's linear solver: -1 auto (default: the chain solver from
                             // PD_CHAIN_LS_MIN_LINKS links with the analytic Jacobian), 0 dense LU,
                             // 1 the chain solver (linsol_chain.h; needs analytic_jac)
+    /* Forward sensitivities (IDA family only; model_sens.h): IDAS integrates
+     * ds/dt with the state under error control (IDASetSensErrCon), and
+     * sens_out gets them at each output of stream 0. */
+    int    nsens;           // parameters (0 = none, the default)
+    const pd_sens_param* sens;  // (nsens)
+    /* s: (nsens * ny), parameter-major; the q and u slots of each hold
+     * dq/dp and du/dp (ha-index1's layout), the rest is unspecified. */
+    void (*sens_out)(void* user, int k, double t, const double* s);
+    void*  sens_user;
+    int    lyapunov;        // tangent dynamics: rd->lyap_max, rd->ftle (tangent.h; IDA family)
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */
@@ -95,6 +106,14 @@ typedef struct pd_run_data {
     pd_run_event* event;        // (nevent), in time order
     int           stopped_at_flip;  // ended at the first flip (stop_at_flip)
     double*       y_end;        // state at t, where the run ended (ny); NULL if not reached
+    /* settings.lyapunov (tangent.h): the exponents over [t0, t], 1/s, NaN
+     * otherwise; their convergence at each output of stream 0. */
+    double        lyap_max;     // Benettin's largest Lyapunov exponent
+    double        ftle;         // finite-time Lyapunov exponent (state-transition matrix)
+    int           nrenorm;      // renormalisations of the tangent vectors
+    int           nlyap;        // records
+    int           cap_lyap;
+    double*       lyap_hist;    // (nlyap x 3): t (s), lyap_max, ftle (1/s) so far
 } pd_run_data;
 
 /* Returns 0 if tf was reached, PD_ERR_SOLVER if IDA failed or a step limit

@@ -26,6 +26,7 @@
 #include "model/model_dae.h"
 #include "pd_error.h"
 #include "solver/run_events.h"
+#include "solver/tangent.h"
 
 /* Steps per IDASolve call at most: between calls the driver looks at the
  * cancel flag, the step bounds and reports progress. */
@@ -43,6 +44,15 @@ typedef struct run_ctx {
     int             form;     // enum pd_formulation of the IDA family
     double*         work;     // model_dae scratch (ny)
     double*         yo;       // an output state in ha-index1's layout (2 ny)
+    /* Sensitivities: the settings' parameters, then (lyapunov) the 2N
+     * tangent vectors theta_i, omega_i that get renormalised. */
+    int             nsv;      // all sensitivity vectors
+    int             nuser;    // the settings' (first nuser of sp)
+    pd_sens_param*  sp;       // (nsv)
+    double*         fy;       // dF/dy (ny * ny)
+    double*         fyp;      // dF/dy' (ny * ny)
+    double*         dfdp;     // (ny)
+    double**        vp;       // the tangent vectors' and their derivatives' arrays (2 * 2N)
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -61,6 +71,39 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void* u
     (void)t; (void)yp;
     const run_ctx* c = user;
     N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy) + c->m->iu);
+    return 0;
+}
+
+/* The sensitivity residuals F_y s_i + F_y' s_i' + F_p_i from the analytic
+ * iteration matrix: F is linear in y', so two evaluations (cj = 1, 2) give
+ * F_y' and F_y exactly (up to rounding); F_p is analytic (model_sens.h). */
+static int sens_res_fn(int Ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector* yS,
+                       N_Vector* ypS, N_Vector* rS, void* user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)t; (void)rr; (void)t1; (void)t2; (void)t3;
+    run_ctx* c = user;
+    const int ny = c->m->ny;
+    const double* y = N_VGetArrayPointer(yy);
+    const double* ypv = N_VGetArrayPointer(yp);
+    pd_dae_jacobian(c->form, c->m, y, ypv, 1.0, c->fy, c->work);
+    pd_dae_jacobian(c->form, c->m, y, ypv, 2.0, c->fyp, c->work);
+    for (size_t k = 0; k < (size_t)ny * (size_t)ny; k++) {
+        c->fyp[k] -= c->fy[k];
+        c->fy[k] -= c->fyp[k];
+    }
+    for (int i = 0; i < Ns; i++) {
+        const double* si = N_VGetArrayPointer(yS[i]);
+        const double* spi = N_VGetArrayPointer(ypS[i]);
+        double* r = N_VGetArrayPointer(rS[i]);
+        pd_sens_dfdp(c->form, c->m, &c->sp[i], y, ypv, r, c->dfdp);
+        for (int col = 0; col < ny; col++) {
+            const double* a = c->fy + (size_t)col * (size_t)ny;
+            const double* b = c->fyp + (size_t)col * (size_t)ny;
+            double x = si[col], xp = spi[col];
+            if (x == 0.0 && xp == 0.0) continue;
+            for (int row = 0; row < ny; row++) r[row] += a[row] * x + b[row] * xp;
+        }
+    }
     return 0;
 }
 
@@ -113,6 +156,69 @@ static const char* flag_reason(int flag)
     }
 }
 
+/* One convergence record of the Lyapunov exponents at t (state y in
+ * ha-index1's layout; the tangent vectors are the last 2N of yS). */
+static int lyap_record(run_ctx* c, pd_tangent* tg, double t, const double* y, N_Vector* yS)
+{
+    pd_run_data* rd = c->rd;
+    double** S = c->vp;
+    for (int j = 0; j < tg->k; j++) S[j] = N_VGetArrayPointer(yS[c->nuser + j]);
+    double ly, ft;
+    pd_tangent_measure(tg, c->m, y, (const double* const*)S, t, &ly, &ft);
+    if (t > tg->t0) {
+        rd->lyap_max = ly;
+        rd->ftle = ft;
+    }
+    if (rd->nlyap == rd->cap_lyap) {
+        int cap = rd->cap_lyap ? 2 * rd->cap_lyap : 256;
+        double* h = realloc(rd->lyap_hist, sizeof(double) * 3 * (size_t)cap);
+        if (!h) return PD_ERR_NOMEM;
+        rd->lyap_hist = h;
+        rd->cap_lyap = cap;
+    }
+    double* h = rd->lyap_hist + 3 * (size_t)rd->nlyap++;
+    h[0] = t;
+    h[1] = ly;
+    h[2] = ft;
+    return 0;
+}
+
+/* Benettin's renormalisation: when the tangent vectors have grown past
+ * PD_TANGENT_RENORM, IDAS restarts at t from the state with the vectors
+ * orthonormalised (IDAReInit, IDASensReInit; the quadrature carried over),
+ * the factors kept in tg. */
+static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_settings* s, double t,
+                        N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS)
+{
+    const pd_model* m = c->m;
+    double ts;
+    if (IDAGetSens(mem, &ts, yS) != IDA_SUCCESS || IDAGetSensDky(mem, ts, 1, ypS) != IDA_SUCCESS)
+        return PD_OK;  // nothing to renormalise yet
+    const double* yv = N_VGetArrayPointer(yy);
+    if (c->form != PD_FORM_HA_INDEX1) {
+        pd_dae_output(c->form, m, yv, N_VGetArrayPointer(yp), c->yo, c->yo + m->ny);
+        yv = c->yo;
+    }
+    double** S = c->vp;
+    double** Sp = c->vp + tg->k;
+    for (int j = 0; j < tg->k; j++) {
+        S[j] = N_VGetArrayPointer(yS[c->nuser + j]);
+        Sp[j] = N_VGetArrayPointer(ypS[c->nuser + j]);
+    }
+    if (pd_tangent_norm(tg, m, yv, (const double* const*)S) < PD_TANGENT_RENORM) return PD_OK;
+    pd_tangent_renorm(tg, m, yv, S, Sp, m->ny);
+    c->rd->nrenorm = tg->nrenorm;
+    double tq;
+    IDAGetQuad(mem, &tq, yq);
+    if (IDAReInit(mem, t, yy, yp) != IDA_SUCCESS || IDASensReInit(mem, IDA_STAGGERED, yS, ypS) != IDA_SUCCESS
+        || IDAQuadReInit(mem, yq) != IDA_SUCCESS || IDASetStopTime(mem, s->tf) != IDA_SUCCESS) {
+        snprintf(c->rd->message, sizeof c->rd->message, "IDAS could not restart at t = %.17g after "
+                 "renormalising the tangent vectors", t);
+        return PD_ERR_SOLVER;
+    }
+    return PD_OK;
+}
+
 int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
                int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
                pd_run_data* rd)
@@ -127,7 +233,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
     run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip,
-                    s->formulation, NULL, NULL };
+                    s->formulation, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -187,6 +293,55 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     // The work is a sum of positive terms: relative control, with an
     // absolute floor in joules at the state's atol.
     IDAQuadSStolerances(mem, s->rtol, s->atol);
+    N_Vector *yS = NULL, *ypS = NULL;
+    double *pbar = NULL, *sout = NULL, *s0 = NULL;
+    pd_tangent tg;
+    memset(&tg, 0, sizeof tg);
+    rd->lyap_max = rd->ftle = NAN;
+    ctx.nuser = s->nsens > 0 ? s->nsens : 0;
+    ctx.nsv = ctx.nuser + (s->lyapunov ? 2 * m->nlink : 0);
+    if (ctx.nsv > 0) {
+        rc = PD_ERR_NOMEM;
+        ctx.sp = malloc(sizeof(pd_sens_param) * (size_t)ctx.nsv);
+        ctx.fy = malloc(sizeof(double) * (size_t)ny * (size_t)ny);
+        ctx.fyp = malloc(sizeof(double) * (size_t)ny * (size_t)ny);
+        ctx.dfdp = malloc(sizeof(double) * (size_t)ny);
+        ctx.vp = malloc(sizeof(double*) * 4 * (size_t)m->nlink);
+        pbar = malloc(sizeof(double) * (size_t)ctx.nsv);
+        sout = malloc(sizeof(double) * (size_t)(ctx.nuser > 0 ? ctx.nuser : 1) * (size_t)ny);
+        s0 = malloc(sizeof(double) * 4 * (size_t)ny);
+        yS = N_VCloneVectorArray(ctx.nsv, yy);
+        ypS = N_VCloneVectorArray(ctx.nsv, yy);
+        if (!ctx.sp || !ctx.fy || !ctx.fyp || !ctx.dfdp || !ctx.vp || !pbar || !sout || !s0 || !yS || !ypS) goto sfail;
+        if (s->lyapunov && pd_tangent_init(&tg, m, s->t0) < 0) goto sfail;
+        for (int i = 0; i < ctx.nuser; i++) ctx.sp[i] = s->sens[i];
+        for (int i = 0; i < ctx.nsv - ctx.nuser; i++)
+            ctx.sp[ctx.nuser + i] = (pd_sens_param){ i < m->nlink ? PD_SENS_THETA : PD_SENS_OMEGA, i % m->nlink };
+        for (int i = 0; i < ctx.nsv; i++) {
+            const pd_sens_param* p = &ctx.sp[i];
+            if (pd_sens_initial(m, p, y0, yp0, s0, s0 + ny) < 0) {
+                rc = PD_ERR_SOLVER;
+                snprintf(rd->message, sizeof rd->message, "the initial sensitivities' acceleration-level "
+                         "system is singular: check [model] length and mass");
+                goto sfail;
+            }
+            pd_dae_initial(ctx.form, m, s0, s0 + ny, N_VGetArrayPointer(yS[i]), N_VGetArrayPointer(ypS[i]));
+            // The parameter's own scale: the error test weighs p * ds/dp
+            // like the state (IDASensEEtolerances).
+            double v = 1.0;
+            if (p->kind == PD_SENS_MASS) v = m->mass[p->link];
+            else if (p->kind == PD_SENS_LENGTH) v = m->length[p->link];
+            else if (p->kind == PD_SENS_GRAVITY) v = m->gravity;
+            else if (p->kind == PD_SENS_FRICTION) v = m->friction;
+            else if (p->kind == PD_SENS_SPRING) v = m->spring;
+            pbar[i] = v != 0.0 ? fabs(v) : 1.0;
+        }
+        rc = PD_ERR_SOLVER;
+        if (IDASensInit(mem, ctx.nsv, IDA_STAGGERED, sens_res_fn, yS, ypS) != IDA_SUCCESS
+            || IDASetSensParams(mem, NULL, pbar, NULL) != IDA_SUCCESS
+            || IDASensEEtolerances(mem) != IDA_SUCCESS || IDASetSensErrCon(mem, SUNTRUE) != IDA_SUCCESS)
+            goto sfail;
+    }
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
     int nroot = pd_run_nroots(m, ctx.has_spring, ctx.flips);
     int* rootsfound = NULL;
@@ -194,7 +349,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     if (nroot > 0) {
         IDARootInit(mem, nroot, root_fn);
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
-        if (!rootsfound) { rc = PD_ERR_NOMEM; goto fail; }
+        if (!rootsfound) { rc = PD_ERR_NOMEM; goto sfail; }
     }
 
     double t = s->t0;
@@ -228,6 +383,8 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     why = total_why;
                 } else if (nst - nst_interval < s->max_steps) {
                     if (s->progress) s->progress(s->progress_user, t, nst);
+                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS)) < 0)
+                        goto done;
                     continue;  // a chunk ended, not the interval's allowance
                 }
             }
@@ -294,11 +451,26 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
             yv = ctx.yo;
             ypv = ctx.yo + ny;
         }
+        int out0 = nstream > 0 && next[0] < streams[0].n && streams[0].t[next[0]] <= tout;
+        if (ctx.nsv > 0 && out0) {
+            double ts;
+            if (tout > s->t0 && IDAGetSens(mem, &ts, yS) != IDA_SUCCESS) {
+                rc = PD_ERR_SOLVER;
+                snprintf(rd->message, sizeof rd->message, "IDAGetSens failed at t = %.17g", t);
+                break;
+            }
+            for (int i = 0; i < ctx.nuser; i++)
+                memcpy(sout + (size_t)i * (size_t)ny, N_VGetArrayPointer(yS[i]), sizeof(double) * (size_t)ny);
+            if (s->lyapunov && (rc = lyap_record(&ctx, &tg, t, yv, yS)) < 0) goto done;
+        }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
                 fn(user, k, next[k], streams[k].t[next[k]], yv, ypv);
+                if (k == 0 && ctx.nuser > 0 && s->sens_out) s->sens_out(s->sens_user, next[k], streams[k].t[next[k]], sout);
                 next[k]++;
             }
+        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS)) < 0)
+            goto done;
         rd->t = t;
         IDAGetNumSteps(mem, &nst_interval);
         if (s->progress) s->progress(s->progress_user, t, nst_interval);
@@ -330,6 +502,18 @@ done:
         IDAGetNumNonlinSolvConvFails(mem, &v); rd->stats.nonlinear_convergence_failures = v;
     }
     free(rootsfound);
+sfail:
+    if (yS) N_VDestroyVectorArray(yS, ctx.nsv);
+    if (ypS) N_VDestroyVectorArray(ypS, ctx.nsv);
+    pd_tangent_free(&tg);
+    free(pbar);
+    free(sout);
+    free(s0);
+    free(ctx.sp);
+    free(ctx.fy);
+    free(ctx.fyp);
+    free(ctx.dfdp);
+    free(ctx.vp);
 fail:
     if (rc == PD_ERR_SOLVER && !rd->message[0])
         snprintf(rd->message, sizeof rd->message, "IDA setup failed");
