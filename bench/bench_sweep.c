@@ -3,7 +3,10 @@
  * time, runs/s, the per-run time outside the integrator (scenario build and
  * pipeline around pd_run), the up-front check, and the scaling from 1 to 2
  * workers.  Rows go to /dev/null; no figures.  PD_BENCH_SWEEP_N sets the
- * grid side (default 100).  Prints a table; asserts nothing about speed. */
+ * grid side (default 100); PD_BENCH_SWEEP_FILE another sweep over
+ * initial.theta1 and theta2 in assets/scenarios (ftle_map.ini: the FTLE map
+ * of issue 19, every run with its tangent dynamics).  Prints a table;
+ * asserts nothing about speed. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +28,8 @@ int main(void)
 {
     const char* root = getenv("PD_SOURCE_ROOT");
     char path[4096], s1[128], s2[128];
-    snprintf(path, sizeof path, "%s/assets/scenarios/flip_map.ini", root ? root : ".");
+    const char* file = getenv("PD_BENCH_SWEEP_FILE") ? getenv("PD_BENCH_SWEEP_FILE") : "flip_map.ini";
+    snprintf(path, sizeof path, "%s/assets/scenarios/%s", root ? root : ".", file);
     int side = getenv("PD_BENCH_SWEEP_N") ? atoi(getenv("PD_BENCH_SWEEP_N")) : 100;
     double h = 360.0 / side;
     snprintf(s1, sizeof s1, "sweep.initial.theta1=%.17g:%.17g:%d", -180 + h / 2, 180 - h / 2, side);
@@ -45,8 +49,8 @@ int main(void)
     double tcheck = bench_now() - t0;
     long* idx = malloc(sizeof(long) * (size_t)d.count);
     for (long i = 0; i < d.count; i++) idx[i] = i;
-    printf("flip map %d x %d = %ld runs (%s), up-front check %.2f s (%.1f us per run)\n", side, side, d.count,
-           path, tcheck, 1e6 * tcheck / d.count);
+    printf("%s %d x %d = %ld runs (%s), up-front check %.2f s (%.1f us per run)\n", file, side, side,
+           d.count, path, tcheck, 1e6 * tcheck / d.count);
     printf("%5s %9s %9s %9s %12s %14s %14s\n", "jobs", "wall_s", "cpu_s", "runs/s", "run_ms", "integr_ms", "overhead_ms");
     double wall1 = 0;
     for (int jobs = 1; jobs <= 2; jobs++) {

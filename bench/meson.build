@@ -29,8 +29,12 @@ benchmark('bench_frames', executable('bench_frames', 'bench_frames.c',
 
 
 # --- sweep (the 100 x 100 flip map) ---------------------------------------------------
-benchmark('bench_sweep', executable('bench_sweep', 'bench_sweep.c', dependencies: pd_dep),
-          env: test_env, timeout: 900)
+bench_sweep = executable('bench_sweep', 'bench_sweep.c', dependencies: pd_dep)
+benchmark('bench_sweep', bench_sweep, env: test_env, timeout: 900)
+# The FTLE map (issue 19): the same grid, each run with its tangent dynamics.
+ftle_env = environment({'PD_SOURCE_ROOT': meson.project_source_root(),
+                        'PD_BENCH_SWEEP_FILE': 'ftle_map.ini'})
+benchmark('bench_sweep_ftle', bench_sweep, env: ftle_env, timeout: 900)
 # --- data files (issue #12) ------------------------------------------------------------
 benchmark('bench_data', executable('bench_data', 'bench_data.c', dependencies: [pd_dep, m_dep]),
           timeout: 300)

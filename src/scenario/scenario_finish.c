@@ -361,10 +361,13 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     char swhy[256];
     int nsens = pd_sens_parse(st->keys[KEY_SENSITIVITIES].value, (int)links, sens, swhy, sizeof swhy);
     NEED(nsens >= 0, KEY_SENSITIVITIES, "%s", swhy);
-    if ((nsens > 0 || lyapunov) && pd_formulation_is_ode(formulation)) {
+    if ((nsens > 0 && pd_formulation_is_ode(formulation))
+        || (lyapunov && formulation == PD_FORM_ODE_PROJECTION)) {
         int k = nsens > 0 ? KEY_SENSITIVITIES : KEY_LYAPUNOV;
-        const char* why = "the tangent dynamics are integrated by IDAS; use formulation = ha-index1, "
-                          "ggl or index1";
+        const char* why = nsens > 0
+            ? "forward sensitivities are integrated by IDAS; use formulation = ha-index1, ggl or index1"
+            : "the projected ODE has no tangent dynamics here; use formulation = ha-index1, ggl, "
+              "index1 or minimal";
         if (later(st, KEY_FORMULATION, k) == k)
             NEED(0, k, "is not available with formulation = %s (%s): %s", st->keys[KEY_FORMULATION].value,
                  origin_of(st, KEY_FORMULATION), why);

@@ -48,11 +48,13 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
            pd_run_data* rd)
 {
     if (pd_formulation_is_ode(s->formulation)) {
-        if (s->nsens > 0 || s->lyapunov) {
+        // The ODE family: Lyapunov exponents in minimal coordinates only
+        // (run_ode.c's variational equations); sensitivities are IDAS's.
+        if (s->nsens > 0 || (s->lyapunov && s->formulation != PD_FORM_MINIMAL)) {
             memset(rd, 0, sizeof *rd);
-            snprintf(rd->message, sizeof rd->message, "sensitivities and Lyapunov exponents need an "
-                     "IDA formulation (ha-index1, ggl, index1), not %s",
-                     pd_formulation_names[s->formulation]);
+            snprintf(rd->message, sizeof rd->message, "%s need an IDA formulation (ha-index1, ggl, "
+                     "index1)%s, not %s", s->nsens > 0 ? "sensitivities" : "Lyapunov exponents",
+                     s->nsens > 0 ? "" : " or minimal", pd_formulation_names[s->formulation]);
             return PD_ERR_INPUT;
         }
         return pd_run_cvode(m, s, y0, yp0, nstream, streams, fn, user, rd);

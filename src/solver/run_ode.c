@@ -19,6 +19,7 @@
 #include "model/model_ode.h"
 #include "pd_error.h"
 #include "solver/run_events.h"
+#include "solver/tangent.h"
 
 typedef struct cv_ctx {
     const pd_model* m;
@@ -31,7 +32,59 @@ typedef struct cv_ctx {
     double*         work;        // model scratch
     double*         y;           // a cartesian state (ny)
     double*         yp;          // its derivative (ny)
+    int             it;          // offset of the tangent matrix in z (k x k, column-major), or -1
+    double*         tw;          // tangent scratch: 4 N + 2 N x 2 N doubles
+    int             central;     // central differences in tangent_rhs (else forward)
 } cv_ctx;
+
+/* The variational equations of the minimal formulation (settings.lyapunov):
+ * d/dt (dtheta, domega) = (domega, J (dtheta, domega)) with J = d alpha /
+ * d(theta, omega), its columns by differences of the acceleration: central
+ * (step 1e-6 in rad and rad/s: truncation and rounding both near 1e-10
+ * relative) when rtol < 1e-8, else forward from the acceleration at z
+ * (step 1.5e-8 (1 + |z_d|): near 1e-8 relative, half the evaluations —
+ * what the FTLE map at rtol 1e-6 needs), applied to the 2N tangent vectors
+ * carried in z under the same error control as the state.  alpha: the
+ * acceleration at z.  Returns 0 or -1 (a singular mass matrix). */
+static int tangent_rhs(cv_ctx* c, const double* z, const double* alpha, double* zd)
+{
+    const pd_model* m = c->m;
+    const int N = m->nlink, k = 2 * N;
+    double* zp = c->tw;          // a perturbed (theta, omega) (2N)
+    double* ap = zp + k;         // alpha there (N)
+    double* am = ap + N;         // (N)
+    double* J = am + N;          // N x 2N, column-major
+    for (int d = 0; d < k; d++) {
+        memcpy(zp, z, sizeof(double) * (size_t)k);
+        if (c->central) {
+            const double eps = 1e-6;
+            zp[d] = z[d] + eps;
+            if (pd_minimal_accel(m, zp, zp + N, ap, c->work) < 0) return -1;
+            zp[d] = z[d] - eps;
+            if (pd_minimal_accel(m, zp, zp + N, am, c->work) < 0) return -1;
+            for (int i = 0; i < N; i++) J[d * N + i] = (ap[i] - am[i]) / (2 * eps);
+        } else {
+            volatile double zz = z[d] + 1.5e-8 * (1.0 + fabs(z[d]));
+            double eps = zz - z[d];  // the step as represented
+            zp[d] = zz;
+            if (pd_minimal_accel(m, zp, zp + N, ap, c->work) < 0) return -1;
+            for (int i = 0; i < N; i++) J[d * N + i] = (ap[i] - alpha[i]) / eps;
+        }
+    }
+    const double* T = z + c->it;
+    double* Td = zd + c->it;
+    for (int j = 0; j < k; j++) {
+        const double* tj = T + (size_t)j * (size_t)k;
+        double* dj = Td + (size_t)j * (size_t)k;
+        for (int i = 0; i < N; i++) {
+            dj[i] = tj[N + i];
+            double s = 0;
+            for (int d = 0; d < k; d++) s += J[d * N + i] * tj[d];
+            dj[N + i] = s;
+        }
+    }
+    return 0;
+}
 
 /* q of state z (nq), in c->y for minimal. */
 static const double* state_q(cv_ctx* c, const double* z)
@@ -76,6 +129,10 @@ static int rhs_fn(sunrealtype t, N_Vector zv, N_Vector zdv, void* user)
         return 1;  // recoverable: CVODE retries with a smaller step
     }
     if (c->iw >= 0) zd[c->iw] = pd_friction_power(m, state_u(c, z));
+    if (c->it >= 0 && tangent_rhs(c, z, zd + n, zd) < 0) {
+        c->accel_fail = 1;
+        return 1;
+    }
     return 0;
 }
 
@@ -192,7 +249,10 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     // component under the same error control (CVODE and ARKODE have no
     // quadratures; IDAS's is the same integral).
     const int nstate = form == PD_FORM_MINIMAL ? 2 * m->nlink : 2 * m->nq;
-    const int n = nstate + (m->friction != 0.0);
+    const int nbase = nstate + (m->friction != 0.0);
+    // With lyapunov (minimal only) the 2N tangent vectors follow the state.
+    const int ktan = s->lyapunov && form == PD_FORM_MINIMAL ? 2 * m->nlink : 0;
+    const int n = nbase + ktan * ktan;
     const int adams = s->method == PD_METHOD_ADAMS;
     const int erk = s->method == PD_METHOD_ERK;
     int rc = PD_ERR_NOMEM, flag;
@@ -206,7 +266,16 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     int* rootsfound = NULL;
     memset(rd, 0, sizeof(*rd));
     cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip, 0,
-                   n > nstate ? nstate : -1, NULL, NULL, NULL };
+                   nbase > nstate ? nstate : -1, NULL, NULL, NULL, ktan ? nbase : -1, NULL, s->rtol < 1e-8 };
+    pd_tangent tg;
+    memset(&tg, 0, sizeof tg);
+    rd->lyap_max = rd->ftle = NAN;
+    if ((s->lyapunov && form != PD_FORM_MINIMAL) || s->nsens > 0) {
+        snprintf(rd->message, sizeof rd->message, "%s: %s need an IDA formulation (ha-index1, ggl, index1)%s",
+                 pd_formulation_names[form], s->nsens > 0 ? "sensitivities" : "Lyapunov exponents",
+                 s->nsens > 0 ? "" : " or minimal");
+        return PD_ERR_INPUT;
+    }
     rd->t = s->t0;
     rd->dissipated = 0.0;
     if (form == PD_FORM_MINIMAL && m->nlink > 64) {
@@ -229,6 +298,10 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     ctx.y = malloc(sizeof(double) * (size_t)m->ny);
     ctx.yp = malloc(sizeof(double) * (size_t)m->ny);
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
+    if (ktan) {
+        ctx.tw = malloc(sizeof(double) * (size_t)(4 * m->nlink + ktan * m->nlink));
+        if (!ctx.tw || pd_tangent_init(&tg, m, s->t0) < 0) goto fail;
+    }
     if (!ctx.work || !ctx.y || !ctx.yp || !next || SUNContext_Create(NULL, &sunctx) != 0) goto fail;
     z = N_VNew_Serial(n, sunctx);
     if (!z) goto fail;
@@ -243,6 +316,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         memcpy(zv + m->nq, y0 + m->iu, sizeof(double) * (size_t)m->nq);
     }
     if (ctx.iw >= 0) zv[ctx.iw] = 0.0;
+    for (int j = 0; j < ktan * ktan; j++) zv[nbase + j] = j % (ktan + 1) == 0 ? 1.0 : 0.0;  // identity
     if (erk) {
         // Explicit Dormand-Prince 5(4) (ARKODE); for ode-projection the
         // accepted solution is projected after every step.
@@ -304,6 +378,11 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             rc = pd_run_interrupted(rd, t);
             break;
         }
+        // With tangents: stop at least every PD_TANGENT_CHECK_S (or (tf - t0)/1000)
+        // to look at their growth; every stop costs ARKODE's interpolant a
+        // few right-hand sides, so not more often.
+        double tgoal = tout, dcheck = fmax((s->tf - s->t0) / 1000, PD_TANGENT_CHECK_S);
+        if (ktan && tout > t + dcheck) tout = t + dcheck;
         if (tout > t) {
             // The per-interval allowance, within what the total bound leaves.
             long nst = steps_taken(mem, erk), limit = s->max_steps;
@@ -363,6 +442,40 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             to_output(&ctx, N_VGetArrayPointer(z));
             if (ctx.iw >= 0) rd->dissipated = N_VGetArrayPointer(z)[ctx.iw];
         }
+        if (ktan && tout < tgoal) {  // a renormalisation check, not an output
+            double* T = N_VGetArrayPointer(z) + nbase;
+            if (pd_tangent_norm_minimal(&tg, T) >= PD_TANGENT_RENORM) {
+                pd_tangent_renorm_minimal(&tg, T);
+                rd->nrenorm = tg.nrenorm;
+                if ((erk ? ERKStepReset(mem, t, z) : CVodeReInit(mem, t, z)) != 0) {
+                    snprintf(rd->message, sizeof rd->message, "could not restart at t = %.17g after "
+                             "renormalising the tangent vectors", t);
+                    rc = PD_ERR_SOLVER;
+                    break;
+                }
+            }
+            rd->t = t;
+            continue;
+        }
+        if (ktan && nstream > 0 && next[0] < streams[0].n && streams[0].t[next[0]] <= tout) {
+            double ly, ft;
+            pd_tangent_measure_minimal(&tg, N_VGetArrayPointer(z) + nbase, t, &ly, &ft);
+            if (t > s->t0) {
+                rd->lyap_max = ly;
+                rd->ftle = ft;
+            }
+            if (rd->nlyap == rd->cap_lyap) {
+                int cap = rd->cap_lyap ? 2 * rd->cap_lyap : 256;
+                double* h = realloc(rd->lyap_hist, sizeof(double) * 3 * (size_t)cap);
+                if (!h) { rc = PD_ERR_NOMEM; goto done; }
+                rd->lyap_hist = h;
+                rd->cap_lyap = cap;
+            }
+            double* h = rd->lyap_hist + 3 * (size_t)rd->nlyap++;
+            h[0] = t;
+            h[1] = ly;
+            h[2] = ft;
+        }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
                 fn(user, k, next[k], streams[k].t[next[k]], ctx.y, ctx.yp);
@@ -416,5 +529,7 @@ fail:
     free(ctx.work);
     free(ctx.y);
     free(ctx.yp);
+    free(ctx.tw);
+    pd_tangent_free(&tg);
     return rc;
 }

@@ -49,12 +49,23 @@ static double norm(const double* v, int n)
     return sqrt(s);
 }
 
-double pd_tangent_norm(pd_tangent* tg, const pd_model* m, const double* y, const double* const* S)
+static double norm_core(pd_tangent* tg)
 {
-    images(tg, m, y, S);
     double r = 0;
     for (int j = 0; j < tg->k; j++) r = fmax(r, norm(tg->Y + (size_t)j * (size_t)tg->k, tg->k));
     return r;
+}
+
+double pd_tangent_norm(pd_tangent* tg, const pd_model* m, const double* y, const double* const* S)
+{
+    images(tg, m, y, S);
+    return norm_core(tg);
+}
+
+double pd_tangent_norm_minimal(pd_tangent* tg, const double* Y)
+{
+    memcpy(tg->Y, Y, sizeof(double) * (size_t)tg->k * (size_t)tg->k);
+    return norm_core(tg);
 }
 
 /* Largest eigenvalue of the symmetric k x k matrix A (column-major,
@@ -94,8 +105,7 @@ static double max_eig(double* A, int k)
     return e;
 }
 
-void pd_tangent_measure(pd_tangent* tg, const pd_model* m, const double* y, const double* const* S,
-                        double t, double* lyap, double* ftle)
+static void measure_core(pd_tangent* tg, double t, double* lyap, double* ftle)
 {
     const int k = tg->k;
     double span = t - tg->t0;
@@ -103,7 +113,6 @@ void pd_tangent_measure(pd_tangent* tg, const pd_model* m, const double* y, cons
         *lyap = *ftle = NAN;
         return;
     }
-    images(tg, m, y, S);
     // Benettin: |Y w|.
     double v2 = 0;
     for (int i = 0; i < k; i++) {
@@ -136,11 +145,24 @@ void pd_tangent_measure(pd_tangent* tg, const pd_model* m, const double* y, cons
     *ftle = (tg->logscale + 0.5 * log(e)) / span;
 }
 
-void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, double* const* S,
-                       double* const* Sp, int ny)
+void pd_tangent_measure(pd_tangent* tg, const pd_model* m, const double* y, const double* const* S,
+                        double t, double* lyap, double* ftle)
+{
+    images(tg, m, y, S);
+    measure_core(tg, t, lyap, ftle);
+}
+
+void pd_tangent_measure_minimal(pd_tangent* tg, const double* Y, double t, double* lyap, double* ftle)
+{
+    memcpy(tg->Y, Y, sizeof(double) * (size_t)tg->k * (size_t)tg->k);
+    measure_core(tg, t, lyap, ftle);
+}
+
+/* Gram-Schmidt on tg->Y (the vectors' images), the same combinations of
+ * S[j] (and of Sp[j] unless NULL), ny each. */
+static void renorm_core(pd_tangent* tg, double* const* S, double* const* Sp, int ny)
 {
     const int k = tg->k;
-    images(tg, m, y, (const double* const*)S);
     double* Y = tg->Y;
     double* R = tg->Z;
     memset(R, 0, sizeof(double) * (size_t)k * (size_t)k);
@@ -157,7 +179,7 @@ void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, doubl
             for (int l = 0; l < k; l++) yj[l] -= d * yi[l];
             for (int l = 0; l < ny; l++) {
                 S[j][l] -= d * S[i][l];
-                Sp[j][l] -= d * Sp[i][l];
+                if (Sp) Sp[j][l] -= d * Sp[i][l];
             }
         }
         double n = norm(yj, k);
@@ -165,7 +187,7 @@ void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, doubl
         for (int l = 0; l < k; l++) yj[l] /= n;
         for (int l = 0; l < ny; l++) {
             S[j][l] /= n;
-            Sp[j][l] /= n;
+            if (Sp) Sp[j][l] /= n;
         }
     }
     // P <- R P, rescaled; w <- R w, normalised.
@@ -194,4 +216,23 @@ void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, doubl
     tg->lsum += log(wl);
     if (wv != wn) free(wv);
     tg->nrenorm++;
+}
+
+void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, double* const* S,
+                       double* const* Sp, int ny)
+{
+    images(tg, m, y, (const double* const*)S);
+    renorm_core(tg, S, Sp, ny);
+}
+
+void pd_tangent_renorm_minimal(pd_tangent* tg, double* Y)
+{
+    const int k = tg->k;
+    double* S[256];
+    double** sv = k <= 256 ? S : malloc(sizeof(double*) * (size_t)k);
+    if (!sv) return;
+    memcpy(tg->Y, Y, sizeof(double) * (size_t)k * (size_t)k);
+    for (int j = 0; j < k; j++) sv[j] = Y + (size_t)j * (size_t)k;
+    renorm_core(tg, sv, NULL, k);
+    if (sv != S) free(sv);
 }

@@ -24,6 +24,9 @@
 
 /* Renormalise when a tangent vector's norm passes this. */
 #define PD_TANGENT_RENORM 1e6
+/* Simulated seconds between the ODE driver's looks at the growth, at most:
+ * up to exponents of 100/s the vectors stay far below overflow. */
+#define PD_TANGENT_CHECK_S 1.0
 
 typedef struct pd_tangent {
     int     k;          // tangent vectors, 2 nlink
@@ -48,5 +51,10 @@ void pd_tangent_measure(pd_tangent* tg, const pd_model* m, const double* y, cons
 /* Renormalises S[j] and Sp[j] (ny each, every slot) at state y. */
 void pd_tangent_renorm(pd_tangent* tg, const pd_model* m, const double* y, double* const* S,
                        double* const* Sp, int ny);
+/* The same for vectors given in minimal coordinates already: Y (k x k,
+ * column-major, column j = vector j), renormalised in place. */
+double pd_tangent_norm_minimal(pd_tangent* tg, const double* Y);
+void pd_tangent_measure_minimal(pd_tangent* tg, const double* Y, double t, double* lyap, double* ftle);
+void pd_tangent_renorm_minimal(pd_tangent* tg, double* Y);
 
 #endif

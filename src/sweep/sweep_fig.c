@@ -40,8 +40,11 @@ static const metric metrics[] = {
     { "first_switch_t", "first torque switch", "1st switch", "s", "no switch, or failed run", 0 },
     { "max_abs_constraint", "max |g|", "max |g|", "m<sup>2</sup>", "failed run", 1 },
     { "t_end", "end time", "t<sub>end</sub>", "s", "failed run", 0 },
+    /* [analysis] lyapunov (issue 19): drawn only when the runs have them */
+    { "ftle", "finite-time Lyapunov exponent", "FTLE", "1/s", "no tangent dynamics, or failed run", 0 },
+    { "lyapunov_max", "largest Lyapunov exponent", "λ<sub>max</sub>", "1/s", "no tangent dynamics, or failed run", 0 },
 };
-enum { NMETRIC = sizeof metrics / sizeof metrics[0] };
+enum { NMETRIC = sizeof metrics / sizeof metrics[0], NMETRIC_BASE = NMETRIC - 2 };
 
 /* Field f of a CSV line [p, e) as a number; NaN when empty or not a number. */
 static double field_num(const char* p, const char* e, int f)
@@ -193,7 +196,7 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
         int m1 = kx->n - 1;
         pdp_figure_set_xlimits(f, fmin(cx[0], cx[m1]), fmax(cx[0], cx[m1]));
         for (long i = 0; i < n; i++) xs[i] = cx[pd_sweep_value_index(d, i, kv[0])];
-        for (int m = 0; m < NMETRIC - 1; m++) {
+        for (int m = 0; m < NMETRIC_BASE - 1; m++) {
             int col = column(csv, metrics[m].col);
             int pos = 1;
             for (long i = 0; i < n; i++) {
@@ -227,6 +230,7 @@ int pd_sweep_figures(const pd_sweep_def* d, const char* csv, size_t len, const c
                 pos &= !(val <= 0);
                 any |= isfinite(val);
             }
+            if (m >= NMETRIC_BASE && !any) continue;
             char title[400];
             snprintf(title, sizeof title, "%s over %s and %s (%d × %d runs)", metrics[m].label, kx->name,
                      ky->name, nx, ny);

@@ -94,6 +94,7 @@ int pd_sweep_csv_header(const pd_sweep_def* d, char** out)
             "first_switch_t,first_flip_t");
     for (int i = 0; i < d->max_links; i++) put(&l, ",flip%d_t", i + 1);
     for (int i = 0; i < d->max_links; i++) put(&l, ",theta%d_end", i + 1);
+    put(&l, ",ftle,lyapunov_max");  // [analysis] lyapunov (issue 19); empty otherwise
     put(&l, "\n");
     if (l.oom) {
         free(l.s);
@@ -117,7 +118,7 @@ static int format_row(line* l, const pd_sweep_def* d, long i, int rc, const pd_p
     put(l, ",%s", ok ? "true" : "false");
     put_text(l, ran ? rd->message : err[0] ? err : "failed");
     if (!ran) {
-        for (int c = 0; c < 7 + 2 * d->max_links; c++) put(l, ",");
+        for (int c = 0; c < 7 + 2 * d->max_links + 2; c++) put(l, ",");
         put(l, "\n");
         return 0;
     }
@@ -153,6 +154,8 @@ static int format_row(line* l, const pd_sweep_def* d, long i, int rc, const pd_p
         if (y && k < nl) th = atan2(y[res->model.iq + 2 * k], -y[res->model.iq + 2 * k + 1]) * 180 / M_PI;
         put_num(l, th);
     }
+    put_num(l, rd->ftle);
+    put_num(l, rd->lyap_max);
     put(l, "\n");
     return ok;
 }

@@ -28,7 +28,7 @@ ok $? "bad --set sweep.mode: exit 2, nothing written"
 "$PD" sweep "$T/s.ini" -o "$T/j1" -j 1 -q; ok $? "-j 1 exits 0"
 "$PD" sweep "$T/s.ini" -o "$T/j2" -j 2 >"$T/out2"; ok $? "-j 2 exits 0"
 [ "$(wc -l < "$T/j1/sweep.csv")" = 25 ]; ok $? "sweep.csv: header + 24 rows"
-head -1 "$T/j1/sweep.csv" | grep -qx 'run,model.spring,model.gravity,success,message,t_end,steps,energy_deviation,max_abs_constraint,torque_switches,first_switch_t,first_flip_t,flip1_t,flip2_t,theta1_end,theta2_end'
+head -1 "$T/j1/sweep.csv" | grep -qx 'run,model.spring,model.gravity,success,message,t_end,steps,energy_deviation,max_abs_constraint,torque_switches,first_switch_t,first_flip_t,flip1_t,flip2_t,theta1_end,theta2_end,ftle,lyapunov_max'
 ok $? "sweep.csv columns"
 cmp -s "$T/j1/sweep.csv" "$T/j2/sweep.csv"; ok $? "sweep.csv byte-identical for -j 1 and -j 2"
 python3 - "$T/j2" <<'PY'
