@@ -248,8 +248,8 @@ static int solve(double* A, double* b, int n)
     return 0;
 }
 
-int pd_sens_initial(const pd_model* m, const pd_sens_param* p, const double* y0, const double* yp0,
-                    double* s, double* sp)
+int pd_sens_derivative(const pd_model* m, const pd_sens_param* p, const double* y0, const double* yp0,
+                       const double* s, double* sp)
 {
     const int ny = m->ny, nq = m->nq, nc = m->nc, na = nq + nc;
     int rc = -1;
@@ -259,32 +259,7 @@ int pd_sens_initial(const pd_model* m, const pd_sens_param* p, const double* y0,
     double* b = malloc(sizeof(double) * (size_t)(na + ny));
     if (!J0 || !J1 || !A || !b) goto fail;
     double* dF = b + na;
-    memset(s, 0, sizeof(double) * (size_t)ny);
     memset(sp, 0, sizeof(double) * (size_t)ny);
-    // s(0): the start's dependence on p at fixed angles and rates.
-    if (p->kind == PD_SENS_THETA || p->kind == PD_SENS_OMEGA || p->kind == PD_SENS_LENGTH) {
-        int i = p->link;
-        const double* r = y0 + m->iq + 2 * i;
-        const double* w = y0 + m->iu + 2 * i;
-        double rho = r[0] * r[0] + r[1] * r[1], om = (r[0] * w[1] - r[1] * w[0]) / rho;
-        double* sq = s + m->iq + 2 * i;
-        double* su = s + m->iu + 2 * i;
-        if (p->kind == PD_SENS_THETA) {  // r and u = omega (-y, x) turn together
-            sq[0] = -r[1];
-            sq[1] = r[0];
-            su[0] = -om * r[0];
-            su[1] = -om * r[1];
-        } else if (p->kind == PD_SENS_OMEGA) {
-            su[0] = -r[1];
-            su[1] = r[0];
-        } else {  // r and u scale with the length
-            double l = m->length[i];
-            sq[0] = r[0] / l;
-            sq[1] = r[1] / l;
-            su[0] = w[0] / l;
-            su[1] = w[1] / l;
-        }
-    }
     // s'(0): s_q' = s_u and s_nu' = 0 (the linearised q rows with nu' = 0;
     // the linearised W^T q' = 0 holds then), and (s_u', s_lam') from the
     // linearised Lagrange equations and hidden constraint:
@@ -324,6 +299,43 @@ fail:
     free(J1);
     free(A);
     free(b);
+    return rc;
+}
+
+int pd_sens_initial(const pd_model* m, const pd_sens_param* p, const double* y0, const double* yp0,
+                    double* s, double* sp)
+{
+    const int ny = m->ny;
+    int rc = -1;
+    memset(s, 0, sizeof(double) * (size_t)ny);
+    memset(sp, 0, sizeof(double) * (size_t)ny);
+    // s(0): the start's dependence on p at fixed angles and rates.
+    if (p->kind == PD_SENS_THETA || p->kind == PD_SENS_OMEGA || p->kind == PD_SENS_LENGTH) {
+        int i = p->link;
+        const double* r = y0 + m->iq + 2 * i;
+        const double* w = y0 + m->iu + 2 * i;
+        double rho = r[0] * r[0] + r[1] * r[1], om = (r[0] * w[1] - r[1] * w[0]) / rho;
+        double* sq = s + m->iq + 2 * i;
+        double* su = s + m->iu + 2 * i;
+        if (p->kind == PD_SENS_THETA) {  // r and u = omega (-y, x) turn together
+            sq[0] = -r[1];
+            sq[1] = r[0];
+            su[0] = -om * r[0];
+            su[1] = -om * r[1];
+        } else if (p->kind == PD_SENS_OMEGA) {
+            su[0] = -r[1];
+            su[1] = r[0];
+        } else {  // r and u scale with the length
+            double l = m->length[i];
+            sq[0] = r[0] / l;
+            sq[1] = r[1] / l;
+            su[0] = w[0] / l;
+            su[1] = w[1] / l;
+        }
+    }
+    if (pd_sens_derivative(m, p, y0, yp0, s, sp) < 0) goto fail;
+    rc = 0;
+fail:
     return rc;
 }
 

@@ -62,6 +62,13 @@ void pd_sens_dfdp(int form, const pd_model* m, const pd_sens_param* p, const dou
 int pd_sens_initial(const pd_model* m, const pd_sens_param* p, const double* y0, const double* yp0,
                     double* s, double* sp);
 
+/* The consistent derivative sp (ny) of a sensitivity to p whose q and u
+ * parts s holds, at the consistent state (y, yp), in ha-index1's layout:
+ * s_q' = s_u, s_nu' = 0, (s_u', s_lam') from the linearised Lagrange
+ * equations and hidden constraint.  0, or -1 (singular, out of memory). */
+int pd_sens_derivative(const pd_model* m, const pd_sens_param* p, const double* y, const double* yp,
+                       const double* s, double* sp);
+
 /* The tangent (ds_q, ds_u) (2 nq, in y's q and u slots of s) in minimal
  * coordinates at state y: (dtheta_i, domega_i) (2 nlink: the angles first),
  * rad and rad/s.  The Lyapunov exponents' metric is Euclidean in these. */

@@ -54,7 +54,8 @@ typedef struct pd_run_settings {
      * dq/dp and du/dp (ha-index1's layout), the rest is unspecified. */
     void (*sens_out)(void* user, int k, double t, const double* s);
     void*  sens_user;
-    int    lyapunov;        // tangent dynamics: rd->lyap_max, rd->ftle (tangent.h; IDA family)
+    int    lyapunov;        // tangent dynamics: rd->lyap_max, rd->ftle (tangent.h; IDA family, minimal)
+    double lyap_renorm;     // renormalise the tangent vectors past this norm; 0 = PD_TANGENT_RENORM
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */

@@ -53,6 +53,7 @@ typedef struct run_ctx {
     double*         fyp;      // dF/dy' (ny * ny)
     double*         dfdp;     // (ny)
     double**        vp;       // the tangent vectors' and their derivatives' arrays (2 * 2N)
+    int             pending;  // a renormalisation waits for IDAS's next stop at its own step
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -184,14 +185,19 @@ static int lyap_record(run_ctx* c, pd_tangent* tg, double t, const double* y, N_
 }
 
 /* Benettin's renormalisation: when the tangent vectors have grown past
- * PD_TANGENT_RENORM, IDAS restarts at t from the state with the vectors
+ * PD_TANGENT_RENORM, IDAS restarts from the state with the vectors
  * orthonormalised (IDAReInit, IDASensReInit; the quadrature carried over),
- * the factors kept in tg. */
+ * the factors kept in tg.  Only from a state at one of IDAS's own steps:
+ * a restart from an interpolated one (a root, an output) can be too far
+ * off the constraints for the first step.  So when IDAS is past t, the
+ * current step's end becomes the stop time and the restart waits for it
+ * (c->pending; the caller calls again with exact = 1 at IDA_TSTOP_RETURN). */
 static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_settings* s, double t,
-                        N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS)
+                        N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS, int exact)
 {
     const pd_model* m = c->m;
     double ts;
+    if (c->pending && !exact) return PD_OK;
     if (IDAGetSens(mem, &ts, yS) != IDA_SUCCESS || IDAGetSensDky(mem, ts, 1, ypS) != IDA_SUCCESS)
         return PD_OK;  // nothing to renormalise yet
     const double* yv = N_VGetArrayPointer(yy);
@@ -205,8 +211,40 @@ static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_sett
         S[j] = N_VGetArrayPointer(yS[c->nuser + j]);
         Sp[j] = N_VGetArrayPointer(ypS[c->nuser + j]);
     }
-    if (pd_tangent_norm(tg, m, yv, (const double* const*)S) < PD_TANGENT_RENORM) return PD_OK;
+    double lim = s->lyap_renorm > 0 ? s->lyap_renorm : PD_TANGENT_RENORM;
+    if (pd_tangent_norm(tg, m, yv, (const double* const*)S) < lim) return PD_OK;
+    double tn = t;
+    IDAGetCurrentTime(mem, &tn);
+    if (!exact && tn > t) {
+        if (IDASetStopTime(mem, tn) == IDA_SUCCESS) c->pending = 1;
+        return PD_OK;
+    }
+    c->pending = 0;
     pd_tangent_renorm(tg, m, yv, S, Sp, m->ny);
+    // Gram-Schmidt of vectors that all grew along one direction cancels
+    // most of their digits: put each back on the tangent space of the
+    // constraints (r . dr = 0, r . du + u . dr = 0 per link) that the
+    // initial-value tangents satisfy exactly.
+    for (int j = 0; j < tg->k; j++)
+        for (int i = 0; i < m->nlink; i++) {
+            const double* r = yv + m->iq + 2 * i;
+            const double* w = yv + m->iu + 2 * i;
+            double* dr = S[j] + m->iq + 2 * i;
+            double* du = S[j] + m->iu + 2 * i;
+            double rho = r[0] * r[0] + r[1] * r[1];
+            double a = (r[0] * dr[0] + r[1] * dr[1]) / rho;
+            dr[0] -= a * r[0];
+            dr[1] -= a * r[1];
+            double b = (r[0] * du[0] + r[1] * du[1] + w[0] * dr[0] + w[1] * dr[1]) / rho;
+            du[0] -= b * r[0];
+            du[1] -= b * r[1];
+        }
+    // ha-index1: the vectors' derivatives afresh from the linearised
+    // equations at the state, not the interpolant's (consistent, as at t0).
+    if (c->form == PD_FORM_HA_INDEX1)
+        for (int j = 0; j < tg->k; j++)
+            if (pd_sens_derivative(m, &c->sp[c->nuser + j], yv, N_VGetArrayPointer(yp), S[j], Sp[j]) < 0)
+                return PD_ERR_NOMEM;
     c->rd->nrenorm = tg->nrenorm;
     double tq;
     IDAGetQuad(mem, &tq, yq);
@@ -233,7 +271,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
     run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip,
-                    s->formulation, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL };
+                    s->formulation, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL, 0 };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -374,6 +412,11 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
             IDASetMaxNumSteps(mem, limit > 0 ? limit : 1);
             flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
             const char* why = NULL;
+            if (flag == IDA_TSTOP_RETURN && ctx.pending) {  // at a step of IDAS's own: restart there
+                if ((rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 1)) < 0) goto done;
+                IDASetStopTime(mem, s->tf);
+                if (t < tout) continue;
+            }
             if (flag == IDA_TOO_MUCH_WORK) {
                 IDAGetNumSteps(mem, &nst);
                 if (s->max_total_steps > 0 && nst >= s->max_total_steps) {
@@ -383,7 +426,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     why = total_why;
                 } else if (nst - nst_interval < s->max_steps) {
                     if (s->progress) s->progress(s->progress_user, t, nst);
-                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS)) < 0)
+                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
                         goto done;
                     continue;  // a chunk ended, not the interval's allowance
                 }
@@ -412,6 +455,9 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     IDAGetNumSteps(mem, &nst);
                     s->progress(s->progress_user, t, nst);
                 }
+                // Roots may come more often than chunks end: look here too.
+                if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
+                    goto done;
                 continue;  // resume towards the same tout
             }
             if (flag < 0) {
@@ -469,7 +515,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                 if (k == 0 && ctx.nuser > 0 && s->sens_out) s->sens_out(s->sens_user, next[k], streams[k].t[next[k]], sout);
                 next[k]++;
             }
-        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS)) < 0)
+        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
             goto done;
         rd->t = t;
         IDAGetNumSteps(mem, &nst_interval);

@@ -239,6 +239,25 @@ static void to_output(cv_ctx* c, const double* z)
         for (int i = 0; i < nq + m->nc; i++) c->yp[i < nq ? m->iu + i : m->ilam + i - nq] = NAN;
 }
 
+/* Renormalises the tangent vectors in z when they have grown past the
+ * limit, and restarts the integrator from there (ERKStepReset keeps the
+ * step size; CVodeReInit starts BDF/Adams afresh).  0 or PD_ERR_SOLVER. */
+static int tangent_check(pd_tangent* tg, const pd_run_settings* s, void* mem, int erk, double t,
+                         N_Vector z, int nbase, pd_run_data* rd)
+{
+    double* T = N_VGetArrayPointer(z) + nbase;
+    if (pd_tangent_norm_minimal(tg, T) < (s->lyap_renorm > 0 ? s->lyap_renorm : PD_TANGENT_RENORM))
+        return PD_OK;
+    pd_tangent_renorm_minimal(tg, T);
+    rd->nrenorm = tg->nrenorm;
+    if ((erk ? ERKStepReset(mem, t, z) : CVodeReInit(mem, t, z)) != 0) {
+        snprintf(rd->message, sizeof rd->message, "could not restart at t = %.17g after "
+                 "renormalising the tangent vectors", t);
+        return PD_ERR_SOLVER;
+    }
+    return PD_OK;
+}
+
 int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
                  int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
                  pd_run_data* rd)
@@ -412,6 +431,8 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                     rd->t = t;
                     break;
                 }
+                // Roots may come more often than the checks: look here too.
+                if (ktan && (rc = tangent_check(&tg, s, mem, erk, t, z, nbase, rd)) < 0) break;
                 continue;
             }
             if (flag < 0) {
@@ -443,17 +464,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             if (ctx.iw >= 0) rd->dissipated = N_VGetArrayPointer(z)[ctx.iw];
         }
         if (ktan && tout < tgoal) {  // a renormalisation check, not an output
-            double* T = N_VGetArrayPointer(z) + nbase;
-            if (pd_tangent_norm_minimal(&tg, T) >= PD_TANGENT_RENORM) {
-                pd_tangent_renorm_minimal(&tg, T);
-                rd->nrenorm = tg.nrenorm;
-                if ((erk ? ERKStepReset(mem, t, z) : CVodeReInit(mem, t, z)) != 0) {
-                    snprintf(rd->message, sizeof rd->message, "could not restart at t = %.17g after "
-                             "renormalising the tangent vectors", t);
-                    rc = PD_ERR_SOLVER;
-                    break;
-                }
-            }
+            if ((rc = tangent_check(&tg, s, mem, erk, t, z, nbase, rd)) < 0) break;
             rd->t = t;
             continue;
         }

@@ -12,8 +12,8 @@ energies, from small oscillations to above the flip threshold, over 10 s:
  * d x_i/d theta_j, d y_i/d omega_j ... at tf, the minimal STM mapped to x/y,
    agree with IDAS's sensitivity.csv to 1e-5 relative to the largest (the
    chaotic starts amplify both integrations' errors by |Phi| ~ 1e4);
- * over 60 s from (90, 0) deg the tangent vectors grow past 1e6 and are
-   renormalised (IDAS restarted): FTLE and Benettin still agree to 1e-5."""
+ * over 60 s from (90, 0) deg (quasi-periodic): FTLE and Benettin agree to
+   1e-5 (t7503 checks the renormalisation itself)."""
 import csv
 import json
 import os
@@ -152,7 +152,6 @@ an = json.load(open(d + "/summary.json"))["analysis"]
 z, Phi = minimal(90.0, 0.0, TL)
 ftle = np.log(np.linalg.svd(Phi, compute_uv=False)[0]) / TL
 lyap = np.log(np.linalg.norm(Phi @ (np.ones(4) / 2))) / TL
-ok(an["lyapunov_renormalisations"] > 0, "60 s: %d renormalisations" % an["lyapunov_renormalisations"])
 ok(abs(an["ftle"] - ftle) <= 1e-5 * abs(ftle), "60 s: FTLE %.10g vs minimal %.10g" % (an["ftle"], ftle))
 ok(abs(an["lyapunov_max"] - lyap) <= 1e-5 * abs(lyap),
    "60 s: Benettin %.10g vs minimal %.10g" % (an["lyapunov_max"], lyap))
