@@ -51,6 +51,11 @@ int pd_sens_parse(const char* list, int nlink, pd_sens_param* out, char* why, si
     const char* t = s;
     while (*t == ' ' || *t == '\t') t++;
     if (!*t) return 0;  // an empty list: no sensitivities
+    if (strncmp(t, "none", 4) == 0) {
+        const char* e = t + 4;
+        while (*e == ' ' || *e == '\t') e++;
+        if (!*e) return 0;
+    }
     for (;;) {
         while (*s == ' ' || *s == '\t') s++;
         const char* e = s;

@@ -45,7 +45,8 @@ typedef struct pd_sens_param {
 const char* pd_sens_name(const pd_sens_param* p, char* buf, size_t size);
 /* A comma list of parameter names and the groups `initial` (every theta_i
  * and omega_i) and `model` (every mass_i, length_i, gravity, friction,
- * spring), blanks around entries allowed, for a chain of nlink links: the
+ * spring), blanks around entries allowed, for a chain of nlink links (none
+ * or an empty list: no parameters): the
  * parameters in canonical order (initial ones first, link by link), each
  * once, into out (PD_SENS_MAX(nlink)).  Returns their count (0 for an
  * empty list), or -1 with why naming the entry that is not a parameter. */

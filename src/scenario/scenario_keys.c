@@ -123,8 +123,8 @@ static const struct key_def {
                            "which masses leave a trail"},
     [KEY_DATA]          = {"output", "data", T_TEXT, "csv", "", "csv, npz or both",
                            "trajectory file format: trajectory.csv and/or numpy's trajectory.npz"},
-    [KEY_SENSITIVITIES] = {"analysis", "sensitivities", T_TEXT, "", "",
-                           "empty, or a comma list of initial (every theta<i>, omega<i>), model"
+    [KEY_SENSITIVITIES] = {"analysis", "sensitivities", T_TEXT, "none", "",
+                           "none (or empty), or a comma list of initial (every theta<i>, omega<i>), model"
                            " (every mass<i>, length<i>, gravity, friction, spring) and those names;"
                            " IDA formulations only",
                            "forward sensitivities d<state>/d<param> (IDAS, error-controlled):"

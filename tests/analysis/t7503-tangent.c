@@ -31,8 +31,9 @@ static void names(void)
     n = pd_sens_parse("spring,theta2,spring", 2, p, why, sizeof why);
     ok(n == 2 && p[0].kind == PD_SENS_THETA && p[0].link == 1 && p[1].kind == PD_SENS_SPRING,
        "a list in any order, each parameter once: %d", n);
-    ok(pd_sens_parse("", 2, p, why, sizeof why) == 0 && pd_sens_parse("  ", 2, p, why, sizeof why) == 0,
-       "an empty list: no sensitivities");
+    ok(pd_sens_parse("", 2, p, why, sizeof why) == 0 && pd_sens_parse("  ", 2, p, why, sizeof why) == 0
+           && pd_sens_parse("none", 2, p, why, sizeof why) == 0,
+       "none or an empty list: no sensitivities");
     ok(pd_sens_parse("mass3", 2, p, why, sizeof why) < 0 && strstr(why, "'mass3' is not a parameter"),
        "mass3 on 2 links: %s", why);
     ok(pd_sens_parse("theta1,,g", 2, p, why, sizeof why) < 0 && strstr(why, "empty"), "an empty entry: %s", why);
