@@ -53,7 +53,6 @@ typedef struct run_ctx {
     double*         fyp;      // dF/dy' (ny * ny)
     double*         dfdp;     // (ny)
     double**        vp;       // the tangent vectors' and their derivatives' arrays (2 * 2N)
-    int             pending;  // a renormalisation waits for IDAS's next stop at its own step
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -187,17 +186,17 @@ static int lyap_record(run_ctx* c, pd_tangent* tg, double t, const double* y, N_
 /* Benettin's renormalisation: when the tangent vectors have grown past
  * PD_TANGENT_RENORM, IDAS restarts from the state with the vectors
  * orthonormalised (IDAReInit, IDASensReInit; the quadrature carried over),
- * the factors kept in tg.  Only from a state at one of IDAS's own steps:
- * a restart from an interpolated one (a root, an output) can be too far
- * off the constraints for the first step.  So when IDAS is past t, the
- * current step's end becomes the stop time and the restart waits for it
- * (c->pending; the caller calls again with exact = 1 at IDA_TSTOP_RETURN). */
-static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_settings* s, double t,
-                        N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS, int exact)
+ * the factors kept in tg.  Only from a state at one of IDAS's own steps
+ * (its interpolant at the step's end tn is the step's solution): a restart
+ * from an interpolated one (a root, an output) can be too far off the
+ * constraints for the first step.  When IDAS is past *tp, the restart
+ * happens at tn if no output is due before (tnext >= tn; *tp, yy, yp become
+ * tn's), else at a later look. */
+static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_settings* s, double* tp,
+                        double tnext, N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS)
 {
     const pd_model* m = c->m;
-    double ts;
-    if (c->pending && !exact) return PD_OK;
+    double ts, t = *tp;
     if (IDAGetSens(mem, &ts, yS) != IDA_SUCCESS || IDAGetSensDky(mem, ts, 1, ypS) != IDA_SUCCESS)
         return PD_OK;  // nothing to renormalise yet
     const double* yv = N_VGetArrayPointer(yy);
@@ -215,11 +214,18 @@ static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_sett
     if (pd_tangent_norm(tg, m, yv, (const double* const*)S) < lim) return PD_OK;
     double tn = t;
     IDAGetCurrentTime(mem, &tn);
-    if (!exact && tn > t) {
-        if (IDASetStopTime(mem, tn) == IDA_SUCCESS) c->pending = 1;
-        return PD_OK;
+    if (tn > t) {
+        if (tnext < tn) return PD_OK;
+        if (IDAGetDky(mem, tn, 0, yy) != IDA_SUCCESS || IDAGetDky(mem, tn, 1, yp) != IDA_SUCCESS
+            || IDAGetSensDky(mem, tn, 0, yS) != IDA_SUCCESS || IDAGetSensDky(mem, tn, 1, ypS) != IDA_SUCCESS)
+            return PD_OK;
+        t = *tp = tn;
+        yv = N_VGetArrayPointer(yy);
+        if (c->form != PD_FORM_HA_INDEX1) {
+            pd_dae_output(c->form, m, yv, N_VGetArrayPointer(yp), c->yo, c->yo + m->ny);
+            yv = c->yo;
+        }
     }
-    c->pending = 0;
     pd_tangent_renorm(tg, m, yv, S, Sp, m->ny);
     // Gram-Schmidt of vectors that all grew along one direction cancels
     // most of their digits: put each back on the tangent space of the
@@ -241,13 +247,18 @@ static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_sett
         }
     // ha-index1: the vectors' derivatives afresh from the linearised
     // equations at the state, not the interpolant's (consistent, as at t0).
+    // (ha-index1's lam and nu enter F only through their derivatives: their
+    // sensitivities' values restart at 0, as at t0, so that they cannot
+    // grow without bound out of the error test.)
+    if (c->form == PD_FORM_HA_INDEX1)
+        for (int j = 0; j < tg->k; j++)
+            for (int i = 0; i < m->nc; i++) S[j][m->ilam + i] = S[j][m->inu + i] = 0.0;
     if (c->form == PD_FORM_HA_INDEX1)
         for (int j = 0; j < tg->k; j++)
             if (pd_sens_derivative(m, &c->sp[c->nuser + j], yv, N_VGetArrayPointer(yp), S[j], Sp[j]) < 0)
                 return PD_ERR_NOMEM;
     c->rd->nrenorm = tg->nrenorm;
-    double tq;
-    IDAGetQuad(mem, &tq, yq);
+    IDAGetQuadDky(mem, t, 0, yq);
     if (IDAReInit(mem, t, yy, yp) != IDA_SUCCESS || IDASensReInit(mem, IDA_STAGGERED, yS, ypS) != IDA_SUCCESS
         || IDAQuadReInit(mem, yq) != IDA_SUCCESS || IDASetStopTime(mem, s->tf) != IDA_SUCCESS) {
         snprintf(c->rd->message, sizeof c->rd->message, "IDAS could not restart at t = %.17g after "
@@ -271,7 +282,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
     run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip,
-                    s->formulation, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL, 0 };
+                    s->formulation, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -412,11 +423,6 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
             IDASetMaxNumSteps(mem, limit > 0 ? limit : 1);
             flag = IDASolve(mem, tout, &t, yy, yp, IDA_NORMAL);
             const char* why = NULL;
-            if (flag == IDA_TSTOP_RETURN && ctx.pending) {  // at a step of IDAS's own: restart there
-                if ((rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 1)) < 0) goto done;
-                IDASetStopTime(mem, s->tf);
-                if (t < tout) continue;
-            }
             if (flag == IDA_TOO_MUCH_WORK) {
                 IDAGetNumSteps(mem, &nst);
                 if (s->max_total_steps > 0 && nst >= s->max_total_steps) {
@@ -426,7 +432,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     why = total_why;
                 } else if (nst - nst_interval < s->max_steps) {
                     if (s->progress) s->progress(s->progress_user, t, nst);
-                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
+                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, &t, tout, yy, yp, yq, yS, ypS)) < 0)
                         goto done;
                     continue;  // a chunk ended, not the interval's allowance
                 }
@@ -456,7 +462,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     s->progress(s->progress_user, t, nst);
                 }
                 // Roots may come more often than chunks end: look here too.
-                if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
+                if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, &t, tout, yy, yp, yq, yS, ypS)) < 0)
                     goto done;
                 continue;  // resume towards the same tout
             }
@@ -515,7 +521,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                 if (k == 0 && ctx.nuser > 0 && s->sens_out) s->sens_out(s->sens_user, next[k], streams[k].t[next[k]], sout);
                 next[k]++;
             }
-        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, t, yy, yp, yq, yS, ypS, 0)) < 0)
+        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, &t, pd_run_next_time(s, nstream, streams, next), yy, yp, yq, yS, ypS)) < 0)
             goto done;
         rd->t = t;
         IDAGetNumSteps(mem, &nst_interval);

@@ -72,6 +72,7 @@ double pd_tangent_norm_minimal(pd_tangent* tg, const double* Y)
  * overwritten) by cyclic Jacobi rotations. */
 static double max_eig(double* A, int k)
 {
+    if (k < 1) return 0.0;
     for (int sweep = 0; sweep < 60; sweep++) {
         double off = 0, diag = 0;
         for (int j = 0; j < k; j++)
