@@ -50,6 +50,12 @@ xml_dep     = dependency('libxml-2.0', required: false)
 conf = configuration_data()
 conf.set_quoted('PD_VERSION', meson.project_version())
 conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
+# The options that change the numbers or the pixels, for the run's
+# environment fingerprint (src/pipeline/environment.c).
+conf.set_quoted('PD_BUILD_OPTIONS', 'buildtype=' + get_option('buildtype')
+  + ' optimization=' + get_option('optimization') + ' b_ndebug=' + get_option('b_ndebug')
+  + ' b_sanitize=' + get_option('b_sanitize') + ' gl_backend=' + get_option('gl_backend')
+  + ' c_args=' + ' '.join(get_option('c_args')))
 conf.set_quoted('PD_MODULE_NAME', 'pendulum-full.so')
 conf.set_quoted('PD_MODULE_DIR', get_option('prefix') / get_option('libdir') / 'pendulum')
 conf.set_quoted('PD_MODULE_DIR_REL', get_option('libdir') / 'pendulum')

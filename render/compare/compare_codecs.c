@@ -174,6 +174,12 @@ static const pdc_codecs builtin = {
     .vector_close = vector_close,
 };
 
+void pdc_codecs_env(pdr_env* e)
+{
+    pdr_env_add(e, "librsvg", "%u.%u.%u", rsvg_major_version, rsvg_minor_version, rsvg_micro_version);
+    pdr_env_add(e, "poppler", "%s", poppler_get_version());
+}
+
 const pdc_codecs* pdc_codecs_builtin(void)
 {
     return &builtin;

@@ -11,6 +11,7 @@
 #define PDC_COMPARE_CODECS_H
 
 #include <stddef.h>
+#include "io/envinfo.h"
 #include "io/pngio.h"
 #include "video/video_read.h"
 
@@ -40,6 +41,10 @@ typedef struct pdc_codecs {
 
 /* The decoders; NULL with the reason in err when they are unavailable. */
 const pdc_codecs* pdc_codecs_get(char* err, size_t errlen);
+/* The rasterizers' versions (librsvg, poppler: their run-time version
+ * calls) into an environment fingerprint (io/envinfo.h).  Linked where the
+ * decoders are linked: the module, and through it every run. */
+void pdc_codecs_env(pdr_env* e);
 /* The table itself (what a module exports as "pdc_module_codecs"). */
 const pdc_codecs* pdc_codecs_builtin(void);
 

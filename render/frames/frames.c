@@ -222,6 +222,13 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
         if (!rg.slot[i]) goto fail_nomem;
     }
     snprintf(st->renderer, sizeof st->renderer, "%s", pdr_gl_renderer(gl));
+    {
+        const char *be, *rn, *vs;
+        pdr_gl_info(gl, &be, &rn, &vs);
+        snprintf(st->gl_backend, sizeof st->gl_backend, "%s", be);
+        snprintf(st->gl_renderer, sizeof st->gl_renderer, "%s", rn);
+        snprintf(st->gl_version, sizeof st->gl_version, "%s", vs);
+    }
     pdr_overlay_settings os = {
         .width = s->width, .height = s->height,
         .xmin = s->xmin, .xmax = s->xmax, .ymin = s->ymin, .ymax = s->ymax,
@@ -338,4 +345,21 @@ out:
     pthread_mutex_destroy(&rg.mu);
     st->wall = now_s() - t_start;
     return r;
+}
+
+void pdr_frames_env(pdr_env* e, const char* backend, const char* renderer, const char* version)
+{
+    if (!backend || !backend[0]) return;
+    pdr_env_add(e, "GL backend", "%s", backend);
+    pdr_env_add(e, "GL_RENDERER", "%s", renderer);
+    pdr_env_add(e, "GL_VERSION", "%s", version);
+    // "4.5 (Core Profile) Mesa 22.3.6": the driver release, the number that
+    // decides llvmpipe's rasterization.
+    const char* m = strstr(version, "Mesa ");
+    if (m) {
+        char v[64];
+        snprintf(v, sizeof v, "%s", m + 5);
+        v[strcspn(v, " ")] = 0;
+        pdr_env_add(e, "Mesa", "%s", v);
+    }
 }

@@ -19,6 +19,7 @@
 
 #include "frames/scene.h"
 #include "video/video.h"
+#include "io/envinfo.h"
 
 #define PDR_MAX_VIDEO 4  // video files of one frame run
 
@@ -74,9 +75,16 @@ typedef struct pdr_frames_stats {
     char   codec[32];       // encoder used
     char   note[256];       // encoder remarks (padding, fallback)
     char   renderer[160];   // GL backend and renderer
+    char   gl_backend[16];  // "OSMesa" or "EGL" ("" before the context exists)
+    char   gl_renderer[128];  // GL_RENDERER
+    char   gl_version[128];   // GL_VERSION
 } pdr_frames_stats;
 
 void pdr_frames_default_settings(pdr_frames_settings* s);
+/* The GL stack the frames were drawn with (stats of a run that made its
+ * context) into the environment fingerprint: "GL backend", "GL_RENDERER",
+ * "GL_VERSION" and "Mesa" (the version GL_VERSION names, if Mesa's). */
+void pdr_frames_env(pdr_env* e, const char* backend, const char* renderer, const char* version);
 int  pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user,
                     pdr_frames_stats* stats, char* err, size_t errlen);
 

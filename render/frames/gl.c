@@ -41,6 +41,8 @@ struct pdr_gl {
     GLuint   fbo_read, rb_read;    // single-sampled resolve target (== draw if samples == 1)
     uint8_t* row;                  // one row of scratch for the vertical flip (4*width)
     char     renderer[256];        // "backend: renderer, version"
+    char     gl_renderer[128];     // GL_RENDERER ("llvmpipe (LLVM 15.0.6, 256 bits)")
+    char     gl_version[128];      // GL_VERSION ("4.5 (Core Profile) Mesa 22.3.6")
     gl_fns   f;                    // entry points
 };
 
@@ -65,6 +67,13 @@ void pdr_gl_size(const pdr_gl* gl, int* width, int* height)
 }
 
 const char* pdr_gl_renderer(const pdr_gl* gl) { return gl->renderer; }
+
+void pdr_gl_info(const pdr_gl* gl, const char** backend, const char** renderer, const char** version)
+{
+    *backend = gl->be->name;
+    *renderer = gl->gl_renderer;
+    *version = gl->gl_version;
+}
 
 int pdr_gl_make_current(pdr_gl* gl) { return gl->be->make_current(gl->ctx); }
 
@@ -129,8 +138,10 @@ int pdr_gl_create(pdr_gl** out, const pdr_gl_settings* s, char* err, size_t errl
     if (gl->samples == 1) gl->fbo_draw = gl->fbo_read;
     const GLubyte* rend = gl->f.GetString(GL_RENDERER);
     const GLubyte* ver = gl->f.GetString(GL_VERSION);
-    snprintf(gl->renderer, sizeof gl->renderer, "%s: %s, %s", gl->be->name,
-             rend ? (const char*)rend : "?", ver ? (const char*)ver : "?");
+    snprintf(gl->gl_renderer, sizeof gl->gl_renderer, "%s", rend ? (const char*)rend : "?");
+    snprintf(gl->gl_version, sizeof gl->gl_version, "%s", ver ? (const char*)ver : "?");
+    snprintf(gl->renderer, sizeof gl->renderer, "%s: %s, %s", gl->be->name, gl->gl_renderer,
+             gl->gl_version);
     r = pdr_gl_begin(gl);
     if (r < 0) {
         if (err) snprintf(err, errlen, "GL: error 0x%x while setting up", (unsigned)-r);

@@ -40,6 +40,9 @@ pdr_gl_fn   pdr_gl_proc(const pdr_gl* gl, const char* name);
 int         pdr_gl_samples(const pdr_gl* gl);
 void        pdr_gl_size(const pdr_gl* gl, int* width, int* height);
 const char* pdr_gl_renderer(const pdr_gl* gl);   // "backend: GL_RENDERER, GL_VERSION"
+/* The three apart, for the environment fingerprint: "OSMesa" or "EGL", and
+ * the driver's GL_RENDERER and GL_VERSION strings (owned by gl). */
+void pdr_gl_info(const pdr_gl* gl, const char** backend, const char** renderer, const char** version);
 void pdr_gl_destroy(pdr_gl* gl);
 
 #endif

@@ -95,6 +95,12 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     json_object* o = json_object_new_object();
     json_object_object_add(o, "software", json_object_new_string("pendulum " PD_VERSION));
     json_object_object_add(o, "build", json_object_new_string(pd_build_id()));
+    if (in->nenv > 0) {
+        json_object* env = json_object_new_object();
+        for (int i = 0; i < in->nenv; i++)
+            json_object_object_add(env, in->env_key[i], json_object_new_string(in->env_value[i]));
+        json_object_object_add(o, "environment", env);
+    }
     json_object_object_add(o, "success", json_object_new_boolean(rd->success));
     json_object_object_add(o, "message", json_object_new_string(rd->message));
     json_object_object_add(o, "t_end", json_object_new_double(rd->t));

@@ -1,7 +1,9 @@
 /* summary — what a run amounts to: the digest (constraint maxima, energy
  * deviation, switch times per joint, validity warnings) and summary.json.
  * Timings live under the single key "timings_s", so everything else in the
- * file is identical for identical input. */
+ * file is identical for identical input on one machine; "environment" holds
+ * the stack the run was made with (src/pipeline/environment.h), the part that
+ * differs between machines and that `pendulum compare` reports on. */
 #ifndef PD_SUMMARY_H
 #define PD_SUMMARY_H
 
@@ -40,6 +42,9 @@ typedef struct pd_summary_input {
     int                    interrupted;          // SIGINT stopped a stage
     const char*            font_requested;       // non-NULL when the figures fell back
     const char*            font_used;            //   to this font: not byte-reproducible
+    int                    nenv;                 // the environment fingerprint's components
+    const char* const*     env_key;              //   their names ("FreeType") (nenv)
+    const char* const*     env_value;            //   and versions ("2.12.1") (nenv)
 } pd_summary_input;
 
 /* Writes the summary as JSON to fp.  0 or negative. */

@@ -359,6 +359,9 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
     if (show) in->progress(in->progress_user, NULL, 1);
     st->frames = fst.frames;
     snprintf(st->note, sizeof st->note, "%s", fst.note);
+    snprintf(st->gl_backend, sizeof st->gl_backend, "%s", fst.gl_backend);
+    snprintf(st->gl_renderer, sizeof st->gl_renderer, "%s", fst.gl_renderer);
+    snprintf(st->gl_version, sizeof st->gl_version, "%s", fst.gl_version);
     if (r < 0) {
         if (err) snprintf(err, errlen, "%s", msg);
         code = in->cancel && *in->cancel ? PD_ERR_INTERRUPTED : pd_err_from_render(r);

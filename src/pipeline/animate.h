@@ -38,6 +38,9 @@ typedef struct pd_anim_stats {
     int    frames;         // frames drawn
     double seconds;        // wall time of the whole stage
     char   note[256];      // e.g. "width rounded up to even", codec fallback
+    char   gl_backend[16];    // the GL context the frames were drawn in ("" if none was made)
+    char   gl_renderer[128];  //   its GL_RENDERER
+    char   gl_version[128];   //   its GL_VERSION
 } pd_anim_stats;
 
 /* Allocates *t (free() it) with the frame times. */

@@ -131,7 +131,8 @@ static int read_list(const char* path, strlist* out)
     while (rc == 0 && fgets(line, sizeof line, f)) {
         line[strcspn(line, "\n")] = 0;
         if (first && strcmp(line, LIST_HEADER) != 0) break;  // not ours: trust nothing in it
-        if (!first && safe_relpath(line)) rc = list_add(out, line);
+        // "# ..." after the header is a note (the run's environment), not a file.
+        if (!first && strncmp(line, "# ", 2) != 0 && safe_relpath(line)) rc = list_add(out, line);
         first = 0;
     }
     fclose(f);
@@ -139,20 +140,21 @@ static int read_list(const char* path, strlist* out)
     return rc;
 }
 
-static int write_list_fn(FILE* fp, const strlist* l)
+static int write_list_fn(FILE* fp, const strlist* l, const char* notes)
 {
     fprintf(fp, "%s\n", LIST_HEADER);
+    if (notes) fputs(notes, fp);
     for (int i = 0; i < l->n; i++) fprintf(fp, "%s\n", l->v[i]);
     return ferror(fp) ? -EIO : 0;
 }
 
-static int write_list(const char* path, const strlist* l)
+static int write_list(const char* path, const strlist* l, const char* notes)
 {
     pdr_afile f;
     int r = pdr_afile_open(&f, path);
     if (r < 0) return r;
     errno = 0;
-    if ((r = write_list_fn(f.fp, l)) < 0) {
+    if ((r = write_list_fn(f.fp, l, notes)) < 0) {
         pdr_afile_abort(&f);
         return r;
     }
@@ -323,6 +325,25 @@ out:
     return rc;
 }
 
+int pd_outdir_set_notes(pd_outdir* od, const char* const* lines, int n)
+{
+    size_t len = 1;
+    for (int i = 0; i < n; i++) len += strlen(lines[i]) + 3;
+    char* s = malloc(len);
+    if (!s) return PD_ERR_NOMEM;
+    size_t k = 0;
+    for (int i = 0; i < n; i++) {
+        s[k++] = '#';
+        s[k++] = ' ';
+        for (const char* q = lines[i]; *q; q++) s[k++] = *q == '\n' || *q == '\r' ? ' ' : *q;
+        s[k++] = '\n';
+    }
+    s[k] = 0;
+    free(od->notes);
+    od->notes = s;
+    return 0;
+}
+
 int pd_outdir_commit(pd_outdir* od, char* err, size_t errlen)
 {
     strlist files = { 0 };
@@ -334,7 +355,7 @@ int pd_outdir_commit(pd_outdir* od, char* err, size_t errlen)
         goto done;
     }
     qsort(files.v, (size_t)files.n, sizeof(char*), cmp_str);
-    int r = write_list(commit, &files);
+    int r = write_list(commit, &files, od->notes);
     if (r < 0) {
         snprintf(err, errlen, "%.900s: cannot write the list of outputs: %s (the previous outputs are "
                  "kept)", commit, strerror(-r));
@@ -362,6 +383,7 @@ void pd_outdir_close(pd_outdir* od)
         rmdir(od->dir);  // only if empty
     }
     if (od->lock_fd >= 0) close(od->lock_fd);
+    free(od->notes);
     free(od->dir);
     free(od->stage);
     memset(od, 0, sizeof *od);

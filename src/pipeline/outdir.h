@@ -11,7 +11,8 @@
  *
  * pd_outdir_commit() makes the staged files the directory's outputs:
  *   1. the list of staged files is written to DIR/.pendulum.commit
- *      (temporary + rename: the commit point);
+ *      (temporary + rename: the commit point), after the header any notes
+ *      ("# env KEY = VALUE": the run's environment, pd_outdir_set_notes);
  *   2. each staged file is renamed onto its place, then each file of the
  *      previous run's list (DIR/.pendulum.manifest) that the new list does
  *      not name is removed -- and nothing else (directories only if empty);
@@ -41,12 +42,17 @@ typedef struct pd_outdir {
     int   created_lock; // this open created the lock file
     int   committed;  // a commit succeeded
     int   nfile;      // files in the last commit
+    char* notes;      // "# ..." lines written after the list's header (owned, NULL: none)
 } pd_outdir;
 
 /* planned: top-level names the run will write, a trailing '/' for a
  * directory ("trajectory.csv", "frames/"), NULL-terminated. */
 int  pd_outdir_open(pd_outdir* od, const char* dir, const char* const* planned, char* err,
                     size_t errlen);
+/* Lines the next commit writes into the manifest after its header, each as
+ * "# LINE" (newlines in a line become spaces): the run's environment.
+ * Readers of the list skip them.  0 or PD_ERR_NOMEM. */
+int  pd_outdir_set_notes(pd_outdir* od, const char* const* lines, int n);
 /* PD_ERR_OUTPUT when the list cannot be written (the stage is then
  * discarded and the previous set stays). */
 int  pd_outdir_commit(pd_outdir* od, char* err, size_t errlen);

@@ -10,6 +10,7 @@
 #include "pipeline/animate.h"
 #include "figures/figures.h"
 #include "pd_config.h"
+#include "pipeline/environment.h"
 #include "pipeline/outdir.h"
 #include "data/npz.h"
 #include "pd_error.h"
@@ -174,7 +175,7 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
                             .nswitch = res->digest.nswitch,
                             .switch_t = (const double* const*)res->digest.switch_t,
                             .stopped_early = res->run.success ? NULL : res->run.reason };
-    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL, 0, NULL, NULL };
     pd_report_page page;
     if (pd_report_page_build(&page, &si) < 0) {
         snprintf(err, errlen, "out of memory building the report page");
@@ -346,6 +347,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     }
     int stage_rc = 0;
     int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
+    pd_anim_stats as;   // its GL context goes into the environment
+    memset(&as, 0, sizeof as);
     if (want_figs && !stopped) {
         t0 = now_s();
         stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen));
@@ -355,8 +358,6 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         pd_anim_input ai = { .nlink = m->nlink, .length = m->length, .nframe = sk.nframe_got, .t = tf_frames,
                              .q = frame_q, .mass = m->mass, .cancel = ps->cancel, .font_file = res->font_used,
                              .progress = ps->progress, .progress_user = ps->progress_user };
-        pd_anim_stats as;
-        memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
         int r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
@@ -376,14 +377,31 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     res->timing[PD_T_TOTAL] = now_s() - t_begin;
     if (ps->data) {
         pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps),
-                                NULL, NULL };
+                                NULL, NULL, 0, NULL, NULL };
         memcpy(si.timing, res->timing, sizeof si.timing);
         if (res->font_fallback) {
             si.font_requested = ps->font_file;
             si.font_used = res->font_used;
         }
+        // The stack that made these numbers and pixels, in summary.json and the manifest.
+        const char* ek[PDR_ENV_MAX];
+        const char* ev[PDR_ENV_MAX];
+        char note[PDR_ENV_MAX][PDR_ENV_KEY + PDR_ENV_VALUE + 8];
+        const char* notes[PDR_ENV_MAX];
+        pd_environment(&res->env, want_figs || want_anim ? res->font_used : NULL, as.gl_backend,
+                       as.gl_renderer, as.gl_version);
+        for (int i = 0; i < res->env.n; i++) {
+            ek[i] = res->env.key[i];
+            ev[i] = res->env.value[i];
+            snprintf(note[i], sizeof note[i], "env %s = %s", ek[i], ev[i]);
+            notes[i] = note[i];
+        }
+        si.nenv = res->env.n;
+        si.env_key = ek;
+        si.env_value = ev;
         rc = write_output(out, "summary.json", summary_writer, &si, err, errlen);
         if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        if (od.stage && (rc = pd_outdir_set_notes(&od, notes, res->env.n)) < 0) goto fail;
     }
     if (od.stage && (rc = pd_outdir_commit(&od, err, errlen)) < 0) goto fail;
     if (ps->log) print_summary(ps->log, res, sc->output.dir, writes, stage_rc < 0 ? err : NULL);

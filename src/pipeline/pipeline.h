@@ -31,6 +31,7 @@
 #include "data/summary.h"
 #include "data/trajectory.h"
 #include "pipeline/progress.h"
+#include "io/envinfo.h"
 
 typedef struct pd_pipeline_settings {
     int   data;           // write trajectory.csv and summary.json (default 1)
@@ -63,6 +64,7 @@ typedef struct pd_pipeline_result {
     double          timing[PD_NTIMING];  // s; < 0 = stage not run
     char            font_used[512];      // the font file drawn with ("" = none needed)
     int             font_fallback;       // font_used is fontconfig's match, not font_file
+    pdr_env         env;                 // the run's stack (environment.h), when data was written
 } pd_pipeline_result;
 
 /* sc must have passed pd_scenario_finish().  res is always initialised and

@@ -8,9 +8,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <sundials/sundials_version.h>
+
 #include "model/formulation.h"
 #include "solver/run_ida.h"
 #include "solver/run_ode.h"
+
+void pd_run_sundials_version(char* buf, int len)
+{
+    if (len <= 0) return;
+    if (SUNDIALSGetVersion(buf, len) != 0) buf[0] = 0;
+}
 
 void pd_run_default_settings(pd_run_settings* s)
 {

@@ -52,6 +52,9 @@ typedef struct pd_run_settings {
 } pd_run_settings;
 
 void pd_run_default_settings(pd_run_settings* s);
+/* SUNDIALS' release as the loaded library reports it (SUNDIALSGetVersion),
+ * "6.4.1", for the run's environment fingerprint. */
+void pd_run_sundials_version(char* buf, int len);
 
 /* A list of output times, nondecreasing, within [t0, tf]. */
 typedef struct pd_run_stream {
