@@ -9,6 +9,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_env.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -169,7 +170,7 @@ done:
 /* Skipped in a walk: the manifest and a hash library inside the tree. */
 static int is_own_file(const pdc_ctx* c, const char* root, const char* name)
 {
-    if (strcmp(name, "tolerances") == 0) return 1;
+    if (strcmp(name, "tolerances") == 0 || strcmp(name, PDC_ENV_FILE) == 0) return 1;
     const char* paths[] = { c->s->hashes, c->s->write_hashes, c->manifest.path };
     for (size_t i = 0; i < sizeof paths / sizeof paths[0]; i++) {
         if (!paths[i]) continue;
@@ -346,7 +347,9 @@ int pdc_compare(const char* expected, const char* actual, const pdc_settings* s,
     }
     r = run_compare(&c, expected, actual, res);
     if (r == -ENOMEM && !err[0]) snprintf(err, errlen, "out of memory");
+    if (r == 0) r = pdc_env_attach(s, res, err, errlen);
     if (r == 0 && (s->update || s->generate_dir)) r = pdc_update_baselines(&c, res);
+    if (r == 0 && (s->update || s->generate_dir)) r = pdc_env_store(s, res, err, errlen);
     res->seconds = now_s() - t0;
     if (r == 0 && s->write_hashes) r = pdc_hashlib_write(c.out_lib, s->write_hashes, err, errlen);
     if (r == 0 && s->report_dir) r = pdc_write_report(res, s, err, errlen);

@@ -83,6 +83,11 @@ typedef struct pdc_settings {
     const char* generate_dir;   // copy every ACTUAL file of a pair here (NULL: none)
     const char* hashes;         // hash library to check against (NULL: none)
     const char* write_hashes;   // hash library to write from ACTUAL (NULL: none)
+    // accepting one change (compare_env.h)
+    int         nonly;          // globs of --only (only)
+    const char* const* only;    // update / generate copy only the pairs these match (not owned)
+    int         accept_argc;    // the command that reruns this comparison (accept_argv)
+    const char* const* accept_argv;  // for the accepting command in reports (NULL: none; not owned)
 } pdc_settings;
 
 typedef struct pdc_metrics {
@@ -164,6 +169,13 @@ typedef struct pdc_pair {
     pdc_shot*   shot;
 } pdc_pair;
 
+/* A component of the environment fingerprint that differs (compare_env.h). */
+typedef struct pdc_env_change {
+    char* component;          // "FreeType" (owned)
+    char* expected;           // EXPECTED's version (owned; NULL: absent there)
+    char* actual;             // ACTUAL's (owned; NULL: absent there)
+} pdc_env_change;
+
 typedef struct pdc_result {
     char*      expected;      // the two paths compared (owned)
     char*      actual;
@@ -176,6 +188,12 @@ typedef struct pdc_result {
     int        npass, ndiffer, nmissing, nnew, nerror;  // pairs by status
     int        nupdated;      // files copied by update / generate
     double     seconds;       // wall time of the comparison
+    // the environment fingerprints (compare_env.h), directories only
+    char*      env_expected;  // the file EXPECTED's came from (owned; NULL: none found)
+    char*      env_actual;    // ACTUAL's (owned; NULL: none found)
+    int        nenv_change;   // components that differ between the two (env_change)
+    pdc_env_change* env_change;  // (owned)
+    char*      env_stored;    // the environment file update / generate wrote (owned; NULL: none)
 } pdc_result;
 
 void pdc_default_settings(pdc_settings* s);

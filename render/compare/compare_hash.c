@@ -11,6 +11,7 @@
  * into EXPECTED; generate_dir receives every ACTUAL file of a pair. */
 #include "io/afile.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_env.h"
 
 #include <errno.h>
 #include <json-c/json.h>
@@ -239,6 +240,7 @@ static int update_pass(pdc_ctx* c, pdc_result* res, int dry)
     for (int i = 0; i < res->npair; i++) {
         pdc_pair* p = &res->pair[i];
         if (!p->actual[0] || p->status == PDC_MISSING || p->status == PDC_ERROR) continue;
+        if (!pdc_only_match(s, p)) continue;   // --only: the named pairs and nothing else
         int failing = p->status == PDC_DIFFER || p->status == PDC_NEW;
         if (!dry && already_copied(res, i, p)) {
             p->updated = failing && s->update;

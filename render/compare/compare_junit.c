@@ -7,6 +7,7 @@
  * characters replaced. */
 #include "compare/compare.h"
 #include "io/afile.h"
+#include "compare/compare_env.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -85,6 +86,12 @@ static void testcase(FILE* f, const pdc_result* res, const pdc_settings* s, cons
             fputs("/", f);
             xml_text(f, diff);
         }
+        char* env = pdc_env_changes_text(res->env_change, res->nenv_change);
+        if (env) {
+            fputs("; environment changed: ", f);
+            xml_text(f, env);
+            free(env);
+        }
         fputs("\">", f);
         fputs("EXPECTED ", f);
         xml_text(f, p->expected);
@@ -93,6 +100,12 @@ static void testcase(FILE* f, const pdc_result* res, const pdc_settings* s, cons
         if (p->reason) {
             fputs("\nrule: ", f);
             xml_text(f, p->reason);
+        }
+        char* cmd = pdc_accept_command(s, p);
+        if (cmd) {
+            fputs("\naccept: ", f);
+            xml_text(f, cmd);
+            free(cmd);
         }
         fputs("</failure>\n", f);
     } else if (p->status == PDC_NEW && !p->updated) {

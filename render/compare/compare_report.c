@@ -2,6 +2,7 @@
  * whose images are relative links into the report directory. */
 #include "compare/compare.h"
 #include "io/afile.h"
+#include "compare/compare_env.h"
 
 #include <errno.h>
 #include <json-c/json.h>
@@ -170,6 +171,7 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     for (int i = 0; i < res->nignored; i++)
         json_object_array_add(ign, jstr_or_null(res->ignored[i]));
     json_object_object_add(o, "ignored", ign);
+    pdc_env_json_add(o, res, s);
     const char* txt = json_object_to_json_string_ext(o, JSON_C_TO_STRING_PRETTY
                                                         | JSON_C_TO_STRING_SPACED
                                                         | JSON_C_TO_STRING_NOSLASHESCAPE);
@@ -385,6 +387,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
             res->npair, res->npair == 1 ? "" : "s", res->npass, res->ndiffer, res->nmissing,
             res->nnew, res->strict ? " (failing: --strict)" : "", res->nerror,
             res->nignored, res->nignored == 1 ? "" : "s", res->nupdated ? "; baselines updated" : "");
+    pdc_env_html(f, res);
     fputs("<table class=\"sum\" id=\"sum\">\n<tr><th>#</th><th>file</th><th>kind</th><th>status</th>"
           "<th class=\"sort\" title=\"sort by RMS\">RMS ⇅</th><th>max diff</th><th>differing px</th><th>note</th></tr>\n", f);
     int* ord = malloc(sizeof(int) * (size_t)(res->npair ? res->npair : 1));
@@ -419,6 +422,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         if (p->reason) html_text(f, p->reason);
         if (p->rule_line) fputs(")", f);
         fputs("</p>\n", f);
+        pdc_accept_html(f, s, res, p);
         html_metrics(f, p);
         for (int q2 = 0; q2 < p->nshot; q2++) {
             const pdc_shot* sh = &p->shot[q2];

@@ -4,6 +4,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_env.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -68,6 +69,7 @@ void pdc_result_free(pdc_result* res)
     free(res->ignored);
     free(res->expected);
     free(res->actual);
+    pdc_env_result_free(res);
     memset(res, 0, sizeof *res);
 }
 

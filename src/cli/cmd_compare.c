@@ -13,10 +13,12 @@
 #include <sys/stat.h>
 
 #include "compare/compare.h"
+#include "compare/compare_env.h"
 
 static const char usage_text[] =
     "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
     "       pendulum compare --hashes LIB.json ACTUAL [options]\n"
+    "       pendulum compare --env A B\n"
     "Compares two PNG images, SVG or PDF files (rasterized; each PDF page a pair), two\n"
     "videos (frame by frame) or two directories (every .png, .svg, .pdf, .mp4, .mkv,\n"
     ".webm, .avi, .mov file, paired by relative path).  In directories a file missing\n"
@@ -42,6 +44,15 @@ static const char usage_text[] =
     "  --hashes LIB.json   pass PNGs whose decoded pixels' SHA-256 is LIB's for their path;\n"
     "                      others are compared with EXPECTED's image where there is one\n"
     "  --write-hashes LIB.json  write the SHA-256 of every ACTUAL PNG's decoded pixels\n"
+    "  --only GLOB         with --update / --generate: copy only the pairs GLOB matches\n"
+    "                      (repeatable; '*' also matches '/'); the HTML report shows\n"
+    "                      each failing pair's accepting command\n"
+    "Environment (the stack a run records in summary.json):\n"
+    "  --update and --generate store ACTUAL's fingerprint as environment.json beside the\n"
+    "  baselines; when a pair fails and it differs from EXPECTED/environment.json, every\n"
+    "  report names the components that changed\n"
+    "  --env A B           print only the difference of two fingerprints (run directories,\n"
+    "                      summary.json or environment files); exit 1 if they differ\n"
     "Output:\n"
     "  --diff FILE         write a diff image: two images, or a video's first failing frame\n"
     "  --report DIR        write DIR/index.html (every pair, failing first, sortable) and\n"
@@ -49,6 +60,8 @@ static const char usage_text[] =
     "  --report-frames N   worst failing video frames shown in the report (default 3)\n"
     "  --junit FILE        write JUnit XML: one testcase per pair\n"
     "  --json              print the result as JSON on stdout (the text goes to stderr)\n"
+    "  --format github     also print a GitHub Actions annotation per failing pair\n"
+    "                      (::error file=...,title=...::message), where the text goes\n"
     "  -v, --verbose       list passing pairs of directories too\n"
     "  -h, --help          this text\n"
     "RMS is matplotlib's compare_images() measure over R, G, B, and over A as well\n"
@@ -79,6 +92,81 @@ enum {
     OPT_HASHES,
     OPT_WRITE_HASHES,
     OPT_JUNIT,
+    OPT_ONLY,
+    OPT_FORMAT,
+    OPT_ENV,
+};
+
+/* s as a JSON string (valid UTF-8), or null. */
+static void put_json_string(FILE* o, const char* s)
+{
+    if (!s) {
+        fputs("null", o);
+        return;
+    }
+    char* c = pdc_utf8_clean(s);
+    fputc('"', o);
+    for (const unsigned char* q = (const unsigned char*)(c ? c : ""); *q; q++) {
+        if (*q == '"' || *q == '\\') fprintf(o, "\\%c", *q);
+        else if (*q < 0x20) fprintf(o, "\\u%04x", *q);
+        else fputc(*q, o);
+    }
+    fputc('"', o);
+    free(c);
+}
+
+/* `pendulum compare --env A B`: the difference of two fingerprints alone. */
+static int env_only(pd_cli* cli, const char* a, const char* b, int json)
+{
+    pdc_env ea, eb;
+    char err[512];
+    if (pdc_env_load(a, &ea, err, sizeof err) < 0) {
+        pd_cli_textf(stderr, "pendulum compare: --env: %s\n", err);
+        return 2;
+    }
+    if (pdc_env_load(b, &eb, err, sizeof err) < 0) {
+        pd_cli_textf(stderr, "pendulum compare: --env: %s\n", err);
+        pdc_env_free(&ea);
+        return 2;
+    }
+    pdc_env_change* ch = NULL;
+    int n = 0, code = pdc_env_diff(&ea, &eb, &ch, &n) < 0 ? pd_cli_fail(cli, PD_ERR_NOMEM, NULL) : 0;
+    if (code == 0) {
+        if (json) {
+            fputs("{ \"expected\": ", stdout);
+            put_json_string(stdout, ea.source);
+            fputs(", \"actual\": ", stdout);
+            put_json_string(stdout, eb.source);
+            fputs(", \"changed\": [", stdout);
+            for (int i = 0; i < n; i++) {
+                fputs(i ? ", { \"component\": " : " { \"component\": ", stdout);
+                put_json_string(stdout, ch[i].component);
+                fputs(", \"expected\": ", stdout);
+                put_json_string(stdout, ch[i].expected);
+                fputs(", \"actual\": ", stdout);
+                put_json_string(stdout, ch[i].actual);
+                fputs(" }", stdout);
+            }
+            fputs(n ? " ] }\n" : "] }\n", stdout);
+        } else {
+            for (int i = 0; i < n; i++)
+                pd_cli_textf(stdout, "%s %s -> %s\n", ch[i].component,
+                             ch[i].expected ? ch[i].expected : "(absent)", ch[i].actual ? ch[i].actual : "(absent)");
+            pd_cli_textf(stdout, "pendulum compare --env: %d of %d components differ (%s -> %s)\n", n,
+                         ea.n > eb.n ? ea.n : eb.n, ea.source, eb.source);
+        }
+        code = n ? 1 : 0;
+    }
+    pdc_env_changes_free(ch, n);
+    pdc_env_free(&ea);
+    pdc_env_free(&eb);
+    if (pd_cli_check_stdout(cli)) code = PD_EXIT_OUTPUT;
+    return code;
+}
+
+enum {
+    PD_COMPARE_MAX_ONLY = 256,        // --only globs in one command
+    PD_COMPARE_MAX_RULE_OPTS = 32,    // rule options repeated in an accepting command
 };
 
 static int usage_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -170,13 +258,22 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "hashes",        required_argument, NULL, OPT_HASHES },
         { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
         { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "only",          required_argument, NULL, OPT_ONLY },
+        { "format",        required_argument, NULL, OPT_FORMAT },
+        { "env",           no_argument,       NULL, OPT_ENV },
         { "verbose",       no_argument,       NULL, 'v' },
         { "help",          no_argument,       NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     pdc_settings s;
     pdc_default_settings(&s);
-    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0;
+    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0, github = 0, env_mode = 0;
+    // --only's globs, and the options an accepting command must repeat (the
+    // rules: the same pairs fail), in argv order.
+    const char* only[PD_COMPARE_MAX_ONLY];
+    int nonly = 0;
+    const char* rules[2 * PD_COMPARE_MAX_RULE_OPTS];
+    int nrules = 0;
     // 0 makes glibc's getopt start afresh: this runs more than once in one
     // process (tests call it directly).  GNU permutation lets options follow
     // the operands.
@@ -186,17 +283,20 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     while ((c = getopt_long(argc, argv, ":vh", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_TOLERANCE:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--tolerance", rules[nrules++] = optarg;
             if (parse_double(optarg, 0, 255, &s.tolerance) < 0)
                 return usage_error("--tolerance '%s': expected a number from 0 to 255", optarg);
             tolerance_given = 1;
             break;
         case OPT_MAX_PIXELS:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--max-pixels", rules[nrules++] = optarg;
             if (parse_max_pixels(optarg, &s) < 0)
                 return usage_error("--max-pixels '%s': expected a pixel count N >= 0 or a "
                                    "percentage P%% from 0 to 100", optarg);
             max_pixels_given = 1;
             break;
         case OPT_THRESHOLD: {
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--threshold", rules[nrules++] = optarg;
             long t;
             if (parse_long(optarg, 0, 255, &t) < 0)
                 return usage_error("--threshold '%s': expected an integer from 0 to 255", optarg);
@@ -220,25 +320,32 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             json = 1;
             break;
         case OPT_STRICT:
+            if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--strict";
             s.strict = 1;
             break;
         case OPT_MANIFEST:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--manifest", rules[nrules++] = optarg;
             s.manifest = optarg;
             break;
         case OPT_NO_MANIFEST:
+            if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--no-manifest";
             s.manifest = "";
             break;
         case OPT_MASK:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--mask", rules[nrules++] = optarg;
             s.mask_path = optarg;
             break;
         case OPT_IGNORE_AA:
+            if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--ignore-aa";
             s.ignore_aa = 1;
             break;
         case OPT_DPI:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--dpi", rules[nrules++] = optarg;
             if (parse_double(optarg, 1, 2400, &s.dpi) < 0)
                 return usage_error("--dpi '%s': expected a number from 1 to 2400", optarg);
             break;
         case OPT_MAX_IMAGE_PIXELS: {
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--max-image-pixels", rules[nrules++] = optarg;
             long n;
             if (parse_long(optarg, 1, 1L << 30, &n) < 0)
                 return usage_error("--max-image-pixels '%s': expected an integer from 1 to 1073741824", optarg);
@@ -252,6 +359,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             s.generate_dir = optarg;
             break;
         case OPT_HASHES:
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--hashes", rules[nrules++] = optarg;
             s.hashes = optarg;
             break;
         case OPT_WRITE_HASHES:
@@ -259,6 +367,19 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             break;
         case OPT_JUNIT:
             s.junit_path = optarg;
+            break;
+        case OPT_ONLY:
+            if (nonly >= PD_COMPARE_MAX_ONLY)
+                return usage_error("--only given more than %d times", PD_COMPARE_MAX_ONLY);
+            only[nonly++] = optarg;
+            break;
+        case OPT_FORMAT:
+            if (strcmp(optarg, "github") == 0) github = 1;
+            else if (strcmp(optarg, "text") == 0) github = 0;
+            else return usage_error("--format '%s': expected text or github", optarg);
+            break;
+        case OPT_ENV:
+            env_mode = 1;
             break;
         case 'v':
             verbose = 1;
@@ -273,6 +394,10 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         }
     }
     int nop = argc - optind;
+    if (env_mode) {
+        if (nop != 2) return usage_error("--env needs two fingerprints: A B (run directories, summary.json or environment files)");
+        return env_only(cli, argv[optind], argv[optind + 1], json);
+    }
     if (nop != 2 && !(nop == 1 && s.hashes)) {
         if (nop < 2) return usage_error(s.hashes ? "needs ACTUAL" : "needs EXPECTED and ACTUAL");
         return usage_error("unexpected argument '%s'", argv[optind + 2]);
@@ -281,6 +406,21 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     const char* actual = argv[optind + nop - 1];
     if (s.update && !expected)
         return usage_error("--update needs EXPECTED (for hashes use --write-hashes)");
+    if (nonly && !s.update && !s.generate_dir)
+        return usage_error("--only needs --update or --generate: it names the pairs they copy");
+    s.only = only;
+    s.nonly = nonly;
+    // The command that accepts one failing pair: this comparison again, with
+    // its rules, plus --update --only NAME (compare_env.h adds the last three).
+    const char* accept[4 + 2 * PD_COMPARE_MAX_RULE_OPTS];
+    int nacc = 0;
+    accept[nacc++] = "pendulum";
+    accept[nacc++] = "compare";
+    if (expected) accept[nacc++] = expected;
+    accept[nacc++] = actual;
+    for (int i = 0; i < nrules; i++) accept[nacc++] = rules[i];
+    s.accept_argv = accept;
+    s.accept_argc = nacc;
     // A pixel budget alone means "up to N pixels may change", which the
     // exact-match default RMS rule would veto.
     if (max_pixels_given && !tolerance_given) s.tolerance = -1;
@@ -310,6 +450,19 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
                     p->has_metrics ? p->message : "");
         if (p->generated && s.generate_dir)
             pd_cli_textf(text, "generated %s/%s\n", s.generate_dir, p->name);
+    }
+    if (r == 0 && code != 0 && res.nenv_change > 0) {
+        char* env = pdc_env_changes_text(res.env_change, res.nenv_change);
+        pd_cli_textf(text, "environment changed (%s -> %s): %s\n", res.env_expected, res.env_actual,
+                     env ? env : "out of memory");
+        free(env);
+    }
+    if (r == 0 && res.env_stored) pd_cli_textf(text, "environment: %s\n", res.env_stored);
+    if (r == 0 && github) {
+        char* ann = pdc_github_annotations(&res, &s);
+        if (ann) fputs(ann, text);
+        else code = pd_cli_fail(cli, PD_ERR_NOMEM, NULL);
+        free(ann);
     }
     if (res.directories && r == 0)
         fprintf(text, "pendulum compare: %d pairs: %d pass, %d differ, %d missing, %d new%s, "
