@@ -25,3 +25,12 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# The environment beside the goldens and accepting one change (issue 21)
+test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8041-only', find_program('t8041-only.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8042-github', find_program('t8042-github.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8043-env-unit', executable('t8043-env-unit', 't8043-env-unit.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 60, suite: 'compare')
