@@ -116,7 +116,11 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only)
+            return
+            ;;
+        --format)
+            COMPREPLY=($(compgen -W 'text github' -- "$cur"))
             return
             ;;
         --report | --generate)
@@ -144,7 +148,7 @@ _pendulum()
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
-                --verbose --help' -- "$cur"))
+                --only --format --env --verbose --help' -- "$cur"))
             return
         fi
         _filedir

@@ -17,6 +17,8 @@ mkdir -p "$tmp/subset"
   mkdir -p "$tmp/subset/$(dirname "$f")"
   cp "$tmp/out/$f" "$tmp/subset/$f"
 done
+# The run's stack, stored beside the goldens as environment.json (issue 21).
+cp "$tmp/out/summary.json" "$tmp/subset/summary.json"
 "$pd" compare "$golden" "$tmp/subset" --update
 code=$?
 [ $code -le 1 ]
