@@ -26,23 +26,43 @@ void pdc_env_free(pdc_env* e)
     memset(e, 0, sizeof *e);
 }
 
+/* One line each, in every report: control characters become spaces. */
+static void one_line(char* s)
+{
+    for (; *s; s++)
+        if ((unsigned char)*s < 0x20) *s = ' ';
+}
+
+/* Adds k = v; a key seen before (after one_line) takes the later value, as
+ * JSON's duplicate keys do, so the keys stay unique. */
 static int env_push(pdc_env* e, const char* k, const char* v)
 {
+    char* kk = strdup(k);
+    char* vv = strdup(v);
+    if (!kk || !vv) goto nomem;
+    one_line(kk);
+    one_line(vv);
+    for (int i = 0; i < e->n; i++)
+        if (strcmp(e->key[i], kk) == 0) {
+            free(kk);
+            free(e->value[i]);
+            e->value[i] = vv;
+            return 0;
+        }
     char** nk = realloc(e->key, sizeof(char*) * (size_t)(e->n + 1));
-    if (!nk) return -ENOMEM;
+    if (!nk) goto nomem;
     e->key = nk;
     char** nv = realloc(e->value, sizeof(char*) * (size_t)(e->n + 1));
-    if (!nv) return -ENOMEM;
+    if (!nv) goto nomem;
     e->value = nv;
-    e->key[e->n] = strdup(k);
-    e->value[e->n] = strdup(v);
-    if (!e->key[e->n] || !e->value[e->n]) {
-        free(e->key[e->n]);
-        free(e->value[e->n]);
-        return -ENOMEM;
-    }
+    e->key[e->n] = kk;
+    e->value[e->n] = vv;
     e->n++;
     return 0;
+nomem:
+    free(kk);
+    free(vv);
+    return -ENOMEM;
 }
 
 static int is_dir(const char* path)
@@ -55,6 +75,41 @@ static int file_exists(const char* path)
 {
     struct stat st;
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* The JSON document in buf (n bytes) named name, bounded in depth. */
+static int parse_json(const char* buf, size_t n, const char* name, json_object** out, char* err,
+                      size_t errlen)
+{
+    *out = NULL;
+    if (n > PDC_ENV_MAX_BYTES) {
+        snprintf(err, errlen, "%s: %zu bytes, over the limit of %d for an environment file", name, n,
+                 PDC_ENV_MAX_BYTES);
+        return -EFBIG;
+    }
+    // summary.json nests a few levels (scenario sections); 16 is plenty.
+    json_tokener* tok = json_tokener_new_ex(16);
+    if (!tok) {
+        snprintf(err, errlen, "%s: out of memory", name);
+        return -ENOMEM;
+    }
+    json_object* o = json_tokener_parse_ex(tok, buf, (int)n);
+    enum json_tokener_error je = json_tokener_get_error(tok);
+    const char* why = je == json_tokener_continue ? "unexpected end of data"
+                    : je != json_tokener_success ? json_tokener_error_desc(je) : NULL;
+    if (o && !why) {
+        // only white space may follow the document
+        for (size_t i = json_tokener_get_parse_end(tok); i < n && !why; i++)
+            if (!strchr(" \t\r\n", buf[i]) || !buf[i]) why = "data after the document";
+    }
+    json_tokener_free(tok);
+    if (!o || why) {
+        if (o) json_object_put(o);
+        snprintf(err, errlen, "%s: not valid JSON (%s)", name, why ? why : "empty");
+        return -EINVAL;
+    }
+    *out = o;
+    return 0;
 }
 
 /* The JSON document in path, bounded in size and depth. */
@@ -91,34 +146,77 @@ static int read_json(const char* path, json_object** out, char* err, size_t errl
         return -ENOMEM;
     }
     buf[got] = 0;
-    // summary.json nests a few levels (scenario sections); 16 is plenty.
-    json_tokener* tok = json_tokener_new_ex(16);
-    if (!tok) {
-        free(buf);
-        snprintf(err, errlen, "%s: out of memory", path);
-        return -ENOMEM;
-    }
-    json_object* o = json_tokener_parse_ex(tok, buf, (int)got);
-    enum json_tokener_error je = json_tokener_get_error(tok);
-    if (o && je == json_tokener_success && json_tokener_get_parse_end(tok) < got) {
-        // trailing bytes: only white space may follow
-        for (size_t i = json_tokener_get_parse_end(tok); i < got; i++)
-            if (!strchr(" \t\r\n", buf[i])) {
-                json_object_put(o);
-                o = NULL;
-                break;
-            }
-    }
-    json_tokener_free(tok);
+    int r = parse_json(buf, got, path, out, err, errlen);
     free(buf);
-    if (!o || je != json_tokener_success) {
-        if (o) json_object_put(o);
-        snprintf(err, errlen, "%s: not valid JSON (%s)", path,
-                 je != json_tokener_success ? json_tokener_error_desc(je) : "trailing data");
-        return -EINVAL;
+    return r;
+}
+
+/* The fingerprint in the document o, read from file (for messages). */
+static int env_from_json(json_object* o, const char* file, pdc_env* e, char* err, size_t errlen);
+
+static int env_from_json(json_object* o, const char* file, pdc_env* e, char* err, size_t errlen)
+{
+    int r = 0;
+    json_object* env = NULL;
+    if (!json_object_is_type(o, json_type_object)) {
+        snprintf(err, errlen, "%s: not a JSON object", file);
+        r = -EINVAL;
+        goto done;
     }
-    *out = o;
-    return 0;
+    if (json_object_object_get_ex(o, "environment", &env)) {
+        if (!json_object_is_type(env, json_type_object)) {
+            snprintf(err, errlen, "%s: key \"environment\" is not an object", file);
+            r = -EINVAL;
+            goto done;
+        }
+    } else if (json_object_object_get_ex(o, "software", NULL) || json_object_object_get_ex(o, "scenario", NULL)) {
+        // A summary.json written before runs recorded their stack.
+        snprintf(err, errlen, "%s: no \"environment\" key (written by a pendulum that did not record it)", file);
+        r = -ENOENT;
+        goto done;
+    } else {
+        env = o;   // a flat fingerprint
+    }
+    json_object_object_foreach(env, k, v) {
+        if (e->n >= PDC_ENV_MAX_KEYS) {
+            snprintf(err, errlen, "%s: more than %d components", file, PDC_ENV_MAX_KEYS);
+            r = -EFBIG;
+            goto done;
+        }
+        if (!json_object_is_type(v, json_type_string) && !json_object_is_type(v, json_type_int)
+            && !json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_null)) {
+            char kk[201];
+            snprintf(kk, sizeof kk, "%s", k);
+            for (char* p = kk; *p; p++)
+                if ((unsigned char)*p < 0x20) *p = ' ';
+            snprintf(err, errlen, "%s: key \"environment\".\"%s\": expected a version string, found %s",
+                     file, kk, json_type_to_name(json_object_get_type(v)));
+            r = -EINVAL;
+            goto done;
+        }
+        const char* s = json_object_is_type(v, json_type_null) ? "" : json_object_get_string(v);
+        if ((r = env_push(e, k, s ? s : "")) < 0) {
+            snprintf(err, errlen, "out of memory");
+            goto done;
+        }
+    }
+done:
+    return r;
+}
+
+int pdc_env_parse(const char* buf, size_t n, const char* name, pdc_env* e, char* err, size_t errlen)
+{
+    memset(e, 0, sizeof *e);
+    json_object* o = NULL;
+    int r = parse_json(buf, n, name, &o, err, errlen);
+    if (r == 0) r = env_from_json(o, name, e, err, errlen);
+    if (r == 0 && !(e->source = strdup(name))) {
+        snprintf(err, errlen, "out of memory");
+        r = -ENOMEM;
+    }
+    if (o) json_object_put(o);
+    if (r < 0) pdc_env_free(e);
+    return r;
 }
 
 int pdc_env_load(const char* path, pdc_env* e, char* err, size_t errlen)
@@ -149,45 +247,7 @@ int pdc_env_load(const char* path, pdc_env* e, char* err, size_t errlen)
     json_object* o = NULL;
     int r = read_json(file, &o, err, errlen);
     if (r < 0) goto done;
-    json_object* env = NULL;
-    if (!json_object_is_type(o, json_type_object)) {
-        snprintf(err, errlen, "%s: not a JSON object", file);
-        r = -EINVAL;
-        goto done;
-    }
-    if (json_object_object_get_ex(o, "environment", &env)) {
-        if (!json_object_is_type(env, json_type_object)) {
-            snprintf(err, errlen, "%s: key \"environment\" is not an object", file);
-            r = -EINVAL;
-            goto done;
-        }
-    } else if (json_object_object_get_ex(o, "software", NULL) || json_object_object_get_ex(o, "scenario", NULL)) {
-        // A summary.json written before runs recorded their stack.
-        snprintf(err, errlen, "%s: no \"environment\" key (written by a pendulum that did not record it)", file);
-        r = -ENOENT;
-        goto done;
-    } else {
-        env = o;   // a flat fingerprint
-    }
-    json_object_object_foreach(env, k, v) {
-        if (e->n >= PDC_ENV_MAX_KEYS) {
-            snprintf(err, errlen, "%s: more than %d components", file, PDC_ENV_MAX_KEYS);
-            r = -EFBIG;
-            goto done;
-        }
-        if (!json_object_is_type(v, json_type_string) && !json_object_is_type(v, json_type_int)
-            && !json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_null)) {
-            snprintf(err, errlen, "%s: key \"environment\".\"%.200s\": expected a version string, found %s",
-                     file, k, json_type_to_name(json_object_get_type(v)));
-            r = -EINVAL;
-            goto done;
-        }
-        const char* s = json_object_is_type(v, json_type_null) ? "" : json_object_get_string(v);
-        if ((r = env_push(e, k, s ? s : "")) < 0) {
-            snprintf(err, errlen, "out of memory");
-            goto done;
-        }
-    }
+    if ((r = env_from_json(o, file, e, err, errlen)) < 0) goto done;
     e->source = file;
     file = NULL;
 done:

@@ -42,6 +42,8 @@ typedef struct pdc_env {
 /* Reads a fingerprint from path (see above).  -ENOENT with a message when
  * a directory holds neither file or a file has no "environment". */
 int   pdc_env_load(const char* path, pdc_env* e, char* err, size_t errlen);
+/* The same from n bytes in memory, named name in messages (the fuzzer's way in). */
+int   pdc_env_parse(const char* buf, size_t n, const char* name, pdc_env* e, char* err, size_t errlen);
 void  pdc_env_free(pdc_env* e);
 /* The components whose version differs between a and b (absent on one side
  * counts), a's order first; *n = 0 when they agree.  -ENOMEM. */

@@ -42,6 +42,17 @@ int main(void)
     ok(pdc_env_diff(&a, &a, &ch, &n) == 0 && n == 0 && !pdc_env_changes_text(ch, n), "a fingerprint against itself: nothing");
     pdc_env_changes_free(ch, n);
 
+    pdc_env d;
+    char err[256];
+    const char dup[] = "{ \"environment\": { \"a\\u0007\": \"1\", \"a\\u001d\": \"2\", \"b\": \"x\\ny\" } }";
+    r = pdc_env_parse(dup, strlen(dup), "dup.json", &d, err, sizeof err);
+    ok(r == 0 && d.n == 2 && !strcmp(d.key[0], "a ") && !strcmp(d.value[0], "2") && !strcmp(d.value[1], "x y"),
+       "control characters become spaces; keys equal after that keep the later value (n %d)", r == 0 ? d.n : -1);
+    if (r == 0) pdc_env_free(&d);
+    const char trunc[] = "{ \"environment\": { \"FreeType\": \"2.1";
+    r = pdc_env_parse(trunc, strlen(trunc), "t.json", &d, err, sizeof err);
+    ok(r < 0 && strstr(err, "t.json: not valid JSON (unexpected end of data)"), "truncated: %s", err);
+
     pdc_settings s;
     pdc_default_settings(&s);
     pdc_pair p;

@@ -43,3 +43,12 @@ fuzz_video = executable('fuzz_video', 'fuzz_video.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+
+# Environment fingerprints (compare_env.c: summary.json, environment.json) on
+# the compare core built above.
+fuzz_env = executable('fuzz_env', 'fuzz_env.c',
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
+  link_with: fuzz_png_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: pdr_io_ext + pdr_compare_ext)
