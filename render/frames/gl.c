@@ -140,8 +140,10 @@ int pdr_gl_create(pdr_gl** out, const pdr_gl_settings* s, char* err, size_t errl
     const GLubyte* ver = gl->f.GetString(GL_VERSION);
     snprintf(gl->gl_renderer, sizeof gl->gl_renderer, "%s", rend ? (const char*)rend : "?");
     snprintf(gl->gl_version, sizeof gl->gl_version, "%s", ver ? (const char*)ver : "?");
-    snprintf(gl->renderer, sizeof gl->renderer, "%s: %s, %s", gl->be->name, gl->gl_renderer,
-             gl->gl_version);
+    // a long renderer string is cut, not an error: it only labels the run
+    if (snprintf(gl->renderer, sizeof gl->renderer, "%s: %s, %s", gl->be->name, gl->gl_renderer,
+                 gl->gl_version) >= (int)sizeof gl->renderer)
+        gl->renderer[sizeof gl->renderer - 1] = '\0';
     r = pdr_gl_begin(gl);
     if (r < 0) {
         if (err) snprintf(err, errlen, "GL: error 0x%x while setting up", (unsigned)-r);
