@@ -32,6 +32,7 @@
 #include "data/trajectory.h"
 #include "data/sensitivity.h"
 #include "pipeline/progress.h"
+#include "io/envinfo.h"
 
 typedef struct pd_pipeline_settings {
     int   data;           // write trajectory.csv and summary.json (default 1)
@@ -65,6 +66,7 @@ typedef struct pd_pipeline_result {
     pd_sens_table   sens;                // [analysis] sensitivities at the samples (empty if none)
     char            font_used[512];      // the font file drawn with ("" = none needed)
     int             font_fallback;       // font_used is fontconfig's match, not font_file
+    pdr_env         env;                 // the run's stack (environment.h), when data was written
 } pd_pipeline_result;
 
 /* sc must have passed pd_scenario_finish().  res is always initialised and
