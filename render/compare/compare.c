@@ -35,6 +35,12 @@ void pdc_default_settings(pdc_settings* s)
     // 2^32 pixels: 8700 frames of 700 x 700, a minute of decoding.
     s->max_video_pixels = 4294967296.0;
     s->report_frames = 3;
+    s->color_threshold = -1;
+    s->color_metric = PDC_COLOR_OKLAB;
+    memset(s->composite_bg, 255, sizeof s->composite_bg);
+    s->png_trns = PDC_TRNS_APPLY;
+    s->min_ssim = -1;
+    s->max_region = -1;
     s->threads = 0;
 }
 
@@ -247,7 +253,7 @@ static int prepare(pdc_ctx* c, const char* expected, int dirs)
         if (r < 0 && r != -ENOENT) return r;
     }
     if (s->mask_path) {
-        pdr_png_read_settings rs = { s->max_image_pixels, 1 };
+        pdr_png_read_settings rs = { .max_pixels = s->max_image_pixels, .keep16 = 1 };
         char msg[512];
         r = pdr_png_read_ex(s->mask_path, &rs, &c->mask, msg, sizeof msg);
         if (r < 0) {

@@ -83,7 +83,19 @@ typedef struct pdc_settings {
     const char* generate_dir;   // copy every ACTUAL file of a pair here (NULL: none)
     const char* hashes;         // hash library to check against (NULL: none)
     const char* write_hashes;   // hash library to write from ACTUAL (NULL: none)
+    // the peers' measures (issue 20; compare_peers.h)
+    double      color_threshold; // pixelmatch's threshold 0..1: a pixel differs when its colour
+                                 //   distance exceeds it (replaces `threshold`); < 0: off
+    int         color_metric;    // PDC_COLOR_OKLAB (pixelmatch 8) or PDC_COLOR_YIQ (<= 7.2)
+    int         composite;       // 1: RGBA composited over composite_bg before measuring
+    unsigned char composite_bg[3]; // that background, R G B (default white)
+    int         png_trns;        // PDC_TRNS_APPLY (PNG spec, default) or PDC_TRNS_MATPLOTLIB
+    double      min_ssim;        // a pair fails when its SSIM is below this; < 0: no such rule
+    long        max_region;      // largest 8-connected region of differing pixels allowed; < 0: none
 } pdc_settings;
+
+enum { PDC_COLOR_OKLAB = 0, PDC_COLOR_YIQ = 1 };
+enum { PDC_TRNS_APPLY = 0, PDC_TRNS_MATPLOTLIB = 1 };
 
 typedef struct pdc_metrics {
     int    width;            // px (of expected; equal to actual's when measured)
@@ -102,6 +114,10 @@ typedef struct pdc_metrics {
     long   aa_pixels;        // differing pixels taken as antialiasing (ignore_aa)
     int    opacity_mismatch; // one image fully opaque, the other not
     int    bbox[4];          // x0, y0, x1, y1 (inclusive) of the differing pixels; -1 if none
+    double ssim;             // ffmpeg's ssim filter on luma (compare_peers.h); 1 identical; NAN < 8x8
+    int    regions;          // 8-connected regions of differing pixels
+    long   region_area;      // pixels of the largest region (0 if none)
+    int    region_box[4];    // x0, y0, x1, y1 (inclusive) of the largest region; -1 if none
 } pdc_metrics;
 
 typedef enum pdc_kind { PDC_IMAGE, PDC_VIDEO, PDC_VECTOR } pdc_kind;
@@ -149,6 +165,7 @@ typedef struct pdc_pair {
     char        hash[65];        // SHA-256 of ACTUAL's decoded pixels, hex ("" if none)
     int         generated;       // 1: copied into the --generate directory (the verdict stands)
     int         updated;         // 1: copied into EXPECTED (update) 
+    char        warning[256];    // a file read despite a defect (no IEND), "" if none
     // videos only
     int         frames_e;        // frames decoded from expected
     int         frames_a;        // frames decoded from actual
@@ -159,6 +176,11 @@ typedef struct pdc_pair {
     double      rms_all;         // RMS over all compared frames
     int         nfail_frame;     // frames that failed the rules
     pdc_frame*  fail_frame;      // those frames, in order (nfail_frame)
+    int         nq;              // frames with SSIM / PSNR (frames_compared)
+    double*     q_ssim;          // SSIM per compared frame (nq; owned)
+    double*     q_psnr;          // PSNR per compared frame, dB (nq; owned; INFINITY identical)
+    double      ssim_min;        // lowest frame SSIM (1 when none)
+    int         ssim_min_frame;  // its index; -1 if none
     // report images (nshot)
     int         nshot;
     pdc_shot*   shot;

@@ -22,15 +22,17 @@
 typedef struct load_job {
     const char*    path;      // file to read
     long           max_px;    // pixel budget
+    int            trns_palette_only; // matplotlib's tRNS reading (--png-trns matplotlib)
     pdr_image      img;       // its pixels
     int            r;         // the reader's result
     char           msg[512];  // and message
+    char           warning[256]; // a defect read past ("" if none)
 } load_job;
 
 static void* load_job_run(void* arg)
 {
     load_job* j = arg;
-    pdr_png_read_settings rs = { j->max_px, 1 };
+    pdr_png_read_settings rs = { j->max_px, 1, j->trns_palette_only, j->warning, sizeof j->warning };
     j->r = pdr_png_read_ex(j->path, &rs, &j->img, j->msg, sizeof j->msg);
     return NULL;
 }
@@ -144,7 +146,9 @@ report:
 void pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int single)
 {
     long max_px = c->s->max_image_pixels;
-    load_job je = { .path = p->expected, .max_px = max_px }, ja = { .path = p->actual, .max_px = max_px };
+    int tp = c->eff.png_trns == PDC_TRNS_MATPLOTLIB;
+    load_job je = { .path = p->expected, .max_px = max_px, .trns_palette_only = tp },
+             ja = { .path = p->actual, .max_px = max_px, .trns_palette_only = tp };
     pdr_png_header he, ha;
     char msg[512];
     // Both headers first: a broken or huge file, or a size mismatch, costs no decoding.
@@ -171,6 +175,8 @@ void pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int s
     }
     if (have_e && need_a) read_png_pair(&je, &ja);
     else if (need_a) load_job_run(&ja);
+    // A file read past a defect still compares; the pair carries the warning.
+    snprintf(p->warning, sizeof p->warning, "%s", je.warning[0] ? je.warning : ja.warning);
     if ((have_e && need_a && je.r < 0) || (need_a && ja.r < 0)) {
         p->status = PDC_ERROR;
         pdc_pair_message(p, "%s", have_e && je.r < 0 ? je.msg : ja.msg);

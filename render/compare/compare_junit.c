@@ -43,8 +43,13 @@ static void metrics_line(char* b, size_t n, const pdc_pair* p)
     int k = snprintf(b, n, "rms %.6f, max channel difference %d, %ld differing pixels (%.4g%%)",
                      p->m.rms, p->m.max_diff, p->m.diff_pixels, p->m.diff_fraction * 100);
     if (p->kind == PDC_VIDEO && k > 0 && (size_t)k < n)
-        snprintf(b + k, n - (size_t)k, ", worst frame %d of %d, %d failing", p->worst_frame,
-                 p->frames_compared, p->nfail_frame);
+        k += snprintf(b + k, n - (size_t)k, ", worst frame %d of %d, %d failing", p->worst_frame,
+                      p->frames_compared, p->nfail_frame);
+    double ssim = p->kind == PDC_VIDEO && p->ssim_min_frame >= 0 ? p->ssim_min : p->m.ssim;
+    if (k > 0 && (size_t)k < n)
+        k += snprintf(b + k, n - (size_t)k, ", ssim %.6f", ssim);
+    if (p->m.regions && k > 0 && (size_t)k < n)
+        snprintf(b + k, n - (size_t)k, ", %d regions, largest %ld px", p->m.regions, p->m.region_area);
 }
 
 static const char* first_diff(const pdc_pair* p)

@@ -87,6 +87,12 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
     r->max_pixels_pct = -1;
     r->threshold = -1;
     r->ignore_aa = -1;
+    r->color_threshold = -2;
+    r->color_metric = -1;
+    r->composite = -1;
+    r->png_trns = -1;
+    r->min_ssim = -2;
+    r->max_region = -2;
     char tp[4096], tr[256], tt[256];
     char* pat = next_token(&s, tp, sizeof tp);
     char* rms = next_token(&s, tr, sizeof tr);
@@ -124,8 +130,37 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
             if (r->nrect == PDC_MAX_RECTS)
                 return bad(err, errlen, path, line, "'%s': more than 16 mask rectangles", t);
             r->rect[r->nrect++] = q;
+        } else if (strncmp(t, "color=", 6) == 0) {
+            if (strcmp(t + 6, "off") == 0) r->color_threshold = -1;
+            else if (parse_num(t + 6, 0, 1, &v) < 0)
+                return bad(err, errlen, path, line, "'%s': expected color=T with T from 0 to 1, or color=off", t);
+            else r->color_threshold = v;
+        } else if (strncmp(t, "metric=", 7) == 0) {
+            if (strcmp(t + 7, "oklab") == 0) r->color_metric = PDC_COLOR_OKLAB;
+            else if (strcmp(t + 7, "yiq") == 0) r->color_metric = PDC_COLOR_YIQ;
+            else return bad(err, errlen, path, line, "'%s': expected metric=oklab or metric=yiq", t);
+        } else if (strncmp(t, "composite=", 10) == 0) {
+            const char* cv = t + 10;
+            memset(r->composite_bg, 255, sizeof r->composite_bg);
+            if (strcmp(cv, "0") == 0) r->composite = 0;
+            else if (strcmp(cv, "1") == 0) r->composite = 1;
+            else if (pdc_parse_color(cv, r->composite_bg) == 0) r->composite = 1;
+            else return bad(err, errlen, path, line, "'%s': expected composite=0, 1, white, black or #RRGGBB", t);
+        } else if (strncmp(t, "trns=", 5) == 0) {
+            if (strcmp(t + 5, "apply") == 0) r->png_trns = PDC_TRNS_APPLY;
+            else if (strcmp(t + 5, "matplotlib") == 0) r->png_trns = PDC_TRNS_MATPLOTLIB;
+            else return bad(err, errlen, path, line, "'%s': expected trns=apply or trns=matplotlib", t);
+        } else if (strncmp(t, "ssim=", 5) == 0) {
+            if (parse_num(t + 5, 0, 1, &v) < 0)
+                return bad(err, errlen, path, line, "'%s': expected ssim=S with S from 0 to 1", t);
+            r->min_ssim = v;
+        } else if (strncmp(t, "region=", 7) == 0) {
+            if (parse_num(t + 7, 0, 1e15, &v) < 0 || v != floor(v))
+                return bad(err, errlen, path, line, "'%s': expected region=N, a pixel count N >= 0", t);
+            r->max_region = (long)v;
         } else {
-            return bad(err, errlen, path, line, "unknown option '%s' (threshold=, aa=, mask=)", t);
+            return bad(err, errlen, path, line, "unknown option '%s' (threshold=, aa=, mask=, color=, "
+                       "metric=, composite=, trns=, ssim=, region=)", t);
         }
         rest = s;
         t = next_token(&s, tt, sizeof tt);
@@ -206,6 +241,36 @@ void pdc_manifest_apply(const pdc_rule* r, pdc_settings* s)
         s->nrect = r->nrect;
         s->rect = r->rect;
     }
+    if (r->color_threshold > -1.5) s->color_threshold = r->color_threshold;
+    if (r->color_metric >= 0) s->color_metric = r->color_metric;
+    if (r->composite >= 0) {
+        s->composite = r->composite;
+        memcpy(s->composite_bg, r->composite_bg, sizeof s->composite_bg);
+    }
+    if (r->png_trns >= 0) s->png_trns = r->png_trns;
+    if (r->min_ssim > -1.5) s->min_ssim = r->min_ssim;
+    if (r->max_region > -1) s->max_region = r->max_region;
+}
+
+int pdc_parse_color(const char* s, unsigned char rgb[3])
+{
+    if (strcmp(s, "white") == 0) {
+        rgb[0] = rgb[1] = rgb[2] = 255;
+        return 0;
+    }
+    if (strcmp(s, "black") == 0) {
+        rgb[0] = rgb[1] = rgb[2] = 0;
+        return 0;
+    }
+    if (*s == '#') s++;
+    if (strlen(s) != 6) return -1;
+    for (int i = 0; i < 6; i++)
+        if (!isxdigit((unsigned char)s[i])) return -1;
+    unsigned long v = strtoul(s, NULL, 16);
+    rgb[0] = (unsigned char)(v >> 16);
+    rgb[1] = (unsigned char)(v >> 8);
+    rgb[2] = (unsigned char)v;
+    return 0;
 }
 
 void pdc_manifest_free(pdc_manifest* m)

@@ -5,6 +5,10 @@
  *
  *     PATTERN  RMS  [PIXELS]  [threshold=T] [aa=0|1] [mask=X,Y,W,H]...  [REASON...]
  *
+ * and the peers' keys (issue 20): color=T|off (pixelmatch's colour
+ * distance), metric=oklab|yiq, composite=0|1|COLOR, trns=apply|matplotlib,
+ * ssim=S (lowest SSIM), region=N (largest region of differing pixels).
+ *
  * PATTERN is a shell glob matched against the relative path (fnmatch
  * without flags: `*` also matches `/`); the first matching line wins.  RMS is
  * the tolerance (0..255) or `-` for no RMS rule; PIXELS is a pixel budget, N
@@ -29,7 +33,18 @@ typedef struct pdc_rule {
     int      nrect;
     pdc_rect rect[PDC_MAX_RECTS];
     char*    reason;         // (owned, NULL if none)
+    // issue 20's keys; each "unset" takes the command line's
+    double   color_threshold; // color=T (0..1); < -1.5 unset, -1 color=off
+    int      color_metric;   // metric=oklab|yiq; < 0 unset
+    int      composite;      // composite=0|1|COLOR; < 0 unset
+    unsigned char composite_bg[3]; // its colour when composite=COLOR
+    int      png_trns;       // trns=apply|matplotlib; < 0 unset
+    double   min_ssim;       // ssim=S (0..1); < -1.5 unset
+    long     max_region;     // region=N; < -1 unset
 } pdc_rule;
+
+/* "white", "black", "#RRGGBB" or "RRGGBB" into rgb; -1 if it is none of them. */
+int  pdc_parse_color(const char* s, unsigned char rgb[3]);
 
 typedef struct pdc_manifest {
     char*     path;          // file read (owned)

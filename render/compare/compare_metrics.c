@@ -5,6 +5,7 @@
  * the anti-aliasing test take the per-pixel one, in 16-bit units. */
 #include "compare/compare.h"
 #include "compare/compare_metrics.h"
+#include "compare/compare_peers.h"
 
 #include <errno.h>
 #include <math.h>
@@ -22,7 +23,9 @@ void pdc_metrics_empty(pdc_metrics* m, int width, int height)
     m->depth = 8;
     m->channels = 3;
     m->psnr = INFINITY;
+    m->ssim = 1;
     for (int i = 0; i < 4; i++) m->bbox[i] = -1;
+    for (int i = 0; i < 4; i++) m->region_box[i] = -1;
 }
 
 static void metrics_finish(pdc_metrics* m)
@@ -183,14 +186,34 @@ int pdc_metrics_pass(const pdc_metrics* m, const pdc_settings* s, char* why, siz
                  m->rms, s->tolerance, m->diff_pixels, px_differ(m->diff_pixels), m->max_diff);
         return 0;
     }
+    char by[64];
+    if (s->color_threshold >= 0)
+        snprintf(by, sizeof by, "by a %s colour distance over %g",
+                 s->color_metric == PDC_COLOR_YIQ ? "YIQ" : "OKLab", s->color_threshold);
+    else
+        snprintf(by, sizeof by, "by more than %d", s->threshold);
     if (s->max_pixels >= 0 && m->diff_pixels > s->max_pixels) {
-        snprintf(why, whylen, "%ld %s by more than %d, over --max-pixels %ld",
-                 m->diff_pixels, px_differ(m->diff_pixels), s->threshold, s->max_pixels);
+        snprintf(why, whylen, "%ld %s %s, over --max-pixels %ld",
+                 m->diff_pixels, px_differ(m->diff_pixels), by, s->max_pixels);
         return 0;
     }
     if (s->max_pixels_pct >= 0 && m->diff_fraction * 100 > s->max_pixels_pct) {
-        snprintf(why, whylen, "%.4g%% of the pixels differ by more than %d, over --max-pixels %g%%",
-                 m->diff_fraction * 100, s->threshold, s->max_pixels_pct);
+        snprintf(why, whylen, "%.4g%% of the pixels differ %s, over --max-pixels %g%%",
+                 m->diff_fraction * 100, by, s->max_pixels_pct);
+        return 0;
+    }
+    if (s->max_region >= 0 && m->region_area > s->max_region) {
+        snprintf(why, whylen, "a region of %ld differing pixels at %d,%d-%d,%d (of %d regions), "
+                 "over --max-region %ld", m->region_area, m->region_box[0], m->region_box[1],
+                 m->region_box[2], m->region_box[3], m->regions, s->max_region);
+        return 0;
+    }
+    if (s->min_ssim >= 0 && !(m->ssim >= s->min_ssim)) {
+        if (isnan(m->ssim))
+            snprintf(why, whylen, "SSIM undefined (the images are under 8x8 pixels), --min-ssim %g",
+                     s->min_ssim);
+        else
+            snprintf(why, whylen, "SSIM %.6f < --min-ssim %g", m->ssim, s->min_ssim);
         return 0;
     }
     return 1;
@@ -253,71 +276,16 @@ int pdc_image_to8(const pdr_image* img, pdr_image* out, int* owned)
     return 0;
 }
 
-/* ---- pixelmatch's anti-aliasing test ----------------------------------- */
-
-/* Luma of a pixel blended over white (pixelmatch's YIQ Y). */
-static double luma(const uint8_t* p)
-{
-    double a = p[3] / 255.0;
-    double r = 255 + (p[0] - 255) * a, g = 255 + (p[1] - 255) * a, b = 255 + (p[2] - 255) * a;
-    return r * 0.29889531 + g * 0.58662247 + b * 0.11448223;
-}
-
-static const uint8_t* at(const pdr_image* im, int x, int y)
-{
-    return im->data + (size_t)y * (size_t)im->stride + 4 * (size_t)x;
-}
-
-/* Whether (x, y) has more than two neighbours identical to it in im. */
-static int many_siblings(const pdr_image* im, int x1, int y1)
-{
-    int x0 = x1 > 0 ? x1 - 1 : 0, y0 = y1 > 0 ? y1 - 1 : 0;
-    int x2 = x1 < im->width - 1 ? x1 + 1 : x1, y2 = y1 < im->height - 1 ? y1 + 1 : y1;
-    int zeroes = x1 == x0 || x1 == x2 || y1 == y0 || y1 == y2;
-    const uint8_t* c = at(im, x1, y1);
-    for (int x = x0; x <= x2; x++)
-        for (int y = y0; y <= y2; y++) {
-            if (x == x1 && y == y1) continue;
-            if (memcmp(c, at(im, x, y), 4) == 0) zeroes++;
-            if (zeroes > 2) return 1;
-        }
-    return 0;
-}
-
-/* pixelmatch's antialiased(): (x1, y1) of im lies on an edge between a darker
- * and a brighter neighbour, and one of those sits in a flat area in both
- * images, so a rasterizer may shade it either way. */
-static int antialiased(const pdr_image* im, int x1, int y1, const pdr_image* other)
-{
-    int x0 = x1 > 0 ? x1 - 1 : 0, y0 = y1 > 0 ? y1 - 1 : 0;
-    int x2 = x1 < im->width - 1 ? x1 + 1 : x1, y2 = y1 < im->height - 1 ? y1 + 1 : y1;
-    int zeroes = x1 == x0 || x1 == x2 || y1 == y0 || y1 == y2;
-    double lmin = 0, lmax = 0;
-    int minx = -1, miny = -1, maxx = -1, maxy = -1;
-    double yc = luma(at(im, x1, y1));
-    for (int x = x0; x <= x2; x++)
-        for (int y = y0; y <= y2; y++) {
-            if (x == x1 && y == y1) continue;
-            const uint8_t* q = at(im, x, y);
-            double d = memcmp(at(im, x1, y1), q, 4) == 0 ? 0 : yc - luma(q);
-            if (d == 0) {
-                if (++zeroes > 2) return 0;
-            } else if (d < lmin) {
-                lmin = d, minx = x, miny = y;
-            } else if (d > lmax) {
-                lmax = d, maxx = x, maxy = y;
-            }
-        }
-    if (minx < 0 || maxx < 0) return 0;
-    return (many_siblings(im, minx, miny) && many_siblings(other, minx, miny))
-           || (many_siblings(im, maxx, maxy) && many_siblings(other, maxx, maxy));
-}
-
 /* ---- the general measure ----------------------------------------------- */
 
 static unsigned chan16(const pdr_image* im, const uint8_t* row, int x, int c)
 {
     return im->depth == 16 ? ((const uint16_t*)row)[4 * x + c] : row[4 * x + c] * 257u;
+}
+
+static const uint8_t* at8(const pdr_image* im, int x, int y)
+{
+    return im->data + (size_t)y * (size_t)im->stride + 4 * (size_t)x;
 }
 
 static int excluded_map(const pdr_image* e, const pdc_settings* s, const pdr_image* mask,
@@ -350,21 +318,23 @@ static int excluded_map(const pdr_image* e, const pdc_settings* s, const pdr_ima
     return 0;
 }
 
-int pdc_measure(const pdr_image* e, const pdr_image* a, const pdc_settings* s,
-                const pdr_image* mask, pdc_metrics* m)
+/* The per-pixel measure; the differing pixels into dmap (w*h), the
+ * exclusions into *exmap (owned by the caller), e8/a8 the 8-bit images. */
+static int measure_general(const pdr_image* e, const pdr_image* a, const pdr_image* e8,
+                           const pdr_image* a8, const pdc_settings* s, const pdr_image* mask,
+                           uint8_t* dmap, uint8_t** exmap, pdc_metrics* m)
 {
     int d16 = e->depth == 16 || a->depth == 16;
-    if (!d16 && !s->nrect && !mask && !s->ignore_aa) return pdc_image_metrics(e, a, s->threshold, m);
     pdc_metrics_empty(m, e->width, e->height);
-    if (e->width != a->width || e->height != a->height) return -EINVAL;
     m->depth = d16 ? 16 : 8;
     uint8_t* ex = NULL;
-    pdr_image e8 = { 0 }, a8 = { 0 };
-    int own_e = 0, own_a = 0;
+    pdc_color* col = NULL;
     int r = excluded_map(e, s, mask, &ex);
-    if (r == 0 && s->ignore_aa) {
-        r = pdc_image_to8(e, &e8, &own_e);
-        if (r == 0) r = pdc_image_to8(a, &a8, &own_a);
+    *exmap = ex;
+    if (r == 0 && s->color_threshold >= 0) {
+        col = malloc(sizeof *col);
+        if (!col) r = -ENOMEM;
+        else pdc_color_init(col, s);
     }
     if (r < 0) goto done;
     const unsigned unit = d16 ? 257 : 1;   // one 8-bit step in the units summed
@@ -394,8 +364,11 @@ int pdc_measure(const pdr_image* e, const pdr_image* a, const pdc_settings* s,
             if (ve[3] != opaque) op_e = 0;
             if (va[3] != opaque) op_a = 0;
             if (md == 0) continue;
-            if (s->ignore_aa && md > thr
-                && (antialiased(&e8, x, y, &a8) || antialiased(&a8, x, y, &e8))) {
+            // The pixel test: pixelmatch's colour distance, or the largest channel step.
+            size_t i8 = (size_t)y * (size_t)e->width + (size_t)x;
+            int differs = col ? pdc_color_differs(col, at8(e8, x, y), at8(a8, x, y), i8) : md > thr;
+            if (s->ignore_aa && differs
+                && (pdc_antialiased(e8, x, y, a8) || pdc_antialiased(a8, x, y, e8))) {
                 naa++;
                 continue;
             }
@@ -404,7 +377,8 @@ int pdc_measure(const pdr_image* e, const pdr_image* a, const pdc_settings* s,
             max_diff = md > max_diff ? md : max_diff;
             max_ad = d[3] > max_ad ? d[3] : max_ad;
             nalpha += d[3] != 0;
-            if (md > thr) {
+            if (differs) {
+                dmap[i8] = 1;
                 ndiff++;
                 if (x < x0) x0 = x;
                 if (x > x1) x1 = x;
@@ -431,8 +405,67 @@ int pdc_measure(const pdr_image* e, const pdr_image* a, const pdc_settings* s,
     }
     metrics_finish(m);
 done:
+    free(col);
+    return r;
+}
+
+/* The differing pixels of the fast path (largest channel step > threshold), inside its box. */
+static void fast_diff_map(const pdr_image* e, const pdr_image* a, int threshold,
+                          const pdc_metrics* m, uint8_t* dmap)
+{
+    for (int y = m->bbox[1]; m->bbox[0] >= 0 && y <= m->bbox[3]; y++)
+        for (int x = m->bbox[0]; x <= m->bbox[2]; x++)
+            if (px_maxdiff(at8(e, x, y), at8(a, x, y)) > threshold)
+                dmap[(size_t)y * (size_t)e->width + (size_t)x] = 1;
+}
+
+int pdc_measure(const pdr_image* e0, const pdr_image* a0, const pdc_settings* s,
+                const pdr_image* mask, pdc_metrics* m)
+{
+    pdc_metrics_empty(m, e0->width, e0->height);
+    if (e0->width != a0->width || e0->height != a0->height) return -EINVAL;
+    pdr_image ce = { 0 }, ca = { 0 }, e8 = { 0 }, a8 = { 0 };
+    int own_e = 0, own_a = 0, r = 0;
+    uint8_t* dmap = NULL;
+    uint8_t* ex = NULL;
+    const pdr_image* e = e0;
+    const pdr_image* a = a0;
+    if (s->composite) {
+        // What a viewer shows: over the background, invisible bytes gone.
+        r = pdc_composite(e0, s->composite_bg, &ce);
+        if (r == 0) r = pdc_composite(a0, s->composite_bg, &ca);
+        if (r < 0) goto done;
+        e = &ce;
+        a = &ca;
+    }
+    int d16 = e->depth == 16 || a->depth == 16;
+    int fast = !d16 && !s->nrect && !mask && !s->ignore_aa && s->color_threshold < 0;
+    if (fast) {
+        r = pdc_image_metrics(e, a, s->threshold, m);
+        if (r < 0 || (m->max_diff == 0 && m->sse == 0)) goto done;
+        e8 = *e;
+        a8 = *a;
+    } else {
+        r = pdc_image_to8(e, &e8, &own_e);
+        if (r == 0) r = pdc_image_to8(a, &a8, &own_a);
+        if (r < 0) goto done;
+    }
+    dmap = calloc((size_t)e->width, (size_t)e->height);
+    if (!dmap) {
+        r = -ENOMEM;
+        goto done;
+    }
+    if (fast) fast_diff_map(e, a, s->threshold, m, dmap);
+    else r = measure_general(e, a, &e8, &a8, s, mask, dmap, &ex, m);
+    if (r < 0) goto done;
+    if (m->diff_pixels) r = pdc_regions(dmap, e->width, e->height, m);
+    if (r == 0) r = pdc_image_ssim(&e8, &a8, ex, &m->ssim);
+done:
+    free(dmap);
     free(ex);
     if (own_e) pdr_image_free(&e8);
     if (own_a) pdr_image_free(&a8);
+    pdr_image_free(&ce);
+    pdr_image_free(&ca);
     return r;
 }

@@ -60,6 +60,15 @@ static json_object* metrics_json(const pdc_metrics* m)
         for (int i = 0; i < 4; i++) json_object_array_add(bb, json_object_new_int(m->bbox[i]));
     }
     json_object_object_add(o, "bbox", bb);
+    json_object_object_add(o, "ssim", jnum(m->ssim));
+    json_object_object_add(o, "regions", json_object_new_int(m->regions));
+    json_object_object_add(o, "region_area", json_object_new_int64(m->region_area));
+    json_object* rb = NULL;
+    if (m->region_box[0] >= 0) {
+        rb = json_object_new_array();
+        for (int i = 0; i < 4; i++) json_object_array_add(rb, json_object_new_int(m->region_box[i]));
+    }
+    json_object_object_add(o, "region_box", rb);
     return o;
 }
 
@@ -81,6 +90,7 @@ static json_object* pair_json(const pdc_pair* p)
     json_object_object_add(ru, "threshold", json_object_new_int(p->threshold));
     json_object_object_add(ru, "manifest_line", p->rule_line ? json_object_new_int(p->rule_line) : NULL);
     json_object_object_add(ru, "reason", jstr_or_null(p->reason));
+    if (p->warning[0]) json_object_object_add(o, "warning", jstr_or_null(p->warning));
     json_object_object_add(o, "rules", ru);
     if (p->hash[0]) {
         static const char* const hs[] = { NULL, "match", "differ", "absent" };
@@ -110,6 +120,17 @@ static json_object* pair_json(const pdc_pair* p)
             json_object_array_add(ff, fo);
         }
         json_object_object_add(v, "failed_frames", ff);
+        // ffmpeg's ssim and psnr filters frame by frame (null: +inf, identical).
+        json_object* qs = json_object_new_array();
+        json_object* qp = json_object_new_array();
+        for (int i = 0; i < p->nq; i++) {
+            json_object_array_add(qs, jnum(p->q_ssim[i]));
+            json_object_array_add(qp, jnum(p->q_psnr[i]));
+        }
+        json_object_object_add(v, "frames_ssim", qs);
+        json_object_object_add(v, "frames_psnr", qp);
+        json_object_object_add(v, "ssim_min", p->ssim_min_frame >= 0 ? jnum(p->ssim_min) : NULL);
+        json_object_object_add(v, "ssim_min_frame", p->ssim_min_frame >= 0 ? json_object_new_int(p->ssim_min_frame) : NULL);
         json_object_object_add(o, "video", v);
     }
     json_object* shots = json_object_new_array();
@@ -291,6 +312,18 @@ static void html_metrics(FILE* f, const pdc_pair* p)
         fputs("<tr><th>PSNR</th><td>", f);
         html_num(f, m->psnr, "%.2f");
         fputs(" dB</td></tr>\n", f);
+        fputs("<tr><th>SSIM</th><td>", f);
+        html_num(f, m->ssim, "%.6f");
+        if (p->kind == PDC_VIDEO && p->ssim_min_frame >= 0) {
+            fputs(" (lowest: ", f);
+            html_num(f, p->ssim_min, "%.6f");
+            fprintf(f, " in frame %d)", p->ssim_min_frame);
+        }
+        fputs("</td></tr>\n", f);
+        if (m->regions)
+            fprintf(f, "<tr><th>regions</th><td>%d (8-connected); largest %ld px in x %d–%d, y %d–%d</td></tr>\n",
+                    m->regions, m->region_area, m->region_box[0], m->region_box[2], m->region_box[1],
+                    m->region_box[3]);
         fprintf(f, "<tr><th>max channel difference</th><td>%d</td></tr>\n", m->max_diff);
         fprintf(f, "<tr><th>differing pixels</th><td>%ld (%.4g %%)", m->diff_pixels,
                 m->diff_fraction * 100);

@@ -28,6 +28,8 @@ pdc_pair* pdc_result_add(pdc_result* res, const char* name, const char* e, const
     memset(p, 0, sizeof *p);
     p->kind = kind;
     p->worst_frame = -1;
+    p->ssim_min = 1;
+    p->ssim_min_frame = -1;
     pdc_metrics_empty(&p->m, 0, 0);
     p->name = strdup(name);
     p->expected = strdup(e ? e : "");
@@ -52,6 +54,8 @@ static void pair_free(pdc_pair* p)
     free(p->actual);
     free(p->reason);
     free(p->fail_frame);
+    free(p->q_ssim);
+    free(p->q_psnr);
     for (int i = 0; i < p->nshot; i++) {
         free(p->shot[i].expected);
         free(p->shot[i].actual);

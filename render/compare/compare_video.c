@@ -6,9 +6,11 @@
 #include "compare/compare.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_peers.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +87,67 @@ static int drain(const pdc_codecs* cd, pdv_reader* rd)
     return r;
 }
 
+/* The frame's SSIM and PSNR into the pair's per-frame lists. */
+static int push_quality(pdc_pair* p, int k, double ssim, double psnr)
+{
+    if (k >= p->nq) {
+        double* a = realloc(p->q_ssim, sizeof *a * (size_t)(k + 1));
+        if (!a) return -ENOMEM;
+        p->q_ssim = a;
+        double* b = realloc(p->q_psnr, sizeof *b * (size_t)(k + 1));
+        if (!b) return -ENOMEM;
+        p->q_psnr = b;
+        p->nq = k + 1;
+    }
+    p->q_ssim[k] = ssim;
+    p->q_psnr[k] = psnr;
+    if (p->ssim_min_frame < 0 || ssim < p->ssim_min || (isnan(ssim) && !isnan(p->ssim_min))) {
+        p->ssim_min = ssim;
+        p->ssim_min_frame = k;
+    }
+    return 0;
+}
+
+/* ffmpeg's ssim and psnr filters on the decoded planes, as they see an
+ * 8-bit Y'CbCr video: SSIM of the Y plane, PSNR of the MSE over all planes
+ * weighted by their sizes (its psnr_avg).  -1 when the frames are not
+ * such planes (then the RGBA frames' luma and RGB PSNR stand). */
+static int plane_quality(const pdv_planes* e, const pdv_planes* a, const char* fmt_e,
+                         const char* fmt_a, double* ssim, double* psnr)
+{
+    if (strncmp(fmt_e, "yuv", 3) != 0 || strcmp(fmt_e, fmt_a) != 0 || e->nplane < 3
+        || e->nplane != a->nplane || e->format != a->format || e->width != a->width
+        || e->height != a->height || e->rowbytes[0] != e->width || e->rows[0] != e->height)
+        return -1;
+    for (int i = 0; i < e->nplane; i++)
+        if (e->rowbytes[i] != a->rowbytes[i] || e->rows[i] != a->rows[i]) return -1;
+    double sse = 0, n = 0;
+    int r0 = e->rows[0], r1 = -1;
+    for (int i = 0; i < e->nplane; i++) {
+        for (int y = 0; y < e->rows[i]; y++) {
+            const uint8_t* pe = e->data[i] + (ptrdiff_t)y * e->linesize[i];
+            const uint8_t* pa = a->data[i] + (ptrdiff_t)y * a->linesize[i];
+            if (memcmp(pe, pa, (size_t)e->rowbytes[i]) == 0) continue;
+            uint64_t row = 0;
+            for (int x = 0; x < e->rowbytes[i]; x++) {
+                int d = pe[x] - pa[x];
+                row += (uint64_t)(d * d);
+            }
+            sse += (double)row;
+            if (i == 0) {
+                if (r1 < 0) r0 = y;
+                r1 = y;
+            }
+        }
+        n += (double)e->rowbytes[i] * e->rows[i];
+    }
+    double mse = sse / n;
+    *psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
+    *ssim = pdc_ssim_plane(e->data[0], e->linesize[0], a->data[0], a->linesize[0], e->width,
+                           e->height, r0, r1);
+    return 0;
+}
+
 static int too_big(const pdc_settings* s, int w, int h)
 {
     return (double)w * (double)h > (double)s->max_image_pixels;
@@ -150,6 +213,10 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
         int want_diff = single && c->s->diff_path && !diff_written;
         if (identical && !(want_diff && k == 0)) {
             n_all += (double)ie->width * ie->height * 3;
+            if (push_quality(p, k, 1, INFINITY) < 0) {
+                pdc_fatal(c, -ENOMEM, "out of memory");
+                goto done;
+            }
             continue;
         }
         pdr_image fe, fa;
@@ -172,6 +239,15 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
             pdc_pair_message(p, "frame %d: size differs: expected %dx%d, actual %dx%d",
                              k, fe.width, fe.height, fa.width, fa.height);
             break;
+        }
+        double q_ssim, q_psnr;
+        if (plane_quality(&pe, &pa, ie->pix_fmt, ia->pix_fmt, &q_ssim, &q_psnr) == 0) {
+            m.ssim = q_ssim;
+            m.psnr = q_psnr;
+        }
+        if (push_quality(p, k, m.ssim, m.psnr) < 0) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            goto done;
         }
         sse_all += m.sse;
         n_all += (double)m.width * m.height * m.channels;

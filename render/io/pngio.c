@@ -259,7 +259,7 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     }
     int ct = png_get_color_type(png, info);
     int bd = png_get_bit_depth(png, info);
-    int depth = bd == 16 && st->keep16 ? 16 : 8;
+    volatile int depth = bd == 16 && st->keep16 ? 16 : 8;  // read after the IEND setjmp
     if (bd == 16 && depth == 8) png_set_strip_16(png);
     if (depth == 16) {
         const uint16_t probe = 1;
@@ -267,9 +267,10 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     }
     if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (ct == PNG_COLOR_TYPE_GRAY && bd < 8) png_set_expand_gray_1_2_4_to_8(png);
-    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    int trns = png_get_valid(png, info, PNG_INFO_tRNS) && (ct == PNG_COLOR_TYPE_PALETTE || !st->trns_palette_only);
+    if (trns) png_set_tRNS_to_alpha(png);
     if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
-    if (!(ct & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
+    if (!(ct & PNG_COLOR_MASK_ALPHA) && !trns)
         png_set_filler(png, 0xffff, PNG_FILLER_AFTER);
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
@@ -285,7 +286,12 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     png_read_image(png, rows);
     free(rows);
     rows = NULL;
-    png_read_end(png, NULL);
+    // Every row is in: a file that ends before IEND (or breaks after the
+    // image data) is read with a warning, as matplotlib and odiff read it.
+    if (setjmp(png_jmpbuf(png)) == 0) png_read_end(png, NULL);
+    else if (st->warning && st->warning_len)
+        snprintf(st->warning, st->warning_len, "%s: no complete IEND chunk after the image data (%s); read anyway",
+                 name, msg);
     png_destroy_read_struct(&png, &info, NULL);
     img->width = (int)w;
     img->height = (int)h;
@@ -297,6 +303,7 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
 
 static void default_read_settings(pdr_png_read_settings* s)
 {
+    memset(s, 0, sizeof *s);
     s->max_pixels = PDR_PNG_MAX_PIXELS;
     s->keep16 = 0;
 }

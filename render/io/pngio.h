@@ -4,7 +4,9 @@
  * `stride` bytes apart: 8 bits per channel, or 16 (native-endian uint16)
  * when a reader asks to keep a 16-bit file's depth.  Reading is bounded:
  * the header is checked against a pixel budget before any pixel buffer is
- * allocated, and libpng's chunk and size limits are set.  Writing is atomic (afile.h) and deterministic: no
+ * allocated, and libpng's chunk and size limits are set.  A file whose image
+ * data is complete but which ends before IEND is read (with a warning, as
+ * matplotlib and odiff read it); image data cut short is an error.  Writing is atomic (afile.h) and deterministic: no
  * time chunk, fixed filter and compression for a given `fast` flag.
  * Functions return 0 or a negative code and put a message into err.
  */
@@ -32,8 +34,12 @@ typedef struct pdr_png_header {
 } pdr_png_header;
 
 typedef struct pdr_png_read_settings {
-    long max_pixels;   // width*height allowed; larger files are refused from the header
-    int  keep16;       // 16-bit files stay 16-bit (depth 16), else they are cut to 8
+    long   max_pixels;   // width*height allowed; larger files are refused from the header
+    int    keep16;       // 16-bit files stay 16-bit (depth 16), else they are cut to 8
+    int    trns_palette_only; // 1: a grey or RGB file's tRNS colour is ignored (matplotlib's
+                              //   reading); a palette's tRNS is applied either way
+    char*  warning;      // set to a one-line message when a defect was read past (no IEND), or NULL
+    size_t warning_len;  // bytes at warning
 } pdr_png_read_settings;
 
 enum pdr_png_flags {

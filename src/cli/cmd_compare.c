@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "compare/compare.h"
+#include "compare/compare_manifest.h"
 
 static const char usage_text[] =
     "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
@@ -29,6 +30,21 @@ static const char usage_text[] =
     "  --ignore-aa         antialiased edge pixels (pixelmatch's test) count as equal: a\n"
     "                      rasterizer's one-pixel edge shift passes, a moved line does not\n"
     "  --mask MASK.png     exclude MASK's non-black opaque pixels (same size as the images)\n"
+    "  --color-threshold T  pixelmatch's test: a pixel differs when its colour distance\n"
+    "                      exceeds T (0..1; pixelmatch's default is 0.1), in place of\n"
+    "                      --threshold; without --tolerance the rule is --max-pixels\n"
+    "                      (default 0), as pixelmatch counts mismatched pixels\n"
+    "  --color-metric oklab|yiq  the distance: oklab (default; pixelmatch 8.0: OKLab\n"
+    "                      lightness Lr and HyAB) or yiq (pixelmatch up to 7.2)\n"
+    "  --composite[=COLOR] compare RGBA composited over COLOR (white, black, #RRGGBB;\n"
+    "                      default white) as pixelmatch and odiff show it: differences\n"
+    "                      in invisible bytes of transparent pixels vanish\n"
+    "  --png-trns apply|matplotlib  a PNG's tRNS chunk: applied (default, the PNG\n"
+    "                      spec, pixelmatch, odiff) or matplotlib's reading (applied for\n"
+    "                      palette files, ignored for grey and RGB files)\n"
+    "  --min-ssim S        fail when SSIM (ffmpeg's ssim filter, on luma) is below S\n"
+    "  --max-region N      fail when the largest 8-connected region of differing\n"
+    "                      pixels has more than N pixels (scattered noise passes)\n"
     "  --manifest FILE     per-file rules (default EXPECTED/tolerances for directories):\n"
     "                      lines 'GLOB RMS|- [N|P%|-] [threshold=T] [aa=0|1]\n"
     "                      [mask=X,Y,W,H]... [reason]', first match wins\n"
@@ -79,6 +95,12 @@ enum {
     OPT_HASHES,
     OPT_WRITE_HASHES,
     OPT_JUNIT,
+    OPT_COLOR_THRESHOLD,
+    OPT_COLOR_METRIC,
+    OPT_COMPOSITE,
+    OPT_PNG_TRNS,
+    OPT_MIN_SSIM,
+    OPT_MAX_REGION,
 };
 
 static int usage_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -143,9 +165,17 @@ static void print_pair(FILE* o, const pdc_pair* p)
                 p->m.diff_pixels, p->m.diff_fraction * 100);
         if (p->kind == PDC_VIDEO)
             fprintf(o, "  frames %d/%d, %d failing", p->frames_compared, p->frames_e, p->nfail_frame);
+        if (p->kind == PDC_VIDEO && p->ssim_min_frame >= 0)
+            fprintf(o, "  ssim %.6f (frame %d)", p->ssim_min, p->ssim_min_frame);
+        else if (p->kind != PDC_VIDEO)
+            fprintf(o, "  ssim %.6f", p->m.ssim);
+        if (p->m.regions)
+            fprintf(o, "  regions %d, largest %ld px at %d,%d-%d,%d", p->m.regions, p->m.region_area,
+                    p->m.region_box[0], p->m.region_box[1], p->m.region_box[2], p->m.region_box[3]);
     }
     fputc('\n', o);
     if (p->message[0]) pd_cli_textf(o, "        %s\n", p->message);
+    if (p->warning[0]) pd_cli_textf(o, "        warning: %s\n", p->warning);
 }
 
 int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
@@ -170,13 +200,19 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "hashes",        required_argument, NULL, OPT_HASHES },
         { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
         { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "color-threshold", required_argument, NULL, OPT_COLOR_THRESHOLD },
+        { "color-metric",  required_argument, NULL, OPT_COLOR_METRIC },
+        { "composite",     optional_argument, NULL, OPT_COMPOSITE },
+        { "png-trns",      required_argument, NULL, OPT_PNG_TRNS },
+        { "min-ssim",      required_argument, NULL, OPT_MIN_SSIM },
+        { "max-region",    required_argument, NULL, OPT_MAX_REGION },
         { "verbose",       no_argument,       NULL, 'v' },
         { "help",          no_argument,       NULL, 'h' },
         { NULL, 0, NULL, 0 },
     };
     pdc_settings s;
     pdc_default_settings(&s);
-    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0;
+    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0, rule_given = 0;
     // 0 makes glibc's getopt start afresh: this runs more than once in one
     // process (tests call it directly).  GNU permutation lets options follow
     // the operands.
@@ -260,6 +296,39 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         case OPT_JUNIT:
             s.junit_path = optarg;
             break;
+        case OPT_COLOR_THRESHOLD:
+            if (parse_double(optarg, 0, 1, &s.color_threshold) < 0)
+                return usage_error("--color-threshold '%s': expected a number from 0 to 1", optarg);
+            rule_given = 1;
+            break;
+        case OPT_COLOR_METRIC:
+            if (strcmp(optarg, "oklab") == 0) s.color_metric = PDC_COLOR_OKLAB;
+            else if (strcmp(optarg, "yiq") == 0) s.color_metric = PDC_COLOR_YIQ;
+            else return usage_error("--color-metric '%s': expected oklab or yiq", optarg);
+            break;
+        case OPT_COMPOSITE:
+            s.composite = 1;
+            if (optarg && pdc_parse_color(optarg, s.composite_bg) < 0)
+                return usage_error("--composite=%s: expected white, black or #RRGGBB", optarg);
+            break;
+        case OPT_PNG_TRNS:
+            if (strcmp(optarg, "apply") == 0) s.png_trns = PDC_TRNS_APPLY;
+            else if (strcmp(optarg, "matplotlib") == 0) s.png_trns = PDC_TRNS_MATPLOTLIB;
+            else return usage_error("--png-trns '%s': expected apply or matplotlib", optarg);
+            break;
+        case OPT_MIN_SSIM:
+            if (parse_double(optarg, 0, 1, &s.min_ssim) < 0)
+                return usage_error("--min-ssim '%s': expected a number from 0 to 1", optarg);
+            rule_given = 1;
+            break;
+        case OPT_MAX_REGION: {
+            long n;
+            if (parse_long(optarg, 0, LONG_MAX, &n) < 0)
+                return usage_error("--max-region '%s': expected a pixel count N >= 0", optarg);
+            s.max_region = n;
+            rule_given = 1;
+            break;
+        }
         case 'v':
             verbose = 1;
             break;
@@ -283,7 +352,9 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         return usage_error("--update needs EXPECTED (for hashes use --write-hashes)");
     // A pixel budget alone means "up to N pixels may change", which the
     // exact-match default RMS rule would veto.
-    if (max_pixels_given && !tolerance_given) s.tolerance = -1;
+    if ((max_pixels_given || rule_given) && !tolerance_given) s.tolerance = -1;
+    // pixelmatch's verdict is its count of mismatched pixels.
+    if (s.color_threshold >= 0 && !max_pixels_given && !tolerance_given) s.max_pixels = 0;
     struct stat st;
     if (s.diff_path && expected && stat(expected, &st) == 0 && S_ISDIR(st.st_mode))
         return usage_error("--diff %s: needs two images or two videos; for directories use "
