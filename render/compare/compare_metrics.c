@@ -188,7 +188,7 @@ int pdc_metrics_pass(const pdc_metrics* m, const pdc_settings* s, char* why, siz
     }
     char by[64];
     if (s->color_threshold >= 0)
-        snprintf(by, sizeof by, "by a %s colour distance over %g",
+        snprintf(by, sizeof by, "by a colour distance (%s) over %g",
                  s->color_metric == PDC_COLOR_YIQ ? "YIQ" : "OKLab", s->color_threshold);
     else
         snprintf(by, sizeof by, "by more than %d", s->threshold);

@@ -173,6 +173,15 @@ char* pdc_result_json(const pdc_result* res, const pdc_settings* s)
     json_object_object_add(st, "strict", json_object_new_boolean(s->strict));
     json_object_object_add(st, "ignore_aa", json_object_new_boolean(s->ignore_aa));
     json_object_object_add(st, "mask", jstr_or_null(s->mask_path));
+    json_object_object_add(st, "color_threshold", s->color_threshold >= 0 ? jnum(s->color_threshold) : NULL);
+    json_object_object_add(st, "color_metric", json_object_new_string(s->color_metric == PDC_COLOR_YIQ ? "yiq" : "oklab"));
+    char bg[8] = "";
+    if (s->composite)
+        snprintf(bg, sizeof bg, "#%02x%02x%02x", s->composite_bg[0], s->composite_bg[1], s->composite_bg[2]);
+    json_object_object_add(st, "composite", s->composite ? json_object_new_string(bg) : NULL);
+    json_object_object_add(st, "png_trns", json_object_new_string(s->png_trns == PDC_TRNS_MATPLOTLIB ? "matplotlib" : "apply"));
+    json_object_object_add(st, "min_ssim", s->min_ssim >= 0 ? jnum(s->min_ssim) : NULL);
+    json_object_object_add(st, "max_region", s->max_region >= 0 ? json_object_new_int64(s->max_region) : NULL);
     json_object_object_add(o, "settings", st);
     json_object* cnt = json_object_new_object();
     json_object_object_add(cnt, "pairs", json_object_new_int(res->npair));

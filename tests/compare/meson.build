@@ -25,3 +25,6 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# issue 20: the peers' own answers, the peers run (TAP SKIP without them; CI=true fails instead)
+test('t8060-pixelmatch', python3, args: [files('t8060-pixelmatch.py'), compare_cli, meson.project_source_root() / 'tests/peers/pixelmatch'],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
