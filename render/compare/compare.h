@@ -89,7 +89,7 @@ typedef struct pdc_settings {
     int         color_metric;    // PDC_COLOR_OKLAB (pixelmatch 8) or PDC_COLOR_YIQ (<= 7.2)
     int         composite;       // 1: RGBA composited over composite_bg before measuring
     unsigned char composite_bg[3]; // that background, R G B (default white)
-    int         png_trns;        // PDC_TRNS_APPLY (PNG spec, default) or PDC_TRNS_MATPLOTLIB
+    int         png_trns;        // PDC_TRNS_APPLY (PNG spec, default) or PDC_TRNS_MATPLOTLIB (ignored)
     double      min_ssim;        // a pair fails when its SSIM is below this; < 0: no such rule
     long        max_region;      // largest 8-connected region of differing pixels allowed; < 0: none
 } pdc_settings;

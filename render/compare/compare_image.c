@@ -22,7 +22,7 @@
 typedef struct load_job {
     const char*    path;      // file to read
     long           max_px;    // pixel budget
-    int            trns_palette_only; // matplotlib's tRNS reading (--png-trns matplotlib)
+    int            ignore_trns; // matplotlib's reading: tRNS ignored (--png-trns matplotlib)
     pdr_image      img;       // its pixels
     int            r;         // the reader's result
     char           msg[512];  // and message
@@ -32,7 +32,7 @@ typedef struct load_job {
 static void* load_job_run(void* arg)
 {
     load_job* j = arg;
-    pdr_png_read_settings rs = { j->max_px, 1, j->trns_palette_only, j->warning, sizeof j->warning };
+    pdr_png_read_settings rs = { j->max_px, 1, j->ignore_trns, j->warning, sizeof j->warning };
     j->r = pdr_png_read_ex(j->path, &rs, &j->img, j->msg, sizeof j->msg);
     return NULL;
 }
@@ -147,8 +147,8 @@ void pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int s
 {
     long max_px = c->s->max_image_pixels;
     int tp = c->eff.png_trns == PDC_TRNS_MATPLOTLIB;
-    load_job je = { .path = p->expected, .max_px = max_px, .trns_palette_only = tp },
-             ja = { .path = p->actual, .max_px = max_px, .trns_palette_only = tp };
+    load_job je = { .path = p->expected, .max_px = max_px, .ignore_trns = tp },
+             ja = { .path = p->actual, .max_px = max_px, .ignore_trns = tp };
     pdr_png_header he, ha;
     char msg[512];
     // Both headers first: a broken or huge file, or a size mismatch, costs no decoding.

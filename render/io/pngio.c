@@ -267,7 +267,10 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     }
     if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (ct == PNG_COLOR_TYPE_GRAY && bd < 8) png_set_expand_gray_1_2_4_to_8(png);
-    int trns = png_get_valid(png, info, PNG_INFO_tRNS) && (ct == PNG_COLOR_TYPE_PALETTE || !st->trns_palette_only);
+    int trns = png_get_valid(png, info, PNG_INFO_tRNS) && !st->ignore_trns;
+    // libpng's palette expansion applies tRNS on its own: opaque it again after.
+    const volatile int pal_opaque = st->ignore_trns && ct == PNG_COLOR_TYPE_PALETTE
+                                    && png_get_valid(png, info, PNG_INFO_tRNS);
     if (trns) png_set_tRNS_to_alpha(png);
     if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
     if (!(ct & PNG_COLOR_MASK_ALPHA) && !trns)
@@ -286,6 +289,8 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     png_read_image(png, rows);
     free(rows);
     rows = NULL;
+    for (png_uint_32 y = 0; pal_opaque && y < h; y++)
+        for (png_uint_32 x = 0; x < w; x++) data[(size_t)y * rowbytes + 4 * x + 3] = 255;
     // Every row is in: a file that ends before IEND (or breaks after the
     // image data) is read with a warning, as matplotlib and odiff read it.
     if (setjmp(png_jmpbuf(png)) == 0) png_read_end(png, NULL);

@@ -36,8 +36,8 @@ typedef struct pdr_png_header {
 typedef struct pdr_png_read_settings {
     long   max_pixels;   // width*height allowed; larger files are refused from the header
     int    keep16;       // 16-bit files stay 16-bit (depth 16), else they are cut to 8
-    int    trns_palette_only; // 1: a grey or RGB file's tRNS colour is ignored (matplotlib's
-                              //   reading); a palette's tRNS is applied either way
+    int    ignore_trns;  // 1: the tRNS chunk is ignored, as matplotlib's compare_images()
+                         //   reads (Pillow's convert("RGB")); 0: applied (the PNG spec)
     char*  warning;      // set to a one-line message when a defect was read past (no IEND), or NULL
     size_t warning_len;  // bytes at warning
 } pdr_png_read_settings;

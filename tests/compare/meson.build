@@ -28,3 +28,5 @@ test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protoc
 # issue 20: the peers' own answers, the peers run (TAP SKIP without them; CI=true fails instead)
 test('t8060-pixelmatch', python3, args: [files('t8060-pixelmatch.py'), compare_cli, meson.project_source_root() / 'tests/peers/pixelmatch'],
      protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8061-png-readers', python3, args: [files('t8061-png-readers.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
