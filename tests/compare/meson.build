@@ -30,3 +30,7 @@ test('t8060-pixelmatch', python3, args: [files('t8060-pixelmatch.py'), compare_c
      protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
 test('t8061-png-readers', python3, args: [files('t8061-png-readers.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+test('t8062-ssim-ffmpeg', python3, args: [files('t8062-ssim-ffmpeg.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8063-regions', python3, args: [files('t8063-regions.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
