@@ -10,7 +10,11 @@ Node runs the release installed in $PD_NPM_PEERS (default
     opaque and transparent (a transparent-black pixel beside opaque white is a
     brightness step), each at several thresholds, with and without includeAA;
   - checkerboard:false pairs against --composite (pixels that differ only in
-    invisible bytes count as equal in both).
+    invisible bytes count as equal in both);
+  - the same pairs with --color-metric yiq against pixelmatch 7.1.0 (npm alias
+    pixelmatch7, YIQ as releases up to 7.2 measure it), with includeAA: the
+    anti-aliasing rule is 8.0.0's for both metrics (7.x's older one differs,
+    e.g. 6 pixels against 0 on fixture 5a/5b).
 Each case asserts pendulum's differing-pixel count equals pixelmatch's.
 Without node or the packages the test skips visibly, and fails when CI=true."""
 import json
@@ -46,7 +50,7 @@ import path from 'node:path';
 import {pathToFileURL} from 'node:url';
 import {createRequire} from 'node:module';
 const peers = process.env.PD_NPM_PEERS_DIR;
-const match = (await import(pathToFileURL(path.join(peers, 'pixelmatch', 'index.js')).href)).default;
+const match = (await import(pathToFileURL(process.env.PD_PIXELMATCH_JS).href)).default;
 const require = createRequire(path.join(peers, 'x.js'));
 const {PNG} = require('pngjs');
 const jobs = JSON.parse(fs.readFileSync(0, 'utf8'));
@@ -74,8 +78,8 @@ runner = os.path.join(tmp, "run.mjs")
 open(runner, "w").write(RUNNER)
 
 
-def node_run(jobs):
-    env = dict(os.environ, PD_NPM_PEERS_DIR=peers)
+def node_run(jobs, module=pm):
+    env = dict(os.environ, PD_NPM_PEERS_DIR=peers, PD_PIXELMATCH_JS=module)
     r = subprocess.run([node, runner], input=json.dumps(jobs), capture_output=True, text=True, env=env)
     if r.returncode != 0:
         sys.stderr.write(r.stderr)
@@ -83,8 +87,8 @@ def node_run(jobs):
     return json.loads(r.stdout)
 
 
-def ours(a, b, opts):
-    args = [cli, a, b, "--json", "--no-manifest"]
+def ours(a, b, opts, metric="oklab"):
+    args = [cli, a, b, "--json", "--no-manifest", "--color-metric", metric]
     t = opts.get("threshold")
     args += ["--color-threshold", str(0.1 if t is None else t)]
     if not opts.get("includeAA"):
@@ -188,12 +192,36 @@ cases.append(("invisible bytes of transparent pixels, checkerboard false / --com
               {"threshold": 0.1, "checkerboard": False, "includeAA": True}))
 
 counts = node_run([{"a": a, "b": b, "options": o} for _, a, b, o in cases])
-print(f"1..{len(cases)}")
+# YIQ, as releases up to 7.2 measure it: pixelmatch 7.1.0, installed by .ci/run
+# as the alias pixelmatch7 (PD_NPM_PEERS7 may point elsewhere).
+pm7_dir = os.environ.get("PD_NPM_PEERS7", peers)
+pm7 = os.path.join(pm7_dir, "pixelmatch7", "index.js")
+# The colour distance alone (includeAA): pendulum's anti-aliasing rule is
+# 8.0.0's for both metrics, 7.x's older rule is not offered.
+yiq = [(n, a, b, dict(o, includeAA=True)) for n, a, b, o in cases
+       if o.get("checkerboard") is None and (o.get("includeAA") or n.startswith("fixture"))]
+counts7 = node_run([{"a": a, "b": b, "options": o} for _, a, b, o in yiq], pm7) if os.path.exists(pm7) else None
+total = len(cases) + (len(yiq) if counts7 is not None else 1)
+print(f"1..{total}")
 bad = 0
 for i, ((name, a, b, o), c) in enumerate(zip(cases, counts), 1):
     mine = ours(a, b, o)
     ok = mine == c["count"]
     bad += not ok
     print(f"{'ok' if ok else 'not ok'} {i} - {name}: pendulum {mine}, pixelmatch {version} {c['count']}")
+i = len(cases)
+if counts7 is None:
+    ci = os.environ.get("CI") == "true"
+    bad += ci
+    print(f"{'not ok' if ci else 'ok'} {i + 1} - # SKIP --color-metric yiq: pixelmatch 7 missing at {pm7} "
+          "(npm install pixelmatch7@npm:pixelmatch@7.1.0)")
+else:
+    v7 = json.load(open(os.path.join(pm7_dir, "pixelmatch7", "package.json")))["version"]
+    for (name, a, b, o), c in zip(yiq, counts7):
+        i += 1
+        mine = ours(a, b, o, "yiq")
+        ok = mine == c["count"]
+        bad += not ok
+        print(f"{'ok' if ok else 'not ok'} {i} - YIQ {name}: pendulum {mine}, pixelmatch {v7} {c['count']}")
 shutil.rmtree(tmp, ignore_errors=True)
 sys.exit(1 if bad else 0)
