@@ -119,6 +119,17 @@ _pendulum()
         --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
             return
             ;;
+        --color-threshold | --min-ssim | --max-region)
+            return
+            ;;
+        --color-metric)
+            COMPREPLY=($(compgen -W 'oklab yiq' -- "$cur"))
+            return
+            ;;
+        --png-trns)
+            COMPREPLY=($(compgen -W 'apply matplotlib' -- "$cur"))
+            return
+            ;;
         --report | --generate)
             _filedir -d
             return
@@ -144,7 +155,8 @@ _pendulum()
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
-                --verbose --help' -- "$cur"))
+                --verbose --help --color-threshold --color-metric --composite --png-trns
+                --min-ssim --max-region' -- "$cur"))
             return
         fi
         _filedir
