@@ -413,10 +413,20 @@ done:
 static void fast_diff_map(const pdr_image* e, const pdr_image* a, int threshold,
                           const pdc_metrics* m, uint8_t* dmap)
 {
-    for (int y = m->bbox[1]; m->bbox[0] >= 0 && y <= m->bbox[3]; y++)
-        for (int x = m->bbox[0]; x <= m->bbox[2]; x++)
-            if (px_maxdiff(at8(e, x, y), at8(a, x, y)) > threshold)
-                dmap[(size_t)y * (size_t)e->width + (size_t)x] = 1;
+    for (int y = m->bbox[1]; m->bbox[0] >= 0 && y <= m->bbox[3]; y++) {
+        const uint8_t* pe = at8(e, 0, y);
+        const uint8_t* pa = at8(a, 0, y);
+        uint8_t* d = dmap + (size_t)y * (size_t)e->width;
+        // Branch-free, like row_measure, so it vectorizes.
+        for (int x = m->bbox[0]; x <= m->bbox[2]; x++) {
+            int dr = abs(pe[4 * x] - pa[4 * x]), dg = abs(pe[4 * x + 1] - pa[4 * x + 1]);
+            int db = abs(pe[4 * x + 2] - pa[4 * x + 2]), da = abs(pe[4 * x + 3] - pa[4 * x + 3]);
+            int md = dr > dg ? dr : dg;
+            md = md > db ? md : db;
+            md = md > da ? md : da;
+            d[x] = md > threshold;
+        }
+    }
 }
 
 int pdc_measure(const pdr_image* e0, const pdr_image* a0, const pdc_settings* s,

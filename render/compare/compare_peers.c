@@ -226,23 +226,35 @@ void pdc_luma_row(const uint8_t* p, int w, uint8_t* out)
     }
 }
 
+/* The 4x4 block sums of one block row: column sums over the 4 pixel rows
+ * first (a loop the compiler vectorizes), then 4 columns a block — the same
+ * integers as summing each block directly. */
 static void ssim_4x4(const uint8_t* a, ptrdiff_t sa, const uint8_t* b, ptrdiff_t sb,
-                     int (*sums)[4], int n)
+                     int (*sums)[4], int n, uint32_t* col)
 {
-    for (int z = 0; z < n; z++, a += 4, b += 4) {
-        uint32_t s1 = 0, s2 = 0, ss = 0, s12 = 0;
-        for (int y = 0; y < 4; y++)
-            for (int x = 0; x < 4; x++) {
-                int u = a[x + y * sa], v = b[x + y * sb];
-                s1 += (uint32_t)u;
-                s2 += (uint32_t)v;
-                ss += (uint32_t)(u * u + v * v);
-                s12 += (uint32_t)(u * v);
-            }
-        sums[z][0] = (int)s1;
-        sums[z][1] = (int)s2;
-        sums[z][2] = (int)ss;
-        sums[z][3] = (int)s12;
+    int w = 4 * n;
+    uint32_t* c1 = col;
+    uint32_t* c2 = col + w;
+    uint32_t* css = col + 2 * w;
+    uint32_t* c12 = col + 3 * w;
+    memset(col, 0, sizeof *col * 4 * (size_t)w);
+    for (int y = 0; y < 4; y++) {
+        const uint8_t* pa = a + y * sa;
+        const uint8_t* pb = b + y * sb;
+        for (int x = 0; x < w; x++) {
+            uint32_t u = pa[x], v = pb[x];
+            c1[x] += u;
+            c2[x] += v;
+            css[x] += u * u + v * v;
+            c12[x] += u * v;
+        }
+    }
+    for (int z = 0; z < n; z++) {
+        const int x = 4 * z;
+        sums[z][0] = (int)(c1[x] + c1[x + 1] + c1[x + 2] + c1[x + 3]);
+        sums[z][1] = (int)(c2[x] + c2[x + 1] + c2[x + 2] + c2[x + 3]);
+        sums[z][2] = (int)(css[x] + css[x + 1] + css[x + 2] + css[x + 3]);
+        sums[z][3] = (int)(c12[x] + c12[x + 1] + c12[x + 2] + c12[x + 3]);
     }
 }
 
@@ -263,7 +275,12 @@ double pdc_ssim_plane(const uint8_t* a, ptrdiff_t sa, const uint8_t* b, ptrdiff_
     int w4 = width >> 2, h4 = height >> 2;
     if (w4 < 2 || h4 < 2) return NAN;
     int (*buf)[4] = malloc(sizeof *buf * (size_t)(2 * w4 + 6));
-    if (!buf) return NAN;
+    uint32_t* col = malloc(sizeof *col * 16 * (size_t)w4);
+    if (!buf || !col) {
+        free(buf);
+        free(col);
+        return NAN;
+    }
     int (*sum0)[4] = buf;            // 4x4 sums of block row y
     int (*sum1)[4] = buf + w4 + 3;   // and of block row y - 1
     double ssim = 0;
@@ -280,9 +297,9 @@ double pdc_ssim_plane(const uint8_t* a, ptrdiff_t sa, const uint8_t* b, ptrdiff_
             sum0 = sum1;
             sum1 = t;
         } else {
-            ssim_4x4(a + 4 * (ptrdiff_t)(y - 1) * sa, sa, b + 4 * (ptrdiff_t)(y - 1) * sb, sb, sum1, w4);
+            ssim_4x4(a + 4 * (ptrdiff_t)(y - 1) * sa, sa, b + 4 * (ptrdiff_t)(y - 1) * sb, sb, sum1, w4, col);
         }
-        ssim_4x4(a + 4 * (ptrdiff_t)y * sa, sa, b + 4 * (ptrdiff_t)y * sb, sb, sum0, w4);
+        ssim_4x4(a + 4 * (ptrdiff_t)y * sa, sa, b + 4 * (ptrdiff_t)y * sb, sb, sum0, w4, col);
         have = y;
         float row = 0;
         for (int i = 0; i < w4 - 1; i++)
@@ -293,6 +310,7 @@ double pdc_ssim_plane(const uint8_t* a, ptrdiff_t sa, const uint8_t* b, ptrdiff_
         ssim += row;
     }
     free(buf);
+    free(col);
     return ssim / ((double)(h4 - 1) * (w4 - 1));
 }
 
@@ -329,11 +347,19 @@ int pdc_image_ssim(const pdr_image* e, const pdr_image* a, const uint8_t* ex, do
 
 /* ---- regions ------------------------------------------------------------- */
 
-static int32_t uf_find(int32_t* parent, int32_t i)
+/* Runs of differing pixels, one row at a time, joined by union-find: a
+ * photo-like pair that differs everywhere is one run a row, not a label a
+ * pixel. */
+typedef struct run {
+    int     x0, x1, y;   // px, inclusive
+    int32_t parent;      // union-find over run indices (the root is the region's first run)
+} run;
+
+static int32_t run_root(run* r, int32_t i)
 {
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
+    while (r[i].parent != i) {
+        r[i].parent = r[r[i].parent].parent;
+        i = r[i].parent;
     }
     return i;
 }
@@ -343,60 +369,74 @@ int pdc_regions(const uint8_t* map, int w, int h, pdc_metrics* m)
     m->regions = 0;
     m->region_area = 0;
     for (int k = 0; k < 4; k++) m->region_box[k] = -1;
-    size_t n = (size_t)w * (size_t)h;
-    int32_t* lab = malloc(n * sizeof *lab);
-    if (!lab) return -ENOMEM;
-    // One pass of union-find over the earlier 8-neighbours (W, NW, N, NE).
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * (size_t)w + (size_t)x;
-            lab[i] = -1;
-            if (!map[i]) continue;
-            lab[i] = (int32_t)i;
-            static const int nb[4][2] = { { -1, 0 }, { -1, -1 }, { 0, -1 }, { 1, -1 } };
-            for (int k = 0; k < 4; k++) {
-                int xx = x + nb[k][0], yy = y + nb[k][1];
-                if (xx < 0 || yy < 0 || xx >= w) continue;
-                size_t j = (size_t)yy * (size_t)w + (size_t)xx;
-                if (lab[j] < 0) continue;
-                int32_t ra = uf_find(lab, (int32_t)i), rb = uf_find(lab, (int32_t)j);
-                if (ra != rb) lab[ra > rb ? ra : rb] = ra < rb ? ra : rb;
+    run* r = NULL;
+    size_t n = 0, cap = 0;
+    size_t prev0 = 0, prev1 = 0;   // runs of the row above: [prev0, prev1)
+    for (int y = 0; y < h; y++) {
+        const uint8_t* row = map + (size_t)y * (size_t)w;
+        size_t cur0 = n;
+        for (int x = 0; x < w;) {
+            if (!row[x]) {
+                x++;
+                continue;
             }
+            int x0 = x;
+            while (x < w && row[x]) x++;
+            if (n == cap) {
+                size_t nc = cap ? 2 * cap : 1024;
+                run* v = realloc(r, nc * sizeof *v);
+                if (!v) goto fail;
+                r = v;
+                cap = nc;
+            }
+            r[n] = (run){ x0, x - 1, y, (int32_t)n };
+            // 8-connected: a run above touches when the x ranges overlap or meet diagonally.
+            for (size_t j = prev0; j < prev1; j++) {
+                if (r[j].x1 < x0 - 1) {
+                    prev0 = j + 1;   // it ends left of every later run too
+                    continue;
+                }
+                if (r[j].x0 > x) break;
+                int32_t ra = run_root(r, (int32_t)n), rb = run_root(r, (int32_t)j);
+                if (ra != rb) r[ra > rb ? ra : rb].parent = ra < rb ? ra : rb;
+            }
+            n++;
         }
-    // Areas and boxes by root (roots are the smallest index, so the first pixel of a region).
-    int32_t* area = calloc(n, sizeof *area);
-    if (!area) {
-        free(lab);
-        return -ENOMEM;
+        prev0 = cur0;
+        prev1 = n;
     }
-    int32_t best = -1;
-    for (size_t i = 0; i < n; i++) {
-        if (lab[i] < 0) continue;
-        int32_t r = uf_find(lab, (int32_t)i);
-        if (r == (int32_t)i) m->regions++;
-        area[r]++;
+    if (n) {
+        int64_t* area = calloc(n, sizeof *area);
+        if (!area) goto fail;
+        int32_t best = -1;
+        for (size_t i = 0; i < n; i++) {
+            int32_t q = run_root(r, (int32_t)i);
+            if (q == (int32_t)i) m->regions++;
+            area[q] += r[i].x1 - r[i].x0 + 1;
+        }
         // The largest region; of equal ones the first in reading order.
-        if (best < 0 || area[r] > area[best] || (area[r] == area[best] && r < best)) best = r;
-    }
-    if (best >= 0) {
-        m->region_area = area[best];
+        for (size_t i = 0; i < n; i++)
+            if (r[i].parent == (int32_t)i && (best < 0 || area[i] > area[best])) best = (int32_t)i;
         int x0 = w, y0 = h, x1 = -1, y1 = -1;
         for (size_t i = 0; i < n; i++) {
-            if (lab[i] < 0 || uf_find(lab, (int32_t)i) != best) continue;
-            int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w);
-            if (x < x0) x0 = x;
-            if (x > x1) x1 = x;
-            if (y < y0) y0 = y;
-            if (y > y1) y1 = y;
+            if (run_root(r, (int32_t)i) != best) continue;
+            if (r[i].x0 < x0) x0 = r[i].x0;
+            if (r[i].x1 > x1) x1 = r[i].x1;
+            if (r[i].y < y0) y0 = r[i].y;
+            if (r[i].y > y1) y1 = r[i].y;
         }
+        m->region_area = (long)area[best];
         m->region_box[0] = x0;
         m->region_box[1] = y0;
         m->region_box[2] = x1;
         m->region_box[3] = y1;
+        free(area);
     }
-    free(area);
-    free(lab);
+    free(r);
     return 0;
+fail:
+    free(r);
+    return -ENOMEM;
 }
 
 /* ---- compositing ---------------------------------------------------------- */
