@@ -116,7 +116,11 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only)
+            return
+            ;;
+        --format)
+            COMPREPLY=($(compgen -W 'text github' -- "$cur"))
             return
             ;;
         --color-threshold | --min-ssim | --max-region)
@@ -156,7 +160,7 @@ _pendulum()
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
                 --verbose --help --color-threshold --color-metric --composite --png-trns
-                --min-ssim --max-region' -- "$cur"))
+                --min-ssim --max-region --only --format --env' -- "$cur"))
             return
         fi
         _filedir

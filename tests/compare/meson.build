@@ -34,3 +34,12 @@ test('t8062-ssim-ffmpeg', python3, args: [files('t8062-ssim-ffmpeg.py'), compare
      protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
 test('t8063-regions', python3, args: [files('t8063-regions.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# The environment beside the goldens and accepting one change (issue 21)
+test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8041-only', find_program('t8041-only.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8042-github', find_program('t8042-github.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8043-env-unit', executable('t8043-env-unit', 't8043-env-unit.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 60, suite: 'compare')
