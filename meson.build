@@ -46,6 +46,9 @@ avutil_dep   = dependency('libavutil')
 swscale_dep  = dependency('libswscale')
 avfilter_dep = dependency('libavfilter')   # GIF palette (palettegen/paletteuse)
 xml_dep     = dependency('libxml-2.0', required: false)
+# FFTW (issue 19: the angles' power spectrum); fftw3_threads for
+# fftw_make_planner_thread_safe(), as sweep workers plan concurrently.
+fftw_dep    = declare_dependency(dependencies: [dependency('fftw3'), cc.find_library('fftw3_threads'), thread_dep])
 
 conf = configuration_data()
 conf.set_quoted('PD_VERSION', meson.project_version())

@@ -87,7 +87,7 @@ int main(void)
     const char* k[2] = { "links", "samples" };
     const char* v[2] = { "2", "500" };
     pd_report_section sec = { "Run", 2, k, v };
-    pd_figures_input in = { &tr, 0.0, 1, &nsw, swp, NULL, 1, &sec, NULL };
+    pd_figures_input in = { &tr, 0.0, 1, &nsw, swp, NULL, 1, &sec, NULL, 0, NULL, NULL, NULL };
 
     double t0 = bench_now();
     pdr_text* text;

@@ -350,6 +350,12 @@ void pdp_panel_step(pdp_panel* p, const double* x, const double* y, int n, pdp_s
     if (s) s->where = where;
 }
 
+void pdp_panel_points(pdp_panel* p, const double* x, const double* y, int n, const char* label,
+                      const pdp_style* st)
+{
+    pdp__add_series(p, K_POINTS, x, y, n, label, st);
+}
+
 void pdp_panel_vlines(pdp_panel* p, const double* x, int n, const char* label,
                       const pdp_style* st)
 {

@@ -105,6 +105,10 @@ void pdp_panel_line(pdp_panel* p, const double* x, const double* y, int n,
                     const char* label, const pdp_style* st);
 void pdp_panel_step(pdp_panel* p, const double* x, const double* y, int n, pdp_step where,
                     const char* label, const pdp_style* st);
+/* Unconnected dots at (x[i], y[i]), st's width their diameter (a scatter,
+ * e.g. a Poincare section); never thinned. */
+void pdp_panel_points(pdp_panel* p, const double* x, const double* y, int n,
+                      const char* label, const pdp_style* st);
 /* Vertical lines across the panel at x[0..n). */
 void pdp_panel_vlines(pdp_panel* p, const double* x, int n, const char* label,
                       const pdp_style* st);

@@ -182,6 +182,21 @@ static void draw_series(pdp_figure* f, cairo_t* cr, const pdp_panel* p, const se
         pdp__fail(f, -ENOMEM);
         return;
     }
+    if (s->kind == K_POINTS) {
+        // A zero-length segment with round caps is a dot of the line's width.
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+        cairo_set_dash(cr, NULL, 0, 0);
+        for (int i = 0; i < nv; i++) {
+            if (!(X[i] >= b[0] - lw && X[i] <= b[0] + b[2] + lw && Y[i] >= b[1] - lw && Y[i] <= b[1] + b[3] + lw))
+                continue;
+            cairo_move_to(cr, X[i], Y[i]);
+            cairo_line_to(cr, X[i], Y[i]);
+        }
+        cairo_stroke(cr);
+        free(X);
+        free(Y);
+        return;
+    }
     double r[4] = { b[0] - 2 * lw, b[1] - 2 * lw, b[0] + b[2] + 2 * lw, b[1] + b[3] + 2 * lw };
     path_polyline(cr, X, Y, nv, r);
     cairo_stroke(cr);

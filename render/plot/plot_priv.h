@@ -9,7 +9,7 @@
 #include "plot/plot.h"
 #include "plot/plot_image.h"
 
-typedef enum kind { K_LINE, K_STEP, K_VLINES, K_IMAGE, K_CLINE } kind;
+typedef enum kind { K_LINE, K_STEP, K_VLINES, K_IMAGE, K_CLINE, K_POINTS } kind;
 
 typedef struct series {
     kind      kind;

@@ -156,6 +156,16 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
             " fontconfig's match for DejaVu Sans, so they depend on this machine's fonts"));
         json_object_object_add(o, "font_fallback", ff);
     }
+    if (in->nfrequency >= 0 || in->section_points >= 0) {
+        json_object* an = json_object_new_object();
+        if (in->nfrequency >= 0) {
+            json_object_object_add(an, "frequencies_hz", darray(in->frequency_hz, in->nfrequency));
+            json_object_object_add(an, "frequency_power_rel", darray(in->frequency_rel, in->nfrequency));
+        }
+        if (in->section_points >= 0)
+            json_object_object_add(an, "poincare_points", json_object_new_int(in->section_points));
+        json_object_object_add(o, "analysis", an);
+    }
     // Units of everything above and of the data files' columns.
     static const char* const units[][2] = {
         { "t", "s" }, { "t_end", "s" }, { "x_i, y_i", "m (link i's end relative to the end of link i-1)" },

@@ -40,6 +40,11 @@ typedef struct pd_summary_input {
     int                    interrupted;          // SIGINT stopped a stage
     const char*            font_requested;       // non-NULL when the figures fell back
     const char*            font_used;            //   to this font: not byte-reproducible
+    /* issue 19, phase space: written under "analysis" when asked for */
+    int                    nfrequency;           // dominant frequencies; -1 = no spectrum
+    const double*          frequency_hz;         // Hz, strongest first (nfrequency)
+    const double*          frequency_rel;        // power over its link's largest (nfrequency)
+    int                    section_points;       // Poincare crossings kept; -1 = no section
 } pd_summary_input;
 
 /* Writes the summary as JSON to fp.  0 or negative. */

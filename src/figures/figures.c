@@ -9,6 +9,7 @@
 
 #include "plot/canvas.h"
 #include "figures/figure_path.h"
+#include "figures/figure_phase.h"
 #include "pd_config.h"
 #include "pd_error.h"
 #include "plot/plot.h"
@@ -349,6 +350,57 @@ static int build_path(fig_ctx* c, pdp_figure** out)
     return pd_path_figure(out, c->text, &fs, &run, 1);
 }
 
+/* Height of a figure of one panel per link: the diagnostics' panel share,
+ * within the pixel limit. */
+static double per_link_height(const fig_ctx* c, int nlink)
+{
+    double h = 140.0 + 300.0 * nlink, hmax = (double)PD_MAX_PIXELS / c->fig->width;
+    return fmin(fmin(h, 8192.0), hmax);
+}
+
+/* The dynamics figures [figures] analysis asks for (figure_phase.h), in
+ * every format; path is a buffer of plen bytes. */
+static int write_analysis(fig_ctx* c, unsigned formats, const char* outdir, char* path, size_t plen)
+{
+    const pd_figures_input* in = c->in;
+    static const struct { unsigned bit; const char* name; } figs[] = {
+        { PD_AFIG_PHASE, "phase" }, { PD_AFIG_POINCARE, "poincare" }, { PD_AFIG_SPECTRUM, "spectrum" },
+    };
+    for (size_t k = 0; k < sizeof figs / sizeof figs[0]; k++) {
+        if (!(in->analysis & figs[k].bit)) continue;
+        pdp_figure_settings fs;
+        pdp_figure* f = NULL;
+        int e;
+        if (figs[k].bit == PD_AFIG_PHASE) {
+            settings(c, &fs, per_link_height(c, in->traj->nlink));
+            e = pd_phase_figure(&f, c->text, &fs, in->traj);
+        } else if (figs[k].bit == PD_AFIG_POINCARE) {
+            if (!in->section_points || !in->surface) continue;
+            settings(c, &fs, c->fig->width);
+            e = pd_poincare_figure(&f, c->text, &fs, in->surface, in->section_points);
+        } else {
+            if (!in->spectrum) continue;
+            settings(c, &fs, per_link_height(c, in->spectrum->nlink));
+            e = pd_spectrum_figure(&f, c->text, &fs, in->spectrum);
+        }
+        if (e < 0) {
+            snprintf(c->err, c->errlen, "%s: %s (figure %d px wide at %g dpi)", figs[k].name, strerror(-e),
+                     c->fig->width, c->fig->dpi);
+            return e == -EINVAL ? PD_ERR_INPUT : PD_ERR_RENDER;
+        }
+        for (int i = 0; i < PD_FIGURE_NFORMATS; i++) {
+            if (!(formats & pd_figure_formats[i].bit)) continue;
+            snprintf(path, plen, "%s/figures/%s.%s", outdir, figs[k].name, pdr_format_ext(pd_figure_formats[i].fmt));
+            if ((e = pdp_figure_write(f, path, pd_figure_formats[i].fmt, c->err, c->errlen)) < 0) {
+                pdp_figure_destroy(f);
+                return map_err(e);
+            }
+        }
+        pdp_figure_destroy(f);
+    }
+    return 0;
+}
+
 static int write_report(fig_ctx* c, pdp_figure* diag, pdp_figure* torque, pdp_figure* pathf,
                         const char* path)
 {
@@ -490,6 +542,7 @@ int pd_figures_write(const pd_figures_input* in, const pd_scenario_figures* fig,
             goto done;
         }
     }
+    if ((r = write_analysis(&c, formats, outdir, path, plen)) < 0) goto done;
     snprintf(path, plen, "%s/report.pdf", outdir);
     r = write_report(&c, diag, torque, pathf, path);
     if (r == 0) {

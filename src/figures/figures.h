@@ -10,6 +10,7 @@
 #include "scenario/scenario.h"
 #include "data/trajectory.h"
 #include "plot/canvas.h"
+#include "analysis/analysis.h"
 
 /* The figure file formats in the order they are written: each enum
  * pd_format bit ([output] formats, pd_scenario_parse_formats()) with the
@@ -39,6 +40,11 @@ typedef struct pd_figures_input {
     int                      nsection;
     const pd_report_section* section;         // summary page (nsection)
     const char*              font_file;       // the font's file (pd_figures_font)
+    /* issue 19: the dynamics figures (figure_phase.h) */
+    unsigned                 analysis;        // enum pd_analysis_fig bits to draw
+    const pd_section*        surface;         // the surface of section (with POINCARE)
+    const pd_section_points* section_points;  // its crossings, NULL = none
+    const pd_spectrum*       spectrum;        // the angles' spectrum, NULL = none
 } pd_figures_input;
 
 /* The font file every drawing command draws with: requested (the command

@@ -1,6 +1,7 @@
 #include "pipeline/pipeline.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <unistd.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "io/afile.h"
 #include "pipeline/animate.h"
 #include "figures/figures.h"
+#include "analysis/analysis.h"
 #include "pd_config.h"
 #include "pipeline/outdir.h"
 #include "data/npz.h"
@@ -45,6 +47,9 @@ typedef struct sink {
     double*         frame_q;     // (nframe * nq)
     int             nframe_got;
     const pd_run_data* rd;       // the run's dissipated work at the output being delivered
+    int             spec_stream; // stream index of the spectrum's samples, -1 = none
+    double*         spec_theta;  // rad, unwrapped, (nspec x nlink)
+    int             nspec_got;
 } sink;
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
@@ -52,6 +57,21 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
     sink* s = user;
     if (stream == 0) {
         pd_traj_append_w(s->traj, s->m, t, y, yp, s->rd->dissipated);
+    } else if (stream == s->spec_stream) {
+        // Each link's absolute angle, continued across +-pi from the sample
+        // before (64 samples a second: a link would need 32 turns a second
+        // to alias).
+        const int N = s->m->nlink;
+        double* row = s->spec_theta + (size_t)k * (size_t)N;
+        for (int i = 0; i < N; i++) {
+            double a = atan2(y[s->m->iq + 2 * i], -y[s->m->iq + 2 * i + 1]);
+            if (k > 0) {
+                double prev = row[i - N];
+                a += 2 * M_PI * round((prev - a) / (2 * M_PI));
+            }
+            row[i] = a;
+        }
+        s->nspec_got = k + 1;
     } else {
         memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
         s->nframe_got = k + 1;
@@ -88,6 +108,7 @@ static int npz_writer(const void* arg, FILE* fp)
     return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
 }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
+static int section_writer(const void* in, FILE* fp) { return pd_section_write_csv(in, fp); }
 
 /* switches.csv: one row per torque switch found by root finding, in time
  * order: joint (1-based), time (s), direction (the sign of h_z after it). */
@@ -168,13 +189,14 @@ static void on_progress(void* user, double t, long steps)
 
 /* The figures stage: both figures and report.pdf.  Returns the stage's code. */
 static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
-                         const char* out, char* err, size_t errlen)
+                         const pd_section_points* pts, const pd_spectrum* spec, const char* out,
+                         char* err, size_t errlen)
 {
     pd_figures_input fi = { .traj = &res->traj, .friction = sc->model.friction, .njoint = res->model.njoint,
                             .nswitch = res->digest.nswitch,
                             .switch_t = (const double* const*)res->digest.switch_t,
                             .stopped_early = res->run.success ? NULL : res->run.reason };
-    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL, -1, NULL, NULL, -1 };
     pd_report_page page;
     if (pd_report_page_build(&page, &si) < 0) {
         snprintf(err, errlen, "out of memory building the report page");
@@ -184,6 +206,10 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
     fi.section = page.section;
     char msg[1024] = "";
     fi.font_file = res->font_used;
+    fi.analysis = sc->figures.analysis;
+    fi.surface = &sc->analysis.section;
+    fi.section_points = pts;
+    fi.spectrum = spec;
     int r = pd_figures_write(&fi, &sc->figures, sc->output.formats, out, msg, sizeof msg);
     pd_report_page_free(&page);
     pd_outdir_unstage(msg);
@@ -202,6 +228,12 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int rc = PD_ERR_NOMEM;
     double t_begin = now_s();
     double *y0 = NULL, *yp0 = NULL, *ts = NULL, *tf_frames = NULL, *frame_q = NULL;
+    double *ts_spec = NULL, *spec_theta = NULL;  // the spectrum's sample times and angles
+    pd_section_points pts;                       // Poincare crossings
+    pd_spectrum spec;
+    int have_spec = 0;
+    memset(&pts, 0, sizeof pts);
+    memset(&spec, 0, sizeof spec);
     memset(res, 0, sizeof *res);
     for (int k = 0; k < PD_NTIMING; k++) res->timing[k] = -1;
     if (errlen) err[0] = 0;
@@ -247,6 +279,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
             if (sc->output.data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
             planned[np++] = "switches.csv";
             planned[np++] = "summary.json";
+            if (sc->figures.analysis & PD_AFIG_POINCARE) planned[np++] = "poincare.csv";
         }
         if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
         if (want_anim && sc->output.frames) planned[np++] = "frames/";
@@ -269,7 +302,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (!ts || pd_traj_init(tr, m->nlink, sv->samples) < 0) goto fail;
     for (int k = 0; k < sv->samples; k++) ts[k] = sv->t0 + (sv->tf - sv->t0) * k / (sv->samples - 1);
     ts[sv->samples - 1] = sv->tf;
-    pd_run_stream streams[2] = { { ts, sv->samples }, { NULL, 0 } };
+    pd_run_stream streams[3] = { { ts, sv->samples }, { NULL, 0 }, { NULL, 0 } };
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
@@ -287,7 +320,22 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-    sink sk = { m, tr, frame_q, 0, &res->run };
+    // The dynamics figures' inputs (issue 19): the spectrum's uniform
+    // samples as one more stream, the section's crossings by root finding.
+    unsigned afig = want_figs || ps->data ? sc->figures.analysis : 0;
+    int nspec = 0;
+    if (afig & PD_AFIG_SPECTRUM) {
+        rc = PD_ERR_NOMEM;
+        nspec = pd_spectrum_nsamples(sv->t0, sv->tf);
+        ts_spec = malloc(sizeof(double) * (size_t)nspec);
+        spec_theta = malloc(sizeof(double) * (size_t)nspec * (size_t)m->nlink);
+        if (!ts_spec || !spec_theta) goto fail;
+        for (int k = 0; k < nspec; k++) ts_spec[k] = sv->t0 + (sv->tf - sv->t0) * k / (nspec - 1);
+        ts_spec[nspec - 1] = sv->tf;
+        streams[nstream] = (pd_run_stream){ ts_spec, nspec };
+        nstream++;
+    }
+    sink sk = { m, tr, frame_q, 0, &res->run, afig & PD_AFIG_SPECTRUM ? nstream - 1 : -1, spec_theta, 0 };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sv->t0;
@@ -301,6 +349,13 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
     rs.max_total_steps = sv->max_total_steps;
+    pd_section_ctx sctx = { m, &sc->analysis.section, &pts };
+    if (afig & PD_AFIG_POINCARE) {
+        if ((rc = pd_section_points_init(&pts, m->nlink)) < 0) goto fail;
+        rs.section_g = pd_section_g;
+        rs.section_hit = pd_section_hit;
+        rs.section_user = &sctx;
+    }
     progress_line pl = { ps, sv->t0, sv->tf };
     if (ps->progress) {
         rs.progress = on_progress;
@@ -312,6 +367,21 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
     if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
+    if (pts.nomem) { rc = PD_ERR_NOMEM; goto fail; }
+    if ((afig & PD_AFIG_POINCARE) && pts.n == 0 && run_rc == 0) {
+        // Found only now, but before anything is written: bad input.
+        snprintf(err, errlen, "%s: [analysis] section = '%.200s': the run never crosses the surface (with its"
+                 " conditions) on [t0, tf] = [%.17g, %.17g]%s; nothing written", sc->source,
+                 sc->analysis.section_text, sv->t0, sv->tf,
+                 pts.rejected ? " (it reaches the surface, but the conditions turn every crossing down)" : "");
+        rc = PD_ERR_INPUT;
+        goto fail;
+    }
+    if ((afig & PD_AFIG_SPECTRUM) && sk.nspec_got >= 16) {
+        double dt = (sv->tf - sv->t0) / (nspec - 1);
+        if ((rc = pd_spectrum_compute(&spec, m->nlink, sk.nspec_got, dt, spec_theta)) < 0) goto fail;
+        have_spec = 1;
+    }
     if (ps->errlog) {
         if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
         if (run_rc == PD_ERR_INTERRUPTED) fprintf(ps->errlog, "pendulum: %s\n", res->run.message);
@@ -342,13 +412,18 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         }
         rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
         if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        if (afig & PD_AFIG_POINCARE) {
+            rc = write_output(out, "poincare.csv", section_writer, &pts, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
         res->timing[PD_T_OUTPUT] = now_s() - t0;
     }
     int stage_rc = 0;
     int stopped = run_rc == PD_ERR_INTERRUPTED || cancelled(ps);
     if (want_figs && !stopped) {
         t0 = now_s();
-        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen));
+        stage_rc = output_code(figures_stage(sc, ps, res, afig & PD_AFIG_POINCARE ? &pts : NULL,
+                                             have_spec ? &spec : NULL, out, err, errlen));
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
@@ -376,7 +451,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     res->timing[PD_T_TOTAL] = now_s() - t_begin;
     if (ps->data) {
         pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps),
-                                NULL, NULL };
+                                NULL, NULL, have_spec ? spec.npeak : -1, spec.peak_hz, spec.peak_rel,
+                                afig & PD_AFIG_POINCARE ? pts.n : -1 };
         memcpy(si.timing, res->timing, sizeof si.timing);
         if (res->font_fallback) {
             si.font_requested = ps->font_file;
@@ -408,6 +484,10 @@ done:
     free(ts);
     free(tf_frames);
     free(frame_q);
+    free(ts_spec);
+    free(spec_theta);
+    pd_section_points_free(&pts);
+    pd_spectrum_free(&spec);
     res->rc = rc;
     return rc;
 }

@@ -49,6 +49,7 @@ void pd_scn_free_fields(pd_scenario* s)
     free(s->initial.vel);
     free(s->animation.preset);
     free(s->output.dir);
+    free(s->analysis.section_text);
 }
 
 const char* pd_scenario_value(const pd_scenario* s, const char* section, const char* name)

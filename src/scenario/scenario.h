@@ -116,12 +116,44 @@ typedef struct pd_scenario_animation {
     int     trail_all;    // trail behind every mass (1) or the last only (0)
 } pd_scenario_animation;
 
+/* [figures] analysis: the dynamics figures (issue 19) */
+enum pd_analysis_fig {
+    PD_AFIG_PHASE    = 1 << 0,   // figures/phase.*: theta_i against omega_i
+    PD_AFIG_POINCARE = 1 << 1,   // figures/poincare.* and poincare.csv
+    PD_AFIG_SPECTRUM = 1 << 2,   // figures/spectrum.*, analysis.frequencies_hz
+};
+
 /* [figures] */
 typedef struct pd_scenario_figures {
     int     width, height;  // px of the diagnostics figure
     int     torque_height;  // px of the torque-direction figure
     double  dpi;            // px/in
+    unsigned analysis;      // enum pd_analysis_fig bits ([figures] analysis)
 } pd_scenario_figures;
+
+/* A surface of section ([analysis] section, "theta1=0,omega1>0"): the
+ * surface var = value, and conditions var > value or var < value that a
+ * crossing must meet.  theta in degrees (a surface on theta<i> is the
+ * wrapped angle: theta_i = value modulo 360), omega in deg/s. */
+enum pd_phase_var { PD_VAR_THETA, PD_VAR_OMEGA };
+#define PD_SECTION_MAX_COND 4
+typedef struct pd_section_term {
+    int     var;          // enum pd_phase_var
+    int     link;         // 0-based
+    int     op;           // 0 '=' (the surface), +1 '>', -1 '<'
+    double  value;        // deg or deg/s
+} pd_section_term;
+typedef struct pd_section {
+    pd_section_term surface;                   // op 0
+    int             ncond;                     // conditions (0..PD_SECTION_MAX_COND)
+    pd_section_term cond[PD_SECTION_MAX_COND]; // op +1 or -1
+} pd_section;
+
+/* [analysis] (this task's keys) */
+typedef struct pd_scenario_analysis {
+    pd_section section;   // surface of section of the Poincare figure
+    char*      section_text;  // as given, for messages and JSON
+} pd_scenario_analysis;
 
 /* [output] */
 typedef struct pd_scenario_output {
@@ -140,6 +172,7 @@ typedef struct pd_scenario {
     pd_scenario_animation animation;
     pd_scenario_figures   figures;
     pd_scenario_output    output;
+    pd_scenario_analysis  analysis;
     /* where each value came from, for messages after parsing */
     char*   source;       // last file loaded, "<embedded default>" or "<default>"
     void*   priv;         // parser state (origins of keys, raw lists)
@@ -191,6 +224,14 @@ const char* pd_scenario_value(const pd_scenario* s, const char* section, const c
  * one mapping of those names.  An empty list gives 0 bits.  0, or
  * PD_ERR_INPUT with why saying which entry is wrong. */
 int  pd_scenario_parse_formats(const char* text, unsigned* bits, char* why, size_t size);
+/* [analysis] section text ("theta1=0,omega1>0": one surface var=value,
+ * then conditions var>value or var<value; var theta<i> or omega<i>,
+ * i <= links) into sec.  0, or PD_ERR_INPUT with why saying what is wrong. */
+int  pd_scenario_parse_section(const char* text, int links, pd_section* sec, char* why, size_t size);
+/* [figures] analysis: a comma list of phase, poincare, spectrum (empty =
+ * none) as enum pd_analysis_fig bits.  0, or PD_ERR_INPUT with why. */
+int  pd_scenario_parse_analysis_figs(const char* text, unsigned* bits, char* why, size_t size);
+
 /* 1 if name is one of PD_X264_PRESET_NAMES, spelled as x264 does. */
 int  pd_scenario_preset_known(const char* name);
 

@@ -139,7 +139,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     }
     int rc = 0;
     double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
-    char *preset = NULL, *dir = NULL;
+    char *preset = NULL, *dir = NULL, *section_text = NULL;
     long links, samples, max_steps, max_total_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats, anim_formats;
@@ -354,9 +354,22 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     static const char* const data_choice[] = { "csv", "npz", "both", NULL };
     TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
+    /* [figures] analysis, [analysis] section (issue 19) */
+    unsigned analysis_figs = 0;
+    pd_section section;
+    {
+        char why[256];
+        if (pd_scenario_parse_analysis_figs(st->keys[KEY_FIG_ANALYSIS].value, &analysis_figs, why, sizeof why) < 0)
+            NEED(0, KEY_FIG_ANALYSIS, "%s", why);
+        if (pd_scenario_parse_section(st->keys[KEY_SECTION].value, (int)links, &section, why, sizeof why) < 0)
+            NEED(0, later(st, KEY_SECTION, KEY_LINKS) == KEY_LINKS && strstr(why, "does not exist")
+                        ? KEY_LINKS : KEY_SECTION, "%s", why);
+    }
+
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
-    if (!preset || !dir) goto nomem;
+    section_text = strdup(st->keys[KEY_SECTION].value);
+    if (!preset || !dir || !section_text) goto nomem;
 
     pd_scn_free_fields(s);
     s->model.links = (int)links;
@@ -399,6 +412,9 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->animation.t_end = t_end;
     s->animation.trail_all = trail_all;
     s->output.data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
+    s->figures.analysis = analysis_figs;
+    s->analysis.section = section;
+    s->analysis.section_text = section_text;
     return 0;
 
 nomem:
@@ -411,6 +427,7 @@ fail:
     free(vel);
     free(preset);
     free(dir);
+    free(section_text);
     return rc;
 }
 

@@ -40,6 +40,8 @@ enum key_id {
     KEY_ANIM_FORMATS, KEY_GIF_WIDTH, KEY_SPEED, KEY_T_START, KEY_T_END, KEY_TRAIL_MASSES,
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO, KEY_DATA, KEY_MAX_MEMORY,
+    /* issue 19: phase space, sections, spectra */
+    KEY_FIG_ANALYSIS, KEY_SECTION,
     N_FIXED,
     /* [initial]: slot N_FIXED + INIT_KINDS*(i-1) + c, c = x, y, xd, yd,
      * theta, omega of link i */

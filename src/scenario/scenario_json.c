@@ -178,6 +178,13 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "height", json_object_new_int(s->figures.height));
     rc |= put(o, "torque_height", json_object_new_int(s->figures.torque_height));
     rc |= put(o, "dpi", jreal(s->figures.dpi));
+    {
+        static const char* const an[] = { "phase", "poincare", "spectrum" };
+        struct json_object* a = json_object_new_array();
+        for (int i = 0; a && i < 3; i++)
+            if (s->figures.analysis & (1u << i)) rc |= push(a, json_object_new_string(an[i]));
+        rc |= put(o, "analysis", a);
+    }
     if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
     rc |= put(o, "dir", jtext(s->output.dir));
     struct json_object* f = json_object_new_array();
@@ -191,5 +198,7 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     else rc |= put(o, "max_memory", json_object_new_string("auto"));
     rc |= put(o, "data", json_object_new_string(s->output.data_files == PD_DATA_CSV ? "csv"
                                                 : s->output.data_files == PD_DATA_NPZ ? "npz" : "both"));
+    if (!(o = section(obj, "analysis"))) return PD_ERR_NOMEM;
+    rc |= put(o, "section", jtext(s->analysis.section_text ? s->analysis.section_text : ""));
     return rc ? PD_ERR_NOMEM : 0;
 }

@@ -123,10 +123,21 @@ static const struct key_def {
                            "which masses leave a trail"},
     [KEY_DATA]          = {"output", "data", T_TEXT, "csv", "", "csv, npz or both",
                            "trajectory file format: trajectory.csv and/or numpy's trajectory.npz"},
+    [KEY_FIG_ANALYSIS]  = {"figures", "analysis", T_TEXT, "", "",
+                           "comma list of phase, poincare, spectrum; empty = none",
+                           "dynamics figures: phase portraits (figures/phase.*), the Poincare section"
+                           " (figures/poincare.*, poincare.csv), the power spectrum of the angles"
+                           " (figures/spectrum.*, analysis.frequencies_hz in summary.json)"},
+    [KEY_SECTION]       = {"analysis", "section", T_TEXT, "theta1=0,omega1>0", "deg, deg/s",
+                           "VAR=VALUE[,VAR>VALUE|VAR<VALUE]...; VAR theta<i> or omega<i>, i <= links;"
+                           " at most 4 conditions",
+                           "surface of section of the Poincare figure, found by root finding (theta"
+                           " wrapped: theta_i = VALUE modulo 360), and the conditions a crossing must"
+                           " meet"},
 };
 
 static const char* const section_names[] = {
-    "model", "initial", "solver", "animation", "figures", "output",
+    "model", "initial", "solver", "animation", "figures", "output", "analysis",
 };
 
 /* Component suffixes of the [initial] keys, in slot order. */

@@ -44,6 +44,14 @@ typedef struct pd_run_settings {
     int    chain_solver;    // IDA's linear solver: -1 auto (default: the chain solver from
                             // PD_CHAIN_LS_MIN_LINKS links with the analytic Jacobian), 0 dense LU,
                             // 1 the chain solver (linsol_chain.h; needs analytic_jac)
+    /* A surface of section (when section_g is set): one more root function
+     * g(q, u) of the cartesian coordinates and velocities (nq each); at each
+     * of its roots section_hit gets the root's time, the integrator's state
+     * there in ha-index1's layout (y, yp: ny) and the crossing's direction
+     * (+1 rising, -1 falling).  Crossings are not run events. */
+    double (*section_g)(void* user, const double* q, const double* u);
+    void   (*section_hit)(void* user, double t, const double* y, const double* yp, int dir);
+    void*  section_user;
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */

@@ -41,6 +41,8 @@ typedef struct run_ctx {
     int             has_spring;
     int             flips;       // the link directions' roots follow the joints'
     int             form;     // enum pd_formulation of the IDA family
+    const pd_run_settings* s; // the section's root function and hit callback
+    int             nbase;    // root functions before the section's
     double*         work;     // model_dae scratch (ny)
     double*         yo;       // an output state in ha-index1's layout (2 ny)
 } run_ctx;
@@ -80,7 +82,10 @@ static int root_fn(sunrealtype t, N_Vector yy, N_Vector yp, sunrealtype* g, void
 {
     (void)t; (void)yp;
     const run_ctx* c = user;
-    pd_run_roots(c->m, c->has_spring, c->flips, N_VGetArrayPointer(yy) + c->m->iq, g);
+    const double* y = N_VGetArrayPointer(yy);
+    pd_run_roots(c->m, c->has_spring, c->flips, y + c->m->iq, g);
+    // Every IDA formulation keeps q and u at the model's offsets.
+    if (c->s->section_g) g[c->nbase] = c->s->section_g(c->s->section_user, y + c->m->iq, y + c->m->iu);
     return 0;
 }
 
@@ -127,7 +132,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
     run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip,
-                    s->formulation, NULL, NULL };
+                    s->formulation, s, 0, NULL, NULL };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -188,7 +193,8 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     // absolute floor in joules at the state's atol.
     IDAQuadSStolerances(mem, s->rtol, s->atol);
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
-    int nroot = pd_run_nroots(m, ctx.has_spring, ctx.flips);
+    ctx.nbase = pd_run_nroots(m, ctx.has_spring, ctx.flips);
+    int nroot = ctx.nbase + (s->section_g != NULL);
     int* rootsfound = NULL;
     char total_why[160];
     if (nroot > 0) {
@@ -236,6 +242,17 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                 int flipped = 0;
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
+                    if (r == ctx.nbase) {  // the surface of section: the state at the root
+                        const double* yv = N_VGetArrayPointer(yy);
+                        const double* ypv = N_VGetArrayPointer(yp);
+                        if (ctx.form != PD_FORM_HA_INDEX1) {
+                            pd_dae_output(ctx.form, m, yv, ypv, ctx.yo, ctx.yo + ny);
+                            yv = ctx.yo;
+                            ypv = ctx.yo + ny;
+                        }
+                        if (s->section_hit) s->section_hit(s->section_user, t, yv, ypv, rootsfound[r]);
+                        continue;
+                    }
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
                     int joint = r < njroot ? r % m->njoint : r - njroot;
                     if (r >= njroot) {

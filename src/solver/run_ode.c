@@ -28,6 +28,8 @@ typedef struct cv_ctx {
     int             flips;       // each link's x component is a root too
     int             accel_fail;  // the saddle-point or mass matrix was singular
     int             iw;          // index of the friction work in z, or -1 (no friction)
+    const pd_run_settings* s;    // the section's root function and hit callback
+    int             nbase;       // root functions before the section's
     double*         work;        // model scratch
     double*         y;           // a cartesian state (ny)
     double*         yp;          // its derivative (ny)
@@ -107,7 +109,12 @@ static int root_fn(sunrealtype t, N_Vector zv, sunrealtype* g, void* user)
 {
     (void)t;
     cv_ctx* c = user;
-    pd_run_roots(c->m, c->has_spring, c->flips, state_q(c, N_VGetArrayPointer(zv)), g);
+    const double* z = N_VGetArrayPointer(zv);
+    pd_run_roots(c->m, c->has_spring, c->flips, state_q(c, z), g);
+    if (c->s->section_g) {
+        const double* q = state_q(c, z);
+        g[c->nbase] = c->s->section_g(c->s->section_user, q, state_u(c, z));
+    }
     return 0;
 }
 
@@ -206,7 +213,7 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
     int* rootsfound = NULL;
     memset(rd, 0, sizeof(*rd));
     cv_ctx ctx = { m, rd, form, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip, 0,
-                   n > nstate ? nstate : -1, NULL, NULL, NULL };
+                   n > nstate ? nstate : -1, s, 0, NULL, NULL, NULL };
     rd->t = s->t0;
     rd->dissipated = 0.0;
     if (form == PD_FORM_MINIMAL && m->nlink > 64) {
@@ -283,7 +290,8 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
         if (form == PD_FORM_ODE_PROJECTION && CVodeSetProjFn(mem, proj_fn) != CV_SUCCESS) goto fail;
     }
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
-    int nroot = pd_run_nroots(m, ctx.has_spring, ctx.flips);
+    ctx.nbase = pd_run_nroots(m, ctx.has_spring, ctx.flips);
+    int nroot = ctx.nbase + (s->section_g != NULL);
     if (nroot > 0) {
         rc = PD_ERR_NOMEM;
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
@@ -317,6 +325,11 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
                 int flipped = 0;
                 for (int r = 0; r < nroot; r++) {
                     if (!rootsfound[r]) continue;
+                    if (r == ctx.nbase) {  // the surface of section: the state at the root
+                        to_output(&ctx, N_VGetArrayPointer(z));
+                        if (s->section_hit) s->section_hit(s->section_user, t, ctx.y, ctx.yp, rootsfound[r]);
+                        continue;
+                    }
                     int kind = r < m->njoint ? PD_EVENT_TORQUE_SWITCH : PD_EVENT_RIGHT_ANGLE;
                     int joint = r < njroot ? r % m->njoint : r - njroot;
                     if (r >= njroot) {
