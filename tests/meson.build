@@ -18,7 +18,7 @@ run_target('update-golden', depends: pendulum_module, command: [find_program('go
                                       meson.current_source_dir() / 'golden' / 'default'])
 
 foreach folder : ['house', 'model', 'scenario', 'solver', 'data', 'figures', 'plot', 'io',
-                  'pipeline', 'frames', 'video', 'sweep', 'study', 'compare', 'cli']
+                  'pipeline', 'frames', 'video', 'sweep', 'study', 'compare', 'cli', 'analysis']
   subdir(folder)
 endforeach
 
