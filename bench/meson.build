@@ -34,3 +34,6 @@ benchmark('bench_sweep', executable('bench_sweep', 'bench_sweep.c', dependencies
 # --- data files (issue #12) ------------------------------------------------------------
 benchmark('bench_data', executable('bench_data', 'bench_data.c', dependencies: [pd_dep, m_dep]),
           timeout: 300)
+# --- the ensemble animation: 100 chains x 151 frames (issue 19) --------------------
+benchmark('bench_ensemble', find_program('bench_ensemble.sh'), env: test_env, depends: pendulum_module,
+          timeout: 300)

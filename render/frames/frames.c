@@ -281,7 +281,8 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
         }
         uint8_t* px = rg.slot[k % rg.nslot];
         double t = now_s();
-        r = pdr_scene_draw(sc, &fr.chain, msg, sizeof msg);
+        r = fr.nchain > 0 ? pdr_scene_draw_chains(sc, fr.chains, fr.nchain, msg, sizeof msg)
+                          : pdr_scene_draw(sc, &fr.chain, msg, sizeof msg);
         if (r == 0) r = pdr_gl_read(gl, px, rg.stride, msg, sizeof msg);
         double t2 = now_s();
         st->draw += t2 - t;

@@ -25,6 +25,8 @@
 typedef struct pdr_frame {
     pdr_chain   chain;   // the chain and its trail
     const char* title;   // Pango markup above the axes, may be NULL
+    int         nchain;  // > 0: draw chains[0..nchain) instead of chain (an ensemble)
+    const pdr_chain* chains;
 } pdr_frame;
 
 /* Fills *f for frame k; what it points to stays valid until the next call.

@@ -43,7 +43,8 @@
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)        \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                \
     X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                \
-    X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
+    X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)               \
+    X(PFNGLDRAWARRAYSPROC, DrawArrays)
 
 typedef struct scene_fns {
 #define X(type, name) type name;
@@ -66,9 +67,11 @@ struct pdr_scene {
     double          xmin, xmax, ymin, ymax;  // data window
     int             bx, by, bw, bh;          // its box, px, top-left origin
     GLuint          prog, vao, vbo;
-    GLint           u_frame, u_over, u_background;
+    GLint           u_frame, u_over, u_background, u_expanded;
     shape*          buf;           // instances of one draw (cap)
     int             cap;
+    shape*          xbuf;          // the same, six vertices each (6 xcap)
+    int             xcap;
     double*         px;            // chain points in pixels (2*pxcap)
     int             pxcap;
     scene_fns       f;
@@ -81,10 +84,13 @@ static const char* vs_src =
     "layout(location = 2) in vec4 fill;\n"
     "layout(location = 3) in vec4 edge;\n"
     "uniform vec2 frame;\n"
+    "uniform int expanded;\n"
     "out vec2 px;\n"
     "flat out vec4 v_seg, v_form, v_fill, v_edge;\n"
     "void main() {\n"
-    "    vec2 c = vec2((gl_VertexID & 1) != 0 ? 1.0 : -1.0, (gl_VertexID & 2) != 0 ? 1.0 : -1.0);\n"
+    /* instanced: a strip of 4 corners; expanded: two triangles of 6 */
+    "    int v = expanded != 0 ? int[6](0, 1, 2, 2, 1, 3)[gl_VertexID % 6] : gl_VertexID;\n"
+    "    vec2 c = vec2((v & 1) != 0 ? 1.0 : -1.0, (v & 2) != 0 ? 1.0 : -1.0);\n"
     "    vec2 d = seg.zw - seg.xy;\n"
     "    float l = length(d);\n"
     "    vec2 u = l > 1e-4 ? d / l : vec2(1.0, 0.0);\n"
@@ -205,6 +211,7 @@ int pdr_scene_create(pdr_scene** out, pdr_gl* gl, const pdr_scene_style* st,
     sc->u_frame = f->GetUniformLocation(sc->prog, "frame");
     sc->u_over = f->GetUniformLocation(sc->prog, "over");
     sc->u_background = f->GetUniformLocation(sc->prog, "background");
+    sc->u_expanded = f->GetUniformLocation(sc->prog, "expanded");
     f->GenVertexArrays(1, &sc->vao);
     f->GenBuffers(1, &sc->vbo);
     f->BindVertexArray(sc->vao);
@@ -310,17 +317,29 @@ static double fade(double age, double len)
     return a < 0 ? 0 : a > 1 ? 1 : a;
 }
 
-/* Trail segments into sc->buf; returns the count or a negative code. */
-static int build_trail(pdr_scene* sc, const pdr_chain* c, double side)
+/* A chain's own colour (RGBA, or NULL: the style's) at alpha a, and a
+ * darker shade of it for outlines. */
+static void tint(const float* c, float a, float shade, float* out)
+{
+    for (int k = 0; k < 3; k++) out[k] = c[k] * shade;
+    out[3] = a;
+}
+
+/* Trail segments of chain c appended to sc->buf from index n0; returns the
+ * new count or a negative code. */
+static int build_trail(pdr_scene* sc, const pdr_chain* c, double side, int n0)
 {
     int nseg = c->ntrail - 1, sub = sc->st.trail_smooth, ntr = c->ntrails > 1 ? c->ntrails : 1;
-    if (nseg < 1 || !(c->trail_fade > 0)) return 0;
-    if (nseg > (1 << 30) / sub / ntr) return -EINVAL;
-    int r = reserve(sc, nseg * sub * ntr);
+    if (nseg < 1 || !(c->trail_fade > 0)) return n0;
+    if (nseg > (1 << 30) / sub / ntr || n0 > (1 << 30) - nseg * sub * ntr) return -EINVAL;
+    int r = reserve(sc, n0 + nseg * sub * ntr);
     if (r < 0) return r;
     const pdr_scene_style* st = &sc->st;
+    float col[4];
+    if (c->color) tint(c->color, st->trail[3], 1.0f, col);
+    else memcpy(col, st->trail, sizeof col);
     double radius = 0.5 * st->trail_width * side;
-    int n = 0;
+    int n = n0;
     for (int tr = 0; tr < ntr; tr++)
     for (int i = 0; i < nseg; i++) {
         const double* xy = c->trail_xy + 2 * (size_t)tr * (size_t)c->ntrail;
@@ -343,8 +362,7 @@ static int build_trail(pdr_scene* sc, const pdr_chain* c, double side)
             double aa = fade(age0 + (age1 - age0) * (s - 1) / sub, c->trail_fade);
             double ab = fade(age0 + (age1 - age0) * u, c->trail_fade);
             if (aa > 0 || ab > 0)
-                put(&sc->buf[n++], prev[0], prev[1], q[0], q[1], radius, 0, aa, ab,
-                    st->trail, st->trail);
+                put(&sc->buf[n++], prev[0], prev[1], q[0], q[1], radius, 0, aa, ab, col, col);
             prev[0] = q[0];
             prev[1] = q[1];
         }
@@ -352,12 +370,26 @@ static int build_trail(pdr_scene* sc, const pdr_chain* c, double side)
     return n;
 }
 
-static int build_chain(pdr_scene* sc, const pdr_chain* c, double side)
+/* Bars and discs of chain c appended from index n0 (its pivot ring too
+ * when pivot is set); returns the new count or a negative code. */
+static int build_chain(pdr_scene* sc, const pdr_chain* c, double side, int n0, int pivot)
 {
     int np = c->npoint;
-    int r = reserve(sc, 2 * np);
+    int r = reserve(sc, n0 + 2 * np);
     if (r < 0) return r;
     const pdr_scene_style* st = &sc->st;
+    float bar[4], bar_edge[4], mass[4], mass_edge[4];
+    if (c->color) {
+        tint(c->color, 1.0f, 1.0f, bar);
+        tint(c->color, 1.0f, 0.55f, bar_edge);
+        tint(c->color, 1.0f, 1.0f, mass);
+        tint(c->color, 1.0f, 0.55f, mass_edge);
+    } else {
+        memcpy(bar, st->bar, sizeof bar);
+        memcpy(bar_edge, st->bar_edge, sizeof bar_edge);
+        memcpy(mass, st->mass, sizeof mass);
+        memcpy(mass_edge, st->mass_edge, sizeof mass_edge);
+    }
     double bar_r = 0.5 * st->bar_width * side, mass_r = st->mass_radius * side;
     double piv_r = st->pivot_radius * side, edge = st->edge_width * side;
     if (np > sc->pxcap) {
@@ -368,17 +400,18 @@ static int build_chain(pdr_scene* sc, const pdr_chain* c, double side)
     }
     double (*pt)[2] = (double (*)[2])sc->px;
     for (int i = 0; i < np; i++) to_px(sc, c->xy[2 * i], c->xy[2 * i + 1], &pt[i][0], &pt[i][1]);
-    int n = 0;
+    int n = n0;
     for (int i = 1; i < np; i++)
         put(&sc->buf[n++], pt[i - 1][0], pt[i - 1][1], pt[i][0], pt[i][1], bar_r,
-            edge < bar_r ? edge * 0.6 : 0, 1, 1, st->bar, st->bar_edge);
+            edge < bar_r ? edge * 0.6 : 0, 1, 1, bar, bar_edge);
     // The pivot ring: its outline is the ring, its fill the hole.
-    put(&sc->buf[n++], pt[0][0], pt[0][1], pt[0][0], pt[0][1], piv_r, 0.45 * piv_r, 1, 1,
-        st->pivot_hole, st->pivot);
+    if (pivot)
+        put(&sc->buf[n++], pt[0][0], pt[0][1], pt[0][0], pt[0][1], piv_r, 0.45 * piv_r, 1, 1,
+            st->pivot_hole, st->pivot);
     for (int i = 1; i < np; i++) {
         double ri = c->radius ? mass_r * c->radius[i - 1] : mass_r;
         put(&sc->buf[n++], pt[i][0], pt[i][1], pt[i][0], pt[i][1], ri, edge < 0.5 * ri ? edge : 0.5 * ri,
-            1, 1, st->mass, st->mass_edge);
+            1, 1, mass, mass_edge);
     }
     return n;
 }
@@ -395,20 +428,56 @@ static int trail_order(const pdr_scene_style* st)
     return below ? -1 : above ? 1 : 0;
 }
 
-static void draw_buf(pdr_scene* sc, int n)
+/* Many small shapes (an ensemble's trails) are drawn as plain triangles,
+ * each shape's attributes repeated on its six vertices: Mesa's software
+ * rasterisers set up an instanced draw per instance, which costs more than
+ * the pixels of a short trail segment.  One chain keeps the instanced
+ * strip (the same pixels either way; its frames stay byte for byte). */
+static int draw_buf(pdr_scene* sc, int n, int expanded)
 {
     scene_fns* f = &sc->f;
-    f->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(shape) * (size_t)n), sc->buf,
-                  GL_STREAM_DRAW);
-    f->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+    if (!expanded) {
+        f->Uniform1i(sc->u_expanded, 0);
+        for (GLuint i = 0; i < 4; i++) f->VertexAttribDivisor(i, 1);
+        f->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(shape) * (size_t)n), sc->buf,
+                      GL_STREAM_DRAW);
+        f->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, n);
+        return 0;
+    }
+    if (n > sc->xcap) {
+        if ((size_t)n > ((size_t)1 << 28)) return -ENOMEM;
+        shape* b = realloc(sc->xbuf, sizeof(shape) * 6 * (size_t)n);
+        if (!b) return -ENOMEM;
+        sc->xbuf = b;
+        sc->xcap = n;
+    }
+    for (int i = 0; i < n; i++)
+        for (int v = 0; v < 6; v++) sc->xbuf[6 * (size_t)i + (size_t)v] = sc->buf[i];
+    f->Uniform1i(sc->u_expanded, 1);
+    for (GLuint i = 0; i < 4; i++) f->VertexAttribDivisor(i, 0);
+    f->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(shape) * 6 * (size_t)n), sc->xbuf, GL_STREAM_DRAW);
+    f->DrawArrays(GL_TRIANGLES, 0, 6 * n);
+    return 0;
 }
 
 int pdr_scene_draw(pdr_scene* sc, const pdr_chain* c, char* err, size_t errlen)
 {
+    return pdr_scene_draw_chains(sc, c, 1, err, errlen);
+}
+
+int pdr_scene_draw_chains(pdr_scene* sc, const pdr_chain* chains, int nchain, char* err, size_t errlen)
+{
     scene_fns* f = &sc->f;
     const pdr_scene_style* st = &sc->st;
-    if (c->npoint < 1 || !c->xy || (c->ntrail > 0 && (!c->trail_xy || !c->trail_age))) {
-        if (err) snprintf(err, errlen, "scene: empty chain");
+    for (int k = 0; k < nchain; k++) {
+        const pdr_chain* c = &chains[k];
+        if (c->npoint < 1 || !c->xy || (c->ntrail > 0 && (!c->trail_xy || !c->trail_age))) {
+            if (err) snprintf(err, errlen, "scene: empty chain");
+            return -EINVAL;
+        }
+    }
+    if (nchain < 1) {
+        if (err) snprintf(err, errlen, "scene: no chain");
         return -EINVAL;
     }
     int r = pdr_gl_begin(sc->gl);
@@ -429,7 +498,9 @@ int pdr_scene_draw(pdr_scene* sc, const pdr_chain* c, char* err, size_t errlen)
     f->Uniform3f(sc->u_background, st->background[0], st->background[1], st->background[2]);
     f->Enable(GL_BLEND);
 
-    int n = build_trail(sc, c, side);
+    // Every trail under every chain; chains in order, the last on top.
+    int n = 0;
+    for (int k = 0; k < nchain && n >= 0; k++) n = build_trail(sc, &chains[k], side, n);
     if (n < 0) goto fail_build;
     if (n > 0) {
         int order = trail_order(st);
@@ -440,14 +511,15 @@ int pdr_scene_draw(pdr_scene* sc, const pdr_chain* c, char* err, size_t errlen)
             f->BlendEquation(GL_FUNC_ADD);
             f->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
         }
-        draw_buf(sc, n);
+        if ((n = draw_buf(sc, n, nchain > 1)) < 0) goto fail_build;
     }
-    n = build_chain(sc, c, side);
+    n = 0;
+    for (int k = 0; k < nchain && n >= 0; k++) n = build_chain(sc, &chains[k], side, n, k == nchain - 1);
     if (n < 0) goto fail_build;
     f->Uniform1i(sc->u_over, 0);
     f->BlendEquation(GL_FUNC_ADD);
     f->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    draw_buf(sc, n);
+    if ((n = draw_buf(sc, n, nchain > 1)) < 0) goto fail_build;
     f->Disable(GL_SCISSOR_TEST);
     GLenum e = f->GetError();
     if (e != GL_NO_ERROR) {
@@ -456,7 +528,8 @@ int pdr_scene_draw(pdr_scene* sc, const pdr_chain* c, char* err, size_t errlen)
     }
     return 0;
 fail_build:
-    if (err) snprintf(err, errlen, "scene: out of memory for %d points", c->npoint + c->ntrail);
+    if (err) snprintf(err, errlen, "scene: out of memory for %d chain%s of %d points", nchain,
+                      nchain == 1 ? "" : "s", chains[0].npoint + chains[0].ntrail);
     return n;
 }
 
@@ -468,6 +541,7 @@ void pdr_scene_destroy(pdr_scene* sc)
     if (f->DeleteBuffers && sc->vbo) f->DeleteBuffers(1, &sc->vbo);
     if (f->DeleteVertexArrays && sc->vao) f->DeleteVertexArrays(1, &sc->vao);
     free(sc->buf);
+    free(sc->xbuf);
     free(sc->px);
     free(sc);
 }

@@ -48,6 +48,9 @@ typedef struct pdr_chain {
                                // another (all share trail_age); 0 counts as 1
     const double* radius;      // disc radius of P1.. as a factor of mass_radius
                                // (npoint - 1), NULL = all 1
+    const float*  color;       // RGB(A) of this chain's bars, discs and trail (outlines
+                               // a darker shade; the trail keeps the style's alpha),
+                               // NULL = the style's colours
 } pdr_chain;
 
 void pdr_scene_default_style(pdr_scene_style* st);
@@ -59,6 +62,9 @@ void pdr_scene_set_view(pdr_scene* sc, double xmin, double xmax, double ymin, do
                         int bx, int by, int bw, int bh);
 /* Clears the frame and draws the chain into the context's framebuffer. */
 int  pdr_scene_draw(pdr_scene* sc, const pdr_chain* c, char* err, size_t errlen);
+/* The same for nchain >= 1 chains in one frame (an ensemble): all trails
+ * first, then the chains in order, one pivot ring on top. */
+int  pdr_scene_draw_chains(pdr_scene* sc, const pdr_chain* chains, int nchain, char* err, size_t errlen);
 void pdr_scene_destroy(pdr_scene* sc);
 
 #endif

@@ -8,10 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "pd_config.h"
 #include "pd_error.h"
 #include "pipeline/pipeline.h"
+#include "sweep/sweep.h"
 #include "scenario/scenario.h"
 
 static const char usage_run[] =
@@ -68,6 +70,11 @@ static int run_main(pd_cli* cli, const run_options* o)
         ps.errlog = cli->err;
         ps.cancel = cli->cancel;
         ps.font_file = cli->font_file;
+        // The ensemble animation's runs on the sweep's worker pool, one
+        // thread per core.
+        long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+        ps.parallel = pd_sweep_parallel;
+        ps.jobs = ncpu > 0 ? (int)ncpu : 1;
         rc = pd_pipeline_run(&sc, &ps, &res, err, sizeof err);
         pd_pipeline_result_free(&res);
     }

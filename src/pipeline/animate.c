@@ -67,13 +67,42 @@ typedef struct anim_src {
     int      first;      // oldest frame inside the current trail window
     double*  radius;     // disc radius factors (nlink)
     double   speed;      // for the title
-    char     title[96];
+    char     title[160];
+    /* ensemble (nchain > 1) */
+    int        nchain;
+    pdr_chain* chains;   // (nchain)
+    float*     colors;   // RGBA per chain (4 nchain)
+    double*    cpts;     // chain points per chain (nchain x 2(nlink+1))
+    double*    ctrail;   // last-mass trail per chain (nchain x 2 trail_cap)
 } anim_src;
 
-/* Position of mass `upto` (0-based) at frame k. */
-static void mass_at(const pd_anim_input* in, int k, int upto, double* x, double* y)
+/* The colour of chain k of n: hues around the wheel, fully saturated but
+ * darker than the white background in every channel (the trails' MIN
+ * blending needs that). */
+static void chain_color(int k, int n, float* rgba)
 {
-    const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
+    double h = 6.0 * k / n, v = 0.85, s = 0.8;
+    int i = (int)floor(h) % 6;
+    double f = h - floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    double r = v, g = t, b = p;
+    switch (i) {
+    case 1: r = q; g = v; b = p; break;
+    case 2: r = p; g = v; b = t; break;
+    case 3: r = p; g = q; b = v; break;
+    case 4: r = t; g = p; b = v; break;
+    case 5: r = v; g = p; b = q; break;
+    default: break;
+    }
+    rgba[0] = (float)r;
+    rgba[1] = (float)g;
+    rgba[2] = (float)b;
+    rgba[3] = 1.0f;
+}
+
+/* Position of mass `upto` (0-based) at frame k of chain c's link vectors q. */
+static void mass_at_q(const pd_anim_input* in, const double* qc, int k, int upto, double* x, double* y)
+{
+    const double* q = qc + (size_t)k * 2 * (size_t)in->nlink;
     double sx = 0, sy = 0;
     for (int i = 0; i <= upto; i++) {
         sx += q[2 * i];
@@ -83,12 +112,58 @@ static void mass_at(const pd_anim_input* in, int k, int upto, double* x, double*
     *y = sy;
 }
 
+static void mass_at(const pd_anim_input* in, int k, int upto, double* x, double* y)
+{
+    mass_at_q(in, in->q, k, upto, x, y);
+}
+
 /* The window [t_k - trail, t_k], with a tolerance so that a trail of a whole
  * number of frame periods keeps its oldest frame. */
 static int in_window(const pd_anim_input* in, int j, int k, double trail)
 {
     double tol = 1e-9 * fmax(fabs(in->t[k]), trail);
     return in->t[j] >= in->t[k] - trail - tol;
+}
+
+/* Frame k of an ensemble: every chain, its trail of the last mass. */
+static void ensemble_frame(anim_src* a, int k, pdr_frame* f)
+{
+    const pd_anim_input* in = a->in;
+    const int N = in->nlink;
+    int n = 0;
+    if (a->trail > 0) {
+        while (a->first < k && !in_window(in, a->first, k, a->trail)) a->first++;
+        for (int j = a->first; j <= k && n < a->trail_cap; j++, n++) a->trail_age[n] = in->t[k] - in->t[j];
+    }
+    for (int c = 0; c < a->nchain; c++) {
+        const double* q = in->chain_q[c] + (size_t)k * 2 * (size_t)N;
+        double* pts = a->cpts + (size_t)c * 2 * (size_t)(N + 1);
+        pts[0] = pts[1] = 0;
+        for (int i = 0; i < N; i++) {
+            pts[2 * i + 2] = pts[2 * i] + q[2 * i];
+            pts[2 * i + 3] = pts[2 * i + 1] + q[2 * i + 1];
+        }
+        pdr_chain* ch = &a->chains[c];
+        *ch = (pdr_chain){ .npoint = N + 1, .xy = pts, .radius = a->radius, .color = a->colors + 4 * c };
+        if (n > 0) {
+            double* xy = a->ctrail + (size_t)c * 2 * (size_t)a->trail_cap;
+            for (int p = 0; p < n; p++) mass_at_q(in, in->chain_q[c], a->first + p, N - 1, &xy[2 * p], &xy[2 * p + 1]);
+            ch->ntrail = n;
+            ch->ntrails = 1;
+            ch->trail_xy = xy;
+            ch->trail_age = a->trail_age;
+            ch->trail_fade = a->trail;
+        }
+    }
+    f->nchain = a->nchain;
+    f->chains = a->chains;
+    if (a->speed == 1.0)
+        snprintf(a->title, sizeof a->title, "Running time: %.2f sec  (%d chains, \xce\x94\xce\xb8<sub>1</sub> = %g rad)",
+                 in->t[k], a->nchain, in->spread);
+    else
+        snprintf(a->title, sizeof a->title, "Simulated time: %.2f s  (%g\xc3\x97 speed; %d chains, "
+                 "\xce\x94\xce\xb8<sub>1</sub> = %g rad)", in->t[k], a->speed, a->nchain, in->spread);
+    f->title = a->title;
 }
 
 static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
@@ -102,6 +177,10 @@ static int src_frame(void* user, int k, pdr_frame* f, char* err, size_t errlen)
     if (in->cancel && *in->cancel) {
         if (err) snprintf(err, errlen, "interrupted before frame %d of %d", k, in->nframe);
         return -EINTR;
+    }
+    if (a->nchain > 1) {
+        ensemble_frame(a, k, f);
+        return 0;
     }
     const double* q = in->q + (size_t)k * 2 * (size_t)in->nlink;
     a->pts[0] = 0;
@@ -242,7 +321,8 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
     char frames_dir[4096], video_path[4096], probe[4096 + 32], esc[4096], pattern[4096];
     char more_path[PDR_MAX_VIDEO - 1][4096];
     anim_src a = { .in = in, .trail = an->trail > 0 ? an->trail : 0, .speed = an->speed > 0 ? an->speed : 1.0,
-                   .ntrails = an->trail_all ? in->nlink : 1 };
+                   .ntrails = an->trail_all ? in->nlink : 1,
+                   .nchain = in->nchain > 1 && in->chain_q ? in->nchain : 1 };
     static const struct { unsigned bit; const char* ext; } vfmt[4] = {
         { PD_ANIM_MP4, "mp4" }, { PD_ANIM_WEBM, "webm" }, { PD_ANIM_GIF, "gif" }, { PD_ANIM_APNG, "apng" },
     };
@@ -319,7 +399,16 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
         for (int i = 0; i < in->nlink; i++)
             a.radius[i] = in->mass && mmax > 0 ? fmax(MIN_DISC, sqrt(in->mass[i] / mmax)) : 1.0;
     }
-    if (!a.pts || !a.radius || (a.trail_cap > 0 && (!a.trail_xy || !a.trail_age))) {
+    if (a.nchain > 1) {
+        a.chains = calloc((size_t)a.nchain, sizeof(pdr_chain));
+        a.colors = malloc(sizeof(float) * 4 * (size_t)a.nchain);
+        a.cpts = malloc(sizeof(double) * 2 * (size_t)(in->nlink + 1) * (size_t)a.nchain);
+        a.ctrail = malloc(sizeof(double) * 2 * (size_t)(a.trail_cap > 0 ? a.trail_cap : 1) * (size_t)a.nchain);
+        if (a.colors)
+            for (int c = 0; c < a.nchain; c++) chain_color(c, a.nchain, a.colors + 4 * c);
+    }
+    if (!a.pts || !a.radius || (a.trail_cap > 0 && (!a.trail_xy || !a.trail_age))
+        || (a.nchain > 1 && (!a.chains || !a.colors || !a.cpts || !a.ctrail))) {
         if (err) snprintf(err, errlen, "animate: out of memory");
         code = PD_ERR_NOMEM;
         goto fail;
@@ -346,6 +435,14 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
     fs.samples = an->msaa > 1 ? an->msaa : 1;
     fs.font_file = in->font_file;
     if (an->preset && *an->preset) fs.video.preset = an->preset;
+    if (a.nchain > 1) {
+        // Many chains on top of each other: thinner bars, smaller discs.
+        fs.style.bar_width *= 0.5;
+        fs.style.mass_radius *= 0.6;
+        fs.style.edge_width *= 0.5;
+        fs.style.trail_width *= 0.6;
+        fs.style.trail_smooth = 1;
+    }
     progress pr = { .in = in, .shown = -1 };
     int show = !quiet && in->progress;
     if (show) {
@@ -369,6 +466,10 @@ int pd_animate(const pd_anim_input* in, const pd_scenario_animation* an, int fra
     free(a.radius);
     free(a.trail_xy);
     free(a.trail_age);
+    free(a.chains);
+    free(a.colors);
+    free(a.cpts);
+    free(a.ctrail);
     st->seconds = mono_s() - t_start;
     return 0;
 fail:
@@ -376,6 +477,10 @@ fail:
     free(a.radius);
     free(a.trail_xy);
     free(a.trail_age);
+    free(a.chains);
+    free(a.colors);
+    free(a.cpts);
+    free(a.ctrail);
     st->seconds = mono_s() - t_start;
     return code;
 }

@@ -10,7 +10,8 @@
  * at the default size, none below MIN_DISC of its radius); trails follow
  * the last mass or every mass.  Video files: animation.{mp4,webm,gif,apng}
  * as [animation] formats asks, stamped with the program's version where
- * the container has a comment field (MP4, WebM).  The caller asks the run for the states at these times (the
+ * the container has a comment field (MP4, WebM).  With an ensemble, every
+ * chain is drawn in every frame from its own run's states (see nchain).  The caller asks the run for the states at these times (the
  * integrator's own interpolant) and passes the link vectors here.
  */
 #ifndef PD_ANIMATE_H
@@ -32,6 +33,12 @@ typedef struct pd_anim_input {
     const char*   font_file;  // overlay font file (required)
     pd_progress_fn* progress;  // "frames 12/300  41 fps  ETA 7.0 s" lines (may be NULL)
     void*         progress_user;
+    /* An ensemble (issue 19): nchain > 1 chains in every frame, chain 0
+     * the run (q above), each with its own colour (hues around the wheel),
+     * a fading trail of its last mass and thinner bars. */
+    int           nchain;     // chains; 0 or 1 = the run alone
+    const double* const* chain_q;  // (nchain) link vectors as q, chain_q[0] = q
+    double        spread;     // rad between consecutive chains' theta1, for the title
 } pd_anim_input;
 
 typedef struct pd_anim_stats {

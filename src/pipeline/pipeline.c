@@ -25,6 +25,7 @@ void pd_pipeline_default_settings(pd_pipeline_settings* s)
     s->data = 1;
     s->figures = 1;
     s->animation = 1;
+    s->jobs = 1;
 }
 
 static double now_s(void)
@@ -76,6 +77,101 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
         memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
         s->nframe_got = k + 1;
     }
+}
+
+/* The ensemble animation's runs (issue 19): chain k = 1 .. K-1 starts with
+ * link 1 turned by k * spread (its velocity turned with it, so the rate and
+ * the velocity constraint stay as they were) and delivers its link vectors
+ * at the frame times; each job writes only its own chain. */
+typedef struct ensemble {
+    const pd_model*        m;
+    const pd_scenario*     sc;
+    const pd_run_settings* rs;       // the run's settings, without its section
+    const double*          t;        // frame times (nframe)
+    int                    nframe;
+    double**               q;        // (K) link vectors per chain (nframe * nq); q[0] the run's
+    int*                   got;      // frames each chain delivered (K)
+    int*                   rc;       // each chain's pd_start/pd_run code (K)
+} ensemble;
+
+typedef struct ens_sink { const pd_model* m; double* q; int* got; } ens_sink;
+
+static void on_ens_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)stream; (void)t; (void)yp;
+    ens_sink* s = user;
+    memcpy(s->q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
+    *s->got = k + 1;
+}
+
+static void ensemble_job(void* user, long i)
+{
+    const ensemble* e = user;
+    const pd_model* m = e->m;
+    long c = i + 1;
+    double a = (double)c * e->sc->animation.ensemble_spread, ca = cos(a), sa = sin(a);
+    double* pos = malloc(sizeof(double) * (size_t)m->nq);
+    double* vel = malloc(sizeof(double) * (size_t)m->nq);
+    double* y0 = malloc(sizeof(double) * (size_t)m->ny);
+    double* yp0 = malloc(sizeof(double) * (size_t)m->ny);
+    e->rc[c] = PD_ERR_NOMEM;
+    if (pos && vel && y0 && yp0) {
+        memcpy(pos, e->sc->initial.pos, sizeof(double) * (size_t)m->nq);
+        memcpy(vel, e->sc->initial.vel, sizeof(double) * (size_t)m->nq);
+        double x = pos[0], y = pos[1], xd = vel[0], yd = vel[1];
+        pos[0] = ca * x - sa * y;
+        pos[1] = sa * x + ca * y;
+        vel[0] = ca * xd - sa * yd;
+        vel[1] = sa * xd + ca * yd;
+        pd_start_report sr;
+        char err[256];
+        e->rc[c] = pd_start(m, pos, vel, y0, yp0, &sr, err, sizeof err);
+        if (e->rc[c] == 0) {
+            pd_run_stream st = { e->t, e->nframe };
+            ens_sink sk = { m, e->q[c], &e->got[c] };
+            pd_run_data rd;
+            e->rc[c] = pd_run(m, e->rs, y0, yp0, 1, &st, on_ens_output, &sk, &rd);
+            pd_run_data_free(&rd);
+        }
+    }
+    free(pos);
+    free(vel);
+    free(y0);
+    free(yp0);
+}
+
+/* The K - 1 further chains' frames (K = [animation] ensemble) into e->q,
+ * on the caller's pool; a chain that stopped early holds its last state
+ * (none at all: its start).  0, PD_ERR_NOMEM or PD_ERR_INTERRUPTED. */
+static int ensemble_runs(ensemble* e, const pd_pipeline_settings* ps, int K, FILE* errlog)
+{
+    int r = ps->parallel ? ps->parallel(ps->jobs, K - 1, ensemble_job, e) : 0;
+    if (!ps->parallel)
+        for (long i = 0; i < K - 1; i++) ensemble_job(e, i);
+    if (r < 0) return r;
+    if (cancelled(ps)) return PD_ERR_INTERRUPTED;
+    const int nq = e->m->nq;
+    int short_runs = 0;
+    for (int c = 1; c < K; c++) {
+        if (e->rc[c] == PD_ERR_NOMEM) return PD_ERR_NOMEM;
+        if (e->rc[c] == PD_ERR_INTERRUPTED) return PD_ERR_INTERRUPTED;
+        int g = e->got[c];
+        if (g < e->nframe) short_runs++;
+        if (g == 0) {  // not even its start: the perturbed start itself
+            double a = (double)c * e->sc->animation.ensemble_spread;
+            memcpy(e->q[c], e->sc->initial.pos, sizeof(double) * (size_t)nq);
+            double x = e->q[c][0], y = e->q[c][1];
+            e->q[c][0] = cos(a) * x - sin(a) * y;
+            e->q[c][1] = sin(a) * x + cos(a) * y;
+            g = 1;
+        }
+        for (int k = g; k < e->nframe; k++)
+            memcpy(e->q[c] + (size_t)k * (size_t)nq, e->q[c] + (size_t)(g - 1) * (size_t)nq, sizeof(double) * (size_t)nq);
+    }
+    if (short_runs && errlog)
+        fprintf(errlog, "pendulum: animation: %d of the ensemble's %d chains stopped early and are held"
+                " where they stopped\n", short_runs, K);
+    return 0;
 }
 
 /* Writes <dir>/<name> through a temporary file; fn produces the content. */
@@ -229,6 +325,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     double t_begin = now_s();
     double *y0 = NULL, *yp0 = NULL, *ts = NULL, *tf_frames = NULL, *frame_q = NULL;
     double *ts_spec = NULL, *spec_theta = NULL;  // the spectrum's sample times and angles
+    double** ens_q = NULL;                       // the ensemble's chains' frames
+    int *ens_got = NULL, *ens_rc = NULL;
     pd_section_points pts;                       // Poincare crossings
     pd_spectrum spec;
     int have_spec = 0;
@@ -434,7 +532,34 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
-        int r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
+        int K = sc->animation.ensemble;
+        int r = 0;
+        if (K > 1) {
+            // Every chain from its own run's interpolant at the frame times.
+            rc = PD_ERR_NOMEM;
+            ens_q = calloc((size_t)K, sizeof(double*));
+            ens_got = calloc((size_t)K, sizeof(int));
+            ens_rc = calloc((size_t)K, sizeof(int));
+            if (!ens_q || !ens_got || !ens_rc) goto fail;
+            ens_q[0] = frame_q;
+            for (int c = 1; c < K; c++)
+                if (!(ens_q[c] = malloc(sizeof(double) * (size_t)sk.nframe_got * (size_t)m->nq))) goto fail;
+            pd_run_settings ers = rs;
+            ers.section_g = NULL;
+            ers.section_hit = NULL;
+            ers.progress = NULL;
+            ers.flips = ers.stop_at_flip = 0;
+            ers.tf = tf_frames[sk.nframe_got - 1];
+            if (ers.tf <= ers.t0) ers.tf = sv->tf;
+            ensemble e = { m, sc, &ers, tf_frames, sk.nframe_got, ens_q, ens_got, ens_rc };
+            r = ensemble_runs(&e, ps, K, ps->errlog);
+            if (r == PD_ERR_NOMEM) { rc = r; goto fail; }
+            ai.nchain = K;
+            ai.chain_q = (const double* const*)ens_q;
+            ai.spread = sc->animation.ensemble_spread;
+            if (r < 0) snprintf(msg, sizeof msg, "interrupted during the ensemble's runs");
+        }
+        if (r == 0) r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
                                        &as, msg, sizeof msg));
         res->timing[PD_T_ANIMATION] = now_s() - t0;
         pd_outdir_unstage(msg);
@@ -486,6 +611,11 @@ done:
     free(frame_q);
     free(ts_spec);
     free(spec_theta);
+    if (ens_q)
+        for (int c = 1; c < sc->animation.ensemble; c++) free(ens_q[c]);
+    free(ens_q);
+    free(ens_got);
+    free(ens_rc);
     pd_section_points_free(&pts);
     pd_spectrum_free(&spec);
     res->rc = rc;

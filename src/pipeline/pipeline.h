@@ -47,6 +47,13 @@ typedef struct pd_pipeline_settings {
                             // a warning (output then not byte-reproducible)
     int   flips;          // record link flips as run events (default 0)
     int   stop_at_flip;   // end each run at its first flip (default 0)
+    /* Runs job(job_user, i) for i = 0 .. n-1 on up to `jobs` threads and
+     * returns when all are done (0, or PD_ERR_NOMEM when it could not run
+     * them all); the ensemble animation's runs go through it.  NULL = one
+     * after another here.  The CLI hands in the sweep's worker pool
+     * (pd_sweep_parallel, sweep.h), which this layer cannot include. */
+    int (*parallel)(int jobs, long n, void (*job)(void* job_user, long i), void* job_user);
+    int   jobs;           // threads for parallel (default 1)
 } pd_pipeline_settings;
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s);

@@ -58,6 +58,9 @@ void pd_preflight_estimate(const pd_scenario* sc, int figures, int animation, pd
         double nframe = floor((sc->solver.tf - sc->solver.t0) * sc->animation.fps) + 2;
         double px = (double)sc->animation.width * sc->animation.height * 4;
         need->frames = nframe * (2 * n + 1) * d + FRAME_SLOTS * FRAME_BUFFERS * px * sc->animation.msaa;
+        // An ensemble: every chain's link vectors at every frame, and the
+        // trail's points per chain (issue 19).
+        need->frames += (sc->animation.ensemble - 1) * nframe * (2 * n + 4) * d;
     }
     if (figures && sc->output.formats) {
         // Series are drawn from the samples, with a column or so per link

@@ -37,6 +37,8 @@
 #define PD_MAX_FRAMES   100000
 #define PD_MAX_PIXELS   (8192 * 8192)
 #define PD_MAX_INI_BYTES (1 << 20)
+#define PD_MAX_ENSEMBLE 1000          // chains of one ensemble animation
+#define PD_MAX_ENSEMBLE_FRAMES 20000000  // chains x frames of one ensemble animation
 /* Tolerances where IDA's error test means something; atol's upper bound is
  * relative to the shortest link. */
 #define PD_MIN_RTOL     1e-14
@@ -114,6 +116,8 @@ typedef struct pd_scenario_animation {
     double  speed;        // simulated s per played s (0.25 = four times slower)
     double  t_start, t_end;  // s, the simulated range shown (default t0, tf)
     int     trail_all;    // trail behind every mass (1) or the last only (0)
+    int     ensemble;     // chains drawn: the run and ensemble - 1 perturbed starts (1 = off)
+    double  ensemble_spread;  // rad: chain k starts with theta1 turned by k * spread
 } pd_scenario_animation;
 
 /* [figures] analysis: the dynamics figures (issue 19) */

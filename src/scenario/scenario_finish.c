@@ -366,6 +366,19 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
                         ? KEY_LINKS : KEY_SECTION, "%s", why);
     }
 
+    long ensemble = 1;
+    double ensemble_spread = 0;
+    TRY(get_int(st, KEY_ENSEMBLE, &ensemble, err, errlen));
+    NEED(ensemble >= 1 && ensemble <= PD_MAX_ENSEMBLE, KEY_ENSEMBLE,
+         "must be between 1 (the run alone) and %d chains", PD_MAX_ENSEMBLE);
+    NEED(ensemble == 1 || !(want_frames || want_video) || (double)ensemble * nframes <= PD_MAX_ENSEMBLE_FRAMES,
+         KEY_ENSEMBLE, "%ld chains x %.0f frames exceeds the limit of %d chain frames: fewer chains,"
+         " a lower fps or a shorter animation", ensemble, nframes, PD_MAX_ENSEMBLE_FRAMES);
+    TRY(get_real(st, KEY_ENSEMBLE_SPREAD, &ensemble_spread, err, errlen));
+    NEED(ensemble_spread >= 0, KEY_ENSEMBLE_SPREAD, "must not be negative (radians on theta1)");
+    NEED(ensemble_spread * (double)(ensemble - 1) <= 1e6, KEY_ENSEMBLE_SPREAD,
+         "(ensemble - 1) * ensemble_spread = %.3g rad: at most 1e6", ensemble_spread * (double)(ensemble - 1));
+
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
     section_text = strdup(st->keys[KEY_SECTION].value);
@@ -415,6 +428,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->figures.analysis = analysis_figs;
     s->analysis.section = section;
     s->analysis.section_text = section_text;
+    s->animation.ensemble = (int)ensemble;
+    s->animation.ensemble_spread = ensemble_spread;
     return 0;
 
 nomem:

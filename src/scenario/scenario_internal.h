@@ -41,7 +41,7 @@ enum key_id {
     KEY_FIG_WIDTH, KEY_FIG_HEIGHT, KEY_TORQUE_HEIGHT, KEY_DPI,
     KEY_DIR, KEY_FORMATS, KEY_FRAMES, KEY_VIDEO, KEY_DATA, KEY_MAX_MEMORY,
     /* issue 19: phase space, sections, spectra */
-    KEY_FIG_ANALYSIS, KEY_SECTION,
+    KEY_FIG_ANALYSIS, KEY_SECTION, KEY_ENSEMBLE, KEY_ENSEMBLE_SPREAD,
     N_FIXED,
     /* [initial]: slot N_FIXED + INIT_KINDS*(i-1) + c, c = x, y, xd, yd,
      * theta, omega of link i */

@@ -173,6 +173,8 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "t_start", jreal(s->animation.t_start));
     rc |= put(o, "t_end", jreal(s->animation.t_end));
     rc |= put(o, "trail_masses", json_object_new_string(s->animation.trail_all ? "all" : "last"));
+    rc |= put(o, "ensemble", json_object_new_int(s->animation.ensemble));
+    rc |= put(o, "ensemble_spread", jreal(s->animation.ensemble_spread));
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
     rc |= put(o, "width", json_object_new_int(s->figures.width));
     rc |= put(o, "height", json_object_new_int(s->figures.height));

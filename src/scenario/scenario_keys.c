@@ -134,6 +134,13 @@ static const struct key_def {
                            "surface of section of the Poincare figure, found by root finding (theta"
                            " wrapped: theta_i = VALUE modulo 360), and the conditions a crossing must"
                            " meet"},
+    [KEY_ENSEMBLE]      = {"animation", "ensemble", T_INT, "1", "", "1.." STR(PD_MAX_ENSEMBLE)
+                           "; ensemble x frames <= " STR(PD_MAX_ENSEMBLE_FRAMES),
+                           "chains in the animation: the run and ensemble - 1 runs from perturbed starts,"
+                           " each its own colour with a fading trail (1 = the run alone)"},
+    [KEY_ENSEMBLE_SPREAD] = {"animation", "ensemble_spread", T_REAL, "1e-3", "rad", ">= 0",
+                           "perturbation of the ensemble's starts: chain k (k = 0 .. ensemble - 1)"
+                           " starts with link 1 turned by k * ensemble_spread, its rate unchanged"},
 };
 
 static const char* const section_names[] = {

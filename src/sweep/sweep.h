@@ -115,6 +115,13 @@ typedef struct pd_sweep_pool_stats {
  * PD_ERR_NOMEM. */
 int  pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* journal,
                        const pd_sweep_pool_settings* ps, pd_sweep_pool_stats* st);
+/* The pool's workers without a sweep: job(user, i) for i = 0 .. n-1 on up to
+ * `jobs` threads taking the next i from one shared counter (the calling
+ * thread alone when no thread can be started); returns when all are done,
+ * 0 or PD_ERR_NOMEM.  The ensemble animation's runs use it through
+ * pd_pipeline_settings.parallel.  What a job writes is its own: the result
+ * never depends on which thread ran it. */
+int  pd_sweep_parallel(int jobs, long n, void (*job)(void* user, long i), void* user);
 /* The header line of sweep.csv, with its '\n'. */
 int  pd_sweep_csv_header(const pd_sweep_def* d, char** out);
 

@@ -234,6 +234,50 @@ static void* worker(void* arg)
     return NULL;
 }
 
+/* Threads of pd_sweep_parallel: the same shared counter as the sweep's
+ * workers. */
+typedef struct par {
+    long        n;
+    atomic_long next;
+    void (*job)(void*, long);
+    void*       user;
+} par;
+
+static void* par_worker(void* arg)
+{
+    par* P = arg;
+    for (;;) {
+        long i = atomic_fetch_add(&P->next, 1);
+        if (i >= P->n) break;
+        P->job(P->user, i);
+    }
+    return NULL;
+}
+
+/* Starts up to jobs threads running fn(arg) and joins them; with none to
+ * be had, fn runs here.  0 or PD_ERR_NOMEM. */
+static int run_threads(int jobs, long n, void* (*fn)(void*), void* arg)
+{
+    if (jobs < 1) jobs = 1;
+    if (jobs > n) jobs = n > 0 ? (int)n : 1;
+    pthread_t* th = calloc((size_t)jobs, sizeof(pthread_t));
+    if (!th) return PD_ERR_NOMEM;
+    int started = 0;
+    for (; started < jobs; started++)
+        if (pthread_create(&th[started], NULL, fn, arg) != 0) break;
+    if (started == 0) fn(arg);  // no thread to be had: run here
+    for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
+    free(th);
+    return 0;
+}
+
+int pd_sweep_parallel(int jobs, long n, void (*job)(void* user, long i), void* user)
+{
+    par P = { .n = n, .job = job, .user = user };
+    atomic_init(&P.next, 0);
+    return run_threads(jobs, n, par_worker, &P);
+}
+
 int pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* journal,
                       const pd_sweep_pool_settings* ps, pd_sweep_pool_stats* st)
 {
@@ -247,16 +291,10 @@ int pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* jour
     atomic_init(&P.next, 0);
     pthread_mutex_init(&P.lock, NULL);
     P.t_begin = P.last_progress = now_s();
-    int jobs = ps->jobs < 1 ? 1 : ps->jobs;
-    if (jobs > n) jobs = n > 0 ? (int)n : 1;
-    pthread_t* th = calloc((size_t)jobs, sizeof(pthread_t));
-    if (!th) return PD_ERR_NOMEM;
-    int started = 0;
-    for (; started < jobs; started++)
-        if (pthread_create(&th[started], NULL, worker, &P) != 0) break;
-    if (started == 0) worker(&P);  // no thread to be had: run here
-    for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-    free(th);
+    if (run_threads(ps->jobs, n, worker, &P) < 0) {
+        pthread_mutex_destroy(&P.lock);
+        return PD_ERR_NOMEM;
+    }
     pthread_mutex_destroy(&P.lock);
     P.st.wall = now_s() - P.t_begin;
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);

@@ -8,7 +8,7 @@
 refuse() {  # description, expected words, run arguments...
     local what=$1 words=$2 rc=0
     shift 2
-    "$PD" run -o "$T/out" --no-frames --no-video "$@" >"$T/log" 2>&1 || rc=$?
+    "$PD" run -o "$T/out" ${ANIM:---no-frames --no-video} "$@" >"$T/log" 2>&1 || rc=$?
     [ "$rc" = 2 ] && grep -q -- "$words" "$T/log" && [ ! -e "$T/out" ]
     local r=$?
     [ $r = 0 ] || { echo "# rc=$rc"; sed 's/^/# /' "$T/log"; }
@@ -30,11 +30,17 @@ refuse "a surface the run never crosses" "never crosses the surface" "$T/empty.i
     --set figures.analysis=poincare --set initial.theta1=5 --set initial.theta2=0 --set analysis.section=theta1=90
 refuse "conditions that turn every crossing down" "the conditions turn every crossing down" \
     --set figures.analysis=poincare --set solver.tf=5 --set 'analysis.section=theta1=0,omega1>1e6'
+refuse "an ensemble of no chains" "ensemble = '0': must be between 1" --set animation.ensemble=0
+refuse "an ensemble beyond the limit" "ensemble = '1001'" --set animation.ensemble=1001
+refuse "a negative spread" "ensemble_spread = '-0.001': must not be negative" --set animation.ensemble=4 \
+    --set animation.ensemble_spread=-0.001
+ANIM=--no-figures refuse "too many chain frames (with frames or video)" "chain frames" --set animation.ensemble=1000 --set solver.tf=1000 --set animation.fps=30
 # Without poincare the section is not looked for: no refusal.
 "$PD" run -q -o "$T/ok" --no-frames --no-video --no-figures --set solver.tf=1 "$T/empty.ini" \
     --set initial.theta1=5 --set analysis.section=theta1=90
 ok $? "an uncrossed surface is no error when poincare is not asked for"
 "$PD" scenario --keys >"$T/keys"
-grep -q '^figures.analysis' "$T/keys" && grep -q '^analysis.section  *theta1=0,omega1>0' "$T/keys"
-ok $? "pendulum scenario --keys lists figures.analysis and analysis.section"
+grep -q '^figures.analysis' "$T/keys" && grep -q '^analysis.section  *theta1=0,omega1>0' "$T/keys" \
+    && grep -q '^animation.ensemble  *1 ' "$T/keys" && grep -q '^animation.ensemble_spread  *1e-3 ' "$T/keys"
+ok $? "pendulum scenario --keys lists figures.analysis, analysis.section, animation.ensemble and ensemble_spread"
 finish
