@@ -67,7 +67,7 @@ typedef struct anim_src {
     int      first;      // oldest frame inside the current trail window
     double*  radius;     // disc radius factors (nlink)
     double   speed;      // for the title
-    char     title[160];
+    char     title[256];
     /* ensemble (nchain > 1) */
     int        nchain;
     pdr_chain* chains;   // (nchain)
@@ -157,12 +157,26 @@ static void ensemble_frame(anim_src* a, int k, pdr_frame* f)
     }
     f->nchain = a->nchain;
     f->chains = a->chains;
+    char spread[96];
+    if (!isnan(in->spread)) {
+        snprintf(spread, sizeof spread, "\xce\x94\xce\xb8<sub>1</sub> = %g rad", in->spread);
+    } else {
+        // The key list as given, safe as markup.
+        const char* src = in->spread_text ? in->spread_text : "";
+        size_t o = (size_t)snprintf(spread, sizeof spread, "spread ");
+        for (; *src && o + 6 < sizeof spread; src++) {
+            if (*src == '<') o += (size_t)snprintf(spread + o, sizeof spread - o, "&lt;");
+            else if (*src == '>') o += (size_t)snprintf(spread + o, sizeof spread - o, "&gt;");
+            else if (*src == '&') o += (size_t)snprintf(spread + o, sizeof spread - o, "&amp;");
+            else if ((unsigned char)*src >= 0x20) spread[o++] = *src;
+        }
+        spread[o] = 0;
+    }
     if (a->speed == 1.0)
-        snprintf(a->title, sizeof a->title, "Running time: %.2f sec  (%d chains, \xce\x94\xce\xb8<sub>1</sub> = %g rad)",
-                 in->t[k], a->nchain, in->spread);
+        snprintf(a->title, sizeof a->title, "Running time: %.2f sec  (%d chains, %s)", in->t[k], a->nchain, spread);
     else
-        snprintf(a->title, sizeof a->title, "Simulated time: %.2f s  (%g\xc3\x97 speed; %d chains, "
-                 "\xce\x94\xce\xb8<sub>1</sub> = %g rad)", in->t[k], a->speed, a->nchain, in->spread);
+        snprintf(a->title, sizeof a->title, "Simulated time: %.2f s  (%g\xc3\x97 speed; %d chains, %s)",
+                 in->t[k], a->speed, a->nchain, spread);
     f->title = a->title;
 }
 

@@ -38,7 +38,9 @@ typedef struct pd_anim_input {
      * a fading trail of its last mass and thinner bars. */
     int           nchain;     // chains; 0 or 1 = the run alone
     const double* const* chain_q;  // (nchain) link vectors as q, chain_q[0] = q
-    double        spread;     // rad between consecutive chains' theta1, for the title
+    double        spread;     // rad between consecutive chains' theta1, for the title;
+                              // NaN: a key list, spread_text is shown
+    const char*   spread_text;  // [animation] ensemble_spread as given (may be NULL)
 } pd_anim_input;
 
 typedef struct pd_anim_stats {

@@ -104,12 +104,36 @@ static void on_ens_output(void* user, int stream, int k, double t, const double*
     *s->got = k + 1;
 }
 
+/* Chain c's start: each [animation] ensemble_spread key moved by c times
+ * its value — theta_i by turning link i's vector and its rate together
+ * (the link's angular rate unchanged), omega_i by adding the rate times
+ * the link vector turned a quarter; both keep the constraints.  pos, vel
+ * (nq) hold the run's start and are changed in place. */
+static void perturb_start(const pd_scenario_animation* an, long c, double* pos, double* vel)
+{
+    for (int k = 0; k < an->nspread; k++) {
+        const pd_section_term* t = &an->spread[k];
+        double* p = pos + 2 * t->link;
+        double* v = vel + 2 * t->link;
+        double d = (double)c * t->value;
+        if (t->var == PD_VAR_THETA) {
+            double ca = cos(d), sa = sin(d), x = p[0], y = p[1], xd = v[0], yd = v[1];
+            p[0] = ca * x - sa * y;
+            p[1] = sa * x + ca * y;
+            v[0] = ca * xd - sa * yd;
+            v[1] = sa * xd + ca * yd;
+        } else {
+            v[0] -= d * p[1];
+            v[1] += d * p[0];
+        }
+    }
+}
+
 static void ensemble_job(void* user, long i)
 {
     const ensemble* e = user;
     const pd_model* m = e->m;
     long c = i + 1;
-    double a = (double)c * e->sc->animation.ensemble_spread, ca = cos(a), sa = sin(a);
     double* pos = malloc(sizeof(double) * (size_t)m->nq);
     double* vel = malloc(sizeof(double) * (size_t)m->nq);
     double* y0 = malloc(sizeof(double) * (size_t)m->ny);
@@ -118,11 +142,7 @@ static void ensemble_job(void* user, long i)
     if (pos && vel && y0 && yp0) {
         memcpy(pos, e->sc->initial.pos, sizeof(double) * (size_t)m->nq);
         memcpy(vel, e->sc->initial.vel, sizeof(double) * (size_t)m->nq);
-        double x = pos[0], y = pos[1], xd = vel[0], yd = vel[1];
-        pos[0] = ca * x - sa * y;
-        pos[1] = sa * x + ca * y;
-        vel[0] = ca * xd - sa * yd;
-        vel[1] = sa * xd + ca * yd;
+        perturb_start(&e->sc->animation, c, pos, vel);
         pd_start_report sr;
         char err[256];
         e->rc[c] = pd_start(m, pos, vel, y0, yp0, &sr, err, sizeof err);
@@ -158,11 +178,12 @@ static int ensemble_runs(ensemble* e, const pd_pipeline_settings* ps, int K, FIL
         int g = e->got[c];
         if (g < e->nframe) short_runs++;
         if (g == 0) {  // not even its start: the perturbed start itself
-            double a = (double)c * e->sc->animation.ensemble_spread;
+            double* vel = malloc(sizeof(double) * (size_t)nq);
+            if (!vel) return PD_ERR_NOMEM;
             memcpy(e->q[c], e->sc->initial.pos, sizeof(double) * (size_t)nq);
-            double x = e->q[c][0], y = e->q[c][1];
-            e->q[c][0] = cos(a) * x - sin(a) * y;
-            e->q[c][1] = sin(a) * x + cos(a) * y;
+            memcpy(vel, e->sc->initial.vel, sizeof(double) * (size_t)nq);
+            perturb_start(&e->sc->animation, c, e->q[c], vel);
+            free(vel);
             g = 1;
         }
         for (int k = g; k < e->nframe; k++)
@@ -557,6 +578,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
             ai.nchain = K;
             ai.chain_q = (const double* const*)ens_q;
             ai.spread = sc->animation.ensemble_spread;
+            ai.spread_text = pd_scenario_value(sc, "animation", "ensemble_spread");
             if (r < 0) snprintf(msg, sizeof msg, "interrupted during the ensemble's runs");
         }
         if (r == 0) r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,

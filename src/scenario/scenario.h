@@ -103,6 +103,18 @@ typedef struct pd_scenario_solver {
     int     method;       // enum pd_method, `auto` resolved for the formulation
 } pd_scenario_solver;
 
+/* A phase-space variable with a value: theta<i> or omega<i> of link i (an
+ * entry of [analysis] section, or of [animation] ensemble_spread). */
+enum pd_phase_var { PD_VAR_THETA, PD_VAR_OMEGA };
+#define PD_SECTION_MAX_COND 4
+typedef struct pd_section_term {
+    int     var;          // enum pd_phase_var
+    int     link;         // 0-based
+    int     op;           // 0 '=' (the surface), +1 '>', -1 '<'
+    double  value;        // deg or deg/s
+} pd_section_term;
+#define PD_MAX_SPREAD 8   // keys of one ensemble_spread list
+
 /* [animation] */
 typedef struct pd_scenario_animation {
     int     fps;          // 1/s, frames per played s (per simulated s at speed 1)
@@ -117,7 +129,9 @@ typedef struct pd_scenario_animation {
     double  t_start, t_end;  // s, the simulated range shown (default t0, tf)
     int     trail_all;    // trail behind every mass (1) or the last only (0)
     int     ensemble;     // chains drawn: the run and ensemble - 1 perturbed starts (1 = off)
-    double  ensemble_spread;  // rad: chain k starts with theta1 turned by k * spread
+    double  ensemble_spread;  // rad on theta1 (a number given), else NaN (a key list)
+    int     nspread;      // perturbed keys (1..PD_MAX_SPREAD): chain k starts with each
+    pd_section_term spread[PD_MAX_SPREAD];  // var<i> moved by k * value (rad, rad/s; op unused)
 } pd_scenario_animation;
 
 /* [figures] analysis: the dynamics figures (issue 19) */
@@ -139,14 +153,6 @@ typedef struct pd_scenario_figures {
  * surface var = value, and conditions var > value or var < value that a
  * crossing must meet.  theta in degrees (a surface on theta<i> is the
  * wrapped angle: theta_i = value modulo 360), omega in deg/s. */
-enum pd_phase_var { PD_VAR_THETA, PD_VAR_OMEGA };
-#define PD_SECTION_MAX_COND 4
-typedef struct pd_section_term {
-    int     var;          // enum pd_phase_var
-    int     link;         // 0-based
-    int     op;           // 0 '=' (the surface), +1 '>', -1 '<'
-    double  value;        // deg or deg/s
-} pd_section_term;
 typedef struct pd_section {
     pd_section_term surface;                   // op 0
     int             ncond;                     // conditions (0..PD_SECTION_MAX_COND)
@@ -235,6 +241,11 @@ int  pd_scenario_parse_section(const char* text, int links, pd_section* sec, cha
 /* [figures] analysis: a comma list of phase, poincare, spectrum (empty =
  * none) as enum pd_analysis_fig bits.  0, or PD_ERR_INPUT with why. */
 int  pd_scenario_parse_analysis_figs(const char* text, unsigned* bits, char* why, size_t size);
+/* [animation] ensemble_spread: a number >= 0 (rad on theta1; *number set,
+ * else NaN) or a list "theta1:1e-3, omega2:-0.01" (rad, rad/s, any sign,
+ * at most PD_MAX_SPREAD, links <= links).  0, or PD_ERR_INPUT with why. */
+int  pd_scenario_parse_spread(const char* text, int links, double* number, int* n,
+                              pd_section_term* terms, char* why, size_t size);
 
 /* 1 if name is one of PD_X264_PRESET_NAMES, spelled as x264 does. */
 int  pd_scenario_preset_known(const char* name);

@@ -25,7 +25,7 @@ int pd_scenario_parse_analysis_figs(const char* text, unsigned* bits, char* why,
     const char* tb = p;
     const char* te = p + strlen(p);
     pd_scn_trim_range(&tb, &te);
-    if (tb == te) return 0;  // empty: no analysis figures
+    if (tb == te || (te - tb == 4 && strncasecmp(tb, "none", 4) == 0)) return 0;  // no analysis figures
     for (;;) {
         const char* e = strchr(p, ',');
         if (!e) e = p + strlen(p);
@@ -138,6 +138,63 @@ int pd_scenario_parse_section(const char* text, int links, pd_section* sec, char
             sec->cond[sec->ncond++] = t;
         }
         k++;
+        if (!*e) break;
+        p = e + 1;
+    }
+    return 0;
+}
+
+int pd_scenario_parse_spread(const char* text, int links, double* number, int* n,
+                             pd_section_term* terms, char* why, size_t size)
+{
+    *n = 0;
+    *number = NAN;
+    const char* t = text ? text : "";
+    char nwhy[128];
+    double v;
+    if (!strpbrk(t, ":,") && pd_scn_parse_real(t, &v, nwhy, sizeof nwhy) == 0) {
+        if (!(v >= 0)) {
+            snprintf(why, size, "must not be negative (radians on theta1)");
+            return PD_ERR_INPUT;
+        }
+        *number = v;
+        terms[0] = (pd_section_term){ PD_VAR_THETA, 0, 0, v };
+        *n = 1;
+        return 0;
+    }
+    const char* p = t;
+    for (;;) {
+        const char* e = strchr(p, ',');
+        if (!e) e = p + strlen(p);
+        const char* b = p;
+        const char* te = e;
+        pd_scn_trim_range(&b, &te);
+        const char* colon = memchr(b, ':', (size_t)(te - b));
+        if (b == te || !colon) {
+            if (*n == 0 && b == te) snprintf(why, size, "empty: expected a number (rad on theta1) or theta<i>:VALUE, ...");
+            else if (*n == 0 && !strpbrk(t, ":,")) snprintf(why, size, "expected a number (rad on theta1) or a list theta<i>:VALUE, omega<i>:VALUE");
+            else snprintf(why, size, "'%.*s': expected theta<i>:VALUE or omega<i>:VALUE", (int)(te - b > 40 ? 40 : te - b), b);
+            return PD_ERR_INPUT;
+        }
+        if (*n == PD_MAX_SPREAD) {
+            snprintf(why, size, "more than %d keys", PD_MAX_SPREAD);
+            return PD_ERR_INPUT;
+        }
+        // "theta1:v" is read as the term "theta1=v".
+        char term[96];
+        int len = (int)(te - b);
+        if (len >= (int)sizeof term) len = (int)sizeof term - 1;
+        memcpy(term, b, (size_t)len);
+        term[len] = 0;
+        term[colon - b < len ? colon - b : len - 1] = '=';
+        pd_section_term tt;
+        int rc = parse_term(term, term + len, links, &tt, why, size);
+        if (rc < 0) return rc;
+        if (!(fabs(tt.value) <= 1e6)) {
+            snprintf(why, size, "'%s': at most 1e6 in size", term);
+            return PD_ERR_INPUT;
+        }
+        terms[(*n)++] = tt;
         if (!*e) break;
         p = e + 1;
     }

@@ -368,16 +368,24 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
 
     long ensemble = 1;
     double ensemble_spread = 0;
+    int nspread = 0;
+    pd_section_term spread[PD_MAX_SPREAD];
     TRY(get_int(st, KEY_ENSEMBLE, &ensemble, err, errlen));
     NEED(ensemble >= 1 && ensemble <= PD_MAX_ENSEMBLE, KEY_ENSEMBLE,
          "must be between 1 (the run alone) and %d chains", PD_MAX_ENSEMBLE);
     NEED(ensemble == 1 || !(want_frames || want_video) || (double)ensemble * nframes <= PD_MAX_ENSEMBLE_FRAMES,
          KEY_ENSEMBLE, "%ld chains x %.0f frames exceeds the limit of %d chain frames: fewer chains,"
          " a lower fps or a shorter animation", ensemble, nframes, PD_MAX_ENSEMBLE_FRAMES);
-    TRY(get_real(st, KEY_ENSEMBLE_SPREAD, &ensemble_spread, err, errlen));
-    NEED(ensemble_spread >= 0, KEY_ENSEMBLE_SPREAD, "must not be negative (radians on theta1)");
-    NEED(ensemble_spread * (double)(ensemble - 1) <= 1e6, KEY_ENSEMBLE_SPREAD,
-         "(ensemble - 1) * ensemble_spread = %.3g rad: at most 1e6", ensemble_spread * (double)(ensemble - 1));
+    {
+        char why[256];
+        if (pd_scenario_parse_spread(st->keys[KEY_ENSEMBLE_SPREAD].value, (int)links, &ensemble_spread, &nspread,
+                                     spread, why, sizeof why) < 0)
+            NEED(0, KEY_ENSEMBLE_SPREAD, "%s", why);
+        for (int k = 0; k < nspread; k++)
+            NEED(fabs(spread[k].value) * (double)(ensemble - 1) <= 1e6, later(st, KEY_ENSEMBLE, KEY_ENSEMBLE_SPREAD),
+                 "(ensemble - 1) x %.3g = %.3g: at most 1e6", spread[k].value,
+                 fabs(spread[k].value) * (double)(ensemble - 1));
+    }
 
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
@@ -430,6 +438,8 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->analysis.section_text = section_text;
     s->animation.ensemble = (int)ensemble;
     s->animation.ensemble_spread = ensemble_spread;
+    s->animation.nspread = nspread;
+    memcpy(s->animation.spread, spread, sizeof(pd_section_term) * (size_t)nspread);
     return 0;
 
 nomem:

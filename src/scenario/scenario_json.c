@@ -174,7 +174,18 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "t_end", jreal(s->animation.t_end));
     rc |= put(o, "trail_masses", json_object_new_string(s->animation.trail_all ? "all" : "last"));
     rc |= put(o, "ensemble", json_object_new_int(s->animation.ensemble));
-    rc |= put(o, "ensemble_spread", jreal(s->animation.ensemble_spread));
+    if (isnan(s->animation.ensemble_spread)) {
+        struct json_object* sp = json_object_new_object();
+        for (int k = 0; sp && k < s->animation.nspread; k++) {
+            char name[32];
+            const pd_section_term* t = &s->animation.spread[k];
+            snprintf(name, sizeof name, "%s%d", t->var == PD_VAR_THETA ? "theta" : "omega", t->link + 1);
+            rc |= put(sp, name, jreal(t->value));
+        }
+        rc |= put(o, "ensemble_spread", sp);
+    } else {
+        rc |= put(o, "ensemble_spread", jreal(s->animation.ensemble_spread));
+    }
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
     rc |= put(o, "width", json_object_new_int(s->figures.width));
     rc |= put(o, "height", json_object_new_int(s->figures.height));

@@ -123,8 +123,8 @@ static const struct key_def {
                            "which masses leave a trail"},
     [KEY_DATA]          = {"output", "data", T_TEXT, "csv", "", "csv, npz or both",
                            "trajectory file format: trajectory.csv and/or numpy's trajectory.npz"},
-    [KEY_FIG_ANALYSIS]  = {"figures", "analysis", T_TEXT, "", "",
-                           "comma list of phase, poincare, spectrum; empty = none",
+    [KEY_FIG_ANALYSIS]  = {"figures", "analysis", T_TEXT, "none", "",
+                           "comma list of phase, poincare, spectrum; none (or empty) = none",
                            "dynamics figures: phase portraits (figures/phase.*), the Poincare section"
                            " (figures/poincare.*, poincare.csv), the power spectrum of the angles"
                            " (figures/spectrum.*, analysis.frequencies_hz in summary.json)"},
@@ -138,9 +138,12 @@ static const struct key_def {
                            "; ensemble x frames <= " STR(PD_MAX_ENSEMBLE_FRAMES),
                            "chains in the animation: the run and ensemble - 1 runs from perturbed starts,"
                            " each its own colour with a fading trail (1 = the run alone)"},
-    [KEY_ENSEMBLE_SPREAD] = {"animation", "ensemble_spread", T_REAL, "1e-3", "rad", ">= 0",
+    [KEY_ENSEMBLE_SPREAD] = {"animation", "ensemble_spread", T_TEXT, "1e-3", "rad, rad/s",
+                           "a number >= 0, or a list of up to 8 theta<i>:VALUE / omega<i>:VALUE"
+                           " (any sign), i <= links",
                            "perturbation of the ensemble's starts: chain k (k = 0 .. ensemble - 1)"
-                           " starts with link 1 turned by k * ensemble_spread, its rate unchanged"},
+                           " starts with link 1 turned by k * ensemble_spread rad, its rate unchanged;"
+                           " a list moves each theta<i> (rad) or omega<i> (rad/s) named by k * VALUE"},
 };
 
 static const char* const section_names[] = {

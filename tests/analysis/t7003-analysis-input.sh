@@ -34,6 +34,12 @@ refuse "an ensemble of no chains" "ensemble = '0': must be between 1" --set anim
 refuse "an ensemble beyond the limit" "ensemble = '1001'" --set animation.ensemble=1001
 refuse "a negative spread" "ensemble_spread = '-0.001': must not be negative" --set animation.ensemble=4 \
     --set animation.ensemble_spread=-0.001
+refuse "a spread list naming a missing link" "link 3 does not exist" --set animation.ensemble=4 \
+    --set animation.ensemble_spread=theta1:1e-3,omega3:0.1
+refuse "a spread list entry without a value" "expected theta<i>:VALUE or omega<i>:VALUE" --set animation.ensemble=4 \
+    --set animation.ensemble_spread=theta1:1e-3,omega2
+refuse "a spread that is neither" "expected a number (rad on theta1) or a list" --set animation.ensemble=4 \
+    --set animation.ensemble_spread=wide
 ANIM=--no-figures refuse "too many chain frames (with frames or video)" "chain frames" --set animation.ensemble=1000 --set solver.tf=1000 --set animation.fps=30
 # Without poincare the section is not looked for: no refusal.
 "$PD" run -q -o "$T/ok" --no-frames --no-video --no-figures --set solver.tf=1 "$T/empty.ini" \

@@ -35,6 +35,19 @@ ok $? "the same ensemble twice: frames byte-identical"
 diff -r "$T/one/frames" "$T/plain/frames" >/dev/null
 ok $? "ensemble = 1 draws the plain animation byte for byte"
 
+# A key list moves several keys; the summary records it.
+"$PD" run -q -o "$T/list" --no-figures --no-video --set solver.tf=2 --set animation.ensemble=6 \
+    --set animation.ensemble_spread='theta2:2e-3, omega1:-0.01'
+python3 - "$T/list/summary.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1]))["scenario"]["animation"]
+assert a["ensemble"] == 6 and a["ensemble_spread"] == {"theta2": 2e-3, "omega1": -0.01}, a
+PY
+r=$?
+cmp -s "$T/list/frames/frame_0020.png" "$T/one/frames/frame_0020.png"
+[ $r = 0 ] && [ $? != 0 ]
+ok $? "ensemble_spread = theta2:2e-3, omega1:-0.01: runs, summary.json records the keys, frames differ from one chain"
+
 # Colours and the spread of the fan, from the PNGs (matplotlib's imread):
 # the hue classes that own a patch of pixels.
 "$PD" run -q "$T/empty.ini" -o "$T/chaos" --no-figures --no-video --set model.spring=0 --set solver.tf=20 \

@@ -656,7 +656,7 @@ static void test_key_table(void)
     pd_scenario_free(&s);
     ok(n >= 31, "%d keys documented", n);
     ok(patterns == 6, "6 [initial] patterns (%d)", patterns);
-    ok(prev_changes == 6, "6 sections, each contiguous (%d runs)", prev_changes);
+    ok(prev_changes == 7, "7 sections, each contiguous (%d runs)", prev_changes);
     ok(pd_scenario_key_info(n, &k) < 0 && pd_scenario_key_info(-1, &k) < 0,
        "indices outside the table are refused");
 }
