@@ -45,7 +45,8 @@ assert a["ensemble"] == 6 and a["ensemble_spread"] == {"theta2": 2e-3, "omega1":
 PY
 r=$?
 cmp -s "$T/list/frames/frame_0020.png" "$T/one/frames/frame_0020.png"
-[ $r = 0 ] && [ $? != 0 ]
+same=$?
+[ $r = 0 ] && [ $same != 0 ]
 ok $? "ensemble_spread = theta2:2e-3, omega1:-0.01: runs, summary.json records the keys, frames differ from one chain"
 
 # Colours and the spread of the fan, from the PNGs (matplotlib's imread):
