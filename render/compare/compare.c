@@ -9,6 +9,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_data.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -90,6 +91,7 @@ static pdc_kind file_kind(const char* path)
     if (png) return PDC_IMAGE;
     if (pdc_is_video_name(path)) return PDC_VIDEO;
     if (pdc_is_vector_name(path)) return PDC_VECTOR;
+    if (pdc_is_data_name(path)) return PDC_DATA;
     return PDC_IMAGE;
 }
 
@@ -104,6 +106,7 @@ static int name_kind(const char* name, pdc_kind* k)
     if (pdc_is_video_name(name)) *k = PDC_VIDEO;
     else if (pdc_is_png_name(name)) *k = PDC_IMAGE;
     else if (pdc_is_vector_name(name)) *k = PDC_VECTOR;
+    else if (pdc_is_data_name(name)) *k = PDC_DATA;
     else return 0;
     return 1;
 }
@@ -155,6 +158,8 @@ static int compare_name(pdc_ctx* c, pdc_result* res, const char* de, const char*
         }
     } else if (kind == PDC_VIDEO) {
         pdc_compare_video_pair(c, p, 0);
+    } else if (kind == PDC_DATA) {
+        pdc_compare_data_pair(c, p);
     } else {
         pdc_compare_png_pair(c, p, de != NULL, 1, 0);
     }
@@ -299,7 +304,8 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
         pdc_kind ka = file_kind(actual);
         pdc_kind ke = expected ? file_kind(expected) : ka;
         if (ke != ka) {
-            static const char* const what[] = { "an image", "a video", "an SVG/PDF file" };
+            static const char* const what[] = { "an image", "a video", "an SVG/PDF file",
+                                                "a data file (CSV, NPZ, JSON)" };
             snprintf(c->err, c->errlen, "%s is %s but %s is %s", expected, what[ke], actual, what[ka]);
             return -EINVAL;
         }
@@ -312,6 +318,7 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
         pdc_pair* p = pdc_result_add(res, name, expected, actual, ke);
         if (!p || pdc_pair_rules(c, p, name) < 0) return pdc_fatal(c, -ENOMEM, "out of memory");
         if (ke == PDC_VIDEO) pdc_compare_video_pair(c, p, 1);
+        else if (ke == PDC_DATA) pdc_compare_data_pair(c, p);
         else pdc_compare_png_pair(c, p, expected != NULL, 1, 1);
         pdc_count_pair(res, p);
         r = c->fatal;

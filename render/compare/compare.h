@@ -36,7 +36,8 @@
  *
  * Videos are decoded frame by frame; a video passes when every frame
  * passes; its metrics are those of the worst frame.  A different frame size,
- * frame count or frame rate fails.  Video, SVG and PDF decoding go through
+ * frame count or frame rate fails.  CSV, NPZ and JSON files are compared as
+ * numbers, column by column (compare_data.h).  Video, SVG and PDF decoding go through
  * compare_codecs.h (a loadable module in the light `pendulum` binary).
  *
  * Files written (diff, report, junit, hashes, baselines) go through afile.h.
@@ -83,6 +84,11 @@ typedef struct pdc_settings {
     const char* generate_dir;   // copy every ACTUAL file of a pair here (NULL: none)
     const char* hashes;         // hash library to check against (NULL: none)
     const char* write_hashes;   // hash library to write from ACTUAL (NULL: none)
+    // numbers (CSV, NPZ, JSON; compare_data.h), where no manifest data line applies
+    double      abs_tol;        // |actual - expected| allowed (default 0)
+    double      rel_tol;        // |actual - expected| / |expected| allowed (default 0)
+    const char* key;            // key column(s) pairing rows (NULL: t, else run, else the row index)
+    int         interpolate;    // 1: different sample grids are compared on the union of the times
 } pdc_settings;
 
 typedef struct pdc_metrics {
@@ -104,7 +110,7 @@ typedef struct pdc_metrics {
     int    bbox[4];          // x0, y0, x1, y1 (inclusive) of the differing pixels; -1 if none
 } pdc_metrics;
 
-typedef enum pdc_kind { PDC_IMAGE, PDC_VIDEO, PDC_VECTOR } pdc_kind;
+typedef enum pdc_kind { PDC_IMAGE, PDC_VIDEO, PDC_VECTOR, PDC_DATA } pdc_kind;  // DATA: CSV, NPZ, JSON (compare_data.h)
 
 typedef enum pdc_status {
     PDC_PASS,      // within the rules
@@ -162,6 +168,8 @@ typedef struct pdc_pair {
     // report images (nshot)
     int         nshot;
     pdc_shot*   shot;
+    // data files only (CSV, NPZ, JSON)
+    struct pdc_data_result* data;  // per-column verdicts (owned, NULL for images and on error)
 } pdc_pair;
 
 typedef struct pdc_result {

@@ -165,6 +165,10 @@ int pdc_manifest_load(const char* path, pdc_manifest* m, char* err, size_t errle
         char* s = buf;
         while (*s == ' ' || *s == '\t') s++;
         if (!*s || *s == '#') continue;
+        if (pdc_drule_is_line(s)) {
+            r = pdc_manifest_add_drule(m, s, path, line, err, errlen);
+            continue;
+        }
         pdc_rule* v = realloc(m->rule, sizeof *v * (size_t)(m->nrule + 1));
         if (!v) {
             r = -ENOMEM;
@@ -215,6 +219,7 @@ void pdc_manifest_free(pdc_manifest* m)
         free(m->rule[i].reason);
     }
     free(m->rule);
+    pdc_manifest_free_drules(m);
     free(m->path);
     memset(m, 0, sizeof *m);
 }

@@ -12,11 +12,15 @@
  * per-pixel threshold, anti-aliasing tolerance, and up to PDC_MAX_RECTS mask
  * rectangles.  Everything after is the reason, shown in reports.  A bad line
  * fails the whole comparison (exit 2) naming the file, line and value.
+ * Lines whose second token is columns=, keys=, abs=, rel=, ignore= or key=
+ * are rules for data files (CSV, NPZ, JSON), kept apart in drule and
+ * matched per file and column (compare_manifest_data.c).
  */
 #ifndef PDC_COMPARE_MANIFEST_H
 #define PDC_COMPARE_MANIFEST_H
 
 #include "compare/compare.h"
+#include "compare/compare_data.h"
 
 typedef struct pdc_rule {
     char*    pattern;        // glob (owned)
@@ -35,6 +39,8 @@ typedef struct pdc_manifest {
     char*     path;          // file read (owned)
     int       nrule;
     pdc_rule* rule;          // in file order (nrule)
+    int       ndrule;        // data lines (compare_data.h: columns=, keys=, abs=, rel=...)
+    pdc_drule* drule;        // in file order (ndrule)
 } pdc_manifest;
 
 /* Reads path; -ENOENT (nothing in err) if it does not exist. */
@@ -44,5 +50,9 @@ const pdc_rule* pdc_manifest_match(const pdc_manifest* m, const char* name);
 /* s with r's rules in place of its own (s->rect points into r). */
 void pdc_manifest_apply(const pdc_rule* r, pdc_settings* s);
 void pdc_manifest_free(pdc_manifest* m);
+/* compare_manifest_data.c: a data line appended to m->drule; frees them all. */
+int  pdc_manifest_add_drule(pdc_manifest* m, char* s, const char* path, int line, char* err,
+                            size_t errlen);
+void pdc_manifest_free_drules(pdc_manifest* m);
 
 #endif

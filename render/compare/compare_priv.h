@@ -68,6 +68,8 @@ int   pdc_report_diff(pdc_ctx* c, pdc_pair* p, int frame, const pdr_image* e,
 int   pdc_write_diff(pdc_ctx* c, const char* path, const pdr_image* e, const pdr_image* a);
 
 void  pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single);
+/* compare_data_pair.c: a CSV / NPZ / JSON pair as numbers (the verdict in p, details in p->data). */
+void  pdc_compare_data_pair(pdc_ctx* c, pdc_pair* p);
 
 /* compare_image.c: a PNG pair (either side may be absent: hashes only), the pages of two SVG/PDF files. */
 void  pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int single);

@@ -4,6 +4,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_data.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -58,6 +59,8 @@ static void pair_free(pdc_pair* p)
         free(p->shot[i].diff);
     }
     free(p->shot);
+    pdc_data_result_free(p->data);
+    free(p->data);
 }
 
 void pdc_result_free(pdc_result* res)

@@ -1,5 +1,6 @@
 #include "cli/cmd_compare.h"
 #include "cli/cli.h"
+#include "cli/cmd_compare_calibrate.h"
 #include "pd_error.h"
 
 #include <errno.h>
@@ -13,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "compare/compare.h"
+#include "compare/compare_data.h"
 
 static const char usage_text[] =
     "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
@@ -79,6 +81,13 @@ enum {
     OPT_HASHES,
     OPT_WRITE_HASHES,
     OPT_JUNIT,
+    OPT_ABS,           // numbers (issue 21)
+    OPT_REL,
+    OPT_KEY,
+    OPT_INTERPOLATE,
+    OPT_CALIBRATE,
+    OPT_FACTOR,
+    OPT_FLAKY,
 };
 
 static int usage_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -134,6 +143,19 @@ static int parse_max_pixels(const char* s, pdc_settings* st)
     return 0;
 }
 
+/* A data pair's failing columns, one line each (issue 21). */
+static void print_data_columns(FILE* o, const pdc_pair* p)
+{
+    if (!p->data) return;
+    char line[1024];
+    for (int i = 0; i < p->data->ncol; i++) {
+        const pdc_col_result* c = &p->data->col[i];
+        if (!c->nfail) continue;
+        pdc_data_col_line(p->data, c, line, sizeof line);
+        pd_cli_textf(o, "        %s\n", line);
+    }
+}
+
 static void print_pair(FILE* o, const pdc_pair* p)
 {
     static const char* const tag[] = { "pass", "DIFFER", "MISSING", "new", "ERROR" };
@@ -146,6 +168,7 @@ static void print_pair(FILE* o, const pdc_pair* p)
     }
     fputc('\n', o);
     if (p->message[0]) pd_cli_textf(o, "        %s\n", p->message);
+    print_data_columns(o, p);
 }
 
 int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
@@ -170,6 +193,14 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "hashes",        required_argument, NULL, OPT_HASHES },
         { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
         { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "abs",           required_argument, NULL, OPT_ABS },
+        { "rel",           required_argument, NULL, OPT_REL },
+        { "key",           required_argument, NULL, OPT_KEY },
+        { "interpolate",   no_argument,       NULL, OPT_INTERPOLATE },
+        { "calibrate",     no_argument,       NULL, OPT_CALIBRATE },
+        { "factor",        required_argument, NULL, OPT_FACTOR },
+        { "flaky",         no_argument,       NULL, OPT_FLAKY },
+        { "output",        required_argument, NULL, 'o' },
         { "verbose",       no_argument,       NULL, 'v' },
         { "help",          no_argument,       NULL, 'h' },
         { NULL, 0, NULL, 0 },
@@ -177,13 +208,16 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     pdc_settings s;
     pdc_default_settings(&s);
     int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0;
+    int calibrate = 0, flaky = 0;
+    double factor = 2;
+    const char* output = NULL;
     // 0 makes glibc's getopt start afresh: this runs more than once in one
     // process (tests call it directly).  GNU permutation lets options follow
     // the operands.
     optind = 0;
     opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":vh", longopts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":vho:", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_TOLERANCE:
             if (parse_double(optarg, 0, 255, &s.tolerance) < 0)
@@ -260,6 +294,30 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         case OPT_JUNIT:
             s.junit_path = optarg;
             break;
+        case OPT_ABS:
+        case OPT_REL:
+            if (parse_double(optarg, 0, HUGE_VAL, c == OPT_ABS ? &s.abs_tol : &s.rel_tol) < 0)
+                return usage_error("%s '%s': expected a number >= 0", c == OPT_ABS ? "--abs" : "--rel", optarg);
+            break;
+        case OPT_KEY:
+            s.key = optarg;
+            break;
+        case OPT_INTERPOLATE:
+            s.interpolate = 1;
+            break;
+        case OPT_CALIBRATE:
+            calibrate = 1;
+            break;
+        case OPT_FLAKY:
+            flaky = 1;
+            break;
+        case OPT_FACTOR:
+            if (parse_double(optarg, 1, 1e6, &factor) < 0)
+                return usage_error("--factor '%s': expected a number from 1 to 1000000", optarg);
+            break;
+        case 'o':
+            output = optarg;
+            break;
         case 'v':
             verbose = 1;
             break;
@@ -273,6 +331,11 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         }
     }
     int nop = argc - optind;
+    if (calibrate || flaky)
+        return pd_cmd_compare_calibrate(cli, &s, argc - optind, argv + optind, calibrate, flaky,
+                                        factor, output, json);
+    if (output || factor != 2)
+        return usage_error("%s is for --calibrate", output ? "-o" : "--factor");
     if (nop != 2 && !(nop == 1 && s.hashes)) {
         if (nop < 2) return usage_error(s.hashes ? "needs ACTUAL" : "needs EXPECTED and ACTUAL");
         return usage_error("unexpected argument '%s'", argv[optind + 2]);

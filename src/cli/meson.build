@@ -1,6 +1,6 @@
 # cli: the process — argv, environment, signals, stdout/stderr, exit codes.
 pd_cli_lib = static_library('pd_cli',
-  files('cli.c', 'font.c', 'cmd_compare.c', 'cmd_plot.c', 'cmd_run.c', 'cmd_scenario.c', 'cmd_study.c', 'cmd_sweep.c'),
+  files('cli.c', 'font.c', 'cmd_compare.c', 'cmd_compare_calibrate.c', 'cmd_plot.c', 'cmd_run.c', 'cmd_scenario.c', 'cmd_study.c', 'cmd_sweep.c'),
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
   dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])
 pd_cli_dep = declare_dependency(link_with: pd_cli_lib, dependencies: [pd_sweep_dep, pd_study_dep, pdr_dep])
@@ -23,7 +23,7 @@ pendulum_module = shared_module('pendulum-full', 'main.c',
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
   dependencies: pd_cli_dep, link_whole: pdr_codecs_lib,
   name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')
-pendulum_exe = executable('pendulum', 'launcher.c', 'cli.c', 'cmd_compare.c', 'module_path.c', 'codecs_dl.c',
+pendulum_exe = executable('pendulum', 'launcher.c', 'cli.c', 'cmd_compare.c', 'cmd_compare_calibrate.c', 'module_path.c', 'codecs_dl.c',
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
   link_with: pd_build_id_lib,
   dependencies: [pdr_io_dep, pdr_compare_dep, dl_dep], install: true)
