@@ -133,7 +133,7 @@ static int take_pair(pdc_calib* cal, int run, const pdc_pair* p, int raw, int* s
 }
 
 int pdc_calibrate(const char* expected, const char* const* actual, int nrun, const pdc_settings* s,
-                  int raw, pdc_calib* cal, char* err, size_t errlen)
+                  pdc_calib* cal, char* err, size_t errlen)
 {
     memset(cal, 0, sizeof *cal);
     cal->nrun = nrun;
@@ -142,20 +142,15 @@ int pdc_calibrate(const char* expected, const char* const* actual, int nrun, con
     si.report_dir = si.junit_path = si.diff_path = si.write_hashes = si.hashes = NULL;
     si.generate_dir = NULL;
     si.update = 0;
-    if (raw) {
-        si.tolerance = 0;
-        si.max_pixels = -1;
-        si.max_pixels_pct = -1;
-        si.abs_tol = si.rel_tol = 0;
-        si.manifest = "";
-    }
+    // The measures (RMS, largest |d|) do not depend on the tolerances, so
+    // the manifest stays: its masks and ignore= lines shape what is measured.
     int r = 0;
     for (int run = 0; run < nrun && r == 0; run++) {
         pdc_result res;
         r = pdc_compare(expected, actual[run], &si, &res, err, errlen);
         int* seen = calloc((size_t)(cal->nfile + res.npair + 1), sizeof *seen);
         if (r == 0 && !seen) r = -ENOMEM;
-        for (int i = 0; r == 0 && i < res.npair; i++) r = take_pair(cal, run, &res.pair[i], raw, seen);
+        for (int i = 0; r == 0 && i < res.npair; i++) r = take_pair(cal, run, &res.pair[i], 1, seen);
         free(seen);
         pdc_result_free(&res);
         if (r == -ENOMEM) snprintf(err, errlen, "out of memory");
@@ -198,8 +193,30 @@ static void where(char* b, size_t n, const pdc_calib_file* f, const pdc_calib_co
     else b[0] = 0;
 }
 
+/* The data lines of the manifest that are not tolerances (ignore=1, key=),
+ * copied so the calibrated manifest measures what the old one did. */
+static void keep_lines(FILE* f, const char* manifest)
+{
+    FILE* in = manifest ? fopen(manifest, "r") : NULL;
+    if (!in) return;
+    char buf[4096];
+    int first = 1;
+    while (fgets(buf, sizeof buf, in)) {
+        char* s = buf;
+        while (*s == ' ' || *s == '\t') s++;
+        if (*s == '#' || !pdc_drule_is_line(s)) continue;
+        if (!strstr(s, " ignore=1") && !strstr(s, "\tignore=1") && !strstr(s, " key=") && !strstr(s, "\tkey="))
+            continue;
+        if (first) fprintf(f, "# Kept from %s (what is compared, not how closely):\n", manifest);
+        first = 0;
+        fputs(s, f);
+        if (!strchr(s, '\n')) fputc('\n', f);
+    }
+    fclose(in);
+}
+
 int pdc_calibrate_write(const pdc_calib* cal, const char* expected, const char* const* actual,
-                        double factor, const char* path, char* err, size_t errlen)
+                        double factor, const char* manifest, const char* path, char* err, size_t errlen)
 {
     pdr_afile af;
     int r = pdr_afile_open(&af, path);
@@ -225,6 +242,7 @@ int pdc_calibrate_write(const pdc_calib* cal, const char* expected, const char* 
     fputs("\n# Runs:", f);
     for (int k = 0; k < n; k++) fprintf(f, " %d=%s", k + 1, actual[k]);
     fputc('\n', f);
+    keep_lines(f, manifest);
     char num[64], w[128];
     for (int i = 0; i < cal->nfile; i++) {
         const pdc_calib_file* cf = &cal->file[i];

@@ -1,11 +1,10 @@
 /* compare_calibrate — tolerances from repeated runs, and flaky files.
  *
- * pdc_calibrate runs EXPECTED against each ACTUAL.  With raw set every rule
- * is exact and no manifest is read, so each pair's observed difference is
- * measured: per file the largest RMS (images, pages, videos' worst frame)
- * and per data column the largest |actual - expected|, with the run and the
- * place.  Without raw the command line's rules and the manifest judge, and
- * each file keeps its verdict per run (flaky: the verdicts differ).
+ * pdc_calibrate runs EXPECTED against each ACTUAL under the command line's
+ * rules and the manifest, and keeps each file's verdict per run (flaky: the
+ * verdicts differ) and its observed difference, which no tolerance changes:
+ * per file the largest RMS (images, pages, videos' worst frame) and per data
+ * column the largest |actual - expected|, with the run and the place.
  * pdc_calibrate_write writes a tolerances manifest (afile.h): each file's
  * tolerance is its largest observed difference times factor, the reason
  * says from how many runs and where; files and columns that never differed
@@ -47,9 +46,10 @@ typedef struct pdc_calib {
 } pdc_calib;
 
 int  pdc_calibrate(const char* expected, const char* const* actual, int nrun, const pdc_settings* s,
-                   int raw, pdc_calib* cal, char* err, size_t errlen);
+                   pdc_calib* cal, char* err, size_t errlen);
+/* manifest: the one the runs were judged by (its ignore= and key= lines are kept; NULL: none). */
 int  pdc_calibrate_write(const pdc_calib* cal, const char* expected, const char* const* actual,
-                         double factor, const char* path, char* err, size_t errlen);
+                         double factor, const char* manifest, const char* path, char* err, size_t errlen);
 /* 1 when the file's verdict is not the same in every run. */
 int  pdc_calib_flaky(const pdc_calib* cal, const pdc_calib_file* f);
 void pdc_calib_free(pdc_calib* cal);

@@ -7,6 +7,7 @@
  * characters replaced. */
 #include "compare/compare.h"
 #include "io/afile.h"
+#include "compare/compare_data_report.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -39,6 +40,10 @@ static void xml_text(FILE* f, const char* s)
 static void metrics_line(char* b, size_t n, const pdc_pair* p)
 {
     b[0] = 0;
+    if (p->data) {
+        pdc_data_junit_line(p->data, b, n);
+        return;
+    }
     if (!p->has_metrics) return;
     int k = snprintf(b, n, "rms %.6f, max channel difference %d, %ld differing pixels (%.4g%%)",
                      p->m.rms, p->m.max_diff, p->m.diff_pixels, p->m.diff_fraction * 100);
@@ -62,7 +67,7 @@ static int fails(const pdc_result* res, const pdc_pair* p)
 
 static void testcase(FILE* f, const pdc_result* res, const pdc_settings* s, const pdc_pair* p)
 {
-    char met[256];
+    char met[2048];
     metrics_line(met, sizeof met, p);
     fputs("    <testcase classname=\"pendulum.compare\" name=\"", f);
     xml_text(f, p->name);

@@ -2,6 +2,7 @@
  * whose images are relative links into the report directory. */
 #include "compare/compare.h"
 #include "io/afile.h"
+#include "compare/compare_data_report.h"
 
 #include <errno.h>
 #include <json-c/json.h>
@@ -34,7 +35,7 @@ static json_object* jstr_or_null(const char* s)
 
 static const char* kind_name(pdc_kind k)
 {
-    return k == PDC_VIDEO ? "video" : k == PDC_VECTOR ? "vector" : "image";
+    return k == PDC_VIDEO ? "video" : k == PDC_VECTOR ? "vector" : k == PDC_DATA ? "data" : "image";
 }
 
 static json_object* metrics_json(const pdc_metrics* m)
@@ -123,6 +124,7 @@ static json_object* pair_json(const pdc_pair* p)
         json_object_array_add(shots, so);
     }
     json_object_object_add(o, "images", shots);
+    if (p->data) json_object_object_add(o, "data", pdc_data_json(p->data));
     return o;
 }
 
@@ -311,7 +313,7 @@ static void html_pair_row(FILE* f, int i, const pdc_pair* p)
     html_text(f, p->name);
     fputs("</a>", f);
     fprintf(f, "</td><td>%s</td><td class=\"%s\">%s</td><td class=\"n\" data-rms=\"%.9g\">",
-            p->kind == PDC_VIDEO ? "video" : p->kind == PDC_VECTOR ? "page" : "image",
+            p->kind == PDC_VIDEO ? "video" : p->kind == PDC_VECTOR ? "page" : p->kind == PDC_DATA ? "data" : "image",
             pdc_status_name(p->status), pdc_status_name(p->status),
             p->has_metrics ? p->m.rms : -1.0);
     if (p->has_metrics) fprintf(f, "%.4f", p->m.rms);
@@ -420,6 +422,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         if (p->rule_line) fputs(")", f);
         fputs("</p>\n", f);
         html_metrics(f, p);
+        if (p->data) pdc_data_html(f, p->data);
         for (int q2 = 0; q2 < p->nshot; q2++) {
             const pdc_shot* sh = &p->shot[q2];
             if (sh->frame >= 0) fprintf(f, "<h3>frame %d</h3>\n", sh->frame);
@@ -439,7 +442,7 @@ static int write_html(const pdc_result* res, const pdc_settings* s, const char* 
         fputs("</details>\n", f);
     }
     if (res->nignored) {
-        fputs("<h2>Ignored (neither PNG nor video)</h2>\n<ul>\n", f);
+        fputs("<h2>Ignored (not an image, video, SVG, PDF, CSV, NPZ or JSON file)</h2>\n<ul>\n", f);
         for (int i = 0; i < res->nignored; i++) {
             fputs("<li>", f);
             html_text(f, res->ignored[i]);

@@ -9,7 +9,7 @@ pdr_compare_src = files('compare.c', 'compare_result.c', 'compare_image.c', 'com
   'compare_junit.c', 'compare_paths.c')   # also tests/fuzz's
 # Numbers (CSV, NPZ, JSON): the readers, the engine, the manifest's data lines.
 pdr_compare_data_src = files('compare_table.c', 'compare_csv.c', 'compare_json.c', 'compare_npz.c',
-  'compare_data.c', 'compare_data_pair.c', 'compare_manifest_data.c', 'compare_calibrate.c')   # also tests/fuzz's
+  'compare_data.c', 'compare_data_pair.c', 'compare_manifest_data.c', 'compare_calibrate.c', 'compare_data_report.c')   # also tests/fuzz's
 pdr_compare_src += pdr_compare_data_src
 pdr_compare_lib = static_library('pdr_compare', pdr_compare_src,
   include_directories: layer_inc['render/compare'], implicit_include_directories: false,

@@ -87,24 +87,32 @@ int pd_cmd_compare_calibrate(pd_cli* cli, const pdc_settings* s, int nop, char**
         return usage_error("-o %s is a directory; give the manifest's file name", output);
     char err[512];
     int code = 0;
+    pdc_calib cal;
+    int r = pdc_calibrate(expected, actual, n, s, &cal, err, sizeof err);
+    if (r < 0) {
+        pd_cli_textf(stderr, "pendulum compare: %s\n", err);
+        return pd_cli_exit(r);
+    }
     if (calibrate) {
-        pdc_calib cal;
-        int r = pdc_calibrate(expected, actual, n, s, 1, &cal, err, sizeof err);
-        if (r == 0) r = pdc_calibrate_write(&cal, expected, actual, factor, output, err, sizeof err);
+        // The manifest the runs were judged by: --manifest, else EXPECTED/tolerances.
+        char* dflt = NULL;
+        const char* man = s->manifest;
+        if (!man && stat(expected, &st) == 0 && S_ISDIR(st.st_mode)) {
+            size_t len = strlen(expected) + 16;
+            if ((dflt = malloc(len))) snprintf(dflt, len, "%s/tolerances", expected);
+            man = dflt;
+        }
+        r = pdc_calibrate_write(&cal, expected, actual, factor, man && man[0] ? man : NULL, output,
+                                err, sizeof err);
+        free(dflt);
         if (r < 0) {
+            pdc_calib_free(&cal);
             pd_cli_textf(stderr, "pendulum compare: %s\n", err);
             return pd_cli_exit(r);
         }
         pd_cli_textf(stdout, "calibrated %d files from %d runs (factor %g): %s\n", cal.nfile, n, factor, output);
-        pdc_calib_free(&cal);
     }
     if (flaky) {
-        pdc_calib cal;
-        int r = pdc_calibrate(expected, actual, n, s, 0, &cal, err, sizeof err);
-        if (r < 0) {
-            pd_cli_textf(stderr, "pendulum compare: %s\n", err);
-            return pd_cli_exit(r);
-        }
         int nf = 0;
         for (int i = 0; i < cal.nfile; i++)
             if (pdc_calib_flaky(&cal, &cal.file[i])) {
@@ -113,8 +121,8 @@ int pd_cmd_compare_calibrate(pd_cli* cli, const pdc_settings* s, int nop, char**
             }
         pd_cli_textf(stdout, "pendulum compare: %d of %d files flaky across %d runs\n", nf, cal.nfile, n);
         if (nf) code = 1;
-        pdc_calib_free(&cal);
     }
+    pdc_calib_free(&cal);
     if (pd_cli_check_stdout(cli)) code = PD_EXIT_OUTPUT;
     return code;
 }

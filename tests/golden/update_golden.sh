@@ -13,7 +13,8 @@ trap 'rm -rf "$tmp"' EXIT
 "$pd" run -o "$tmp/out" -q --no-video || exit 1
 # Only the files the golden directory holds: a subset of the run's outputs.
 mkdir -p "$tmp/subset"
-(cd "$golden" && find . -name '*.png') | while read -r f; do
+# (figures and frames, and the run's numbers: trajectory.csv, summary.json)
+(cd "$golden" && find . -name '*.png' -o -name '*.csv' -o -name '*.json') | while read -r f; do
   mkdir -p "$tmp/subset/$(dirname "$f")"
   cp "$tmp/out/$f" "$tmp/subset/$f"
 done

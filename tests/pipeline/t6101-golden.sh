@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The default run's figures and frames against tests/golden/default, by
+# The default run's figures, frames and numbers (trajectory.csv, summary.json,
+# compared value by value) against tests/golden/default, by
 # `pendulum compare` on the two directories: the goldens' own manifest
 # (tests/golden/default/tolerances) gives each file its tolerance; the run's
 # files without a golden are reported as new and do not fail.  On failure the
@@ -24,7 +25,7 @@ else
 fi
 # Each golden was compared under its manifest line, not the default exact rule.
 ruled=$(grep -c '"manifest_line": [0-9]' "$T/result.json")
-want=$(cd "$golden" && find . -name '*.png' | wc -l)
+want=$(cd "$golden" && find . -name '*.png' -o -name '*.csv' -o -name '*.json' | wc -l)
 if [ "$ruled" -ge "$want" ] && [ "$want" -gt 0 ]; then
   ok 0 "$want goldens judged by their manifest lines ($ruled pairs with a rule)"
 else
