@@ -301,7 +301,10 @@ static int make_plan(const pdc_table* e, const pdc_table* a, const pdc_data_rule
         d->rows_only_a = na - n;
         return 0;
     }
-    if (nk == 1 && numeric_column(e, ke[0]) && numeric_column(a, ka[0])) {
+    // A time column is a sample grid (same times, or interpolated); any
+    // other key (a run index, swept parameters) pairs rows by equal values.
+    int timeish = strcmp(d->key, "t") == 0 || strcmp(d->key, "time") == 0 || dr->interpolate;
+    if (nk == 1 && timeish && numeric_column(e, ke[0]) && numeric_column(a, ka[0])) {
         d->numeric_key = 1;
         long diff_at = -1;
         for (long i = 0; i < (ne < na ? ne : na) && diff_at < 0; i++)

@@ -5,7 +5,9 @@
  * per index, "name[j]"); a JSON document one row whose columns are the key
  * paths of its leaves ("stats.steps", "torque_switch_times.0.3").
  * Two tables are paired column by column (by name) and row by row: by a
- * key column (the rule's or --key; else `t`, else `run`, when both have it),
+ * key column (the rule's or --key; else `t`, else `run`, when both have it;
+ * a time column, `t` or `time`, is a sample grid, any other key pairs rows
+ * by equal values in any order),
  * else by row index.  A numeric key (t) must give the same sample grid on
  * both sides, or with interpolate the columns are compared on the union of
  * the times (linear interpolation inside the common range).

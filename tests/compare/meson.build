@@ -25,3 +25,8 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# Numbers: CSV, NPZ and JSON compared value by value, rules, grids, reports (issue 21)
+foreach t : ['t8020-data', 't8021-numdiff', 't8022-calibrate', 't8023-hostile-data']
+  test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 180, depends: pendulum_exe,
+       suite: 'compare')
+endforeach
