@@ -43,3 +43,13 @@ fuzz_video = executable('fuzz_video', 'fuzz_video.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+
+# The data readers of compare (CSV, NPZ, JSON, the manifest's data lines) and
+# the engine: the same library as fuzz_png (render/io and render/compare's
+# core from their own source lists, pdr_compare_src including the data files).
+fuzz_data = executable('fuzz_data', 'fuzz_data.c',
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
+  link_with: fuzz_png_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: pdr_io_ext + pdr_compare_ext)
