@@ -119,6 +119,13 @@ _pendulum()
         --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
             return
             ;;
+        --abs | --rel | --key | --factor)
+            return
+            ;;
+        -o | --output)
+            _filedir
+            return
+            ;;
         --report | --generate)
             _filedir -d
             return
@@ -144,7 +151,8 @@ _pendulum()
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
-                --verbose --help' -- "$cur"))
+                --verbose --help --abs --rel --key --interpolate --calibrate --factor --output
+                --flaky' -- "$cur"))
             return
         fi
         _filedir
