@@ -511,6 +511,9 @@ int pdc_data_compare(const pdc_table* e, const pdc_table* a, const char* name,
             list_add(d->only_a, sizeof d->only_a, &d->ncol_only_a, a->col[i]);
     if (resolve_key(e, a, name, dr, d, ke, ka, &nk)) {
         d->grid_differs = 1;
+        pdc_one_line(d->grid);
+        pdc_one_line(d->only_e);
+        pdc_one_line(d->only_a);
         return 0;
     }
     if ((r = make_plan(e, a, dr, d, ke, ka, nk, &pl)) < 0) goto done;
@@ -550,6 +553,10 @@ done:
     free(px);
     free(pd);
     if (r == -ENOMEM) snprintf(err, errlen, "%s: out of memory", name);
+    pdc_one_line(d->grid);
+    pdc_one_line(d->only_e);
+    pdc_one_line(d->only_a);
+    for (int i = 0; i < d->ncol; i++) pdc_one_line(d->col[i].first);
     return r;
 }
 
@@ -580,12 +587,17 @@ void pdc_data_col_line(const pdc_data_result* d, const pdc_col_result* c, char* 
         if (c->nnumeric_fail && k > 0 && (size_t)k < len)
             k += snprintf(buf + k, len - (size_t)k, "; |d| %.3g, rel %.3g", c->max_abs, c->max_rel);
         if (k > 0 && (size_t)k < len) snprintf(buf + k, len - (size_t)k, ")");
+        pdc_one_line(buf);
         return;
     }
     int k;
     if (d->numeric_key && c->first_key == c->first_key)
-        k = snprintf(buf, len, "%s: agrees to %s until %s = %.10g%s: %s", c->name, tol, d->key,
-                     c->first_key, c->first_row >= 0 ? "" : " (interpolated)", c->first);
+    {
+        char rw[40] = " (interpolated)";
+        if (c->first_row >= 0) snprintf(rw, sizeof rw, " (row %ld)", c->first_row + 1);
+        k = snprintf(buf, len, "%s: agrees to %s until %.60s = %.10g%s: %s", c->name, tol, d->key,
+                     c->first_key, rw, c->first);
+    }
     else
         k = snprintf(buf, len, "%s: agrees to %s until row %ld: %s", c->name, tol, c->first_row + 1, c->first);
     if (k < 0 || (size_t)k >= len) return;
@@ -594,6 +606,7 @@ void pdc_data_col_line(const pdc_data_result* d, const pdc_col_result* c, char* 
                       c->max_rel, w3);
     if (k < 0 || (size_t)k >= len) return;
     snprintf(buf + k, len - (size_t)k, "; %ld of %ld values beyond", c->nfail, c->ncompared);
+    pdc_one_line(buf);
     (void)w1;
 }
 
@@ -624,4 +637,5 @@ void pdc_data_message(const pdc_data_result* d, char* buf, size_t len)
     if (d->interpolated) ADD("%scompared on the union of %ld times (%s %.6g .. %.6g) by linear interpolation",
                              k ? "; " : "", d->npaired, d->key, d->key_lo, d->key_hi);
 #undef ADD
+    pdc_one_line(buf);
 }

@@ -79,6 +79,8 @@ int  pdc_table_load(const char* path, pdc_table* t, char* err, size_t errlen);
 int  pdc_table_parse(pdc_data_format f, const char* name, const unsigned char* buf, size_t n,
                      pdc_table* t, char* err, size_t errlen);
 void pdc_table_free(pdc_table* t);
+/* Control characters in s (a message quoting names or cells) become '?'. */
+void pdc_one_line(char* s);
 /* The cell's text ("" for cells without one); *len its length. */
 const char* pdc_cell_text(const pdc_table* t, const pdc_cell* c, size_t* len);
 /* A cell's value as a double (NAN for what is not a number). */

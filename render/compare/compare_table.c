@@ -23,6 +23,13 @@ int pdc_is_data_name(const char* name)
     return ends_ci(name, ".csv") || ends_ci(name, ".npz") || ends_ci(name, ".json");
 }
 
+void pdc_one_line(char* s)
+{
+    // A name or a cell may hold any byte; a message is one line.
+    for (; s && *s; s++)
+        if ((unsigned char)*s < 0x20 || *s == 0x7f) *s = '?';
+}
+
 void pdc_table_free(pdc_table* t)
 {
     for (int i = 0; i < t->ncol; i++) free(t->col[i]);
@@ -199,7 +206,10 @@ int pdc_table_parse(pdc_data_format fmt, const char* name, const unsigned char* 
     default:           r = pdc_json_parse(name, (const char*)buf, n, t, err, errlen); break;
     }
     if (r == -ENOMEM) snprintf(err, errlen, "%s: out of memory", name);
-    if (r < 0) pdc_table_free(t);
+    if (r < 0) {
+        pdc_one_line(err);
+        pdc_table_free(t);
+    }
     return r;
 }
 

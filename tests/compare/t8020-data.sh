@@ -44,7 +44,7 @@ grep -q "max |d| 0.0058 at t = 10 (row 101)" out; ok $? "max |d| and where it is
 sed 's/^0,0,1,0,b$/0.0,0e0,1.000,0,b/' e/traj.csv > a2.csv
 "$PD" compare e/traj.csv a2.csv >/dev/null 2>&1; ok $? "0 = 0.0 = 0e0, 1 = 1.000: numbers compare by value"
 awk -F, 'BEGIN{OFS=","} NR==12{$4=$4+1} {print}' e/traj.csv > a3.csv
-"$PD" compare e/traj.csv a3.csv --abs 10 > o3 2>&1; [ $? = 1 ] && grep -q "n: agrees to abs 10 / rel 0 until t = 1" o3
+"$PD" compare e/traj.csv a3.csv --abs 10 > o3 2>&1; [ $? = 1 ] && grep -q "n: agrees to abs 10 / rel 0 until t = 1 (row 11)" o3
 ok $? "integers are exact unless a rule names them (--abs 10 does not apply): $(grep -o 'n: [^;]*' o3 | head -1)"
 awk -F, 'BEGIN{OFS=","} NR==5{$5="c"} {print}' e/traj.csv > a4.csv
 "$PD" compare e/traj.csv a4.csv --abs 1 > o4 2>&1; [ $? = 1 ] && grep -q 'expected "a", actual "c"' o4; ok $? "strings are exact"

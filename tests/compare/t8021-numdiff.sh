@@ -49,13 +49,13 @@ with open('cases', 'w') as cases, open('tolerances', 'w') as tol:
         made += 1
 PY
 "$PD" compare e a --manifest tolerances --json > result.json 2>/dev/null
+python3 -c "
+import json
+for p in json.load(open('result.json'))['pairs']: print(p['name'], 0 if p['status'] == 'pass' else 1)" > verdicts
 npass=0 nfail=0 agree=0 total=0
 while read -r name absv relv _; do
   numdiff -q -s ', \n' -a "$absv" -r "$relv" -F 1 "e/$name" "a/$name" >/dev/null 2>&1; nd=$?
-  pc=$(python3 -c "
-import json, sys
-d = json.load(open('result.json'))
-print(0 if [p for p in d['pairs'] if p['name'] == sys.argv[1]][0]['status'] == 'pass' else 1)" "$name")
+  pc=$(awk -v n="$name" '$1 == n {print $2}' verdicts)
   total=$((total+1))
   if [ "$nd" = "$pc" ]; then agree=$((agree+1)); else echo "# $name: numdiff $nd, pendulum compare $pc (abs $absv rel $relv)"; fi
   [ "$nd" = 0 ] && npass=$((npass+1)); [ "$nd" = 1 ] && nfail=$((nfail+1))

@@ -49,7 +49,7 @@ expect 2 empty.csv "empty.csv: empty: a CSV file needs a header line" good.csv "
 printf 't,y\n0,1\n1,2\n' > hdr.csv
 expect 1 hdr.csv "1 column only in EXPECTED: x; 1 column only in ACTUAL: y" good.csv "mismatched headers: a verdict naming the columns"
 printf 't,x\n0,1\n1,abc\n' > text.csv
-expect 1 text.csv 'x: agrees to exact until t = 1: expected 2, actual "abc"' good.csv "a non-numeric cell where a number was"
+expect 1 text.csv 'x: agrees to exact until t = 1 (row 2): expected 2, actual "abc"' good.csv "a non-numeric cell where a number was"
 printf '{"a": 1' > trunc.json
 expect 2 trunc.json "trunc.json: JSON ends early" good.json "truncated JSON"
 "$PY" -c "open('deep.json','w').write('[' * 100000 + ']' * 100000)"
