@@ -1,12 +1,91 @@
-/* compare_data_report.c — a data pair in the reports: its JSON object, its
- * HTML section (a table of the failing columns and, for each, an inline SVG
- * plot of actual − expected over the key) and its JUnit message. */
+/* compare_data_report.c — a data pair in the reports: its verdict and its
+ * failing columns as text lines, its JSON object, its HTML section (a table
+ * of the failing columns and, for each, an inline SVG plot of actual −
+ * expected over the key) and its JUnit message. */
 #include "compare/compare_data_report.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* ---- text ------------------------------------------------------------------ */
+
+static int where(char* b, size_t n, const pdc_data_result* d, long row, double key)
+{
+    if (d->format == PDC_FMT_JSON) return snprintf(b, n, "%s", "");
+    if (d->numeric_key && row >= 0) return snprintf(b, n, " at %.60s = %.10g (row %ld)", d->key, key, row + 1);
+    if (d->numeric_key) return snprintf(b, n, " at %.60s = %.10g (interpolated)", d->key, key);
+    return snprintf(b, n, " at row %ld", row + 1);
+}
+
+void pdc_data_col_line(const pdc_data_result* d, const pdc_col_result* c, char* buf, size_t len)
+{
+    char w1[240], w2[240], w3[240], tol[120];
+    if (c->exact_int && c->abs_tol == 0 && c->rel_tol == 0) snprintf(tol, sizeof tol, "exact");
+    else snprintf(tol, sizeof tol, "abs %.3g / rel %.3g", c->abs_tol, c->rel_tol);
+    where(w1, sizeof w1, d, c->first_row, c->first_key);
+    where(w2, sizeof w2, d, c->max_abs_row, c->max_abs_key);
+    where(w3, sizeof w3, d, c->max_rel_row, c->max_rel_key);
+    if (d->format == PDC_FMT_JSON) {
+        int k = snprintf(buf, len, "%s: %s (%s", c->name, c->first, tol);
+        if (c->nnumeric_fail && k > 0 && (size_t)k < len)
+            k += snprintf(buf + k, len - (size_t)k, "; |d| %.3g, rel %.3g", c->max_abs, c->max_rel);
+        if (k > 0 && (size_t)k < len) snprintf(buf + k, len - (size_t)k, ")");
+        pdc_one_line(buf);
+        return;
+    }
+    int k;
+    if (d->numeric_key && c->first_key == c->first_key)
+    {
+        char rw[40] = " (interpolated)";
+        if (c->first_row >= 0) snprintf(rw, sizeof rw, " (row %ld)", c->first_row + 1);
+        k = snprintf(buf, len, "%s: agrees to %s until %.60s = %.10g%s: %s", c->name, tol, d->key,
+                     c->first_key, rw, c->first);
+    }
+    else
+        k = snprintf(buf, len, "%s: agrees to %s until row %ld: %s", c->name, tol, c->first_row + 1, c->first);
+    if (k < 0 || (size_t)k >= len) return;
+    if (c->nnumeric_fail)
+        k += snprintf(buf + k, len - (size_t)k, "; max |d| %.3g%s; max rel %.3g%s", c->max_abs, w2,
+                      c->max_rel, w3);
+    if (k < 0 || (size_t)k >= len) return;
+    snprintf(buf + k, len - (size_t)k, "; %ld of %ld values beyond", c->nfail, c->ncompared);
+    pdc_one_line(buf);
+    (void)w1;
+}
+
+void pdc_data_message(const pdc_data_result* d, char* buf, size_t len)
+{
+    buf[0] = 0;
+    int k = 0;
+#define ADD(...) do { if (k >= 0 && (size_t)k < len) k += snprintf(buf + k, len - (size_t)k, __VA_ARGS__); } while (0)
+    if (d->grid[0]) ADD("%s", d->grid);
+    const char* what = d->format == PDC_FMT_JSON ? "key" : "column";
+    if (d->ncol_only_e) ADD("%s%d %s%s only in EXPECTED: %s", k ? "; " : "", d->ncol_only_e, what,
+                            d->ncol_only_e == 1 ? "" : "s", d->only_e);
+    if (d->ncol_only_a) ADD("%s%d %s%s only in ACTUAL: %s", k ? "; " : "", d->ncol_only_a, what,
+                            d->ncol_only_a == 1 ? "" : "s", d->only_a);
+    if (!d->grid[0] && (d->rows_only_e || d->rows_only_a))
+        ADD("%s%ld row%s only in EXPECTED, %ld only in ACTUAL (%ld and %ld rows)", k ? "; " : "",
+            d->rows_only_e, d->rows_only_e == 1 ? "" : "s", d->rows_only_a, d->nrow_e, d->nrow_a);
+    else if (d->interpolated && (d->rows_only_e || d->rows_only_a))
+        ADD("; %ld EXPECTED and %ld ACTUAL times outside the common range", d->rows_only_e, d->rows_only_a);
+    if (d->ncol_fail) {
+        ADD("%s%d of %d %s beyond tolerance:", k ? "; " : "", d->ncol_fail, d->ncol,
+            d->format == PDC_FMT_JSON ? "values" : "columns");
+        int shown = 0;
+        for (int i = 0; i < d->ncol && shown < PDC_DATA_REPORT_COLS; i++)
+            if (d->col[i].nfail) ADD("%s %s", shown++ ? "," : "", d->col[i].name);
+        if (shown < d->ncol_fail) ADD(", ...");
+    }
+    if (d->interpolated) ADD("%scompared on the union of %ld times (%s %.6g .. %.6g) by linear interpolation",
+                             k ? "; " : "", d->npaired, d->key, d->key_lo, d->key_hi);
+#undef ADD
+    pdc_one_line(buf);
+}
+
+/* ---- JSON, HTML, JUnit ----------------------------------------------------- */
 
 static json_object* jnum(double v)
 {
