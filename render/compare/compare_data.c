@@ -32,6 +32,41 @@ static int col_index(const pdc_table* t, const char* name)
     return -1;
 }
 
+typedef struct col_ref {
+    const char* name;
+    int         index;
+} col_ref;
+
+static int cmp_ref(const void* a, const void* b)
+{
+    const col_ref* x = a;
+    const col_ref* y = b;
+    int c = strcmp(x->name, y->name);
+    return c ? c : x->index - y->index;   // duplicates: the first one first
+}
+
+/* t's columns sorted by name, for lookups in O(log n) (NULL when out of memory). */
+static col_ref* col_sort(const pdc_table* t)
+{
+    col_ref* v = malloc(sizeof *v * (size_t)(t->ncol ? t->ncol : 1));
+    if (!v) return NULL;
+    for (int i = 0; i < t->ncol; i++) v[i] = (col_ref){ t->col[i], i };
+    if (t->ncol > 1) qsort(v, (size_t)t->ncol, sizeof *v, cmp_ref);
+    return v;
+}
+
+/* The first column of that name in the sorted list, or -1. */
+static int col_find(const col_ref* v, int n, const char* name)
+{
+    int lo = 0, hi = n;
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (strcmp(v[mid].name, name) < 0) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo < n && strcmp(v[lo].name, name) == 0 ? v[lo].index : -1;
+}
+
 static const pdc_cell* cell_at(const pdc_table* t, long row, int col)
 {
     return &t->cell[(size_t)row * (size_t)t->ncol + (size_t)col];
@@ -502,19 +537,22 @@ int pdc_data_compare(const pdc_table* e, const pdc_table* a, const char* name,
     double* pd = NULL;
     int r = 0;
     // Columns on one side only.
+    col_ref* se = col_sort(e);
+    col_ref* sa = col_sort(a);
+    if (!se || !sa) {
+        r = -ENOMEM;
+        goto done;
+    }
     // (a column a rule ignores may be on one side only: timings of stages that did not run)
     for (int i = 0; i < e->ncol; i++)
-        if (col_index(a, e->col[i]) < 0 && !ignored(dr, name, e->col[i]))
+        if (col_find(sa, a->ncol, e->col[i]) < 0 && !ignored(dr, name, e->col[i]))
             list_add(d->only_e, sizeof d->only_e, &d->ncol_only_e, e->col[i]);
     for (int i = 0; i < a->ncol; i++)
-        if (col_index(e, a->col[i]) < 0 && !ignored(dr, name, a->col[i]))
+        if (col_find(se, e->ncol, a->col[i]) < 0 && !ignored(dr, name, a->col[i]))
             list_add(d->only_a, sizeof d->only_a, &d->ncol_only_a, a->col[i]);
     if (resolve_key(e, a, name, dr, d, ke, ka, &nk)) {
         d->grid_differs = 1;
-        pdc_one_line(d->grid);
-        pdc_one_line(d->only_e);
-        pdc_one_line(d->only_a);
-        return 0;
+        goto done;
     }
     if ((r = make_plan(e, a, dr, d, ke, ka, nk, &pl)) < 0) goto done;
     if (d->grid_differs && !d->interpolated) goto done;
@@ -527,7 +565,7 @@ int pdc_data_compare(const pdc_table* e, const pdc_table* a, const char* name,
         goto done;
     }
     for (int i = 0; i < e->ncol; i++) {
-        int ia = col_index(a, e->col[i]);
+        int ia = col_find(sa, a->ncol, e->col[i]);
         if (ia < 0) continue;
         pdc_col_result* c = &d->col[d->ncol++];
         if (!(c->name = strdup(e->col[i]))) {
@@ -547,6 +585,8 @@ int pdc_data_compare(const pdc_table* e, const pdc_table* a, const char* name,
         if (c->nfail) d->ncol_fail++;
     }
 done:
+    free(se);
+    free(sa);
     free(pl.re);
     free(pl.ra);
     free(pl.u);

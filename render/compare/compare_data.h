@@ -64,6 +64,7 @@ typedef struct pdc_table {
     pdc_data_format format;
     int       ncol;
     char**    col;       // column names / key paths (ncol, owned)
+    int       capcol;    // allocated entries of col
     long      nrow;
     pdc_cell* cell;      // row-major (nrow * ncol)
     char*     text;      // the cells' text (ntext bytes, owned)

@@ -74,9 +74,15 @@ int pdc_tbl_text(pdc_table* t, const char* s, size_t n, uint32_t* off)
 int pdc_tbl_add_col(pdc_table* t, const char* name, size_t n)
 {
     if (t->ncol >= PDC_DATA_MAX_COLS) return -E2BIG;
-    char** v = realloc(t->col, sizeof *v * (size_t)(t->ncol + 1));
-    if (!v) return -ENOMEM;
-    t->col = v;
+    if (t->ncol == t->capcol) {
+        // Doubling: a header of 65536 names is linear, not quadratic, to build.
+        int cap = t->capcol ? 2 * t->capcol : 64;
+        char** v = realloc(t->col, sizeof *v * (size_t)cap);
+        if (!v) return -ENOMEM;
+        t->col = v;
+        t->capcol = cap;
+    }
+    char** v = t->col;
     if (!(v[t->ncol] = strndup(name, n))) return -ENOMEM;
     t->ncol++;
     return 0;
