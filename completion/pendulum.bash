@@ -116,7 +116,11 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only)
+            return
+            ;;
+        --format)
+            COMPREPLY=($(compgen -W 'text github' -- "$cur"))
             return
             ;;
         --abs | --rel | --key | --factor)
@@ -151,8 +155,8 @@ _pendulum()
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
-                --verbose --help --abs --rel --key --interpolate --calibrate --factor --output
-                --flaky' -- "$cur"))
+                --only --format --env --verbose --help --abs --rel --key --interpolate --calibrate
+                --factor --output --flaky' -- "$cur"))
             return
         fi
         _filedir

@@ -5,6 +5,7 @@
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
 #include "compare/compare_data.h"
+#include "compare/compare_env.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -71,6 +72,7 @@ void pdc_result_free(pdc_result* res)
     free(res->ignored);
     free(res->expected);
     free(res->actual);
+    pdc_env_result_free(res);
     memset(res, 0, sizeof *res);
 }
 

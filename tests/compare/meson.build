@@ -30,3 +30,12 @@ foreach t : ['t8020-data', 't8021-numdiff', 't8022-calibrate', 't8023-hostile-da
   test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 180, depends: pendulum_exe,
        suite: 'compare')
 endforeach
+# The environment beside the goldens and accepting one change (issue 21)
+test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8041-only', find_program('t8041-only.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8042-github', find_program('t8042-github.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: pendulum_exe, suite: 'compare')
+test('t8043-env-unit', executable('t8043-env-unit', 't8043-env-unit.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 60, suite: 'compare')

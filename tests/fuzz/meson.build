@@ -53,3 +53,12 @@ fuzz_data = executable('fuzz_data', 'fuzz_data.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: pdr_io_ext + pdr_compare_ext)
+
+# Environment fingerprints (compare_env.c: summary.json, environment.json) on
+# the compare core built above.
+fuzz_env = executable('fuzz_env', 'fuzz_env.c',
+  include_directories: layer_inc['tests'], implicit_include_directories: false,
+  link_with: fuzz_png_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: pdr_io_ext + pdr_compare_ext)
