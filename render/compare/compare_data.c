@@ -191,7 +191,7 @@ static void list_add(char* list, size_t cap, int* count, const char* name)
 {
     size_t n = strlen(list);
     (*count)++;
-    if (n + 8 >= cap) return;
+    if (n + 8 >= cap || strstr(list, ", ...")) return;
     if (n && n + strlen(name) + 8 >= cap) {
         snprintf(list + n, cap - n, ", ...");
         list[cap - 1] = 0;

@@ -313,7 +313,6 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     };
     pdc_settings s;
     pdc_default_settings(&s);
-    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0;
     int calibrate = 0, flaky = 0;
     double factor = 2;
     const char* output = NULL;
