@@ -134,6 +134,13 @@ _pendulum()
             COMPREPLY=($(compgen -W 'apply matplotlib' -- "$cur"))
             return
             ;;
+        --abs | --rel | --key | --factor)
+            return
+            ;;
+        -o | --output)
+            _filedir
+            return
+            ;;
         --report | --generate)
             _filedir -d
             return
@@ -160,7 +167,8 @@ _pendulum()
                 --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
                 --verbose --help --color-threshold --color-metric --composite --png-trns
-                --min-ssim --max-region --only --format --env' -- "$cur"))
+                --min-ssim --max-region --only --format --env --abs --rel --key --interpolate
+                --calibrate --factor --output --flaky' -- "$cur"))
             return
         fi
         _filedir

@@ -34,6 +34,11 @@ test('t8062-ssim-ffmpeg', python3, args: [files('t8062-ssim-ffmpeg.py'), compare
      protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
 test('t8063-regions', python3, args: [files('t8063-regions.py'), compare_cli],
      protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# Numbers: CSV, NPZ and JSON compared value by value, rules, grids, reports (issue 21)
+foreach t : ['t8020-data', 't8021-numdiff', 't8022-calibrate', 't8023-hostile-data']
+  test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 180, depends: pendulum_exe,
+       suite: 'compare')
+endforeach
 # The environment beside the goldens and accepting one change (issue 21)
 test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
