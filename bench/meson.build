@@ -34,3 +34,9 @@ benchmark('bench_sweep', executable('bench_sweep', 'bench_sweep.c', dependencies
 # --- data files (issue #12) ------------------------------------------------------------
 benchmark('bench_data', executable('bench_data', 'bench_data.c', dependencies: [pd_dep, m_dep]),
           timeout: 300)
+
+
+# --- compare against odiff: two 4000 x 3000 PNG pairs with a diff image (issue 20) ------
+benchmark('bench_compare_big', executable('bench_compare_big', 'bench_compare_big.c',
+                                          dependencies: [pdr_test_dep, m_dep]),
+          args: [pendulum_exe], timeout: 900)

@@ -191,20 +191,38 @@ int pdc_report_image(pdc_ctx* c, pdc_pair* p, int frame, const char* which,
     return 0;
 }
 
+typedef struct diff_rows {
+    const pdr_image* e;          // RGBA8
+    const pdr_image* a;
+    int              threshold;
+} diff_rows;
+
+static void diff_rows_fill(void* ctx, int y, uint8_t* rgba)
+{
+    const diff_rows* d = ctx;
+    pdc_diff_row(d->e->data + (size_t)y * (size_t)d->e->stride,
+                 d->a->data + (size_t)y * (size_t)d->a->stride, rgba, d->e->width, d->threshold);
+}
+
 int pdc_write_diff(pdc_ctx* c, const char* path, const pdr_image* e, const pdr_image* a)
 {
-    pdr_image d, e8, a8;
+    pdr_image e8, a8;
     int own_e = 0, own_a = 0;
     char msg[512];
     int r = pdc_image_to8(e, &e8, &own_e);
     if (r == 0) r = pdc_image_to8(a, &a8, &own_a);
-    if (r == 0) r = pdc_diff_image(&e8, &a8, c->eff.threshold, &d);
+    if (r == 0 && (e8.width != a8.width || e8.height != a8.height)) r = -EINVAL;
+    if (r < 0) {
+        if (own_e) pdr_image_free(&e8);
+        if (own_a) pdr_image_free(&a8);
+        return pdc_fatal(c, r, r == -EINVAL ? "diff image: sizes differ" : "out of memory");
+    }
+    // Made row by row into the run-length deflater (pdc_diff_image's
+    // pixels): no image-sized buffer for the diff or its compressed bytes.
+    diff_rows d = { &e8, &a8, c->eff.threshold };
+    r = pdr_png_write_rows(path, e8.width, e8.height, diff_rows_fill, &d, msg, sizeof msg);
     if (own_e) pdr_image_free(&e8);
     if (own_a) pdr_image_free(&a8);
-    if (r < 0) return pdc_fatal(c, r, "out of memory");
-    // Level 1 + Sub: a third of the default's time; a diff is not kept for long.
-    r = pdr_png_write(path, d.data, d.width, d.height, d.stride, 1, msg, sizeof msg);
-    pdr_image_free(&d);
     if (r < 0) return pdc_fatal(c, r, msg);
     return 0;
 }

@@ -12,10 +12,25 @@ typedef struct bits {
     int      nacc;  // count of pending bits
 } bits;
 
+/* Appends n <= 25 bits; whole 32-bit words go out at once (little-endian
+ * order is the stream's byte order), the rest waits in acc. */
 static inline void put_bits(bits* b, uint32_t v, int n)
 {
     b->acc |= (uint64_t)v << b->nacc;
     b->nacc += n;
+    if (b->nacc >= 32) {
+        uint8_t w[4] = { (uint8_t)b->acc, (uint8_t)(b->acc >> 8), (uint8_t)(b->acc >> 16),
+                         (uint8_t)(b->acc >> 24) };
+        memcpy(b->out + b->n, w, 4);
+        b->n += 4;
+        b->acc >>= 32;
+        b->nacc -= 32;
+    }
+}
+
+/* Writes out the pending whole bytes (fewer than 8 bits stay in acc). */
+static void flush_bytes(bits* b)
+{
     while (b->nacc >= 8) {
         b->out[b->n++] = (uint8_t)b->acc;
         b->acc >>= 8;
@@ -191,7 +206,9 @@ again:;
         encode(&b, c, cur, row, &prevbyte);
     }
     put_bits(&b, c->lit[256], c->litlen[256]);  // end of block
+    flush_bytes(&b);
     if (b.nacc) put_bits(&b, 0, 8 - b.nacc);
+    flush_bytes(&b);
     be32(b.out + b.n, (uint32_t)adler);
     b.n += 4;
 
@@ -208,6 +225,78 @@ again:;
     if (r == 0) r = chunk(fp, "IEND", NULL, 0);
 done:
     free(c);
+    free(cur);
+    free(prevrow);
+    free(rawrow);
+    free(b.out);
+    return r;
+}
+
+/* The header chunks of an 8-bit RGB (opaque) or RGBA image. */
+static int write_head(FILE* fp, int width, int height, int opaque)
+{
+    static const uint8_t sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+    uint8_t ihdr[13];
+    be32(ihdr, (uint32_t)width);
+    be32(ihdr + 4, (uint32_t)height);
+    ihdr[8] = 8;
+    ihdr[9] = opaque ? 2 : 6;
+    ihdr[10] = ihdr[11] = ihdr[12] = 0;
+    int r = fwrite(sig, 1, 8, fp) == 8 ? 0 : (errno ? -errno : -EIO);
+    return r == 0 ? chunk(fp, "IHDR", ihdr, sizeof ihdr) : r;
+}
+
+int pdr_png_fast_write_rows(FILE* fp, int width, int height, pdr_png_row_fn row_fn, void* ctx)
+{
+    if (width < 1 || height < 1) return -EINVAL;
+    enum { IDAT_MAX = 1 << 20 };   // bytes of compressed data a chunk
+    const size_t row = (size_t)width * 3 + 1;
+    codes* c = malloc(sizeof *c);
+    uint8_t* rgba = malloc((size_t)width * 4);
+    uint8_t* cur = malloc(row);
+    uint8_t* prevrow = calloc(1, row + 3);  // + 3: pack_rgb's last 4-byte store
+    uint8_t* rawrow = malloc(row + 3);
+    // A row codes to at most 9 bits a byte: the buffer never overflows
+    // between two flushes.
+    bits b = { malloc(IDAT_MAX + row + row / 8 + 64), 0, 0, 0 };
+    int r = -ENOMEM;
+    if (!c || !rgba || !cur || !prevrow || !rawrow || !b.out) goto done;
+    make_codes(c);
+    r = write_head(fp, width, height, 1);
+    if (r < 0) goto done;
+    b.out[b.n++] = 0x78;  // zlib: deflate, 32K window
+    b.out[b.n++] = 0x01;
+    put_bits(&b, 1, 1);   // BFINAL
+    put_bits(&b, 1, 2);   // BTYPE = fixed Huffman
+    uint32_t adler = 1;
+    int prevbyte = -1;
+    for (int y = 0; y < height; y++) {
+        row_fn(ctx, y, rgba);
+        rawrow[0] = 0;
+        pack_rgb(rawrow + 1, rgba, width);   // opaque by the contract: alpha dropped
+        cur[0] = 2;  // Up
+        for (size_t i = 1; i < row; i++) cur[i] = (uint8_t)(rawrow[i] - prevrow[i]);
+        uint8_t* t = prevrow;
+        prevrow = rawrow;
+        rawrow = t;
+        adler = libdeflate_adler32(adler, cur, row);
+        encode(&b, c, cur, row, &prevbyte);
+        if (b.n >= IDAT_MAX) {
+            if ((r = chunk(fp, "IDAT", b.out, b.n)) < 0) goto done;
+            b.n = 0;
+        }
+    }
+    put_bits(&b, c->lit[256], c->litlen[256]);  // end of block
+    flush_bytes(&b);
+    if (b.nacc) put_bits(&b, 0, 8 - b.nacc);
+    flush_bytes(&b);
+    be32(b.out + b.n, (uint32_t)adler);
+    b.n += 4;
+    r = chunk(fp, "IDAT", b.out, b.n);
+    if (r == 0) r = chunk(fp, "IEND", NULL, 0);
+done:
+    free(c);
+    free(rgba);
     free(cur);
     free(prevrow);
     free(rawrow);

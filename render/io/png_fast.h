@@ -19,4 +19,10 @@
 /* RGBA8 rows top-down, stride bytes apart.  0 or a negative errno. */
 int pdr_png_fast_write(FILE* fp, const uint8_t* rgba, int width, int height, int stride);
 
+/* Fills row y (0, 1, ... in order) with width RGBA8 pixels, all opaque. */
+typedef void (*pdr_png_row_fn)(void* ctx, int y, uint8_t* rgba);
+/* An opaque image made row by row (diff images), as RGB in IDAT chunks of
+ * 1 MiB: memory for a few rows, not the image.  0 or a negative errno. */
+int pdr_png_fast_write_rows(FILE* fp, int width, int height, pdr_png_row_fn row_fn, void* ctx);
+
 #endif

@@ -1,6 +1,7 @@
 #include "io/pngio.h"
 #include "io/afile.h"
 #include "io/png_fast.h"
+#include "io/png_read_fast.h"
 
 #include <errno.h>
 #include <png.h>
@@ -187,6 +188,26 @@ int pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int hei
     return r;
 }
 
+int pdr_png_write_rows(const char* path, int width, int height, pdr_png_rows_fn row_fn, void* ctx,
+                       char* err, size_t errlen)
+{
+    pdr_afile f;
+    int r = pdr_afile_open(&f, path);
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s: cannot create: %s", path, strerror(-r));
+        return r;
+    }
+    r = pdr_png_fast_write_rows(f.fp, width, height, row_fn, ctx);
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s: PNG write failed: %s", path, strerror(-r));
+        pdr_afile_abort(&f);
+        return r;
+    }
+    r = pdr_afile_commit(&f);
+    if (r < 0 && err) snprintf(err, errlen, "%s: write failed: %s", path, strerror(-r));
+    return r;
+}
+
 /* Memory source for libpng. */
 typedef struct mem_src {
     const uint8_t* p;
@@ -322,6 +343,11 @@ int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image*
         if (err) snprintf(err, errlen, "%s: not a PNG file", path);
         return -EINVAL;
     }
+    // The common files take libdeflate's fast path; the rest, libpng.
+    if (pdr_png_fast_read_fd(fileno(fp), s->max_pixels, img) == 0) {
+        fclose(fp);
+        return 0;
+    }
     int r = read_png(fp, NULL, path, s, img, err, errlen);
     fclose(fp);
     return r;
@@ -345,6 +371,7 @@ int pdr_png_read_mem(const void* buf, size_t len, const char* name,
         if (err) snprintf(err, errlen, "%s: not a PNG file", name);
         return -EINVAL;
     }
+    if (pdr_png_fast_read_mem(buf, len, s->max_pixels, img) == 0) return 0;
     mem_src m = { buf, len };
     return read_png(NULL, &m, name, s, img, err, errlen);
 }

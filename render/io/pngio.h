@@ -60,6 +60,10 @@ int  pdr_png_write(const char* path, const uint8_t* rgba, int width, int height,
                    int stride, int fast, char* err, size_t errlen);
 int  pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int height, int stride,
                         int fast, const pdr_png_meta* meta, char* err, size_t errlen);
+/* An opaque image made row by row (png_fast.h's pdr_png_fast_write_rows), atomically. */
+typedef void (*pdr_png_rows_fn)(void* ctx, int y, uint8_t* rgba);
+int  pdr_png_write_rows(const char* path, int width, int height, pdr_png_rows_fn row_fn, void* ctx,
+                        char* err, size_t errlen);
 /* Reads any PNG into RGBA8 (at most PDR_PNG_MAX_PIXELS). */
 int  pdr_png_read(const char* path, pdr_image* img, char* err, size_t errlen);
 /* Reads any PNG under the settings (NULL: pdr_png_read's); -EFBIG beyond max_pixels. */
