@@ -112,8 +112,8 @@ static void make_plot(pdr_image* img, int moved)
     }
 }
 
-/* A smooth colour field with grain; `edited` brightens a 600 x 400 patch and changes the grain
- * in a strip, as a re-export would. */
+/* A smooth colour field with grain; `edited` recolours a 600 x 400 patch (enough for odiff's
+ * default threshold to see) and changes the grain in a strip, as a re-export would. */
 static void make_photo(pdr_image* img, int edited)
 {
     pdr_image_alloc(img, W, H);
@@ -130,7 +130,7 @@ static void make_photo(pdr_image* img, int edited)
             for (int c = 0; c < 3; c++) {
                 double g = (double)((hsh >> (8 * c)) & 15) - 7.5;   // ±8 grain
                 double val = base[c] + g;
-                if (edited && x >= 1000 && x < 1600 && y >= 800 && y < 1200) val += 12;
+                if (edited && x >= 1000 && x < 1600 && y >= 800 && y < 1200) val = 255 - val;
                 p[c] = clamp8(val);
             }
             p[3] = 255;

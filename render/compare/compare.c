@@ -247,7 +247,7 @@ static int prepare(pdc_ctx* c, const char* expected, int dirs)
         if (r < 0 && r != -ENOENT) return r;
     }
     if (s->mask_path) {
-        pdr_png_read_settings rs = { s->max_image_pixels, 1 };
+        pdr_png_read_settings rs = { s->max_image_pixels, 1, 0 };
         char msg[512];
         r = pdr_png_read_ex(s->mask_path, &rs, &c->mask, msg, sizeof msg);
         if (r < 0) {

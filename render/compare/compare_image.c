@@ -30,7 +30,7 @@ typedef struct load_job {
 static void* load_job_run(void* arg)
 {
     load_job* j = arg;
-    pdr_png_read_settings rs = { j->max_px, 1 };
+    pdr_png_read_settings rs = { j->max_px, 1, 0 };
     j->r = pdr_png_read_ex(j->path, &rs, &j->img, j->msg, sizeof j->msg);
     return NULL;
 }

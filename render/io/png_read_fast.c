@@ -7,6 +7,9 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 static uint32_t be32(const uint8_t* p)
 {
@@ -111,34 +114,95 @@ static inline int iabs(int v)
     return v < 0 ? -v : v;
 }
 
-/* Undoes row's filter in place; prior is the row above (zeros for the first). */
-static int unfilter(uint8_t* row, const uint8_t* prior, size_t n, int bpp, int filter)
+#ifdef __SSE2__
+/* Sub, Average and Paeth depend on the pixel to the left: one pixel (bpp =
+ * 3 or 4 bytes, a constant after inlining) at a time in 16-bit lanes, as
+ * libpng's own SSE2 code does. */
+static inline __attribute__((always_inline)) void
+sse_row(uint8_t* out, const uint8_t* in, const uint8_t* prior, size_t n, int filter, const int bpp)
 {
+    const __m128i zero = _mm_setzero_si128();
+    __m128i a = zero, c = zero;   // left pixel unfiltered, and the one above it
+    for (size_t i = 0; i < n; i += (size_t)bpp) {
+        // Four bytes even for a 3-byte pixel (a byte-wise copy would stall
+        // the load on the stores): lane 3 then carries junk, never read.
+        uint32_t w, u;
+        memcpy(&w, in + i, 4);
+        memcpy(&u, prior + i, 4);
+        __m128i d = _mm_unpacklo_epi8(_mm_cvtsi32_si128((int)w), zero);
+        __m128i b = _mm_unpacklo_epi8(_mm_cvtsi32_si128((int)u), zero);
+        __m128i pred;
+        if (filter == 1) {
+            pred = a;
+        } else if (filter == 3) {
+            pred = _mm_srli_epi16(_mm_add_epi16(a, b), 1);
+        } else {
+            __m128i p = _mm_sub_epi16(b, c), q = _mm_sub_epi16(a, c), r = _mm_add_epi16(p, q);
+            __m128i pa = _mm_max_epi16(p, _mm_sub_epi16(zero, p));
+            __m128i pb = _mm_max_epi16(q, _mm_sub_epi16(zero, q));
+            __m128i pc = _mm_max_epi16(r, _mm_sub_epi16(zero, r));
+            __m128i lo = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
+            // a where pa is smallest, else b where pb is, else c (the PNG rule's order)
+            __m128i ma = _mm_cmpeq_epi16(pa, lo), mb = _mm_cmpeq_epi16(pb, lo);
+            pred = _mm_or_si128(_mm_and_si128(mb, b), _mm_andnot_si128(mb, c));
+            pred = _mm_or_si128(_mm_and_si128(ma, a), _mm_andnot_si128(ma, pred));
+        }
+        a = _mm_and_si128(_mm_add_epi16(d, pred), _mm_set1_epi16(0xff));
+        c = b;
+        uint32_t v = (uint32_t)_mm_cvtsi128_si32(_mm_packus_epi16(a, zero));
+        memcpy(out + i, &v, 4);   // one byte past a 3-byte pixel: the slack or the next pixel
+    }
+}
+#endif
+
+/* Undoes a row's filter: in (filtered, n bytes) to out; prior is the row
+ * above, unfiltered (zeros for the first).  out, in and prior have 16
+ * readable bytes of slack. */
+static int unfilter(uint8_t* out, const uint8_t* in, const uint8_t* prior, size_t n, int bpp,
+                    int filter)
+{
+    const size_t B = (size_t)bpp;
     switch (filter) {
     case 0:
-        return 0;
-    case 1:
-        for (size_t i = (size_t)bpp; i < n; i++) row[i] = (uint8_t)(row[i] + row[i - (size_t)bpp]);
+        memcpy(out, in, n);
         return 0;
     case 2:
-        for (size_t i = 0; i < n; i++) row[i] = (uint8_t)(row[i] + prior[i]);
+        for (size_t i = 0; i < n; i++) out[i] = (uint8_t)(in[i] + prior[i]);
         return 0;
+    case 1:
     case 3:
-        for (int i = 0; i < bpp; i++) row[i] = (uint8_t)(row[i] + (prior[i] >> 1));
-        for (size_t i = (size_t)bpp; i < n; i++)
-            row[i] = (uint8_t)(row[i] + ((row[i - (size_t)bpp] + prior[i]) >> 1));
-        return 0;
     case 4:
-        for (int i = 0; i < bpp; i++) row[i] = (uint8_t)(row[i] + prior[i]);
-        for (size_t i = (size_t)bpp; i < n; i++) {
-            int a = row[i - (size_t)bpp], b = prior[i], c = prior[i - (size_t)bpp];
-            int pa = iabs(b - c), pb = iabs(a - c), pc = iabs(a + b - 2 * c);
-            int pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-            row[i] = (uint8_t)(row[i] + pred);
-        }
+        break;
+    default:
+        return -1;
+    }
+#ifdef __SSE2__
+    if (bpp == 3) {
+        sse_row(out, in, prior, n, filter, 3);
         return 0;
     }
-    return -1;
+    if (bpp == 4) {
+        sse_row(out, in, prior, n, filter, 4);
+        return 0;
+    }
+#endif
+    for (size_t i = 0; i < B; i++) {
+        int b = prior[i];
+        out[i] = (uint8_t)(in[i] + (filter == 1 ? 0 : filter == 3 ? b >> 1 : b));
+    }
+    for (size_t i = B; i < n; i++) {
+        int a = out[i - B], b = prior[i], c = prior[i - B], pred;
+        if (filter == 1) {
+            pred = a;
+        } else if (filter == 3) {
+            pred = (a + b) >> 1;
+        } else {
+            int pa = iabs(b - c), pb = iabs(a - c), pc = iabs(a + b - 2 * c);
+            pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+        }
+        out[i] = (uint8_t)(in[i] + pred);
+    }
+    return 0;
 }
 
 /* One unfiltered row of the image data to RGBA8; -1 on a palette index past the palette. */
@@ -183,13 +247,14 @@ static int read_buf(uint8_t* own, const uint8_t* buf, size_t len, long max_pixel
     // row, unfiltered in a row buffer, written from its start: RGBA row y ends
     // at or before the start of raw row y + 1, so no extra 1.x bytes a pixel
     // to allocate and fault in.
-    const size_t alloc = outlen > rawlen ? outlen : rawlen;
+    // + 16: the SSE2 unfilter reads a byte past a row of 3-byte pixels.
+    const size_t alloc = (outlen > rawlen ? outlen : rawlen) + 16;
     uint8_t* zbuf = NULL;
     uint8_t* out = big_alloc(alloc);
     uint8_t* rows = calloc(2, rowbytes + 16);
     struct libdeflate_decompressor* dec = libdeflate_alloc_decompressor();
     if (!out || !rows || !dec) goto decline;
-    uint8_t* raw = out + (alloc - rawlen);
+    uint8_t* raw = out + (alloc - 16 - rawlen);
     const uint8_t* z = L.idat;
     if (!z) {
         // Several IDAT chunks: their data joined, in place when buf is ours.
@@ -217,8 +282,7 @@ static int read_buf(uint8_t* own, const uint8_t* buf, size_t len, long max_pixel
     uint8_t* cur = rows + rowbytes + 16;
     for (uint32_t y = 0; y < L.h; y++) {
         const uint8_t* row = raw + (size_t)y * (rowbytes + 1);
-        memcpy(cur, row + 1, rowbytes);
-        if (unfilter(cur, prior, rowbytes, L.bpp, row[0]) < 0) goto decline;
+        if (unfilter(cur, row + 1, prior, rowbytes, L.bpp, row[0]) < 0) goto decline;
         if (to_rgba(out + (size_t)y * L.w * 4, cur, L.w, &L) < 0) goto decline;
         uint8_t* t = prior;
         prior = cur;

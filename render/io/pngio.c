@@ -320,6 +320,7 @@ static void default_read_settings(pdr_png_read_settings* s)
 {
     s->max_pixels = PDR_PNG_MAX_PIXELS;
     s->keep16 = 0;
+    s->libpng_only = 0;
 }
 
 int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image* img,
@@ -344,7 +345,7 @@ int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image*
         return -EINVAL;
     }
     // The common files take libdeflate's fast path; the rest, libpng.
-    if (pdr_png_fast_read_fd(fileno(fp), s->max_pixels, img) == 0) {
+    if (!s->libpng_only && pdr_png_fast_read_fd(fileno(fp), s->max_pixels, img) == 0) {
         fclose(fp);
         return 0;
     }
@@ -371,7 +372,7 @@ int pdr_png_read_mem(const void* buf, size_t len, const char* name,
         if (err) snprintf(err, errlen, "%s: not a PNG file", name);
         return -EINVAL;
     }
-    if (pdr_png_fast_read_mem(buf, len, s->max_pixels, img) == 0) return 0;
+    if (!s->libpng_only && pdr_png_fast_read_mem(buf, len, s->max_pixels, img) == 0) return 0;
     mem_src m = { buf, len };
     return read_png(NULL, &m, name, s, img, err, errlen);
 }

@@ -34,6 +34,7 @@ typedef struct pdr_png_header {
 typedef struct pdr_png_read_settings {
     long max_pixels;   // width*height allowed; larger files are refused from the header
     int  keep16;       // 16-bit files stay 16-bit (depth 16), else they are cut to 8
+    int  libpng_only;  // 1: never png_read_fast.h's path (tests and the fuzzer check it against libpng)
 } pdr_png_read_settings;
 
 enum pdr_png_flags {

@@ -20,7 +20,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     for (int keep16 = 0; keep16 < 2; keep16++) {
-        pdr_png_read_settings rs = { 1L << 20, keep16 };
+        pdr_png_read_settings rs = { 1L << 20, keep16, 0 };
         pdr_image img;
         char err[512] = "";
         int r = pdr_png_read_mem(data, size, "fuzz.png", &rs, &img, err, sizeof err);
