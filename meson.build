@@ -51,6 +51,7 @@ conf = configuration_data()
 conf.set_quoted('PD_VERSION', meson.project_version())
 conf.set_quoted('PD_FONT_FILE', get_option('font_file'))
 conf.set_quoted('PD_MODULE_NAME', 'pendulum-full.so')
+conf.set_quoted('PD_VECTOR_MODULE_NAME', 'pendulum-vector.so')   # SVG / PDF decoders alone (issue 20)
 conf.set_quoted('PD_MODULE_DIR', get_option('prefix') / get_option('libdir') / 'pendulum')
 conf.set_quoted('PD_MODULE_DIR_REL', get_option('libdir') / 'pendulum')
 # Where `meson install` puts the example scenarios (share/pendulum/scenarios).

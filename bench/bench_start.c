@@ -97,6 +97,32 @@ int main(int argc, char** argv)
     row("pendulum compare a.png a.png (700x700, equal)", cmp_same);
     row("pendulum compare a.png b.png (one pixel off)", cmp_diff);
     row("pendulum run --help (loads the full module)", run_help);
+    // One SVG and one PDF pair (issue 20: <= 0.1 s): pendulum-vector.so, not the full module.
+    char sa[64], sb[64], qa[64], qb[64], cmd[512];
+    snprintf(sa, sizeof sa, "%s/a.svg", dir);
+    snprintf(sb, sizeof sb, "%s/b.svg", dir);
+    snprintf(qa, sizeof qa, "%s/a.pdf", dir);
+    snprintf(qb, sizeof qb, "%s/b.pdf", dir);
+    FILE* f = fopen(sa, "w");
+    if (f) {
+        fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"700\" height=\"700\">"
+                   "<rect width=\"700\" height=\"700\" fill=\"#fff\"/><path d=\"M 50 600 C 200 100 "
+                   "400 100 650 500\" stroke=\"#1f77b4\" stroke-width=\"3\" fill=\"none\"/>"
+                   "<text x=\"60\" y=\"60\" font-size=\"24\">pendulum</text></svg>\n");
+        fclose(f);
+    }
+    snprintf(cmd, sizeof cmd, "sed 's/#1f77b4/#ff7f0e/' %s > %s && rsvg-convert -f pdf -o %s %s && "
+             "rsvg-convert -f pdf -o %s %s", sa, sb, qa, sa, qb, sb);
+    int have_pdf = system(cmd) == 0;
+    char* svg_diff[] = { (char*)pd, "compare", sa, sb, NULL };
+    char* pdf_diff[] = { (char*)pd, "compare", qa, qb, NULL };
+    row("pendulum compare a.svg b.svg (700x700)", svg_diff);
+    if (have_pdf) row("pendulum compare a.pdf b.pdf (rsvg-convert's)", pdf_diff);
+    else printf("(rsvg-convert failed: no PDF row)\n");
+    unlink(sa);
+    unlink(sb);
+    unlink(qa);
+    unlink(qb);
     unlink(a);
     unlink(b);
     rmdir(dir);

@@ -40,7 +40,18 @@ typedef struct pdc_codecs {
 
 /* The decoders; NULL with the reason in err when they are unavailable. */
 const pdc_codecs* pdc_codecs_get(char* err, size_t errlen);
-/* The table itself (what a module exports as "pdc_module_codecs"). */
+/* At least the vector_* entries and log_quiet (the light binary loads only
+ * librsvg and poppler for them); NULL with the reason in err. */
+const pdc_codecs* pdc_codecs_get_vector(char* err, size_t errlen);
+/* The table itself (what the full module exports as "pdc_codecs_builtin"). */
 const pdc_codecs* pdc_codecs_builtin(void);
+/* The vector entries alone (pendulum-vector.so's "pdc_codecs_vector_builtin"). */
+const pdc_codecs* pdc_codecs_vector_builtin(void);
+
+/* compare_codecs_vector.c's decoders, for the tables. */
+int  pdc_vector_open(const char* path, pdc_vector** v, int* npage, char* err, size_t errlen);
+int  pdc_vector_page(pdc_vector* v, int page, double dpi, long max_pixels, pdr_image* out,
+                     char* err, size_t errlen);
+void pdc_vector_close(pdc_vector* v);
 
 #endif

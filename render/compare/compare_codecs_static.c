@@ -8,3 +8,10 @@ const pdc_codecs* pdc_codecs_get(char* err, size_t errlen)
     (void)errlen;
     return pdc_codecs_builtin();
 }
+
+const pdc_codecs* pdc_codecs_get_vector(char* err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    return pdc_codecs_builtin();
+}

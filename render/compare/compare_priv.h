@@ -46,6 +46,7 @@ typedef struct pdc_ctx {
     pdc_manifest        manifest; // rules per file (nrule 0 when none)
     pdr_image           mask;     // s->mask_path's pixels (data NULL if none)
     const pdc_codecs*   codecs;   // loaded on the first video, SVG or PDF
+    const pdc_codecs*   vcodecs;  // SVG and PDF only (the light binary's small module), until codecs
     pdc_hashlib*        lib;      // s->hashes, read (NULL if none)
     pdc_hashlib*        out_lib;  // hashes to write (NULL if none)
     int                 index;    // of the pair in the result (names its report files)

@@ -240,6 +240,20 @@ int pdc_report_diff(pdc_ctx* c, pdc_pair* p, int frame, const pdr_image* e,
 
 const pdc_codecs* pdc_ctx_codecs(pdc_ctx* c, pdc_pair* p)
 {
+    if (p->kind == PDC_VECTOR && !c->codecs) {
+        // SVG and PDF need only librsvg and poppler: a tenth of the libraries.
+        if (!c->vcodecs) {
+            char msg[512] = "";
+            c->vcodecs = pdc_codecs_get_vector(msg, sizeof msg);
+            if (!c->vcodecs) {
+                p->status = PDC_ERROR;
+                pdc_pair_message(p, "%s: %s", p->name, msg);
+                return NULL;
+            }
+            c->vcodecs->log_quiet(!c->s->verbose);
+        }
+        return c->vcodecs;
+    }
     if (!c->codecs) {
         char msg[512] = "";
         c->codecs = pdc_codecs_get(msg, sizeof msg);

@@ -13,8 +13,15 @@ pdr_compare_lib = static_library('pdr_compare', pdr_compare_src,
 pdr_compare_dep = declare_dependency(link_with: pdr_compare_lib, dependencies: [pdr_io_dep] + pdr_compare_ext)
 
 pdr_codecs_ext = [dependency('librsvg-2.0'), dependency('poppler-glib'), cairo_dep]
-pdr_codecs_lib = static_library('pdr_codecs', files('compare_codecs.c', 'compare_codecs_static.c'),
+pdr_codecs_lib = static_library('pdr_codecs', files('compare_codecs.c', 'compare_codecs_vector.c', 'compare_codecs_static.c'),
   include_directories: layer_inc['render/compare'], implicit_include_directories: false,
   dependencies: [pdr_compare_dep, pdr_video_dep] + pdr_codecs_ext)
 pdr_codecs_dep = declare_dependency(link_with: pdr_codecs_lib,
   dependencies: [pdr_compare_dep, pdr_video_dep] + pdr_codecs_ext)
+
+# SVG and PDF alone, for the light launcher's vector pairs (src/cli builds
+# the module pendulum-vector.so from this: librsvg, poppler, Cairo and
+# render/io, no libav*, SUNDIALS or OSMesa).
+pdr_vector_codecs_lib = static_library('pdr_vector_codecs', files('compare_codecs_vector.c'),
+  include_directories: layer_inc['render/compare'], implicit_include_directories: false,
+  dependencies: [pdr_io_dep] + pdr_codecs_ext)

@@ -27,3 +27,9 @@ pendulum_exe = executable('pendulum', 'launcher.c', 'cli.c', 'cmd_compare.c', 'm
   include_directories: layer_inc['src/cli'], implicit_include_directories: false,
   link_with: pd_build_id_lib,
   dependencies: [pdr_io_dep, pdr_compare_dep, dl_dep], install: true)
+
+# SVG and PDF decoders alone (render/compare/compare_codecs_vector.c), which
+# codecs_dl.c loads for a vector pair instead of the full module (issue 20).
+pendulum_vector_module = shared_module('pendulum-vector',
+  link_whole: pdr_vector_codecs_lib, dependencies: [pdr_io_dep] + pdr_codecs_ext,
+  name_prefix: '', install: true, install_dir: get_option('libdir') / 'pendulum')

@@ -25,3 +25,6 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# SVG / PDF pairs load pendulum-vector.so, not the full module (issue 20)
+test('t8011-vector-module', find_program('t8011-vector-module.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module, pendulum_vector_module], suite: 'compare')
