@@ -93,13 +93,15 @@ static int walk(const uint8_t* buf, size_t len, long max_pixels, png_layout* L)
     return 0;
 }
 
-/* Large buffers in transparent huge pages where the system allows it: a
- * 4000 x 3000 image is 12,000 page faults in 4 KiB pages, a fifth of its
- * decoding on a virtual machine.  free() releases it. */
+/* Buffers of 1 MiB and more in transparent huge pages where the system
+ * allows it: a 4000 x 3000 image is 12,000 page faults in 4 KiB pages, a
+ * fifth of its decoding on a virtual machine, and the two 700 x 700 images
+ * of a frame comparison were 960 of its 1,090 faults, 11 of its 24 ms of
+ * CPU.  free() releases it. */
 static void* big_alloc(size_t n)
 {
     const size_t huge = 2u << 20;
-    if (n < 4 * huge) return malloc(n);
+    if (n < huge / 2) return malloc(n);
     void* p = NULL;
     size_t up = (n + huge - 1) / huge * huge;
     if (posix_memalign(&p, huge, up) != 0) return NULL;
