@@ -189,6 +189,26 @@ static int compare_dirs(pdc_ctx* c, pdc_result* res, const char* de, const char*
     if (r < 0) goto done;
     // In hash mode without EXPECTED, the library's names play its part.
     if (!de && c->lib && (r = pdc_hashlib_names(c->lib, &le)) < 0) goto done;
+    if (de && c->s->jobs > 1) {
+        // -j N: the PNG files on both sides, decoded ahead in this order.
+        for (int i = 0, j = 0; r == 0 && i < le.n && j < la.n;) {
+            int d = strcmp(le.v[i], la.v[j]);
+            if (d == 0 && pdc_is_png_name(le.v[i]) && !is_own_file(c, de, le.v[i])) {
+                char* pe = pdc_path_join(de, le.v[i]);
+                char* pa = pdc_path_join(da, la.v[j]);
+                r = pe && pa ? pdc_prefetch_add(&c->pre, pe, pa, c->s->max_image_pixels) : -ENOMEM;
+                free(pe);
+                free(pa);
+            }
+            i += d <= 0;
+            j += d >= 0;
+        }
+        if (r == 0) r = pdc_prefetch_start(c->pre, c->s->jobs);
+        if (r < 0) {
+            r = pdc_fatal(c, r, "out of memory");
+            goto done;
+        }
+    }
     int i = 0, j = 0;
     while (r == 0 && (i < le.n || j < la.n)) {
         int d = i >= le.n ? 1 : j >= la.n ? -1 : strcmp(le.v[i], la.v[j]);
@@ -215,6 +235,8 @@ static int compare_dirs(pdc_ctx* c, pdc_result* res, const char* de, const char*
     for (int k = 0; r == 0 && k < cut.n; k++)
         if (pdc_add_ignored(res, cut.v[k]) < 0) r = pdc_fatal(c, -ENOMEM, "out of memory");
 done:
+    pdc_prefetch_free(c->pre);
+    c->pre = NULL;
     pdc_strlist_free(&le);
     pdc_strlist_free(&la);
     pdc_strlist_free(&cut);

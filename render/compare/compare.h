@@ -74,6 +74,7 @@ typedef struct pdc_settings {
     double      max_video_pixels;  // decoded pixels per video, all frames
     int         report_frames;  // differing video frames written to the report (worst ones)
     int         threads;        // video decoder threads; 0 = libavcodec's choice
+    int         jobs;           // directories: PNG pairs decoded at once (-j); <= 1 one at a time
     int         verbose;        // 1: the decoders' own warnings too (else our messages only)
     const char* diff_path;      // single pair: write the diff image here (NULL: none)
     const char* report_dir;     // write index.html, report.json and images here (NULL: none)

@@ -35,6 +35,167 @@ static void* load_job_run(void* arg)
     return NULL;
 }
 
+static void read_png_pair(load_job* je, load_job* ja);
+
+/* ---- -j N: PNG pairs of a directory decoded ahead ---------------------- */
+
+/* One pair to decode ahead of the walk. */
+typedef struct pf_job {
+    char*    pe;      // EXPECTED's path (owned)
+    char*    pa;      // ACTUAL's path (owned)
+    load_job je, ja;  // the decoded files, when state is 2
+    int      state;   // 0 waiting, 1 being decoded, 2 done
+} pf_job;
+
+struct pdc_prefetch {
+    pthread_mutex_t mu;
+    pthread_cond_t  cv;        // a job finished, the consumer moved on, or stop
+    pf_job*         job;       // in the walk's order (njob)
+    int             njob, cap;
+    int             next;      // first job no worker has taken
+    int             cursor;    // first job the walk has not consumed
+    int             window;    // jobs decoded ahead of the cursor, at most
+    int             stop;
+    pthread_t*      th;        // workers (nth)
+    int             nth;
+};
+
+static void* prefetch_worker(void* arg)
+{
+    pdc_prefetch* f = arg;
+    pthread_mutex_lock(&f->mu);
+    for (;;) {
+        // Jobs the walk passed or decoded itself are not for the workers.
+        while (f->next < f->njob && (f->next < f->cursor || f->job[f->next].state != 0)) f->next++;
+        if (f->stop || f->next >= f->njob) break;
+        if (f->next >= f->cursor + f->window) {
+            pthread_cond_wait(&f->cv, &f->mu);
+            continue;
+        }
+        pf_job* j = &f->job[f->next++];
+        j->state = 1;
+        pthread_mutex_unlock(&f->mu);
+        load_job_run(&j->je);
+        load_job_run(&j->ja);
+        pthread_mutex_lock(&f->mu);
+        j->state = 2;
+        pthread_cond_broadcast(&f->cv);
+    }
+    pthread_mutex_unlock(&f->mu);
+    return NULL;
+}
+
+int pdc_prefetch_add(pdc_prefetch** fp, const char* pe, const char* pa, long max_px)
+{
+    if (!*fp) {
+        *fp = calloc(1, sizeof **fp);
+        if (!*fp) return -ENOMEM;
+    }
+    pdc_prefetch* f = *fp;
+    if (f->njob == f->cap) {
+        int cap = f->cap ? 2 * f->cap : 64;
+        pf_job* v = realloc(f->job, sizeof *v * (size_t)cap);
+        if (!v) return -ENOMEM;
+        f->job = v;
+        f->cap = cap;
+    }
+    pf_job* j = &f->job[f->njob];
+    memset(j, 0, sizeof *j);
+    j->pe = strdup(pe);
+    j->pa = strdup(pa);
+    if (!j->pe || !j->pa) {
+        free(j->pe);
+        free(j->pa);
+        return -ENOMEM;
+    }
+    j->je.path = j->pe;
+    j->je.max_px = max_px;
+    j->ja.path = j->pa;
+    j->ja.max_px = max_px;
+    f->njob++;
+    return 0;
+}
+
+int pdc_prefetch_start(pdc_prefetch* f, int threads)
+{
+    if (!f || threads < 1) return 0;
+    pthread_mutex_init(&f->mu, NULL);
+    pthread_cond_init(&f->cv, NULL);
+    f->window = 2 * threads;   // two pairs a thread: memory for 4N images, not the tree
+    f->th = calloc((size_t)threads, sizeof *f->th);
+    if (!f->th) return -ENOMEM;
+    for (int i = 0; i < threads; i++) {
+        if (pthread_create(&f->th[i], NULL, prefetch_worker, f) != 0) break;
+        f->nth++;
+    }
+    return 0;
+}
+
+void pdc_prefetch_free(pdc_prefetch* f)
+{
+    if (!f) return;
+    if (f->th) {
+        pthread_mutex_lock(&f->mu);
+        f->stop = 1;
+        pthread_cond_broadcast(&f->cv);
+        pthread_mutex_unlock(&f->mu);
+        for (int i = 0; i < f->nth; i++) pthread_join(f->th[i], NULL);
+        pthread_mutex_destroy(&f->mu);
+        pthread_cond_destroy(&f->cv);
+    }
+    for (int i = 0; i < f->njob; i++) {
+        pdr_image_free(&f->job[i].je.img);
+        pdr_image_free(&f->job[i].ja.img);
+        free(f->job[i].pe);
+        free(f->job[i].pa);
+    }
+    free(f->job);
+    free(f->th);
+    free(f);
+}
+
+/* The decoded pair (pe, pa) if it is queued: 1 with je, ja moved out (the
+ * reader's own results, so the verdict is -j 1's), else 0.  Jobs before it
+ * that the walk did not need (a size mismatch, a hash match) are dropped. */
+static int prefetch_take(pdc_prefetch* f, const char* pe, const char* pa, load_job* je, load_job* ja)
+{
+    if (!f || !f->nth) return 0;
+    pthread_mutex_lock(&f->mu);
+    int k = f->cursor;
+    while (k < f->njob && (strcmp(f->job[k].pe, pe) != 0 || strcmp(f->job[k].pa, pa) != 0)) k++;
+    if (k == f->njob) {
+        pthread_mutex_unlock(&f->mu);
+        return 0;
+    }
+    for (int i = f->cursor; i < k; i++) {
+        // Skipped: its images are freed once decoded (by pdc_prefetch_free if still running).
+        if (f->job[i].state == 2) {
+            pdr_image_free(&f->job[i].je.img);
+            pdr_image_free(&f->job[i].ja.img);
+        }
+    }
+    f->cursor = k + 1;
+    pthread_cond_broadcast(&f->cv);
+    pf_job* j = &f->job[k];
+    if (j->state == 0) {
+        // No worker got to it yet: decode it here, as -j 1 does.
+        j->state = 1;
+        pthread_mutex_unlock(&f->mu);
+        read_png_pair(&j->je, &j->ja);
+        pthread_mutex_lock(&f->mu);
+        j->state = 2;
+    }
+    while (j->state != 2) pthread_cond_wait(&f->cv, &f->mu);
+    *je = j->je;
+    *ja = j->ja;
+    je->path = pe;
+    ja->path = pa;
+    memset(&j->je.img, 0, sizeof j->je.img);
+    memset(&j->ja.img, 0, sizeof j->ja.img);
+    pthread_mutex_unlock(&f->mu);
+    return 1;
+}
+
 /* Decoding dominates an image comparison: the two files are read at once. */
 static void read_png_pair(load_job* je, load_job* ja)
 {
@@ -169,7 +330,8 @@ void pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int s
         }
         return;
     }
-    if (have_e && need_a) read_png_pair(&je, &ja);
+    if (have_e && need_a && !prefetch_take(c->pre, p->expected, p->actual, &je, &ja))
+        read_png_pair(&je, &ja);
     else if (need_a) load_job_run(&ja);
     if ((have_e && need_a && je.r < 0) || (need_a && ja.r < 0)) {
         p->status = PDC_ERROR;

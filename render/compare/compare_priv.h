@@ -39,6 +39,7 @@ int   pdc_walk(const char* root, pdc_strlist* files, pdc_strlist* cut, char* err
 #include "compare/compare_manifest.h"
 
 typedef struct pdc_hashlib pdc_hashlib;
+typedef struct pdc_prefetch pdc_prefetch;
 
 typedef struct pdc_ctx {
     const pdc_settings* s;        // the command line's rules and outputs
@@ -47,6 +48,7 @@ typedef struct pdc_ctx {
     pdr_image           mask;     // s->mask_path's pixels (data NULL if none)
     const pdc_codecs*   codecs;   // loaded on the first video, SVG or PDF
     const pdc_codecs*   vcodecs;  // SVG and PDF only (the light binary's small module), until codecs
+    pdc_prefetch*       pre;      // -j N: a directory's PNG pairs decoded ahead (NULL: none)
     pdc_hashlib*        lib;      // s->hashes, read (NULL if none)
     pdc_hashlib*        out_lib;  // hashes to write (NULL if none)
     int                 index;    // of the pair in the result (names its report files)
@@ -107,6 +109,15 @@ int   pdc_check_outputs(const pdc_settings* s, const char* expected, const char*
  * does not exist yet), is root or below it: a symlinked subdirectory or file
  * of root may point inside root but not out of it.  role names the option. */
 int   pdc_check_inside(const char* role, const char* root, const char* dst, char* err, size_t errlen);
+
+/* compare_image.c, -j N: pairs of PNG files queued in the walk's order
+ * (pdc_prefetch_add creates *f), then decoded ahead on `threads` threads;
+ * pdc_compare_png_pair takes a queued pair's images instead of reading the
+ * files, and everything else (verdicts, reports, hashes) stays in the
+ * walk's thread and order, so the output is -j 1's byte for byte. */
+int   pdc_prefetch_add(pdc_prefetch** f, const char* pe, const char* pa, long max_px);
+int   pdc_prefetch_start(pdc_prefetch* f, int threads);
+void  pdc_prefetch_free(pdc_prefetch* f);
 
 /* Baselines (compare_hash.c): copies ACTUAL files per s->update / s->generate_dir. */
 int   pdc_update_baselines(pdc_ctx* c, pdc_result* res);

@@ -36,6 +36,8 @@ static const char usage_text[] =
     "  --strict            new files (only in ACTUAL) fail too\n"
     "  --dpi D             rasterize SVG and PDF at D dots per inch (default 96)\n"
     "  --max-image-pixels N  refuse images, pages and frames over N pixels (default 67108864)\n"
+    "  -j, --jobs N        directories: decode N pairs of PNG files at once (default 1); the\n"
+    "                      output is the same, byte for byte, in the same order\n"
     "Baselines and hashes:\n"
     "  --update            copy new and failing ACTUAL files into EXPECTED (and say which)\n"
     "  --generate DIR      copy every compared ACTUAL file into DIR (a fresh baseline set)\n"
@@ -170,6 +172,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "hashes",        required_argument, NULL, OPT_HASHES },
         { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
         { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "jobs",          required_argument, NULL, 'j' },
         { "verbose",       no_argument,       NULL, 'v' },
         { "help",          no_argument,       NULL, 'h' },
         { NULL, 0, NULL, 0 },
@@ -183,7 +186,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     optind = 0;
     opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":vh", longopts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":vhj:", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_TOLERANCE:
             if (parse_double(optarg, 0, 255, &s.tolerance) < 0)
@@ -234,6 +237,13 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         case OPT_IGNORE_AA:
             s.ignore_aa = 1;
             break;
+        case 'j': {
+            long n;
+            if (parse_long(optarg, 1, 256, &n) < 0)
+                return usage_error("-j '%s': expected a number of threads from 1 to 256", optarg);
+            s.jobs = (int)n;
+            break;
+        }
         case OPT_DPI:
             if (parse_double(optarg, 1, 2400, &s.dpi) < 0)
                 return usage_error("--dpi '%s': expected a number from 1 to 2400", optarg);

@@ -28,3 +28,6 @@ test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protoc
 # SVG / PDF pairs load pendulum-vector.so, not the full module (issue 20)
 test('t8011-vector-module', find_program('t8011-vector-module.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: [pendulum_exe, pendulum_module, pendulum_vector_module], suite: 'compare')
+# -j N: a directory's pairs decoded on N threads, output byte-identical to -j 1 (issue 20)
+test('t8100-jobs', find_program('t8100-jobs.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, suite: 'compare')
