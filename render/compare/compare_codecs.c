@@ -3,6 +3,8 @@
 #include "compare/compare_codecs.h"
 
 #include <errno.h>
+#include <librsvg/rsvg.h>
+#include <poppler.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +25,12 @@ static const pdc_codecs builtin = {
     .vector_page = pdc_vector_page,
     .vector_close = pdc_vector_close,
 };
+
+void pdc_codecs_env(pdr_env* e)
+{
+    pdr_env_add(e, "librsvg", "%u.%u.%u", rsvg_major_version, rsvg_minor_version, rsvg_micro_version);
+    pdr_env_add(e, "poppler", "%s", poppler_get_version());
+}
 
 const pdc_codecs* pdc_codecs_builtin(void)
 {

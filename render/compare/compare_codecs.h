@@ -11,6 +11,7 @@
 #define PDC_COMPARE_CODECS_H
 
 #include <stddef.h>
+#include "io/envinfo.h"
 #include "io/pngio.h"
 #include "video/video_read.h"
 
@@ -43,6 +44,10 @@ const pdc_codecs* pdc_codecs_get(char* err, size_t errlen);
 /* At least the vector_* entries and log_quiet (the light binary loads only
  * librsvg and poppler for them); NULL with the reason in err. */
 const pdc_codecs* pdc_codecs_get_vector(char* err, size_t errlen);
+/* The rasterizers' versions (librsvg, poppler: their run-time version
+ * calls) into an environment fingerprint (io/envinfo.h).  Linked where the
+ * decoders are linked: the module, and through it every run. */
+void pdc_codecs_env(pdr_env* e);
 /* The table itself (what the full module exports as "pdc_codecs_builtin"). */
 const pdc_codecs* pdc_codecs_builtin(void);
 /* The vector entries alone (pendulum-vector.so's "pdc_codecs_vector_builtin"). */
