@@ -330,9 +330,12 @@ void pdc_compare_png_pair(pdc_ctx* c, pdc_pair* p, int have_e, int have_a, int s
         }
         return;
     }
-    if (have_e && need_a && !prefetch_take(c->pre, p->expected, p->actual, &je, &ja))
-        read_png_pair(&je, &ja);
-    else if (need_a) load_job_run(&ja);
+    if (have_e && need_a) {
+        // -j N: decoded ahead by a worker, else here, both at once.
+        if (!prefetch_take(c->pre, p->expected, p->actual, &je, &ja)) read_png_pair(&je, &ja);
+    } else if (need_a) {
+        load_job_run(&ja);
+    }
     if ((have_e && need_a && je.r < 0) || (need_a && ja.r < 0)) {
         p->status = PDC_ERROR;
         pdc_pair_message(p, "%s", have_e && je.r < 0 ? je.msg : ja.msg);

@@ -12,8 +12,8 @@ LD_DEBUG=files "$PD" compare "$T/a.svg" "$T/a.svg" >"$T/out" 2>"$T/ld"; rc=$?
 [ $rc = 0 ]; ok $? "equal SVGs: exit 0 (got $rc)"
 grep -q "file=.*pendulum-vector.so" "$T/ld"; ok $? "an SVG pair loads pendulum-vector.so"
 ! grep -q "file=.*pendulum-full.so" "$T/ld"; ok $? "an SVG pair does not load pendulum-full.so"
-n=$(grep -c "calling init:" "$T/ld")
-[ "$n" -lt 100 ]; ok $? "an SVG pair initialises $n libraries (< 100; the full module: ~160)"
+ninit=$(grep -c "calling init:" "$T/ld")
+[ "$ninit" -lt 100 ]; ok $? "an SVG pair initialises $ninit libraries (< 100; the full module: ~160)"
 "$PD" compare "$T/a.svg" "$T/b.svg" >"$T/out" 2>&1; rc=$?
 [ $rc = 1 ] && grep -q "pixels 200 " "$T/out"; ok $? "differing SVGs: exit 1, the 20x10 rectangle's 200 pixels (got $rc: $(head -1 "$T/out"))"
 if command -v rsvg-convert >/dev/null; then

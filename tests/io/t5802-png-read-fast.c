@@ -86,7 +86,7 @@ static membuf make_png(int w, int h, int ct, int bd, int filters, int flags, int
     }
     png_write_info(png, info);
     int chans = ct == 0 || ct == 3 ? 1 : ct == 4 ? 2 : ct == 2 ? 3 : 4;
-    size_t rb = (size_t)w * (size_t)chans * (size_t)(bd / 8);
+    size_t rb = ((size_t)w * (size_t)chans * (size_t)bd + 7) / 8;   // bytes a row (4-bit: half a byte a pixel)
     uint8_t* img = malloc(rb * (size_t)h);
     for (int y = 0; y < h; y++)
         for (size_t i = 0; i < rb; i++) {
