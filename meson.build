@@ -60,6 +60,7 @@ conf.set_quoted('PD_BUILD_OPTIONS', 'buildtype=' + get_option('buildtype')
   + ' b_sanitize=' + get_option('b_sanitize') + ' gl_backend=' + get_option('gl_backend')
   + ' c_args=' + ' '.join(get_option('c_args')))
 conf.set_quoted('PD_MODULE_NAME', 'pendulum-full.so')
+conf.set_quoted('PD_VECTOR_MODULE_NAME', 'pendulum-vector.so')   # SVG / PDF decoders alone (issue 20)
 conf.set_quoted('PD_MODULE_DIR', get_option('prefix') / get_option('libdir') / 'pendulum')
 conf.set_quoted('PD_MODULE_DIR_REL', get_option('libdir') / 'pendulum')
 # Where `meson install` puts the example scenarios (share/pendulum/scenarios).

@@ -74,6 +74,8 @@ static const char usage_text[] =
     "                      largest differences seen x --factor F (default 2)\n"
     "  -o, --output FILE   the manifest --calibrate writes\n"
     "  --flaky             list files whose verdict changes between the ACTUAL runs\n"
+    "  -j, --jobs N        directories: decode N pairs of PNG files at once (default 1); the\n"
+    "                      output is the same, byte for byte, in the same order\n"
     "Baselines and hashes:\n"
     "  --update            copy new and failing ACTUAL files into EXPECTED (and say which)\n"
     "  --generate DIR      copy every compared ACTUAL file into DIR (a fresh baseline set)\n"
@@ -343,6 +345,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "factor",        required_argument, NULL, OPT_FACTOR },
         { "flaky",         no_argument,       NULL, OPT_FLAKY },
         { "output",        required_argument, NULL, 'o' },
+        { "jobs",          required_argument, NULL, 'j' },
         { "only",          required_argument, NULL, OPT_ONLY },
         { "format",        required_argument, NULL, OPT_FORMAT },
         { "env",           no_argument,       NULL, OPT_ENV },
@@ -368,7 +371,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     optind = 0;
     opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":vho:", longopts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":vho:j:", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_TOLERANCE:
             if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--tolerance", rules[nrules++] = optarg;
@@ -427,6 +430,13 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--ignore-aa";
             s.ignore_aa = 1;
             break;
+        case 'j': {
+            long n;
+            if (parse_long(optarg, 1, 256, &n) < 0)
+                return usage_error("-j '%s': expected a number of threads from 1 to 256", optarg);
+            s.jobs = (int)n;
+            break;
+        }
         case OPT_DPI:
             if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--dpi", rules[nrules++] = optarg;
             if (parse_double(optarg, 1, 2400, &s.dpi) < 0)

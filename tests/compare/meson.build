@@ -48,3 +48,9 @@ test('t8042-github', find_program('t8042-github.sh'), protocol: 'tap', env: test
      timeout: 120, depends: pendulum_exe, suite: 'compare')
 test('t8043-env-unit', executable('t8043-env-unit', 't8043-env-unit.c', dependencies: [pd_dep, test_lib_dep]),
      protocol: 'tap', env: test_env, timeout: 60, suite: 'compare')
+# SVG / PDF pairs load pendulum-vector.so, not the full module (issue 20)
+test('t8011-vector-module', find_program('t8011-vector-module.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module, pendulum_vector_module], suite: 'compare')
+# -j N: a directory's pairs decoded on N threads, output byte-identical to -j 1 (issue 20)
+test('t8100-jobs', find_program('t8100-jobs.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, suite: 'compare')

@@ -27,7 +27,8 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     for (int keep16 = 0; keep16 < 2; keep16++) {
         char warn[256] = "";
-        pdr_png_read_settings rs = { 1L << 20, keep16, keep16, warn, sizeof warn };
+        pdr_png_read_settings rs = { .max_pixels = 1L << 20, .keep16 = keep16, .ignore_trns = keep16,
+                                     .warning = warn, .warning_len = sizeof warn };
         pdr_image img;
         char err[512] = "";
         int r = pdr_png_read_mem(data, size, "fuzz.png", &rs, &img, err, sizeof err);
