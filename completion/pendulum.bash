@@ -116,11 +116,29 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only | -j | --jobs)
             return
             ;;
         --format)
             COMPREPLY=($(compgen -W 'text github' -- "$cur"))
+            return
+            ;;
+        --color-threshold | --min-ssim | --max-region)
+            return
+            ;;
+        --color-metric)
+            COMPREPLY=($(compgen -W 'oklab yiq' -- "$cur"))
+            return
+            ;;
+        --png-trns)
+            COMPREPLY=($(compgen -W 'apply matplotlib' -- "$cur"))
+            return
+            ;;
+        --abs | --rel | --key | --factor)
+            return
+            ;;
+        -o | --output)
+            _filedir
             return
             ;;
         --report | --generate)
@@ -146,9 +164,11 @@ _pendulum()
         esac
         if [[ $cur == -* ]]; then
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
-                --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
+                --manifest --no-manifest --strict --dpi --max-image-pixels --jobs --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
-                --only --format --env --verbose --help' -- "$cur"))
+                --verbose --help --color-threshold --color-metric --composite --png-trns
+                --min-ssim --max-region --only --format --env --abs --rel --key --interpolate
+                --calibrate --factor --output --flaky' -- "$cur"))
             return
         fi
         _filedir

@@ -1,6 +1,7 @@
 #include "io/pngio.h"
 #include "io/afile.h"
 #include "io/png_fast.h"
+#include "io/png_read_fast.h"
 
 #include <errno.h>
 #include <png.h>
@@ -187,6 +188,26 @@ int pdr_png_write_meta(const char* path, const uint8_t* rgba, int width, int hei
     return r;
 }
 
+int pdr_png_write_rows(const char* path, int width, int height, pdr_png_rows_fn row_fn, void* ctx,
+                       char* err, size_t errlen)
+{
+    pdr_afile f;
+    int r = pdr_afile_open(&f, path);
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s: cannot create: %s", path, strerror(-r));
+        return r;
+    }
+    r = pdr_png_fast_write_rows(f.fp, width, height, row_fn, ctx);
+    if (r < 0) {
+        if (err) snprintf(err, errlen, "%s: PNG write failed: %s", path, strerror(-r));
+        pdr_afile_abort(&f);
+        return r;
+    }
+    r = pdr_afile_commit(&f);
+    if (r < 0 && err) snprintf(err, errlen, "%s: write failed: %s", path, strerror(-r));
+    return r;
+}
+
 /* Memory source for libpng. */
 typedef struct mem_src {
     const uint8_t* p;
@@ -259,7 +280,7 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     }
     int ct = png_get_color_type(png, info);
     int bd = png_get_bit_depth(png, info);
-    int depth = bd == 16 && st->keep16 ? 16 : 8;
+    volatile int depth = bd == 16 && st->keep16 ? 16 : 8;  // read after the IEND setjmp
     if (bd == 16 && depth == 8) png_set_strip_16(png);
     if (depth == 16) {
         const uint16_t probe = 1;
@@ -267,9 +288,13 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     }
     if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (ct == PNG_COLOR_TYPE_GRAY && bd < 8) png_set_expand_gray_1_2_4_to_8(png);
-    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    int trns = png_get_valid(png, info, PNG_INFO_tRNS) && !st->ignore_trns;
+    // libpng's palette expansion applies tRNS on its own: opaque it again after.
+    const volatile int pal_opaque = st->ignore_trns && ct == PNG_COLOR_TYPE_PALETTE
+                                    && png_get_valid(png, info, PNG_INFO_tRNS);
+    if (trns) png_set_tRNS_to_alpha(png);
     if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
-    if (!(ct & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
+    if (!(ct & PNG_COLOR_MASK_ALPHA) && !trns)
         png_set_filler(png, 0xffff, PNG_FILLER_AFTER);
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
@@ -285,7 +310,14 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
     png_read_image(png, rows);
     free(rows);
     rows = NULL;
-    png_read_end(png, NULL);
+    for (png_uint_32 y = 0; pal_opaque && y < h; y++)
+        for (png_uint_32 x = 0; x < w; x++) data[(size_t)y * rowbytes + 4 * x + 3] = 255;
+    // Every row is in: a file that ends before IEND (or breaks after the
+    // image data) is read with a warning, as matplotlib and odiff read it.
+    if (setjmp(png_jmpbuf(png)) == 0) png_read_end(png, NULL);
+    else if (st->warning && st->warning_len)
+        snprintf(st->warning, st->warning_len, "%s: no complete IEND chunk after the image data (%s); read anyway",
+                 name, msg);
     png_destroy_read_struct(&png, &info, NULL);
     img->width = (int)w;
     img->height = (int)h;
@@ -297,8 +329,10 @@ static int read_png(FILE* fp, mem_src* mem, const char* name, const pdr_png_read
 
 static void default_read_settings(pdr_png_read_settings* s)
 {
+    memset(s, 0, sizeof *s);
     s->max_pixels = PDR_PNG_MAX_PIXELS;
     s->keep16 = 0;
+    s->libpng_only = 0;
 }
 
 int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image* img,
@@ -321,6 +355,11 @@ int pdr_png_read_ex(const char* path, const pdr_png_read_settings* s, pdr_image*
         fclose(fp);
         if (err) snprintf(err, errlen, "%s: not a PNG file", path);
         return -EINVAL;
+    }
+    // The common files take libdeflate's fast path; the rest, libpng.
+    if (!s->libpng_only && pdr_png_fast_read_fd(fileno(fp), s->max_pixels, img) == 0) {
+        fclose(fp);
+        return 0;
     }
     int r = read_png(fp, NULL, path, s, img, err, errlen);
     fclose(fp);
@@ -345,6 +384,7 @@ int pdr_png_read_mem(const void* buf, size_t len, const char* name,
         if (err) snprintf(err, errlen, "%s: not a PNG file", name);
         return -EINVAL;
     }
+    if (!s->libpng_only && pdr_png_fast_read_mem(buf, len, s->max_pixels, img) == 0) return 0;
     mem_src m = { buf, len };
     return read_png(NULL, &m, name, s, img, err, errlen);
 }

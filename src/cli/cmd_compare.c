@@ -1,5 +1,6 @@
 #include "cli/cmd_compare.h"
 #include "cli/cli.h"
+#include "cli/cmd_compare_calibrate.h"
 #include "pd_error.h"
 
 #include <errno.h>
@@ -13,16 +14,21 @@
 #include <sys/stat.h>
 
 #include "compare/compare.h"
+#include "compare/compare_manifest.h"
+#include "compare/compare_data.h"
 #include "compare/compare_env.h"
 
 static const char usage_text[] =
     "Usage: pendulum compare EXPECTED ACTUAL [options]\n"
     "       pendulum compare --hashes LIB.json ACTUAL [options]\n"
+    "       pendulum compare --calibrate EXPECTED ACTUAL... -o FILE [--factor F] [--flaky]\n"
+    "       pendulum compare --flaky EXPECTED ACTUAL ACTUAL... [options]\n"
     "       pendulum compare --env A B\n"
     "Compares two PNG images, SVG or PDF files (rasterized; each PDF page a pair), two\n"
-    "videos (frame by frame) or two directories (every .png, .svg, .pdf, .mp4, .mkv,\n"
-    ".webm, .avi, .mov file, paired by relative path).  In directories a file missing\n"
-    "in ACTUAL fails; a file only in ACTUAL is new and fails only with --strict.\n"
+    "videos (frame by frame), two CSV, NPZ or JSON files (as numbers) or two\n"
+    "directories (every .png, .svg, .pdf, .mp4, .mkv, .webm, .avi, .mov, .csv, .npz,\n"
+    ".json file, paired by relative path).  In directories a file missing in ACTUAL\n"
+    "fails; a file only in ACTUAL is new and fails only with --strict.\n"
     "Rules:\n"
     "  --tolerance RMS     largest RMS allowed, in 0..255 channel units (default 0: exact)\n"
     "  --max-pixels N|P%   allow at most N pixels (or P percent of them) to differ; given\n"
@@ -31,13 +37,45 @@ static const char usage_text[] =
     "  --ignore-aa         antialiased edge pixels (pixelmatch's test) count as equal: a\n"
     "                      rasterizer's one-pixel edge shift passes, a moved line does not\n"
     "  --mask MASK.png     exclude MASK's non-black opaque pixels (same size as the images)\n"
+    "  --color-threshold T  pixelmatch's test: a pixel differs when its colour distance\n"
+    "                      exceeds T (0..1; pixelmatch's default is 0.1), in place of\n"
+    "                      --threshold; without --tolerance the rule is --max-pixels\n"
+    "                      (default 0), as pixelmatch counts mismatched pixels\n"
+    "  --color-metric oklab|yiq  the distance: oklab (default; pixelmatch 8.0: OKLab\n"
+    "                      lightness Lr and HyAB) or yiq (pixelmatch up to 7.2)\n"
+    "  --composite[=COLOR] compare RGBA composited over COLOR (white, black, #RRGGBB;\n"
+    "                      default white) as pixelmatch and odiff show it: differences\n"
+    "                      in invisible bytes of transparent pixels vanish\n"
+    "  --png-trns apply|matplotlib  a PNG's transparency chunk (tRNS): applied\n"
+    "                      (default: the PNG spec, pixelmatch, odiff; an optimised\n"
+    "                      palette baseline equals its RGBA original) or ignored, as\n"
+    "                      matplotlib's compare_images() reads it\n"
+    "  --min-ssim S        fail when SSIM (ffmpeg's ssim filter, on luma) is below S\n"
+    "  --max-region N      fail when the largest 8-connected region of differing\n"
+    "                      pixels has more than N pixels (scattered noise passes)\n"
     "  --manifest FILE     per-file rules (default EXPECTED/tolerances for directories):\n"
     "                      lines 'GLOB RMS|- [N|P%|-] [threshold=T] [aa=0|1]\n"
-    "                      [mask=X,Y,W,H]... [reason]', first match wins\n"
+    "                      [mask=X,Y,W,H]... [color=T] [metric=oklab|yiq]\n"
+    "                      [composite=0|1|COLOR] [trns=apply|matplotlib] [ssim=S]\n"
+    "                      [region=N] [reason]', first match wins\n"
     "  --no-manifest       ignore EXPECTED/tolerances\n"
     "  --strict            new files (only in ACTUAL) fail too\n"
     "  --dpi D             rasterize SVG and PDF at D dots per inch (default 96)\n"
     "  --max-image-pixels N  refuse images, pages and frames over N pixels (default 67108864)\n"
+    "Numbers (CSV with a header, NPZ, JSON; per column or JSON key path):\n"
+    "  --abs A, --rel R    a value passes when |actual - expected| <= A or <= R*|expected|\n"
+    "                      (default 0, 0); integers and text exact unless a rule names them;\n"
+    "                      manifest lines 'GLOB [columns=G,..|keys=G,..] [abs=A] [rel=R]\n"
+    "                      [ignore=1] [key=C,..] [reason]', first match per column wins\n"
+    "  --key COL[,COL...]  pair rows by these columns (default t, else run, else row index)\n"
+    "  --interpolate       compare a different sample grid on the union of the times\n"
+    "Calibration:\n"
+    "  --calibrate         EXPECTED ACTUAL...: write a manifest whose tolerances are the\n"
+    "                      largest differences seen x --factor F (default 2)\n"
+    "  -o, --output FILE   the manifest --calibrate writes\n"
+    "  --flaky             list files whose verdict changes between the ACTUAL runs\n"
+    "  -j, --jobs N        directories: decode N pairs of PNG files at once (default 1); the\n"
+    "                      output is the same, byte for byte, in the same order\n"
     "Baselines and hashes:\n"
     "  --update            copy new and failing ACTUAL files into EXPECTED (and say which)\n"
     "  --generate DIR      copy every compared ACTUAL file into DIR (a fresh baseline set)\n"
@@ -92,6 +130,19 @@ enum {
     OPT_HASHES,
     OPT_WRITE_HASHES,
     OPT_JUNIT,
+    OPT_COLOR_THRESHOLD,
+    OPT_COLOR_METRIC,
+    OPT_COMPOSITE,
+    OPT_PNG_TRNS,
+    OPT_MIN_SSIM,
+    OPT_MAX_REGION,
+    OPT_ABS,           // numbers (issue 21)
+    OPT_REL,
+    OPT_KEY,
+    OPT_INTERPOLATE,
+    OPT_CALIBRATE,
+    OPT_FACTOR,
+    OPT_FLAKY,
     OPT_ONLY,
     OPT_FORMAT,
     OPT_ENV,
@@ -222,6 +273,19 @@ static int parse_max_pixels(const char* s, pdc_settings* st)
     return 0;
 }
 
+/* A data pair's failing columns, one line each (issue 21). */
+static void print_data_columns(FILE* o, const pdc_pair* p)
+{
+    if (!p->data) return;
+    char line[1024];
+    for (int i = 0; i < p->data->ncol; i++) {
+        const pdc_col_result* c = &p->data->col[i];
+        if (!c->nfail) continue;
+        pdc_data_col_line(p->data, c, line, sizeof line);
+        pd_cli_textf(o, "        %s\n", line);
+    }
+}
+
 static void print_pair(FILE* o, const pdc_pair* p)
 {
     static const char* const tag[] = { "pass", "DIFFER", "MISSING", "new", "ERROR" };
@@ -231,9 +295,18 @@ static void print_pair(FILE* o, const pdc_pair* p)
                 p->m.diff_pixels, p->m.diff_fraction * 100);
         if (p->kind == PDC_VIDEO)
             fprintf(o, "  frames %d/%d, %d failing", p->frames_compared, p->frames_e, p->nfail_frame);
+        if (p->kind == PDC_VIDEO && p->ssim_min_frame >= 0)
+            fprintf(o, "  ssim %.6f (frame %d)", p->ssim_min, p->ssim_min_frame);
+        else if (p->kind != PDC_VIDEO)
+            fprintf(o, "  ssim %.6f", p->m.ssim);
+        if (p->m.regions)
+            fprintf(o, "  regions %d, largest %ld px at %d,%d-%d,%d", p->m.regions, p->m.region_area,
+                    p->m.region_box[0], p->m.region_box[1], p->m.region_box[2], p->m.region_box[3]);
     }
     fputc('\n', o);
     if (p->message[0]) pd_cli_textf(o, "        %s\n", p->message);
+    if (p->warning[0]) pd_cli_textf(o, "        warning: %s\n", p->warning);
+    print_data_columns(o, p);
 }
 
 int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
@@ -258,6 +331,21 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "hashes",        required_argument, NULL, OPT_HASHES },
         { "write-hashes",  required_argument, NULL, OPT_WRITE_HASHES },
         { "junit",         required_argument, NULL, OPT_JUNIT },
+        { "color-threshold", required_argument, NULL, OPT_COLOR_THRESHOLD },
+        { "color-metric",  required_argument, NULL, OPT_COLOR_METRIC },
+        { "composite",     optional_argument, NULL, OPT_COMPOSITE },
+        { "png-trns",      required_argument, NULL, OPT_PNG_TRNS },
+        { "min-ssim",      required_argument, NULL, OPT_MIN_SSIM },
+        { "max-region",    required_argument, NULL, OPT_MAX_REGION },
+        { "abs",           required_argument, NULL, OPT_ABS },
+        { "rel",           required_argument, NULL, OPT_REL },
+        { "key",           required_argument, NULL, OPT_KEY },
+        { "interpolate",   no_argument,       NULL, OPT_INTERPOLATE },
+        { "calibrate",     no_argument,       NULL, OPT_CALIBRATE },
+        { "factor",        required_argument, NULL, OPT_FACTOR },
+        { "flaky",         no_argument,       NULL, OPT_FLAKY },
+        { "output",        required_argument, NULL, 'o' },
+        { "jobs",          required_argument, NULL, 'j' },
         { "only",          required_argument, NULL, OPT_ONLY },
         { "format",        required_argument, NULL, OPT_FORMAT },
         { "env",           no_argument,       NULL, OPT_ENV },
@@ -267,7 +355,10 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     };
     pdc_settings s;
     pdc_default_settings(&s);
-    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0, github = 0, env_mode = 0;
+    int json = 0, verbose = 0, tolerance_given = 0, max_pixels_given = 0, github = 0, env_mode = 0, rule_given = 0;
+    int calibrate = 0, flaky = 0;
+    double factor = 2;
+    const char* output = NULL;
     // --only's globs, and the options an accepting command must repeat (the
     // rules: the same pairs fail), in argv order.
     const char* only[PD_COMPARE_MAX_ONLY];
@@ -280,7 +371,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     optind = 0;
     opterr = 0;
     int c;
-    while ((c = getopt_long(argc, argv, ":vh", longopts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":vho:j:", longopts, NULL)) != -1) {
         switch (c) {
         case OPT_TOLERANCE:
             if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--tolerance", rules[nrules++] = optarg;
@@ -339,6 +430,13 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--ignore-aa";
             s.ignore_aa = 1;
             break;
+        case 'j': {
+            long n;
+            if (parse_long(optarg, 1, 256, &n) < 0)
+                return usage_error("-j '%s': expected a number of threads from 1 to 256", optarg);
+            s.jobs = (int)n;
+            break;
+        }
         case OPT_DPI:
             if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--dpi", rules[nrules++] = optarg;
             if (parse_double(optarg, 1, 2400, &s.dpi) < 0)
@@ -368,6 +466,74 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         case OPT_JUNIT:
             s.junit_path = optarg;
             break;
+        case OPT_COLOR_THRESHOLD:
+            if (parse_double(optarg, 0, 1, &s.color_threshold) < 0)
+                return usage_error("--color-threshold '%s': expected a number from 0 to 1", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--color-threshold", rules[nrules++] = optarg;
+            rule_given = 1;
+            break;
+        case OPT_COLOR_METRIC:
+            if (strcmp(optarg, "oklab") == 0) s.color_metric = PDC_COLOR_OKLAB;
+            else if (strcmp(optarg, "yiq") == 0) s.color_metric = PDC_COLOR_YIQ;
+            else return usage_error("--color-metric '%s': expected oklab or yiq", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--color-metric", rules[nrules++] = optarg;
+            break;
+        case OPT_COMPOSITE:
+            s.composite = 1;
+            if (optarg && pdc_parse_color(optarg, s.composite_bg) < 0)
+                return usage_error("--composite=%s: expected white, black or #RRGGBB", optarg);
+            // --composite and --composite=COLOR are one word each
+            if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = argv[optind - 1];
+            break;
+        case OPT_PNG_TRNS:
+            if (strcmp(optarg, "apply") == 0) s.png_trns = PDC_TRNS_APPLY;
+            else if (strcmp(optarg, "matplotlib") == 0) s.png_trns = PDC_TRNS_MATPLOTLIB;
+            else return usage_error("--png-trns '%s': expected apply or matplotlib", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--png-trns", rules[nrules++] = optarg;
+            break;
+        case OPT_MIN_SSIM:
+            if (parse_double(optarg, 0, 1, &s.min_ssim) < 0)
+                return usage_error("--min-ssim '%s': expected a number from 0 to 1", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--min-ssim", rules[nrules++] = optarg;
+            rule_given = 1;
+            break;
+        case OPT_MAX_REGION: {
+            long n;
+            if (parse_long(optarg, 0, LONG_MAX, &n) < 0)
+                return usage_error("--max-region '%s': expected a pixel count N >= 0", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--max-region", rules[nrules++] = optarg;
+            s.max_region = n;
+            rule_given = 1;
+            break;
+        }
+        case OPT_ABS:
+        case OPT_REL:
+            if (parse_double(optarg, 0, HUGE_VAL, c == OPT_ABS ? &s.abs_tol : &s.rel_tol) < 0)
+                return usage_error("%s '%s': expected a number >= 0", c == OPT_ABS ? "--abs" : "--rel", optarg);
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0]))
+                rules[nrules++] = c == OPT_ABS ? "--abs" : "--rel", rules[nrules++] = optarg;
+            break;
+        case OPT_KEY:
+            s.key = optarg;
+            if (nrules + 2 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--key", rules[nrules++] = optarg;
+            break;
+        case OPT_INTERPOLATE:
+            s.interpolate = 1;
+            if (nrules + 1 <= (int)(sizeof rules / sizeof rules[0])) rules[nrules++] = "--interpolate";
+            break;
+        case OPT_CALIBRATE:
+            calibrate = 1;
+            break;
+        case OPT_FLAKY:
+            flaky = 1;
+            break;
+        case OPT_FACTOR:
+            if (parse_double(optarg, 1, 1e6, &factor) < 0)
+                return usage_error("--factor '%s': expected a number from 1 to 1000000", optarg);
+            break;
+        case 'o':
+            output = optarg;
+            break;
         case OPT_ONLY:
             if (nonly >= PD_COMPARE_MAX_ONLY)
                 return usage_error("--only given more than %d times", PD_COMPARE_MAX_ONLY);
@@ -394,6 +560,11 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         }
     }
     int nop = argc - optind;
+    if (calibrate || flaky)
+        return pd_cmd_compare_calibrate(cli, &s, argc - optind, argv + optind, calibrate, flaky,
+                                        factor, output, json);
+    if (output || factor != 2)
+        return usage_error("%s is for --calibrate", output ? "-o" : "--factor");
     if (env_mode) {
         if (nop != 2) return usage_error("--env needs two fingerprints: A B (run directories, summary.json or environment files)");
         return env_only(cli, argv[optind], argv[optind + 1], json);
@@ -423,7 +594,9 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
     s.accept_argc = nacc;
     // A pixel budget alone means "up to N pixels may change", which the
     // exact-match default RMS rule would veto.
-    if (max_pixels_given && !tolerance_given) s.tolerance = -1;
+    if ((max_pixels_given || rule_given) && !tolerance_given) s.tolerance = -1;
+    // pixelmatch's verdict is its count of mismatched pixels.
+    if (s.color_threshold >= 0 && !max_pixels_given && !tolerance_given) s.max_pixels = 0;
     struct stat st;
     if (s.diff_path && expected && stat(expected, &st) == 0 && S_ISDIR(st.st_mode))
         return usage_error("--diff %s: needs two images or two videos; for directories use "

@@ -173,11 +173,31 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     rc |= put(o, "t_start", jreal(s->animation.t_start));
     rc |= put(o, "t_end", jreal(s->animation.t_end));
     rc |= put(o, "trail_masses", json_object_new_string(s->animation.trail_all ? "all" : "last"));
+    rc |= put(o, "ensemble", json_object_new_int(s->animation.ensemble));
+    if (isnan(s->animation.ensemble_spread)) {
+        struct json_object* sp = json_object_new_object();
+        for (int k = 0; sp && k < s->animation.nspread; k++) {
+            char name[32];
+            const pd_section_term* t = &s->animation.spread[k];
+            snprintf(name, sizeof name, "%s%d", t->var == PD_VAR_THETA ? "theta" : "omega", t->link + 1);
+            rc |= put(sp, name, jreal(t->value));
+        }
+        rc |= put(o, "ensemble_spread", sp);
+    } else {
+        rc |= put(o, "ensemble_spread", jreal(s->animation.ensemble_spread));
+    }
     if (!(o = section(obj, "figures"))) return PD_ERR_NOMEM;
     rc |= put(o, "width", json_object_new_int(s->figures.width));
     rc |= put(o, "height", json_object_new_int(s->figures.height));
     rc |= put(o, "torque_height", json_object_new_int(s->figures.torque_height));
     rc |= put(o, "dpi", jreal(s->figures.dpi));
+    {
+        static const char* const an[] = { "phase", "poincare", "spectrum" };
+        struct json_object* a = json_object_new_array();
+        for (int i = 0; a && i < 3; i++)
+            if (s->figures.analysis & (1u << i)) rc |= push(a, json_object_new_string(an[i]));
+        rc |= put(o, "analysis", a);
+    }
     if (!(o = section(obj, "output"))) return PD_ERR_NOMEM;
     rc |= put(o, "dir", jtext(s->output.dir));
     struct json_object* f = json_object_new_array();
@@ -199,5 +219,6 @@ int pd_scenario_to_json(const pd_scenario* s, struct json_object* obj)
     }
     rc |= put(o, "sensitivities", sv);
     rc |= put(o, "lyapunov", json_object_new_boolean(s->tangent.lyapunov));
+    rc |= put(o, "section", jtext(s->analysis.section_text ? s->analysis.section_text : ""));
     return rc ? PD_ERR_NOMEM : 0;
 }

@@ -56,6 +56,14 @@ typedef struct pd_run_settings {
     void*  sens_user;
     int    lyapunov;        // tangent dynamics: rd->lyap_max, rd->ftle (tangent.h; IDA family, minimal)
     double lyap_renorm;     // renormalise the tangent vectors past this norm; 0 = PD_TANGENT_RENORM
+    /* A surface of section (when section_g is set): one more root function
+     * g(q, u) of the cartesian coordinates and velocities (nq each); at each
+     * of its roots section_hit gets the root's time, the integrator's state
+     * there in ha-index1's layout (y, yp: ny) and the crossing's direction
+     * (+1 rising, -1 falling).  Crossings are not run events. */
+    double (*section_g)(void* user, const double* q, const double* u);
+    void   (*section_hit)(void* user, double t, const double* y, const double* yp, int dir);
+    void*  section_user;
     const volatile sig_atomic_t* cancel;  // stop cleanly when it becomes non-zero (may be NULL)
     /* Called every few hundred steps and at each output with the time
      * reached and the steps so far (may be NULL). */
