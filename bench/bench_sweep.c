@@ -4,11 +4,13 @@
  * pipeline around pd_run), the up-front check, and the scaling from 1 to 2
  * workers.  Rows go to /dev/null; no figures.  PD_BENCH_SWEEP_N sets the
  * grid side (default 100).  Prints a table; asserts nothing about speed. */
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "bench_util.h"
 #include "sweep/sweep.h"
@@ -38,27 +40,25 @@ int main(void)
         return 1;
     }
     double t0 = bench_now();
-    if (pd_sweep_check(&d, 0, 0, err, sizeof err) < 0) {
+    if (pd_sweep_check(&d, 0, 0, NULL, err, sizeof err) < 0) {
         fprintf(stderr, "bench_sweep: %s\n", err);
         return 1;
     }
     double tcheck = bench_now() - t0;
-    long* idx = malloc(sizeof(long) * (size_t)d.count);
-    for (long i = 0; i < d.count; i++) idx[i] = i;
     printf("flip map %d x %d = %ld runs (%s), up-front check %.2f s (%.1f us per run)\n", side, side, d.count,
            path, tcheck, 1e6 * tcheck / d.count);
     printf("%5s %9s %9s %9s %12s %14s %14s\n", "jobs", "wall_s", "cpu_s", "runs/s", "run_ms", "integr_ms", "overhead_ms");
     double wall1 = 0;
     for (int jobs = 1; jobs <= 2; jobs++) {
-        FILE* sink = fopen("/dev/null", "w");
+        int sink = open("/dev/null", O_WRONLY | O_APPEND);
         pd_sweep_pool_settings ps = { .jobs = jobs, .rundir = "/nonexistent" };
         pd_sweep_pool_stats st;
         double c0 = cpu_s();
-        int r = pd_sweep_pool_run(&d, idx, d.count, sink, &ps, &st);
+        int r = pd_sweep_pool_run(&d, NULL, 0, 0, d.count, sink, &ps, &st, err, sizeof err);
         double cpu = cpu_s() - c0;
-        fclose(sink);
+        close(sink);
         if (r < 0) {
-            fprintf(stderr, "bench_sweep: pool failed (%d)\n", r);
+            fprintf(stderr, "bench_sweep: pool failed (%d): %s\n", r, err);
             return 1;
         }
         if (jobs == 1) wall1 = st.wall;
@@ -66,7 +66,6 @@ int main(void)
                1e3 * st.total / st.done, 1e3 * st.integration / st.done, 1e3 * (st.total - st.integration) / st.done);
         if (jobs == 2) printf("scaling -j 1 -> -j 2: %.2fx (wall), %ld failed runs\n", wall1 / st.wall, st.failed);
     }
-    free(idx);
     pd_sweep_def_free(&d);
     return 0;
 }

@@ -15,6 +15,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <inttypes.h>
 #include <json-c/json.h>
@@ -216,7 +217,7 @@ static int run_sweep(const options* o)
     char err[2048] = "";
     pd_sweep_def d;
     int rc = pd_sweep_def_load(&d, o->ini, o->nset, o->set, err, sizeof err);
-    if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, err, sizeof err);
+    if (rc == 0) rc = pd_sweep_check(&d, o->shard, o->nshard, o->cli->cancel, err, sizeof err);
     if (rc < 0) {
         pd_sweep_def_free(&d);
         return pd_cli_fail(o->cli, rc, err);
@@ -231,8 +232,7 @@ static int run_sweep(const options* o)
     pd_outdir od = { .lock_fd = -1 };
     char dir[4096], work[4096], journal[4200], meta[4200], rundir[4200];
     unsigned char* done = NULL;
-    long* idx = NULL;
-    FILE* jf = NULL;
+    int jfd = -1;
     char* table = NULL;
     json_object* old = NULL;
     if (o->dir) {
@@ -281,15 +281,17 @@ static int run_sweep(const options* o)
         pm.total = jnum(old, "run_total_s");
     }
     done = calloc((size_t)d.count, 1);
-    idx = malloc(sizeof(long) * (size_t)d.count);
-    if (!done || !idx) {
+    if (!done) {
         code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
         goto done;
     }
-    long prior = 0;
-    long whole = old ? pd_sweep_journal_scan(journal, d.count, done, &prior) : 0;
+    long prior = 0, prior_failed = 0;
+    long whole = old ? pd_sweep_journal_scan(&d, journal, o->shard, o->nshard, done, &prior, &prior_failed, err,
+                                             sizeof err) : 0;
     if (whole < 0) {
-        fprintf(o->cli->err, "pendulum sweep: %s: not a journal of this sweep (a row of an unknown run)\n", journal);
+        char msg[2200];
+        snprintf(msg, sizeof msg, "%s; use another -o DIR or remove it", err);
+        code = pd_cli_fail(o->cli, PD_ERR_INPUT, msg);
         goto done;
     }
     if ((rc = pd_outdir_open(&od, work, o->nshard ? planned_shard : planned, err, sizeof err)) < 0) {
@@ -297,15 +299,19 @@ static int run_sweep(const options* o)
         goto done;
     }
     long n = 0, skipped = 0;
-    for (long i = 0; i < d.count; i++) {
-        if (o->nshard && i % o->nshard != o->shard) continue;
+    for (long i = o->nshard ? o->shard : 0; i < d.count; i += o->nshard ? o->nshard : 1) {
         pm.runs++;
         if (done[i]) skipped++;
-        else idx[n++] = i;
+        else n++;
     }
+    // max_memory is the process's: as many workers as fit beside the table.
+    int jobs = pd_sweep_jobs_fit(&d, pm.runs, o->jobs);
     if (!o->cli->quiet)
         fprintf(o->cli->out, "pendulum sweep: %ld runs%s, %ld to do on %d worker%s%s", pm.runs, o->nshard ? " in this shard" : "",
-               n, o->jobs, o->jobs == 1 ? "" : "s", skipped ? "" : "\n");
+               n, jobs, jobs == 1 ? "" : "s", skipped || jobs < o->jobs ? "" : "\n");
+    if (!o->cli->quiet && jobs < o->jobs)
+        fprintf(o->cli->out, " (of -j %d: [output] max_memory holds %d run%s at once)%s", o->jobs, jobs,
+                jobs == 1 ? "" : "s", skipped ? "" : "\n");
     if (!o->cli->quiet && skipped) fprintf(o->cli->out, " (skipped %ld runs already finished)\n", skipped);
     // Drop a torn last row before appending.
     if (old && truncate(journal, whole) < 0 && errno != ENOENT) {
@@ -313,29 +319,32 @@ static int run_sweep(const options* o)
         goto done;
     }
     pm.done = skipped;
+    pm.failed = prior_failed;
     json_object* mj = meta_json(&d, &pm);
     rc = write_json(meta, mj, err, sizeof err);
     json_object_put(mj);
-    if (rc == 0 && !(jf = fopen(journal, "ab"))) rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
+    if (rc == 0 && (jfd = open(journal, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666)) < 0)
+        rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
     if (rc == 0 && d.keep != PD_KEEP_SUMMARY) rc = pd_outdir_prepare(rundir, err, sizeof err);
     if (rc < 0) {
         code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
-    pd_sweep_pool_settings ps = { o->jobs, rundir, o->cli->cancel, pd_cli_progress, o->cli,
-                                  o->cli->font_file };
+    pd_sweep_pool_settings ps = { jobs, rundir, o->cli->cancel, pd_cli_progress, o->cli,
+                                  o->cli->font_file, journal };
     pd_sweep_pool_stats st;
-    rc = pd_sweep_pool_run(&d, idx, n, jf, &ps, &st);
-    if (fclose(jf) != 0 && rc == 0) rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
-    jf = NULL;
+    rc = pd_sweep_pool_run(&d, done, o->shard, o->nshard, n, jfd, &ps, &st, err, sizeof err);
+    if (close(jfd) != 0 && rc == 0) rc = pd_err_errno(errno, err, sizeof err, "%s", journal);
+    jfd = -1;
     pm.done = skipped + st.done;
     pm.complete = pm.done == pm.runs;
     pm.wall += st.wall;
     pm.integration += st.integration;
     pm.total += st.total;
-    pm.failed = (old ? (long)jnum(old, "failed") : 0) + st.failed;
+    pm.failed = prior_failed + st.failed;
+    char merr[1024] = "";
     mj = meta_json(&d, &pm);
-    int r2 = write_json(meta, mj, err, sizeof err);
+    int r2 = write_json(meta, mj, merr, sizeof merr);
     json_object_put(mj);
     if (!o->cli->quiet && st.done)
         fprintf(o->cli->out, "pendulum sweep: %ld runs in %.2f s (%.0f runs/s), %ld failed\n", st.done, st.wall,
@@ -346,8 +355,17 @@ static int run_sweep(const options* o)
         code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
-    if (rc < 0 || r2 < 0) {
-        code = pd_cli_fail(o->cli, rc < 0 ? rc : r2, rc < 0 && !err[0] ? NULL : err);
+    if (rc < 0) {
+        // The disk's failure, not the runs': the rows so far are kept whole
+        // and the run that could not be written has none.
+        char msg[3200];
+        snprintf(msg, sizeof msg, "%s; %ld of %ld runs finished, rows kept in %.1900s; rerun to resume once "
+                 "the cause is gone", err, pm.done, pm.runs, journal);
+        code = pd_cli_fail(o->cli, rc, msg);
+        goto done;
+    }
+    if (r2 < 0) {
+        code = pd_cli_fail(o->cli, r2, merr);
         goto done;
     }
     if (o->nshard) {
@@ -370,40 +388,86 @@ static int run_sweep(const options* o)
     if ((rc = pd_outdir_commit(&od, err, sizeof err)) < 0) code = pd_cli_fail(o->cli, rc, err);
 done:
     pd_outdir_close(&od);
-    if (jf) fclose(jf);
+    if (jfd >= 0) close(jfd);
     if (old) json_object_put(old);
     free(done);
-    free(idx);
     free(table);
     pd_sweep_def_free(&d);
     return code;
 }
 
+/* An integer field of shard metadata, or 0 when absent or not an integer. */
+static int jint(json_object* o, const char* k, int64_t* v)
+{
+    json_object* x;
+    if (!json_object_object_get_ex(o, k, &x) || !json_object_is_type(x, json_type_int)) return 0;
+    *v = json_object_get_int64(x);
+    return 1;
+}
+
+/* The set array of shard metadata as one string (for comparing shards). */
+static int same_set(json_object* a, json_object* b)
+{
+    json_object *x, *y;
+    if (!json_object_object_get_ex(a, "set", &x) || !json_object_object_get_ex(b, "set", &y)) return 0;
+    return json_object_equal(x, y);
+}
+
+#define PROBLEM(...) (po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0, \
+                                             __VA_ARGS__))
+
 static int merge(const options* o)
 {
     const char* dir = o->merge;
     char sdir[4096], err[2048] = "", problems[4096] = "";
+    size_t po = 0;
     snprintf(sdir, sizeof sdir, "%s/shards", dir);
     DIR* dh = opendir(sdir);
     if (!dh) {
         fprintf(o->cli->err, "pendulum sweep: --merge %s: no shards (%s: %s)\n", dir, sdir, strerror(errno));
         return PD_EXIT_INPUT;
     }
-    int N = 0, mixed = 0, first_k = 0;
+    // The shards on disk bound the work, whatever N their names claim.
+    int N = 0, mixed = 0, present = 0, cap = 0;
+    int* have = NULL;
     struct dirent* e;
     while ((e = readdir(dh))) {
         int k, n;
-        char tail;
+        char tail, canon[64];
         if (sscanf(e->d_name, "%d-of-%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) continue;
+        snprintf(canon, sizeof canon, "%d-of-%d", k, n);
+        if (strcmp(canon, e->d_name) != 0) continue;  // 01-of-4: not a name --shard writes
         if (N && n != N) mixed = 1;
         if (n > N) N = n;
+        if (present == cap) {
+            int* h = realloc(have, sizeof(int) * (size_t)(cap = cap ? 2 * cap : 64));
+            if (!h) break;
+            have = h;
+        }
+        have[present++] = k;
     }
     closedir(dh);
-    if (!N || mixed) {
+    if (!N || mixed || N > PD_SWEEP_MAX_SHARDS) {
         fprintf(o->cli->err, "pendulum sweep: --merge %s: %s\n", dir,
-                mixed ? "shards of different counts N in shards/ (K-of-N): remove the stale ones" : "no shard directories K-of-N in shards/");
+                mixed ? "shards of different counts N in shards/ (K-of-N): remove the stale ones"
+                : N > PD_SWEEP_MAX_SHARDS ? "a shard of more than 100000 shards in shards/ (--shard allows N <= 100000)"
+                : "no shard directories K-of-N in shards/");
+        free(have);
         return PD_EXIT_INPUT;
     }
+    if (present < N) {
+        // Name the first missing one without visiting all N.
+        unsigned char* seen = calloc((size_t)N, 1);
+        int first_missing = 0;
+        for (int i = 0; seen && i < present; i++) seen[have[i]] = 1;
+        while (seen && first_missing < N && seen[first_missing]) first_missing++;
+        free(seen);
+        fprintf(o->cli->err, "pendulum sweep: --merge %s: shard %d-of-%d missing (%d of %d shards missing); nothing merged\n",
+                dir, first_missing, N, N - present, N);
+        free(have);
+        return PD_EXIT_INPUT;
+    }
+    free(have);
     int code = PD_EXIT_INPUT;
     static const char* const planned[] = { "sweep.csv", "sweep.json", "figures/", NULL };
     pd_outdir od = { .lock_fd = -1 };
@@ -412,89 +476,145 @@ static int merge(const options* o)
     pd_sweep_def d;
     memset(&d, 0, sizeof d);
     char* table = NULL;
+    unsigned char* done = NULL;
     double wall = 0, integ = 0, total = 0;
     long ran = 0;
-    size_t po = 0;
-    for (int k = 0; journals && k < N; k++) {
+    int rc;
+    if (!journals) {
+        code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
+        goto done;
+    }
+    // The definition, as shard 0 ran it, rebuilt from its text: every field
+    // of every shard's metadata is checked against it, never believed.
+    {
+        char meta[4300];
+        snprintf(meta, sizeof meta, "%s/0-of-%d/shard.json", sdir, N);
+        struct stat sb;
+        first = stat(meta, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size < 4 * PD_MAX_INI_BYTES
+                    ? json_object_from_file(meta) : NULL;
+        const char* ini = first ? jstr(first, "ini") : NULL;
+        const char* file = first ? jstr(first, "file") : NULL;
+        json_object* setj;
+        int nset = first && json_object_object_get_ex(first, "set", &setj) && json_object_is_type(setj, json_type_array)
+                       ? (int)json_object_array_length(setj) : 0;
+        const char** set = calloc((size_t)(nset + 1), sizeof(char*));
+        int okset = set != NULL;
+        for (int i = 0; set && i < nset; i++) {
+            json_object* v = json_object_array_get_idx(setj, (size_t)i);
+            okset &= json_object_is_type(v, json_type_string);
+            set[i] = json_object_get_string(v);
+        }
+        rc = ini && file && okset && strlen(ini) <= PD_MAX_INI_BYTES
+                 ? pd_sweep_def_parse(&d, file, ini, strlen(ini), nset, set, err, sizeof err) : PD_ERR_INPUT;
+        free((void*)set);
+        if (rc == 0) rc = pd_sweep_base(&d, err, sizeof err);
+        if (rc < 0) {
+            fprintf(o->cli->err, "pendulum sweep: --merge %s: %s unusable: %s\n", dir, meta,
+                    err[0] ? err : first ? "no sweep text" : "missing or not JSON");
+            goto done;
+        }
+    }
+    char hash[32];
+    hash_text(d.hash, hash, sizeof hash);
+    const char* build0 = jstr(first, "build");
+    done = calloc((size_t)d.count, 1);
+    if (!done) {
+        code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
+        goto done;
+    }
+    for (int k = 0; k < N; k++) {
+        if (o->cli->cancel && *o->cli->cancel) break;
         char meta[4300], jp[4300];
         snprintf(meta, sizeof meta, "%s/%d-of-%d/shard.json", sdir, k, N);
         snprintf(jp, sizeof jp, "%s/%d-of-%d/rows.csv", sdir, k, N);
-        journals[k] = strdup(jp);
+        if (!(journals[k] = strdup(jp))) {
+            code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
+            goto done;
+        }
         struct stat sb;
-        json_object* m = stat(meta, &sb) == 0 ? json_object_from_file(meta) : NULL;
+        json_object* m = k == 0 ? first
+                         : stat(meta, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size < 4 * PD_MAX_INI_BYTES
+                               ? json_object_from_file(meta) : NULL;
         if (!m) {
-            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
-                                   "%sshard %d-of-%d missing", po ? "; " : "", k, N);
+            PROBLEM("%sshard %d-of-%d: no readable shard.json", po ? "; " : "", k, N);
             continue;
         }
-        long runs = (long)jnum(m, "runs"), count = (long)jnum(m, "count");
-        long expect = (count - k + N - 1) / N;
-        unsigned char* done = calloc((size_t)(count > 0 ? count : 1), 1);
-        long rows = 0;
-        if (done && pd_sweep_journal_scan(jp, count, done, &rows) < 0) rows = -1;
-        free(done);
+        long expect = (d.count - k + N - 1) / N;
+        if (expect < 0) expect = 0;
         const char* h = jstr(m, "hash");
         const char* b = jstr(m, "build");
-        if (first && (!h || !jstr(first, "hash") || strcmp(h, jstr(first, "hash")) != 0)) {
-            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
-                                   "%sshard %d-of-%d is of another sweep", po ? "; " : "", k, N);
-        } else if (!b || (first && jstr(first, "build") && strcmp(b, jstr(first, "build")) != 0)) {
+        const char* ini = jstr(m, "ini");
+        int64_t v_shard = -1, v_shards = -1, v_count = -1, v_runs = -1, v_done = -1, v_failed = -1, v_links = -1,
+                v_formats = -1, v_width = -1;
+        json_object* cj;
+        int complete = json_object_object_get_ex(m, "complete", &cj) && json_object_is_type(cj, json_type_boolean)
+                       && json_object_get_boolean(cj);
+        jint(m, "shard", &v_shard);
+        jint(m, "shards", &v_shards);
+        jint(m, "count", &v_count);
+        jint(m, "runs", &v_runs);
+        jint(m, "done", &v_done);
+        jint(m, "failed", &v_failed);
+        jint(m, "max_links", &v_links);
+        jint(m, "formats", &v_formats);
+        jint(m, "fig_width", &v_width);
+        const char* field = NULL;
+        if (!h || strcmp(h, hash) != 0 || !ini || strcmp(ini, d.ini) != 0 || !same_set(m, first))
+            field = "hash, ini or set (another sweep, or the sweep text does not give its hash)";
+        else if (v_shard != k || v_shards != N) field = "shard, shards";
+        else if (v_count != d.count) field = "count";
+        else if (v_links != d.max_links || v_formats != (int64_t)d.formats || v_width != d.fig_width
+                 || jnum(m, "dpi") != d.dpi)
+            field = "max_links, formats, fig_width or dpi";
+        else if (v_runs != expect) field = "runs";
+        if (field) {
+            PROBLEM("%sshard %d-of-%d: shard.json does not match the sweep it holds (%s)", po ? "; " : "", k, N,
+                    field);
+        } else if (!b || !build0 || strcmp(b, build0) != 0) {
             // The shards of one sweep all come from one build (not
             // necessarily this one: merging only assembles their rows).
-            if (first)
-                po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
-                                       "%sshard %d-of-%d is of build %s, shard %d-of-%d of build %s", po ? "; " : "",
-                                       k, N, build_words(b), first_k, N, jstr(first, "build"));
+            if (k)
+                PROBLEM("%sshard %d-of-%d is of build %s, shard 0-of-%d of build %s", po ? "; " : "", k, N,
+                        build_words(b), N, build_words(build0));
             else
-                po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
-                                       "%sshard %d-of-%d is of build %s, this is build %s", po ? "; " : "", k, N,
-                                       build_words(b), pd_build_id());
-        } else if (runs != expect || rows != expect) {
-            po += (size_t)snprintf(problems + po, po < sizeof problems ? sizeof problems - po : 0,
-                                   "%sshard %d-of-%d incomplete (%ld of %ld runs)", po ? "; " : "", k, N,
-                                   rows < 0 ? 0 : rows, expect);
+                PROBLEM("%sshard %d-of-%d is of build %s, this is build %s", po ? "; " : "", k, N, build_words(b),
+                        pd_build_id());
+        } else {
+            long rows = 0, nfailed = 0;
+            char jerr[1024] = "";
+            long r = pd_sweep_journal_scan(&d, jp, k, N, done, &rows, &nfailed, jerr, sizeof jerr);
+            if (r < 0) PROBLEM("%s%s", po ? "; " : "", jerr);
+            else if (rows != expect || !complete)
+                PROBLEM("%sshard %d-of-%d incomplete (%ld of %ld runs)", po ? "; " : "", k, N, rows, expect);
+            else if (v_done != rows || v_failed != nfailed)
+                PROBLEM("%sshard %d-of-%d: shard.json says %lld done, %lld failed; its rows say %ld, %ld", po ? "; " : "",
+                        k, N, (long long)v_done, (long long)v_failed, rows, nfailed);
         }
         wall = wall > jnum(m, "wall_s") ? wall : jnum(m, "wall_s");
         integ += jnum(m, "integration_s");
         total += jnum(m, "run_total_s");
-        ran += (long)jnum(m, "done");
-        if (!first) {
-            first = m;
-            first_k = k;
-        }
-        else json_object_put(m);
+        ran += v_done > 0 ? (long)v_done : 0;
+        if (m != first) json_object_put(m);
+        if (po >= sizeof problems - 1) break;
     }
-    if (!journals) {
-        code = pd_cli_fail(o->cli, PD_ERR_NOMEM, NULL);
+    if (o->cli->cancel && *o->cli->cancel) {
+        code = pd_cli_fail(o->cli, PD_ERR_INTERRUPTED, "interrupted while checking the shards; nothing merged");
         goto done;
     }
     if (problems[0]) {
         fprintf(o->cli->err, "pendulum sweep: --merge %s: %s; nothing merged\n", dir, problems);
         goto done;
     }
-    // The definition, as the shards ran it.
-    const char* ini = jstr(first, "ini");
-    const char* file = jstr(first, "file");
-    json_object* setj;
-    int nset = json_object_object_get_ex(first, "set", &setj) ? (int)json_object_array_length(setj) : 0;
-    const char** set = calloc((size_t)(nset + 1), sizeof(char*));
-    for (int i = 0; set && i < nset; i++) set[i] = json_object_get_string(json_object_array_get_idx(setj, (size_t)i));
-    int rc = ini && file && set ? pd_sweep_def_parse(&d, file, ini, strlen(ini), nset, set, err, sizeof err) : PD_ERR_INPUT;
-    free((void*)set);
-    if (rc < 0) {
-        fprintf(o->cli->err, "pendulum sweep: --merge %s: shard metadata unusable: %s\n", dir, err[0] ? err : "no sweep text");
+    if ((rc = pd_sweep_budget(&d, d.count, 0, err, sizeof err)) < 0) {
+        code = pd_cli_fail(o->cli, rc, err);
         goto done;
     }
-    d.max_links = (int)jnum(first, "max_links");
-    d.formats = (unsigned)jnum(first, "formats");
-    d.fig_width = (int)jnum(first, "fig_width");
-    d.dpi = jnum(first, "dpi");
     size_t len = 0;
     long failed = 0;
     if ((rc = pd_outdir_open(&od, dir, planned, err, sizeof err)) < 0 ||
         (rc = pd_sweep_assemble(&d, N, (const char* const*)journals, od.stage, &table, &len, &failed, err,
                                 sizeof err)) < 0 ||
-        (rc = write_summary(&d, od.stage, jstr(first, "build"), failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
+        (rc = write_summary(&d, od.stage, build0, failed, 0, 0, N, wall, integ, total, ran, err, sizeof err)) < 0) {
         pd_outdir_unstage(err);
         char msg[2200];
         snprintf(msg, sizeof msg, "--merge %s: %s", dir, err);
@@ -515,6 +635,7 @@ done:
     free(journals);
     if (first) json_object_put(first);
     free(table);
+    free(done);
     pd_sweep_def_free(&d);
     return code;
 }
@@ -553,7 +674,7 @@ int pd_cmd_sweep(pd_cli* cli, int argc, char** argv)
         case 'S': {
             int k, n;
             char tail;
-            if (sscanf(optarg, "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n || n > 100000) {
+            if (sscanf(optarg, "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n || n > PD_SWEEP_MAX_SHARDS) {
                 fprintf(cli->err, "pendulum sweep: --shard %s: expected K/N with 0 <= K < N\n", optarg);
                 goto done;
             }

@@ -54,12 +54,46 @@ static int number(const char* s, double* v)
     return *end || errno == ERANGE || !isfinite(*v) ? -1 : 0;
 }
 
-static int count_of(const char* s, long* n)
+/* A count of values: 1 to PD_SWEEP_MAX_RUNS.  why gets the words for a bad one. */
+static int count_of(const char* s, long* n, char* why, size_t size)
 {
     double v;
-    if (number(s, &v) < 0 || v != floor(v) || v < 1 || v > PD_SWEEP_MAX_RUNS) return -1;
+    if (number(s, &v) < 0 || v != floor(v) || v < 1) {
+        snprintf(why, size, "expected a count >= 1 (a whole number), not '%s'", s);
+        return -1;
+    }
+    if (v > PD_SWEEP_MAX_RUNS) {
+        snprintf(why, size, "the count %s is beyond the limit of %ld", s, PD_SWEEP_MAX_RUNS);
+        return -1;
+    }
     *n = (long)v;
     return 0;
+}
+
+/* Value j of an evenly spaced key, computed on demand (a key of 10^8 values
+ * holds no array): as a number rounded to 15 digits (-178.2 + 3.6 i is 1.8,
+ * not 1.8000000000000114). */
+static double spaced(const pd_sweep_key* k, long j)
+{
+    long n = k->n;
+    double t = n > 1 ? (double)j / (double)(n - 1) : 0;
+    double v = j == n - 1 && n > 1 ? k->hi : k->lo + (k->hi - k->lo) * t;
+    if (k->kind == PD_SPEC_LOG) v = pow(10, v);
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.15g", v);
+    return strtod(buf, NULL);
+}
+
+double pd_sweep_key_num(const pd_sweep_key* k, long j)
+{
+    return k->kind == PD_SPEC_LIST ? k->num[j] : spaced(k, j);
+}
+
+const char* pd_sweep_key_text(const pd_sweep_key* k, long j, char* buf, size_t size)
+{
+    if (k->kind == PD_SPEC_LIST) return k->text[j];
+    shortest(spaced(k, j), buf, size);
+    return buf;
 }
 
 static void key_free(pd_sweep_key* k)
@@ -79,7 +113,6 @@ static int parse_spec(pd_sweep_key* k, char* why, size_t size)
     size_t len = strlen(s);
     double a, b;
     long n = 0;
-    char buf[64];
     if (strncmp(s, "logspace(", 9) == 0 || strchr(s, ':')) {
         int log = strncmp(s, "logspace(", 9) == 0;
         char* f[3] = { NULL, NULL, NULL };
@@ -101,12 +134,22 @@ static int parse_spec(pd_sweep_key* k, char* why, size_t size)
             p = q + 1;
             if (nf == 3) rc = -1;  // a fourth field
         }
-        if (rc == 0 && (nf != 3 || number(f[0], &a) < 0 || number(f[1], &b) < 0 || count_of(f[2], &n) < 0))
-            rc = -1;
+        char cwhy[160] = "";
+        if (rc == 0 && (nf != 3 || number(f[0], &a) < 0 || number(f[1], &b) < 0)) rc = -1;
+        if (rc == 0 && count_of(f[2], &n, cwhy, sizeof cwhy) < 0) rc = -2;
         for (int i = 0; i < 3; i++) free(f[i]);
+        if (rc == -2) {
+            snprintf(why, size, "%s", cwhy);
+            return PD_ERR_INPUT;
+        }
         if (rc < 0) {
             snprintf(why, size, log ? "expected logspace(START, STOP, COUNT): exponents of ten and a count >= 1"
                                     : "expected START:STOP:COUNT with numbers and a count >= 1");
+            return PD_ERR_INPUT;
+        }
+        // A range whose width overflows gives no values, only -nan.
+        if (!isfinite(b - a)) {
+            snprintf(why, size, "the range from %g to %g overflows a double", a, b);
             return PD_ERR_INPUT;
         }
         if (log && (fabs(a) > 300 || fabs(b) > 300)) {
@@ -122,42 +165,25 @@ static int parse_spec(pd_sweep_key* k, char* why, size_t size)
         for (const char* p = s; *p; p++) n += *p == ',';
     }
     k->n = (int)n;
-    if (n > PD_SWEEP_MAX_RUNS || n > 1 << 30) {
-        snprintf(why, size, "too many values");
-        return PD_ERR_INPUT;
-    }
+    if (k->kind != PD_SPEC_LIST) return 0;  // values computed on demand
     k->text = calloc((size_t)n, sizeof(char*));
     k->num = malloc(sizeof(double) * (size_t)n);
     if (!k->text || !k->num) return PD_ERR_NOMEM;
     const char* p = s;
     for (long i = 0; i < n; i++) {
-        if (k->kind == PD_SPEC_LIST) {
-            const char* q = strchr(p, ',');
-            k->text[i] = trimdup(p, q ? q : p + strlen(p));
-            if (!k->text[i]) return PD_ERR_NOMEM;
-            if (!k->text[i][0]) {
-                snprintf(why, size, "entry %ld of the list is empty", i + 1);
-                return PD_ERR_INPUT;
-            }
-            p = q ? q + 1 : p;
-            double v;
-            k->num[i] = number(k->text[i], &v) == 0 ? v : NAN;
-            continue;
+        const char* q = strchr(p, ',');
+        k->text[i] = trimdup(p, q ? q : p + strlen(p));
+        if (!k->text[i]) return PD_ERR_NOMEM;
+        if (!k->text[i][0]) {
+            snprintf(why, size, "entry %ld of the list is empty", i + 1);
+            return PD_ERR_INPUT;
         }
-        double t = n > 1 ? (double)i / (double)(n - 1) : 0;
-        double v = i == n - 1 && n > 1 ? b : a + (b - a) * t;
-        if (k->kind == PD_SPEC_LOG) v = pow(10, v);
-        // 15 digits: -178.2 + 3.6 i is 1.8, not 1.8000000000000114.
-        snprintf(buf, sizeof buf, "%.15g", v);
-        v = strtod(buf, NULL);
-        k->num[i] = v;
-        shortest(v, buf, sizeof buf);
-        if (!(k->text[i] = strdup(buf))) return PD_ERR_NOMEM;
+        p = q ? q + 1 : p;
+        double v;
+        k->num[i] = number(k->text[i], &v) == 0 ? v : NAN;
     }
-    if (k->kind == PD_SPEC_LIST) {
-        k->lo = 0;
-        k->hi = n;
-    }
+    k->lo = 0;
+    k->hi = n;
     return 0;
 }
 
@@ -241,8 +267,7 @@ static int on_pair(void* user, const char* section, const char* name, const char
         else snprintf(c->mode, sizeof c->mode, "%s", v);
         break;
     case 1:
-        bad = count_of(v, &d->random) < 0;
-        if (bad) snprintf(why, sizeof why, "expected a count of runs, 1 to %ld", PD_SWEEP_MAX_RUNS);
+        bad = count_of(v, &d->random, why, sizeof why) < 0;
         break;
     case 2:
         bad = number(v, &x) < 0 || x != floor(x) || x < 0 || x > 9007199254740992.0;
@@ -342,6 +367,22 @@ int pd_sweep_def_parse(pd_sweep_def* d, const char* path, const char* ini, size_
         } else if (!(d->set[d->nset++] = strdup(a))) {
             goto nomem;
         }
+    }
+    // A --set of a key the sweep varies would be overwritten by every run's
+    // value: say so rather than drop it.
+    for (int i = 0; i < d->nset; i++) {
+        const char* a = d->set[i];
+        const char* eq = strchr(a, '=');
+        size_t kl = eq ? (size_t)(eq - a) : strlen(a);
+        while (kl > 0 && isspace((unsigned char)a[kl - 1])) kl--;
+        for (int k = 0; k < d->nkey; k++)
+            if (strlen(d->key[k].name) == kl && strncmp(d->key[k].name, a, kl) == 0) {
+                snprintf(err, errlen, "--set %s: %s is varied by the sweep (%s: [sweep] %s = %s); change its"
+                         " values with --set sweep.%s=SPEC", a, d->key[k].name, path, d->key[k].name,
+                         d->key[k].spec, d->key[k].name);
+                rc = PD_ERR_INPUT;
+                goto fail;
+            }
     }
     if (d->nkey == 0) {
         snprintf(err, errlen, "%s: [sweep] names no key to vary (section.key = START:STOP:COUNT, ...)", path);
@@ -453,7 +494,7 @@ const char* pd_sweep_value_text(const pd_sweep_def* d, long i, int k, char* buf,
 {
     const pd_sweep_key* key = &d->key[k];
     int j = pd_sweep_value_index(d, i, k);
-    if (j >= 0) return key->text[j];
+    if (j >= 0) return pd_sweep_key_text(key, j, buf, size);
     double u = uniform(d, i, k), v = key->lo + (key->hi - key->lo) * u;
     if (key->kind == PD_SPEC_LOG) v = pow(10, v);
     shortest(v, buf, size);
@@ -489,7 +530,62 @@ int pd_sweep_scenario(const pd_sweep_def* d, long i, const char* outdir, pd_scen
     return rc;
 }
 
-int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t errlen)
+static void human(char* buf, size_t size, double b)
+{
+    static const char* const u[] = { "B", "KiB", "MiB", "GiB", "TiB", "PiB" };
+    int i = 0;
+    while (b >= 1024 && i < 5) {
+        b /= 1024;
+        i++;
+    }
+    snprintf(buf, size, "%.3g %s", b, u[i]);
+}
+
+double pd_sweep_row_bytes(const pd_sweep_def* d)
+{
+    // run index, each value (as the runs get it: at most ~24 characters), the
+    // success flag and a short message, the numbers (%.12g, up to 19 each).
+    return 16 + 24.0 * d->nkey + 6 + 64 + 19.0 * (7 + 2 * d->max_links);
+}
+
+double pd_sweep_book_bytes(const pd_sweep_def* d, long rows)
+{
+    // The finished-run marks (a byte a run), and for the table the journal
+    // text, a pointer and a length per row, and the table itself.
+    return (double)d->count + (double)rows * (2 * pd_sweep_row_bytes(d) + 2 * sizeof(void*));
+}
+
+/* The key whose count to lower: the one with the most values. */
+static const char* biggest_key(const pd_sweep_def* d, char* buf, size_t size)
+{
+    if (d->mode == PD_SWEEP_RANDOM) {
+        snprintf(buf, size, "[sweep] random = %ld", d->random);
+        return buf;
+    }
+    int b = 0;
+    for (int k = 1; k < d->nkey; k++)
+        if (d->key[k].n > d->key[b].n) b = k;
+    snprintf(buf, size, "[sweep] %s = %s (%d values)", d->key[b].name, d->key[b].spec, d->key[b].n);
+    return buf;
+}
+
+int pd_sweep_budget(const pd_sweep_def* d, long rows, double per_run, char* err, size_t errlen)
+{
+    double book = pd_sweep_book_bytes(d, rows);
+    if (book + per_run <= d->budget) return 0;
+    char b[32], t[32], r[32], bud[32], key[400];
+    human(b, sizeof b, book);
+    human(t, sizeof t, book + per_run);
+    human(r, sizeof r, per_run);
+    human(bud, sizeof bud, d->budget);
+    snprintf(err, errlen, "%s: the sweep has %ld runs: its table would hold about %s (%ld rows of about %.0f"
+             " bytes, twice, while it is assembled) and a run %s, %s in all, above [output] max_memory (%s);"
+             " lower the count of %s, split it with --shard K/N, or raise [output] max_memory",
+             d->path, d->count, b, rows, pd_sweep_row_bytes(d), r, t, bud, biggest_key(d, key, sizeof key));
+    return PD_ERR_INPUT;
+}
+
+int pd_sweep_base(pd_sweep_def* d, char* err, size_t errlen)
 {
     pd_scenario sc;
     char msg[1024];
@@ -499,6 +595,10 @@ int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t err
         d->fig_width = sc.figures.width;
         d->dpi = sc.figures.dpi;
         d->max_links = sc.model.links;
+        d->budget = sc.output.max_memory > 0 ? sc.output.max_memory : pd_preflight_auto_budget(NULL);
+        pd_preflight_need need;
+        pd_preflight_estimate(&sc, d->keep == PD_KEEP_ALL, d->keep == PD_KEEP_ALL, &need);
+        d->run_bytes = need.total;
     }
     pd_scenario_free(&sc);
     if (rc < 0) {
@@ -511,15 +611,42 @@ int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t err
         const pd_sweep_key* key = &d->key[k];
         if (strcmp(key->name, "model.links") != 0) continue;
         double top = key->kind == PD_SPEC_LIST || d->mode != PD_SWEEP_RANDOM ? -1 : fmax(key->lo, key->hi);
-        for (int j = 0; j < key->n; j++)
-            if (isfinite(key->num[j])) top = fmax(top, key->num[j]);
+        if (key->kind == PD_SPEC_LIST) {
+            for (int j = 0; j < key->n; j++)
+                if (isfinite(key->num[j])) top = fmax(top, key->num[j]);
+        } else {
+            top = fmax(top, fmax(pd_sweep_key_num(key, 0), pd_sweep_key_num(key, key->n - 1)));
+        }
         if (top > d->max_links) d->max_links = top < PD_MAX_LINKS ? (int)top : PD_MAX_LINKS;
     }
+    return 0;
+}
+
+int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, const volatile sig_atomic_t* cancel, char* err,
+                   size_t errlen)
+{
+    pd_scenario sc;
+    char msg[1024];
+    int rc = pd_sweep_base(d, err, errlen);
+    if (rc < 0) return rc;
+    // Estimate first: what the table will hold, against the budget, before
+    // 10^8 scenarios are built.
+    long rows = nshard > 0 ? (d->count - shard + nshard - 1) / nshard : d->count;
+    if ((rc = pd_sweep_budget(d, rows, d->run_bytes, err, errlen)) < 0) return rc;
     for (long i = nshard > 0 ? shard : 0; i < d->count; i += nshard > 0 ? nshard : 1) {
+        if (cancel && *cancel) {
+            snprintf(err, errlen, "interrupted while checking the runs (at run %ld of %ld)", i, d->count);
+            return PD_ERR_INTERRUPTED;
+        }
         rc = pd_sweep_scenario(d, i, NULL, &sc, msg, sizeof msg);
         // the run's memory budget too: refused here, before anything is written
         if (rc == 0)
             rc = pd_preflight_memory(&sc, d->keep == PD_KEEP_ALL, d->keep == PD_KEEP_ALL, msg, sizeof msg);
+        if (rc == 0) {
+            pd_preflight_need need;
+            pd_preflight_estimate(&sc, d->keep == PD_KEEP_ALL, d->keep == PD_KEEP_ALL, &need);
+            if (need.total > d->run_bytes) d->run_bytes = need.total;
+        }
         pd_scenario_free(&sc);
         if (rc < 0) {
             char vals[512] = "";
@@ -532,5 +659,14 @@ int pd_sweep_check(pd_sweep_def* d, int shard, int nshard, char* err, size_t err
             return rc;
         }
     }
+    if ((rc = pd_sweep_budget(d, rows, d->run_bytes, err, errlen)) < 0) return rc;
     return 0;
+}
+
+int pd_sweep_jobs_fit(const pd_sweep_def* d, long rows, int jobs)
+{
+    double room = d->budget - pd_sweep_book_bytes(d, rows);
+    double fit = d->run_bytes > 0 ? floor(room / d->run_bytes) : jobs;
+    if (fit < 1) fit = 1;
+    return fit < jobs ? (int)fit : jobs;
 }

@@ -98,13 +98,13 @@ static const char* key_units(const char* name)
 static void axis(const pd_sweep_key* key, double* c, double ext[2], char* label, size_t size)
 {
     int n = key->n, numeric = 1;
-    for (int i = 0; i < n; i++) numeric &= isfinite(key->num[i]);
+    for (int i = 0; i < n; i++) numeric &= isfinite(pd_sweep_key_num(key, i));
     int uniform = numeric;
     if (key->kind == PD_SPEC_LOG) {
-        for (int i = 0; i < n; i++) c[i] = log10(key->num[i]);
+        for (int i = 0; i < n; i++) c[i] = log10(pd_sweep_key_num(key, i));
         snprintf(label, size, "log<sub>10</sub> %s%s", key->name, key_units(key->name));
     } else if (numeric) {
-        for (int i = 0; i < n; i++) c[i] = key->num[i];
+        for (int i = 0; i < n; i++) c[i] = pd_sweep_key_num(key, i);
         snprintf(label, size, "%s%s", key->name, key_units(key->name));
     } else {
         for (int i = 0; i < n; i++) c[i] = i;

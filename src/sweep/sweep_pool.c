@@ -1,11 +1,15 @@
 /* sweep_pool — runs a list of sweep runs on worker threads.
  *
- * Workers take the next run from a shared counter, build its scenario,
+ * Workers take the next run not yet done from a shared cursor (no list of
+ * runs: a sweep of 10^8 runs holds one byte a run), build its scenario,
  * call pd_pipeline_run() (no files unless [sweep] keep asks for them) and
- * append the run's CSV row to the journal under one lock, flushed, so a
- * killed process leaves whole rows behind (a torn last line is dropped on
- * resume).  Memory is the workers' runs, never the run count.  The cancel
- * flag is checked between runs: runs in flight finish and keep their rows.
+ * append the run's CSV row to the journal under one lock with one write(2),
+ * so a killed process leaves whole rows behind (a torn last line is dropped
+ * on resume).  A write that fails is cut back off the journal, so rows are
+ * never spliced.  An output error (disk full, quota, file too large) or
+ * memory running out is the sweep's failure, not the run's: that run gets
+ * no row (a resume runs it again) and the pool stops.  The cancel flag is
+ * checked between runs: runs in flight finish and keep their rows.
  */
 #include "sweep/sweep.h"
 
@@ -15,6 +19,7 @@
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -103,6 +108,21 @@ int pd_sweep_csv_header(const pd_sweep_def* d, char** out)
     return 0;
 }
 
+int pd_sweep_row_prefix(const pd_sweep_def* d, long i, char** out, size_t* len)
+{
+    line l = { NULL, 0, 0, 0 };
+    char buf[64];
+    put(&l, "%ld", i);
+    for (int k = 0; k < d->nkey; k++) put_text(&l, pd_sweep_value_text(d, i, k, buf, sizeof buf));
+    if (l.oom) {
+        free(l.s);
+        return PD_ERR_NOMEM;
+    }
+    *out = l.s;
+    *len = l.n;
+    return 0;
+}
+
 /* The row of run i from its pipeline result (rc, res) or its error. */
 static int format_row(line* l, const pd_sweep_def* d, long i, int rc, const pd_pipeline_result* res,
                        const char* err)
@@ -159,16 +179,50 @@ static int format_row(line* l, const pd_sweep_def* d, long i, int rc, const pd_p
 
 typedef struct pool {
     const pd_sweep_def*           d;
-    const long*                   idx;
-    long                          n;
-    FILE*                         journal;
+    const unsigned char*          done;        // runs finished before (count)
+    int                           shard, nshard;
+    long                          n;           // runs to do
+    long                          cursor;      // next run index to consider (under lock)
+    int                           journal;     // fd, O_APPEND
     const pd_sweep_pool_settings* ps;
-    atomic_long                   next;
     pthread_mutex_t               lock;
     pd_sweep_pool_stats           st;
     double                        t_begin, last_progress;
     int                           rc;          // first fatal error
+    char                          err[1024];   // its words
 } pool;
+
+/* The next run to do, or -1 (under the lock). */
+static long next_run(pool* P)
+{
+    const pd_sweep_def* d = P->d;
+    long step = P->nshard > 0 ? P->nshard : 1;
+    while (P->cursor < d->count && P->done && P->done[P->cursor]) P->cursor += step;
+    if (P->cursor >= d->count) return -1;
+    long i = P->cursor;
+    P->cursor += step;
+    return i;
+}
+
+/* One row appended whole or not at all (under the lock). */
+static int append_row(pool* P, long i, const char* s, size_t n)
+{
+    off_t at = lseek(P->journal, 0, SEEK_END);
+    size_t o = 0;
+    while (o < n) {
+        ssize_t k = write(P->journal, s + o, n - o);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) {
+            int e = k < 0 ? errno : ENOSPC;
+            // Cut the torn part off, so the next row does not continue it.
+            if (at >= 0 && ftruncate(P->journal, at) != 0) { /* a resume drops the torn line */ }
+            return pd_err_errno(e, P->err, sizeof P->err, "%s: cannot append the row of run %ld",
+                                P->ps->journal_name ? P->ps->journal_name : "journal", i);
+        }
+        o += (size_t)k;
+    }
+    return 0;
+}
 
 static void* worker(void* arg)
 {
@@ -178,9 +232,10 @@ static void* worker(void* arg)
     char err[1024], outdir[4096];
     for (;;) {
         if (P->ps->cancel && *P->ps->cancel) break;
-        long pos = atomic_fetch_add(&P->next, 1);
-        if (pos >= P->n) break;
-        long i = P->idx[pos];
+        pthread_mutex_lock(&P->lock);
+        long i = P->rc ? -1 : next_run(P);
+        pthread_mutex_unlock(&P->lock);
+        if (i < 0) break;
         double t0 = now_s();
         const char* od = NULL;
         if (d->keep != PD_KEEP_SUMMARY) {
@@ -204,21 +259,34 @@ static void* worker(void* arg)
             rc = pd_pipeline_run(&sc, &ps, &res, err, sizeof err);
         }
         pd_scenario_free(&sc);
-        int ok = format_row(&l, d, i, rc, &res, err);
+        // Not the run's failure: the disk's or the machine's.  No row, so
+        // a resume runs it again.
+        int fatal = rc == PD_ERR_OUTPUT || rc == PD_ERR_NOMEM;
+        int ok = fatal ? 0 : format_row(&l, d, i, rc, &res, err);
         double integ = res.timing[PD_T_INTEGRATION] > 0 ? res.timing[PD_T_INTEGRATION] : 0;
         pd_pipeline_result_free(&res);
         double t1 = now_s();
         pthread_mutex_lock(&P->lock);
-        if (l.oom) {
-            P->rc = PD_ERR_NOMEM;
-        } else {
-            fputs(l.s, P->journal);
-            fflush(P->journal);
+        if (fatal) {
+            if (!P->rc) {
+                P->rc = rc;
+                snprintf(P->err, sizeof P->err, "run %ld: %s", i, err[0] ? err : "out of memory");
+            }
+        } else if (l.oom) {
+            if (!P->rc) {
+                P->rc = PD_ERR_NOMEM;
+                snprintf(P->err, sizeof P->err, "out of memory");
+            }
+        } else if (!P->rc) {
+            int r = append_row(P, i, l.s, l.n);
+            if (r < 0) P->rc = r;
         }
-        P->st.done++;
-        P->st.failed += !ok;
-        P->st.integration += integ;
-        P->st.total += t1 - t0;
+        if (!fatal && !P->rc) {
+            P->st.done++;
+            P->st.failed += !ok;
+            P->st.integration += integ;
+            P->st.total += t1 - t0;
+        }
         if (P->ps->progress && t1 - P->last_progress > 1) {
             P->last_progress = t1;
             char msg[160];
@@ -234,23 +302,30 @@ static void* worker(void* arg)
     return NULL;
 }
 
-int pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* journal,
-                      const pd_sweep_pool_settings* ps, pd_sweep_pool_stats* st)
+int pd_sweep_pool_run(const pd_sweep_def* d, const unsigned char* done, int shard, int nshard, long n,
+                      int journal, const pd_sweep_pool_settings* ps, pd_sweep_pool_stats* st, char* err,
+                      size_t errlen)
 {
     pool P;
     memset(&P, 0, sizeof P);
     P.d = d;
-    P.idx = idx;
+    P.done = done;
+    P.shard = nshard > 0 ? shard : 0;
+    P.nshard = nshard;
+    P.cursor = P.shard;
     P.n = n;
     P.journal = journal;
     P.ps = ps;
-    atomic_init(&P.next, 0);
     pthread_mutex_init(&P.lock, NULL);
     P.t_begin = P.last_progress = now_s();
     int jobs = ps->jobs < 1 ? 1 : ps->jobs;
     if (jobs > n) jobs = n > 0 ? (int)n : 1;
     pthread_t* th = calloc((size_t)jobs, sizeof(pthread_t));
-    if (!th) return PD_ERR_NOMEM;
+    if (!th) {
+        pthread_mutex_destroy(&P.lock);
+        snprintf(err, errlen, "out of memory");
+        return PD_ERR_NOMEM;
+    }
     int started = 0;
     for (; started < jobs; started++)
         if (pthread_create(&th[started], NULL, worker, &P) != 0) break;
@@ -261,7 +336,10 @@ int pd_sweep_pool_run(const pd_sweep_def* d, const long* idx, long n, FILE* jour
     P.st.wall = now_s() - P.t_begin;
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
     *st = P.st;
-    if (P.rc) return P.rc;
+    if (P.rc) {
+        snprintf(err, errlen, "%s", P.err);
+        return P.rc;
+    }
     if (P.st.done < n && ps->cancel && *ps->cancel) return PD_ERR_INTERRUPTED;
     return 0;
 }

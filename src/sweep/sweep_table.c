@@ -9,6 +9,7 @@
 #include "sweep/sweep.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,29 +59,123 @@ static long row_index(const char* p, const char* end)
     return q > p && q < end && *q == ',' ? i : -1;
 }
 
-long pd_sweep_journal_scan(const char* path, long count, unsigned char* done, long* nrows)
+static int is_num(const char* b, const char* e, int integer)
 {
-    size_t len = 0;
-    int missing;
-    *nrows = 0;
-    char* s = slurp(path, &len, &missing);
-    if (!s) return missing ? 0 : PD_ERR_INPUT;
-    size_t whole = 0;
-    for (size_t o = 0; o < len;) {
-        const char* nl = memchr(s + o, '\n', len - o);
-        if (!nl) break;  // torn last line
-        long i = row_index(s + o, nl);
-        if (i < 0 || i >= count) {
-            free(s);
-            return PD_ERR_INPUT;
-        }
-        if (!done[i]) (*nrows)++;
-        done[i] = 1;
-        o = (size_t)(nl - s) + 1;
-        whole = o;
+    if (b == e) return 1;  // empty: no such value
+    char buf[64];
+    if ((size_t)(e - b) >= sizeof buf) return 0;
+    memcpy(buf, b, (size_t)(e - b));
+    buf[e - b] = 0;
+    char* end;
+    errno = 0;
+    if (integer) {
+        long long v = strtoll(buf, &end, 10);
+        return !*end && errno == 0 && v >= 0;
     }
-    free(s);
-    return (long)whole;
+    double v = strtod(buf, &end);
+    return !*end && errno != ERANGE && isfinite(v);
+}
+
+int pd_sweep_row_check(const pd_sweep_def* d, const char* row, size_t len, int shard, int nshard, long* run,
+                       int* failed, char* why, size_t whylen)
+{
+    const char* end = row + len;
+    if (len && end[-1] == '\n') end--;
+    long i = row_index(row, end);
+    if (i < 0 || i >= d->count) {
+        snprintf(why, whylen, "no run index of this sweep (0 to %ld) at its start", d->count - 1);
+        return PD_ERR_INPUT;
+    }
+    if (nshard > 0 && i % nshard != shard) {
+        snprintf(why, whylen, "run %ld is not of shard %d-of-%d", i, shard, nshard);
+        return PD_ERR_INPUT;
+    }
+    char* pre = NULL;
+    size_t plen = 0;
+    if (pd_sweep_row_prefix(d, i, &pre, &plen) < 0) {
+        snprintf(why, whylen, "out of memory");
+        return PD_ERR_NOMEM;
+    }
+    int same = plen < (size_t)(end - row) && memcmp(row, pre, plen) == 0 && row[plen] == ',';
+    free(pre);
+    if (!same) {
+        snprintf(why, whylen, "run %ld's values are not the ones the sweep gives run %ld", i, i);
+        return PD_ERR_INPUT;
+    }
+    // The fields, the CSV way (a message may be quoted).
+    int want = 1 + d->nkey + 9 + 2 * d->max_links, nf = 0, quoted = 0, bad = 0;
+    const char* f = row;
+    for (const char* p = row;; p++) {
+        if (p < end && *p == '"') quoted = !quoted;
+        if (p < end && (*p != ',' || quoted)) continue;
+        int k = nf++ - d->nkey;  // 1: success, 2: message, 3.. numbers
+        if (k == 1) {
+            if (p - f == 4 && memcmp(f, "true", 4) == 0) *failed = 0;
+            else if (p - f == 5 && memcmp(f, "false", 5) == 0) *failed = 1;
+            else bad = 1;
+        } else if (k >= 3 && nf <= want && !is_num(f, p, k == 4 || k == 7)) {
+            bad = 2;
+        }
+        if (bad) break;
+        f = p + 1;
+        if (p == end) break;
+    }
+    if (quoted || memchr(row, '\n', (size_t)(end - row)) || memchr(row, '\r', (size_t)(end - row))) bad = 3;
+    if (bad || nf != want) {
+        snprintf(why, whylen, "run %ld's row %s", i,
+                 bad == 1 ? "has no success field true or false" : bad == 2 ? "has a number that is not one"
+                 : bad == 3 ? "has a broken quote or line" : "has the wrong number of fields");
+        if (!bad) snprintf(why + strlen(why), whylen - strlen(why), " (%d, the header has %d)", nf, want);
+        return PD_ERR_INPUT;
+    }
+    *run = i;
+    return 0;
+}
+
+long pd_sweep_journal_scan(const pd_sweep_def* d, const char* path, int shard, int nshard, unsigned char* done,
+                           long* nrows, long* nfailed, char* err, size_t errlen)
+{
+    *nrows = 0;
+    *nfailed = 0;
+    FILE* fp = fopen(path, "rb");
+    if (!fp) {
+        if (errno == ENOENT) return 0;
+        return pd_err_errno(errno, err, errlen, "%s: cannot read", path) < 0 ? PD_ERR_INPUT : 0;
+    }
+    char* ln = NULL;
+    size_t cap = 0;
+    long whole = 0, lineno = 0, rc = 0;
+    ssize_t k;
+    while ((k = getline(&ln, &cap, fp)) > 0) {
+        lineno++;
+        if (ln[k - 1] != '\n') break;  // torn last line
+        if (memchr(ln, 0, (size_t)k)) {
+            snprintf(err, errlen, "%s line %ld: not a row of this sweep: a NUL byte", path, lineno);
+            rc = PD_ERR_INPUT;
+            break;
+        }
+        long i;
+        int failed = 0;
+        char why[256];
+        int r = pd_sweep_row_check(d, ln, (size_t)k, shard, nshard, &i, &failed, why, sizeof why);
+        if (r == 0 && done[i]) {
+            snprintf(why, sizeof why, "run %ld has a row already", i);
+            r = PD_ERR_INPUT;
+        }
+        if (r < 0) {
+            snprintf(err, errlen, "%s line %ld: not a row of this sweep: %s", path, lineno, why);
+            rc = r;
+            break;
+        }
+        done[i] = 1;
+        (*nrows)++;
+        *nfailed += failed;
+        whole += k;
+    }
+    if (rc == 0 && ferror(fp)) rc = pd_err_errno(errno, err, errlen, "%s: cannot read", path) < 0 ? PD_ERR_INPUT : 0;
+    free(ln);
+    fclose(fp);
+    return rc < 0 ? rc : whole;
 }
 
 int pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journals, const char* dir,
@@ -104,15 +199,31 @@ int pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journals
             rc = PD_ERR_INPUT;
             goto fail;
         }
+        long lineno = 0;
         for (size_t o = 0; o < tlen[j];) {
             char* nl = memchr(text[j] + o, '\n', tlen[j] - o);
             if (!nl) break;
-            long i = row_index(text[j] + o, nl);
-            if (i >= 0 && i < d->count && !row[i]) {
-                row[i] = text[j] + o;
-                rlen[i] = (size_t)(nl - (text[j] + o)) + 1;
+            lineno++;
+            size_t rl = (size_t)(nl - (text[j] + o)) + 1;
+            long i;
+            int f = 0;
+            char why[256];
+            int r = memchr(text[j] + o, 0, rl) ? (snprintf(why, sizeof why, "a NUL byte"), PD_ERR_INPUT)
+                    : pd_sweep_row_check(d, text[j] + o, rl, nj > 1 ? j : 0, nj > 1 ? nj : 0, &i, &f, why,
+                                         sizeof why);
+            if (r == 0 && row[i]) {
+                snprintf(why, sizeof why, "run %ld has a row already", i);
+                r = PD_ERR_INPUT;
             }
-            o = (size_t)(nl - text[j]) + 1;
+            if (r < 0) {
+                snprintf(err, errlen, "%s line %ld: not a row of this sweep: %s", journals[j], lineno, why);
+                rc = r;
+                goto fail;
+            }
+            row[i] = text[j] + o;
+            rlen[i] = rl;
+            *failed += f;
+            o += rl;
         }
     }
     size_t total = strlen(header);
@@ -132,17 +243,8 @@ int pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journals
     if (!(out = malloc(total + 1))) goto nomem;
     size_t o = strlen(header);
     memcpy(out, header, o);
-    // The success column follows the run index and the varied values; a
-    // value may be quoted, so count fields the CSV way.
     for (long i = 0; i < d->count; i++) {
         memcpy(out + o, row[i], rlen[i]);
-        const char* p = row[i];
-        int field = 0, quoted = 0;
-        for (; p < row[i] + rlen[i]; p++) {
-            if (*p == '"') quoted = !quoted;
-            else if (*p == ',' && !quoted && ++field == d->nkey + 1) break;
-        }
-        *failed += strncmp(p + 1, "false", 5) == 0;
         o += rlen[i];
     }
     out[o] = 0;
@@ -151,16 +253,16 @@ int pd_sweep_assemble(const pd_sweep_def* d, int nj, const char* const* journals
     pdr_afile f;
     int r = pdr_afile_open(&f, path);
     if (r == 0) {
+        errno = 0;
         if (fwrite(out, 1, o, f.fp) != o) {
+            r = errno ? -errno : -EIO;
             pdr_afile_abort(&f);
-            r = -EIO;
         } else {
             r = pdr_afile_commit(&f);
         }
     }
     if (r < 0) {
-        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(-r));
-        rc = PD_ERR_INPUT;
+        rc = pd_err_errno(-r, err, errlen, "%s: cannot write", path);
         goto fail;
     }
     *table = out;

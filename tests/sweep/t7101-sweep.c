@@ -25,11 +25,13 @@ static void test_expansion(void)
                   0, NULL, err, sizeof err);
     ok(r == 0, "grid of linspace x logspace parses (%s)", err);
     ok(d.nkey == 2 && d.count == 99 && d.mode == PD_SWEEP_GRID, "11 x 9 = 99 runs (%ld)", d.count);
-    ok(d.key[0].n == 11 && d.key[0].num[0] == 0 && d.key[0].num[10] == 50 && d.key[0].num[3] == 15 &&
-       strcmp(d.key[0].text[3], "15") == 0, "linspace 0:50:11 = 0, 5, ..., 50 (text '15')");
-    ok(d.key[1].n == 9 && d.key[1].num[0] == 1e-3 && d.key[1].num[8] == 1e-11 &&
-       strcmp(d.key[1].text[2], "1e-05") == 0, "logspace(-3, -11, 9) = 1e-3 ... 1e-11 (text '%s')", d.key[1].text[2]);
     char b[64];
+    ok(d.key[0].n == 11 && pd_sweep_key_num(&d.key[0], 0) == 0 && pd_sweep_key_num(&d.key[0], 10) == 50 &&
+       pd_sweep_key_num(&d.key[0], 3) == 15 && strcmp(pd_sweep_key_text(&d.key[0], 3, b, sizeof b), "15") == 0,
+       "linspace 0:50:11 = 0, 5, ..., 50 (text '15')");
+    ok(d.key[1].n == 9 && pd_sweep_key_num(&d.key[1], 0) == 1e-3 && pd_sweep_key_num(&d.key[1], 8) == 1e-11 &&
+       strcmp(pd_sweep_key_text(&d.key[1], 2, b, sizeof b), "1e-05") == 0,
+       "logspace(-3, -11, 9) = 1e-3 ... 1e-11 (text '%s')", pd_sweep_key_text(&d.key[1], 2, b, sizeof b));
     ok(pd_sweep_value_index(&d, 0, 0) == 0 && pd_sweep_value_index(&d, 8, 1) == 8 &&
        pd_sweep_value_index(&d, 9, 0) == 1 && pd_sweep_value_index(&d, 9, 1) == 0 &&
        strcmp(pd_sweep_value_text(&d, 98, 0, b, sizeof b), "50") == 0, "grid order: the first key varies slowest");
@@ -71,7 +73,7 @@ static void test_expansion(void)
     for (long i = 0; i < 200; i++)
         same &= strcmp(pd_sweep_value_text(&d, i, 0, b, sizeof b), pd_sweep_value_text(&d2, i, 0, b2, sizeof b2)) == 0;
     ok(same && d.hash == d2.hash, "same seed, same draws and hash");
-    r = pd_sweep_check(&d, 0, 0, err, sizeof err);
+    r = pd_sweep_check(&d, 0, 0, NULL, err, sizeof err);
     ok(r == 0 && d.max_links == 2, "all random runs check; max links 2");
     pd_sweep_def_free(&d);
     pd_sweep_def_free(&d2);
@@ -83,7 +85,7 @@ static void bad(const char* ini, const char* want, const char* what)
     pd_sweep_def d;
     int r = parse(&d, ini, 0, NULL, err, sizeof err);
     if (r == 0) {
-        r = pd_sweep_check(&d, 0, 0, err, sizeof err);
+        r = pd_sweep_check(&d, 0, 0, NULL, err, sizeof err);
         pd_sweep_def_free(&d);
     }
     ok(r == PD_ERR_INPUT && strstr(err, want) != NULL, "%s: input error naming '%s' (%s)", what, want, err);
