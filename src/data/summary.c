@@ -40,7 +40,31 @@ int pd_digest_make(pd_digest* d, const pd_model* m, const pd_traj* tr, const pd_
         emin = fmin(emin, e);
         emax = fmax(emax, e);
     }
-    d->energy_deviation = tr->nrow ? emax - emin : 0.0;
+    // A run that stopped between samples (at a flip, or where IDA gave up)
+    // is measured up to where it stopped: its end state counts too, else a
+    // run stopped at its first flip would read "no deviation" from one sample.
+    int nmeas = tr->nrow;
+    if (rd->y_end && (tr->nrow == 0 || rd->t > tr->col[tr->c_t][tr->nrow - 1])) {
+        pd_traj end;
+        double* zero = calloc((size_t)m->ny, sizeof(double));
+        if (!zero || pd_traj_init(&end, m->nlink, 1) < 0) {
+            free(zero);
+            goto fail;
+        }
+        if (pd_traj_append(&end, m, rd->t, rd->y_end, zero) == 0) {
+            for (int i = 0; i < m->nc; i++)
+                d->max_abs_constraint[i] = fmax(d->max_abs_constraint[i], fabs(end.col[end.c_constraint + i][0]));
+            double e = end.col[end.c_energy + 3][0];
+            emin = fmin(emin, e);
+            emax = fmax(emax, e);
+            nmeas++;
+        }
+        pd_traj_free(&end);
+        free(zero);
+    }
+    // One state measured is no deviation measured: unknown (NaN), not 0.
+    d->energy_deviation = nmeas >= 2 ? emax - emin : NAN;
+    for (int i = 0; nmeas == 0 && i < m->nc; i++) d->max_abs_constraint[i] = NAN;
     // Friction should remove energy: what stays constant is E + W_diss.
     d->friction = m->friction > 0;
     double bmin = INFINITY, bmax = -INFINITY;
@@ -81,10 +105,13 @@ fail:
     return PD_ERR_NOMEM;
 }
 
+/* A number, or null for one not measured (JSON has no NaN). */
+static json_object* jnum_or_null(double v) { return isfinite(v) ? json_object_new_double(v) : NULL; }
+
 static json_object* darray(const double* v, int n)
 {
     json_object* a = json_object_new_array();
-    for (int i = 0; i < n; i++) json_object_array_add(a, json_object_new_double(v[i]));
+    for (int i = 0; i < n; i++) json_object_array_add(a, jnum_or_null(v[i]));
     return a;
 }
 
@@ -112,11 +139,11 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     json_object_object_add(o, "stats", st);
 
     json_object_object_add(o, "max_abs_constraint", darray(d->max_abs_constraint, d->nc));
-    json_object_object_add(o, "energy_deviation", json_object_new_double(d->energy_deviation));
+    json_object_object_add(o, "energy_deviation", jnum_or_null(d->energy_deviation));
     json_object* eb = json_object_new_object();
     json_object_object_add(eb, "friction", json_object_new_boolean(d->friction));
     json_object_object_add(eb, "dissipated_J", json_object_new_double(d->dissipated));
-    json_object_object_add(eb, "total_energy_deviation_J", json_object_new_double(d->energy_deviation));
+    json_object_object_add(eb, "total_energy_deviation_J", jnum_or_null(d->energy_deviation));
     // E + W_diss: with friction the conserved quantity; NaN would not be JSON.
     if (isfinite(d->balance_error))
         json_object_object_add(eb, "balance_error_J", json_object_new_double(d->balance_error));

@@ -15,8 +15,8 @@
 
 typedef struct pd_digest {
     int      nc, njoint;
-    double*  max_abs_constraint;  // over the samples (nc)
-    double   energy_deviation;    // max - min of the total energy, J
+    double*  max_abs_constraint;  // over the samples and the end state (nc); NaN if none measured
+    double   energy_deviation;    // max - min of the total energy over the same, J; NaN under two states
     int      friction;            // the model has friction (the balance below applies)
     double   dissipated;          // work done against friction, t0 to the last sample, J
     double   balance_error;       // max - min of total + dissipated, J (NaN if unknown)

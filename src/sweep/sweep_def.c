@@ -543,9 +543,9 @@ static void human(char* buf, size_t size, double b)
 
 double pd_sweep_row_bytes(const pd_sweep_def* d)
 {
-    // run index, each value (as the runs get it: at most ~24 characters), the
-    // success flag and a short message, the numbers (%.12g, up to 19 each).
-    return 16 + 24.0 * d->nkey + 6 + 64 + 19.0 * (7 + 2 * d->max_links);
+    // run index, each value (as the runs get it: ~20 characters), the
+    // success flag and a short message, the numbers (%.12g, ~12 each, some empty).
+    return 16 + 20.0 * d->nkey + 6 + 32 + 12.0 * (7 + 2 * d->max_links);
 }
 
 double pd_sweep_book_bytes(const pd_sweep_def* d, long rows)

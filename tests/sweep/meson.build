@@ -9,3 +9,6 @@ test('t7202-slurm', find_program('t7202-slurm.sh'), protocol: 'tap', env: test_e
 # The build id in the outputs; no resume or merge across builds (issue #23).
 test('t7203-build-id', find_program('t7203-build-id.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'sweep')
+# Output errors, tampered journals and shards, sizes up front (issue #23).
+test('t7204-sweep-reliability', find_program('t7204-sweep-reliability.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, suite: 'sweep')
