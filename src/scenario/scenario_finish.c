@@ -50,6 +50,23 @@ static const char* origin_of(const state* st, int k)
     return st->keys[k].origin ? st->keys[k].origin : ORIGIN_DEFAULT;
 }
 
+/* The layer a value came from: 0 the embedded default, 1 a file, 2 --set. */
+static int layer_of(const state* st, int k)
+{
+    const char* o = origin_of(st, k);
+    if (strncmp(o, ORIGIN_EMBEDDED, strlen(ORIGIN_EMBEDDED)) == 0 || strcmp(o, ORIGIN_DEFAULT) == 0) return 0;
+    return strncmp(o, "--set ", 6) == 0 ? 2 : 1;
+}
+
+/* A link placed by angle keeps its xd/yd only when they come from the
+ * angle's layer or a later one; a rate of the position it replaced falls away. */
+static int keep_rate(const state* st, int kb, int kt)
+{
+    for (int c = 2; c < 4; c++)
+        if (st->keys[kb + c].value && layer_of(st, kb + c) >= layer_of(st, kt)) return 1;
+    return 0;
+}
+
 #define NEED(cond, k, ...)                                              \
     do {                                                                \
         if (!(cond)) {                                                  \
@@ -194,8 +211,21 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     for (long i = 0; i < links; i++) {
         int kb = KEY_INITIAL + INIT_KINDS * (int)i;
         int kt = kb + INIT_THETA, kw = kb + INIT_OMEGA;
+        // A later layer (file over embedded default, --set over file)
+        // replaces the link's other form; both forms in one layer are an error.
+        int use_t = st->keys[kt].value != NULL, use_w = st->keys[kw].value != NULL;
         for (int c = 0; c < 4; c++) {
             int ka = c < 2 ? kt : kw;
+            if (st->keys[ka].value && st->keys[kb + c].value) {
+                int la = layer_of(st, ka), lc = layer_of(st, kb + c);
+                if (la > lc) continue;  // the angle (rate) replaces x/y (xd/yd): computed below
+                if (lc > la) {
+                    if (c < 2) use_t = 0;
+                    else use_w = 0;
+                    continue;
+                }
+            }
+            if ((c < 2 ? !use_t : !use_w) && st->keys[ka].value) continue;
             NEED(!(st->keys[ka].value && st->keys[kb + c].value), later(st, ka, kb + c),
                  "cannot be combined with %s of the same link (%s): give the link by angle or by"
                  " coordinates",
@@ -204,15 +234,15 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         }
         double* q = pos + 2 * i;
         double* v = vel + 2 * i;
-        if (st->keys[kt].value) {
+        if (use_t) {
             double th;
             TRY(get_real(st, kt, &th, err, errlen));
             q[0] = length[i] * sin(th * M_PI / 180);
             q[1] = -length[i] * cos(th * M_PI / 180);
-            if (!st->keys[kw].value && !st->keys[kb + 2].value && !st->keys[kb + 3].value)
+            if (!use_w && !keep_rate(st, kb, kt))
                 v[0] = v[1] = 0;
         }
-        if (st->keys[kw].value) {
+        if (use_w) {
             double w;
             TRY(get_real(st, kw, &w, err, errlen));
             w *= M_PI / 180;
