@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 #include <unistd.h>
 
@@ -29,7 +30,9 @@ struct pdv_encoder {
     int                width, height;  // frames passed in, px
     int                pw, ph;         // encoded (even) size, px
     long               nframe;         // frames sent
-    int                created;        // tmp exists on disk
+    int                created;        // af is open (a temporary, or the device written in place)
+    pdr_afile          af;             // the output, by afile.h's rules
+    AVIOContext*       pb;             // over af.fp (custom I/O: the muxer never opens a name)
     char*              path;           // final name
     char*              tmp;            // temporary name
     char               codec[32];      // encoder in use
@@ -120,10 +123,67 @@ static int open_codec(pdv_encoder* e, const char* name, const pdv_settings* s)
     return 0;
 }
 
+/* libav writes through af's FILE*: a temporary renamed over a regular file,
+ * a device or FIFO written in place (afile.h), never a name of its own. */
+#if LIBAVFORMAT_VERSION_MAJOR >= 61
+#define PDV_AVIO_BUF const uint8_t*  // FFmpeg 7 made the buffer const
+#else
+#define PDV_AVIO_BUF uint8_t*
+#endif
+static int avio_write_cb(void* user, PDV_AVIO_BUF buf, int n)
+{
+    FILE* fp = user;
+    errno = 0;
+    if (fwrite(buf, 1, (size_t)n, fp) != (size_t)n) return AVERROR(errno ? errno : EIO);
+    return n;
+}
+
+static int64_t avio_seek_cb(void* user, int64_t off, int whence)
+{
+    FILE* fp = user;
+    if (whence & AVSEEK_SIZE) {
+        struct stat sb;
+        if (fflush(fp) != 0 || fstat(fileno(fp), &sb) != 0) return AVERROR(errno);
+        return S_ISREG(sb.st_mode) ? (int64_t)sb.st_size : AVERROR(ENOSYS);
+    }
+    if (fseeko(fp, (off_t)off, whence & ~AVSEEK_FORCE) != 0) return AVERROR(errno);
+    return (int64_t)ftello(fp);
+}
+
+int pdv_avio_open(AVIOContext** pb, FILE* fp)
+{
+    enum { BUF = 1 << 16 };
+    unsigned char* buf = av_malloc(BUF);
+    if (!buf) return AVERROR(ENOMEM);
+    // A pipe or a character device cannot seek: muxers that must (MP4's
+    // index) then say so instead of writing garbage.
+    int seekable = ftello(fp) >= 0 && fseeko(fp, 0, SEEK_CUR) == 0;
+    *pb = avio_alloc_context(buf, BUF, 1, fp, NULL, avio_write_cb, seekable ? avio_seek_cb : NULL);
+    if (!*pb) {
+        av_free(buf);
+        return AVERROR(ENOMEM);
+    }
+    if (!seekable) (*pb)->seekable = 0;
+    return 0;
+}
+
+/* Flushes and frees pb; its write error, if any. */
+int pdv_avio_close(AVIOContext** pb)
+{
+    if (!*pb) return 0;
+    avio_flush(*pb);
+    int r = (*pb)->error;
+    av_freep(&(*pb)->buffer);
+    avio_context_free(pb);
+    return r < 0 ? r : 0;
+}
+
 static void release(pdv_encoder* e)
 {
     pdv_gif_free(e->gif);
-    if (e->oc && e->oc->pb) avio_closep(&e->oc->pb);
+    if (e->oc) e->oc->pb = NULL;
+    pdv_avio_close(&e->pb);
+    if (e->created) pdr_afile_abort(&e->af);
     avformat_free_context(e->oc);
     avcodec_free_context(&e->cc);
     av_frame_free(&e->frame);
@@ -138,9 +198,7 @@ static void release(pdv_encoder* e)
 void pdv_encoder_abort(pdv_encoder* e)
 {
     if (!e) return;
-    if (e->oc && e->oc->pb) avio_closep(&e->oc->pb);
-    if (e->created) unlink(e->tmp);
-    release(e);
+    release(e);  // the temporary removed, a device left as it is
 }
 
 int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
@@ -193,6 +251,12 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
         r = pdv_gif_open(&e->gif, path, e->tmp, e->width, e->height, e->pw, e->ph, s->fps, s->comment,
                          err, errlen);
         if (r < 0) goto fail;
+        if ((r = pdr_afile_open(&e->af, path)) < 0) {
+            set_err(err, errlen, "cannot create", path, AVERROR(-r));
+            r = AVERROR(-r);
+            goto fail;
+        }
+        e->created = 1;
         snprintf(e->codec, sizeof e->codec, "gif");
         *out = e;
         return 0;
@@ -285,15 +349,25 @@ int pdv_encoder_open(pdv_encoder** out, const char* path, const pdv_settings* s,
         if (!e->pad) goto fail_nomem;
     }
 
-    r = avio_open(&e->oc->pb, e->tmp, AVIO_FLAG_WRITE);
-    if (r < 0) {
-        set_err(err, errlen, "cannot create", path, r);
+    if ((r = pdr_afile_open(&e->af, path)) < 0) {
+        set_err(err, errlen, "cannot create", path, AVERROR(-r));
         goto fail;
     }
     e->created = 1;
+    if ((r = pdv_avio_open(&e->pb, e->af.fp)) < 0) {
+        set_err(err, errlen, "cannot create", path, r);
+        goto fail;
+    }
+    e->oc->pb = e->pb;
+    e->oc->flags |= AVFMT_FLAG_CUSTOM_IO;
+    // MP4's faststart reads the file back by this name: the temporary
+    // afile chose (beside a symlink's target, not beside the link).
+    av_freep(&e->oc->url);
+    if (!(e->oc->url = av_strdup(e->af.tmp ? e->af.tmp : path))) goto fail_nomem;
     if (s->comment && *s->comment) av_dict_set(&e->oc->metadata, "comment", s->comment, 0);
     AVDictionary* mopt = NULL;
-    if (e->kind == K_MP4) av_dict_set(&mopt, "movflags", "+faststart", 0);
+    // A device or FIFO written in place cannot be read back: no faststart there.
+    if (e->kind == K_MP4 && e->af.tmp) av_dict_set(&mopt, "movflags", "+faststart", 0);
     if (e->kind == K_APNG) av_dict_set(&mopt, "plays", "0", 0);  // loop forever
     av_dict_set(&mopt, "fflags", "+bitexact", 0);
     r = avformat_write_header(e->oc, &mopt);
@@ -439,18 +513,36 @@ int pdv_encoder_write(pdv_encoder* e, const uint8_t* rgba, int stride, char* err
     return drain(e, err, errlen);
 }
 
+/* Flushes af and renames it into place (or leaves the device written). */
+static int commit(pdv_encoder* e, int r, char* err, size_t errlen)
+{
+    int c = pdv_avio_close(&e->pb);
+    if (e->oc) e->oc->pb = NULL;
+    if (r >= 0 && c < 0) {
+        set_err(err, errlen, "write failed", e->path, c);
+        r = c;
+    }
+    if (r < 0) {
+        pdv_encoder_abort(e);
+        return r;
+    }
+    e->created = 0;
+    int a = pdr_afile_commit(&e->af);
+    if (a < 0) {
+        r = AVERROR(-a);
+        set_err(err, errlen, "write failed", e->path, r);
+    }
+    release(e);
+    return r;
+}
+
 int pdv_encoder_close(pdv_encoder* e, char* err, size_t errlen)
 {
     if (e->gif) {
-        int r = pdv_gif_finish(e->gif, &e->created, err, errlen);
-        if (r < 0) {
-            pdv_encoder_abort(e);
-            return r;
-        }
-        r = pdr_afile_rename(e->tmp, e->path);
-        if (r < 0) set_err(err, errlen, "cannot rename into place", e->path, r);
-        release(e);
-        return r;
+        int r = pdv_avio_open(&e->pb, e->af.fp);
+        if (r < 0) set_err(err, errlen, "cannot create", e->path, r);
+        if (r >= 0) r = pdv_gif_finish(e->gif, e->pb, err, errlen);
+        return commit(e, r, err, errlen);
     }
     int r = avcodec_send_frame(e->cc, NULL);
     if (r < 0) set_err(err, errlen, "flushing the encoder failed", e->path, r);
@@ -459,18 +551,7 @@ int pdv_encoder_close(pdv_encoder* e, char* err, size_t errlen)
         r = av_write_trailer(e->oc);
         if (r < 0) set_err(err, errlen, "cannot finish the file", e->path, r);
     }
-    if (r >= 0) {
-        r = avio_closep(&e->oc->pb);
-        if (r < 0) set_err(err, errlen, "write failed", e->path, r);
-    }
-    if (r < 0) {
-        pdv_encoder_abort(e);
-        return r;
-    }
-    r = pdr_afile_rename(e->tmp, e->path);
-    if (r < 0) set_err(err, errlen, "cannot rename into place", e->path, r);
-    release(e);
-    return r;
+    return commit(e, r, err, errlen);
 }
 
 const char* pdv_encoder_note(const pdv_encoder* e) { return e->note; }

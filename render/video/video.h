@@ -13,8 +13,11 @@
  * (BT.709, limited range; own fixed-point code with a flat-block shortcut)
  * and hands it to libx264, which keeps only its small
  * look-ahead, so memory does not grow with the frame count.  The file is
- * written under a temporary name (afile.h) and renamed by
- * pdv_encoder_close(); pdv_encoder_abort() removes it.  Output is
+ * written by afile.h's rules through a custom AVIOContext on its FILE*: a
+ * regular file under a temporary name renamed by pdv_encoder_close() (and
+ * removed by pdv_encoder_abort()), a device or FIFO in place (MP4 then
+ * without faststart, which reads the file back; a FIFO cannot seek, so MP4
+ * into one fails with the muxer's words), a symlink's target, never the link.  Output is
  * deterministic on one machine: x264 runs single-threaded (its frame threads
  * are not), and codec and muxer run bit-exact (no version tag).  H.264 wants
  * even sizes, so an odd width or height is padded by one repeated edge

@@ -221,9 +221,8 @@ static int drain_frames(const avf_fns* a, AVFilterContext* sink, AVFrame* f, gif
     }
 }
 
-int pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen)
+int pdv_gif_finish(pdv_gif* g, AVIOContext* pb, char* err, size_t errlen)
 {
-    *created = 0;
     AVFrame* pal = av_frame_alloc();
     AVFrame* f = av_frame_alloc();
     AVFilterGraph* ug = NULL;
@@ -281,8 +280,8 @@ int pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen)
     o.st->avg_frame_rate = o.st->r_frame_rate = o.cc->framerate;
     if ((r = avcodec_parameters_from_context(o.st->codecpar, o.cc)) < 0) goto fail;
     what = "cannot create";
-    if ((r = avio_open(&o.oc->pb, g->tmp, AVIO_FLAG_WRITE)) < 0) goto fail;
-    *created = 1;
+    o.oc->pb = pb;  // the caller's (afile.h's rules), flushed and freed by the caller
+    o.oc->flags |= AVFMT_FLAG_CUSTOM_IO;
     AVDictionary* mopt = NULL;
     av_dict_set(&mopt, "loop", "0", 0);  // forever, as a README animation should
     r = avformat_write_header(o.oc, &mopt);
@@ -311,10 +310,11 @@ int pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen)
     what = "cannot finish the file";
     if ((r = av_write_trailer(o.oc)) < 0) goto fail;
     what = "write failed";
-    r = avio_closep(&o.oc->pb);
+    avio_flush(pb);
+    r = pb->error < 0 ? pb->error : 0;
 fail:
     if (r < 0) say(err, errlen, g->path, what, r);
-    if (o.oc && o.oc->pb) avio_closep(&o.oc->pb);
+    if (o.oc) o.oc->pb = NULL;
     avformat_free_context(o.oc);
     avcodec_free_context(&o.cc);
     av_packet_free(&o.pkt);

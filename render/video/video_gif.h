@@ -14,6 +14,9 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+
+#include <libavformat/avio.h>
 
 typedef struct pdv_gif pdv_gif;
 
@@ -22,8 +25,15 @@ typedef struct pdv_gif pdv_gif;
 int  pdv_gif_open(pdv_gif** g, const char* path, const char* tmp, int w, int h, int ow, int oh,
                   int fps, const char* comment, char* err, size_t errlen);
 int  pdv_gif_write(pdv_gif* g, const uint8_t* rgba, int stride, char* err, size_t errlen);
-/* Writes the whole file into tmp; 1 in *created once tmp exists. */
-int  pdv_gif_finish(pdv_gif* g, int* created, char* err, size_t errlen);
+/* Writes the whole file into pb (the caller's: opened by pdv_avio_open on
+ * the output's afile, flushed here, freed by the caller). */
+int  pdv_gif_finish(pdv_gif* g, AVIOContext* pb, char* err, size_t errlen);
 void pdv_gif_free(pdv_gif* g);
+
+/* (video.c) An AVIOContext writing to fp (seekable when fp is), for a
+ * muxer under AVFMT_FLAG_CUSTOM_IO; pdv_avio_close flushes it, frees it
+ * and returns its write error. */
+int  pdv_avio_open(AVIOContext** pb, FILE* fp);
+int  pdv_avio_close(AVIOContext** pb);
 
 #endif

@@ -3,6 +3,9 @@
  * (PSNR against the source), repeatability, odd sizes, the MPEG-4 fallback,
  * and that failures leave no file behind. */
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
@@ -166,6 +169,66 @@ static int count_entries(const char* dir)
     return n;
 }
 
+/* Outputs by afile.h's rules (issue 23): a device or FIFO written in place,
+ * a symlink's target replaced and the link kept, only regular files renamed over. */
+static void test_targets(const char* dir, const pdv_settings* s0)
+{
+    char err[512] = "", ref[4200], fifo[4200], got[4200], link[4200], target[4200];
+    pdv_settings s = *s0;
+    snprintf(ref, sizeof ref, "%s/ref.gif", dir);
+    int r = encode(ref, &s, 6, NULL, 0, NULL, err, sizeof err);
+    ok(r == 0, "GIF into a regular file (%s)", err);
+    // a FIFO with a reader: stays a FIFO, the reader gets the same bytes
+    snprintf(fifo, sizeof fifo, "%s/pipe.gif", dir);
+    snprintf(got, sizeof got, "%s/from_pipe.gif", dir);
+    r = mkfifo(fifo, 0600);
+    pid_t pid = r == 0 ? fork() : -1;
+    if (pid == 0) {
+        int in = open(fifo, O_RDONLY), out = open(got, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        char buf[4096];
+        ssize_t k;
+        while (in >= 0 && out >= 0 && (k = read(in, buf, sizeof buf)) > 0)
+            if (write(out, buf, (size_t)k) != k) _exit(1);
+        _exit(0);
+    }
+    r = pid > 0 ? encode(fifo, &s, 6, NULL, 0, NULL, err, sizeof err) : -1;
+    int status = 0;
+    if (pid > 0) waitpid(pid, &status, 0);
+    struct stat sb;
+    ok(r == 0 && lstat(fifo, &sb) == 0 && S_ISFIFO(sb.st_mode) && same_file(ref, got),
+       "GIF into a FIFO: written in place, still a FIFO, its reader got the same bytes (%d: %s)", r, err);
+    // MP4 through a symlink to /dev/null: in place (no faststart pass), /dev/null untouched
+    snprintf(link, sizeof link, "%s/null.mp4", dir);
+    r = symlink("/dev/null", link);
+    r = r == 0 ? encode(link, &s, 6, NULL, 0, NULL, err, sizeof err) : -1;
+    ok(r == 0 && stat("/dev/null", &sb) == 0 && S_ISCHR(sb.st_mode) && lstat(link, &sb) == 0 && S_ISLNK(sb.st_mode),
+       "MP4 into a link to /dev/null: /dev/null stays a device, the link a link (%d: %s)", r, err);
+    // a link to a regular file in another directory: the file replaced there, the link kept
+    char sub[4200];
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    mkdir(sub, 0700);
+    snprintf(target, sizeof target, "%s/sub/real.mp4", dir);
+    snprintf(link, sizeof link, "%s/link.mp4", dir);
+    FILE* fp = fopen(target, "w");
+    if (fp) fclose(fp);
+    r = symlink(target, link);
+    r = r == 0 ? encode(link, &s, 6, NULL, 0, NULL, err, sizeof err) : -1;
+    probe p;
+    memset(&p, 0, sizeof p);
+    int rr = r == 0 ? read_video(target, &p) : -1;
+    ok(r == 0 && lstat(link, &sb) == 0 && S_ISLNK(sb.st_mode) && rr == 0 && p.decoded == 6,
+       "MP4 through a link to a file elsewhere: the link kept, its target a 6-frame video (%d: %s)", r, err);
+    free_probe(&p);
+    unlink(ref);
+    unlink(fifo);
+    unlink(got);
+    unlink(link);
+    unlink(target);
+    snprintf(link, sizeof link, "%s/null.mp4", dir);
+    unlink(link);
+    rmdir(sub);
+}
+
 int main(void)
 {
     char dir[] = "/tmp/pd_test_video.XXXXXX";
@@ -183,6 +246,7 @@ int main(void)
     s.height = H;
     s.fps = 15;
 
+    test_targets(dir, &s);
     int r = encode(a, &s, N, note, sizeof note, codec, err, sizeof err);
     ok(r == 0, "encode %d frames of %dx%d (%d: %s)", N, W, H, r, err);
     ok(strcmp(codec, "libx264") == 0 && note[0] == '\0', "libx264, no note ('%s', '%s')", codec,
