@@ -12,6 +12,7 @@
 #include "io/afile.h"
 #include "compare/compare_priv.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <json-c/json.h>
 #include <nettle/sha2.h>
@@ -45,15 +46,43 @@ int pdc_hashlib_read(const char* path, pdc_hashlib** lib, char* err, size_t errl
     char buf[1 << 14];
     size_t n;
     enum json_tokener_error je = json_tokener_continue;
-    long total = 0;
+    long total = 0, line = 1, tail_line = 0;
+    char tail[24] = "";
     while (tok && (n = fread(buf, 1, sizeof buf, f)) > 0) {
         total += (long)n;
         o = json_tokener_parse_ex(tok, buf, (int)n);
         je = json_tokener_get_error(tok);
         if (je != json_tokener_continue || total > (64L << 20)) break;
+        for (size_t i = 0; i < n; i++) line += buf[i] == '\n';
+    }
+    if (o && je == json_tokener_success) {
+        // Only blanks may follow the object: text after it is a file that
+        // is not what it seems (two libraries pasted together, a stray edit).
+        size_t off = json_tokener_get_parse_end(tok);
+        for (size_t i = 0; i < off && i < n; i++) line += buf[i] == '\n';
+        for (;;) {
+            for (size_t i = off; i < n && !tail_line; i++) {
+                if (buf[i] == '\n') line++;
+                else if (!isspace((unsigned char)buf[i])) {
+                    tail_line = line;
+                    size_t k = 0;
+                    while (i + k < n && k < sizeof tail - 1 && buf[i + k] != '\n' && buf[i + k] != '\r') k++;
+                    memcpy(tail, buf + i, k);
+                    tail[k] = 0;
+                }
+            }
+            if (tail_line || total > (64L << 20) || (n = fread(buf, 1, sizeof buf, f)) == 0) break;
+            total += (long)n;
+            off = 0;
+        }
     }
     fclose(f);
     if (tok) json_tokener_free(tok);
+    if (tail_line) {
+        json_object_put(o);
+        snprintf(err, errlen, "--hashes %s:%ld: text after the JSON object: '%s'", path, tail_line, tail);
+        return -EINVAL;
+    }
     if (!o || je != json_tokener_success) {
         json_object_put(o);
         snprintf(err, errlen, "--hashes %s: not valid JSON%s%s", path, je != json_tokener_success ? ": " : "",

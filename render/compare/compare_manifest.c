@@ -55,14 +55,27 @@ static int parse_pixels(const char* t, pdc_rule* r)
     char* end;
     errno = 0;
     long k = strtol(t, &end, 10);
-    if (end == t || *end || errno || k < 0) return -1;
+    if (end == t || *end || errno || k < 0 || t[0] == '+') return -1;
     r->max_pixels = k;
+    return 0;
+}
+
+/* A whole decimal integer from lo to hi (no wrap-around: 2^32 + 1 is not 1). */
+static int parse_int(const char* t, long lo, long hi, int* out)
+{
+    char* end;
+    errno = 0;
+    long v = strtol(t, &end, 10);
+    if (end == t || *end || errno || v < lo || v > hi) return -1;
+    *out = (int)v;
     return 0;
 }
 
 static int is_pixel_spec(const char* t)
 {
     if (strcmp(t, "-") == 0) return 1;
+    // A signed number is a pixel budget written wrong, not the reason.
+    if ((t[0] == '-' || t[0] == '+') && isdigit((unsigned char)t[1])) return 1;
     if (!isdigit((unsigned char)t[0])) return 0;
     for (const char* p = t; *p; p++)
         if (!isdigit((unsigned char)*p) && *p != '.' && !(*p == '%' && !p[1])) return 0;
@@ -89,6 +102,11 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
     r->ignore_aa = -1;
     char tp[4096], tr[256], tt[256];
     char* pat = next_token(&s, tp, sizeof tp);
+    size_t pl = strlen(pat);
+    // "tolerance: 5" would be a rule for files named "tolerance:".
+    if (pl > 1 && pat[pl - 1] == ':')
+        return bad(err, errlen, path, line, "'%s': a 'key: value' line; a rule is PATTERN RMS [PIXELS]"
+                   " [OPTIONS] [REASON]", pat);
     char* rms = next_token(&s, tr, sizeof tr);
     if (!rms) return bad(err, errlen, path, line, "'%s': needs a pattern and an RMS tolerance "
                          "(or '-')", pat);
@@ -102,7 +120,7 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
     char* t = next_token(&s, tt, sizeof tt);
     if (t && is_pixel_spec(t)) {
         if (parse_pixels(t, r) < 0)
-            return bad(err, errlen, path, line, "pixels '%s': expected N, P%% (0 to 100) or '-'", t);
+            return bad(err, errlen, path, line, "pixels '%s': expected N >= 0, P%% (0 to 100) or '-'", t);
         rest = s;
         t = next_token(&s, tt, sizeof tt);
     }
@@ -117,10 +135,23 @@ static int parse_line(char* s, const char* path, int line, pdc_rule* r, char* er
             r->ignore_aa = t[3] == '1';
         } else if (strncmp(t, "mask=", 5) == 0) {
             pdc_rect q;
-            char tail;
-            if (sscanf(t + 5, "%d,%d,%d,%d%c", &q.x, &q.y, &q.w, &q.h, &tail) != 4 || q.x < 0
-                || q.y < 0 || q.w <= 0 || q.h <= 0)
-                return bad(err, errlen, path, line, "'%s': expected mask=X,Y,W,H (X, Y >= 0; W, H > 0)", t);
+            char f[4][32];
+            int nf = 0, okf = 1;
+            for (const char* p = t + 5; okf && nf < 4; nf++) {
+                const char* c = strchr(p, ',');
+                size_t len = c ? (size_t)(c - p) : strlen(p);
+                okf = len < sizeof f[0] && (nf < 3 ? c != NULL : c == NULL);
+                if (okf) {
+                    memcpy(f[nf], p, len);
+                    f[nf][len] = 0;
+                }
+                p = c ? c + 1 : p + len;
+            }
+            // Each a whole number that fits (an image is at most 2^24 px a side).
+            if (!okf || nf != 4 || parse_int(f[0], 0, 1L << 24, &q.x) < 0 || parse_int(f[1], 0, 1L << 24, &q.y) < 0
+                || parse_int(f[2], 1, 1L << 24, &q.w) < 0 || parse_int(f[3], 1, 1L << 24, &q.h) < 0)
+                return bad(err, errlen, path, line, "'%s': expected mask=X,Y,W,H (whole numbers: X, Y from 0,"
+                           " W, H from 1, each at most 16777216)", t);
             if (r->nrect == PDC_MAX_RECTS)
                 return bad(err, errlen, path, line, "'%s': more than 16 mask rectangles", t);
             r->rect[r->nrect++] = q;

@@ -50,6 +50,8 @@ static const char* origin_of(const state* st, int k)
     return st->keys[k].origin ? st->keys[k].origin : ORIGIN_DEFAULT;
 }
 
+#define PD_MAX_ANGLE_DEG 1e6  // |theta| allowed: 1e6 degrees keeps ~1e-10 degrees of precision
+
 /* The layer a value came from: 0 the embedded default, 1 a file, 2 --set. */
 static int layer_of(const state* st, int k)
 {
@@ -237,6 +239,9 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         if (use_t) {
             double th;
             TRY(get_real(st, kt, &th, err, errlen));
+            // sin(1e16 degrees) is noise: the angle has no digits left below a turn.
+            NEED(fabs(th) <= PD_MAX_ANGLE_DEG, kt, "must be from -1e6 to 1e6 degrees (an angle this large has no"
+                 " precision left below a turn: reduce it modulo 360)");
             q[0] = length[i] * sin(th * M_PI / 180);
             q[1] = -length[i] * cos(th * M_PI / 180);
             if (!use_w && !keep_rate(st, kb, kt))

@@ -135,16 +135,16 @@ static const char* const initial_kind[INIT_KINDS] = {"x", "y", "xd", "yd", "thet
 /* The [initial] keys, one pattern per component (slot order), documented
  * like the fixed keys; i runs over the links. */
 static const struct key_def initial_defs[INIT_KINDS] = {
-    {"initial", "x<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+    {"initial", "x<i>", T_REAL, "l_i/sqrt(2)", "m", "-1e6 to 1e6; i = 1..links",
      "end of link i relative to the end of link i-1 (or the pivot), to the right"},
-    {"initial", "y<i>", T_REAL, "l_i/sqrt(2)", "m", "any number; i = 1..links",
+    {"initial", "y<i>", T_REAL, "l_i/sqrt(2)", "m", "-1e6 to 1e6; i = 1..links",
      "the same, upward"},
-    {"initial", "x<i>d", T_REAL, "1", "m/s", "any number; i = 1..links", "rate of x<i>"},
-    {"initial", "y<i>d", T_REAL, "-1", "m/s", "any number; i = 1..links", "rate of y<i>"},
-    {"initial", "theta<i>", T_REAL, "(x<i>,y<i>)", "deg", "any number; i = 1..links",
+    {"initial", "x<i>d", T_REAL, "1", "m/s", "-1e6 to 1e6; i = 1..links", "rate of x<i>"},
+    {"initial", "y<i>d", T_REAL, "-1", "m/s", "-1e6 to 1e6; i = 1..links", "rate of y<i>"},
+    {"initial", "theta<i>", T_REAL, "(x<i>,y<i>)", "deg", "-1e6 to 1e6; i = 1..links",
      "absolute angle of link i from the downward vertical, counter-clockwise positive;"
      " instead of x<i>, y<i> (never with them)"},
-    {"initial", "omega<i>", T_REAL, "0", "deg/s", "any number; i = 1..links",
+    {"initial", "omega<i>", T_REAL, "0", "deg/s", "-1e6 to 1e6; i = 1..links",
      "rate of theta<i>; instead of x<i>d, y<i>d"},
 };
 

@@ -20,3 +20,6 @@ test('t9106-exit-codes', find_program('t9106-exit-codes.sh'), protocol: 'tap', e
 # one command context: the font (PENDULUM_FONT_FILE, its fallback) for every command that draws
 test('t9107-font', find_program('t9107-font.sh'), protocol: 'tap', env: test_env,
      timeout: 300, depends: [pendulum_exe, pendulum_module], suite: 'cli')
+# no silent values: masks, pixel budgets, manifest lines, hash libraries, angles (issue #23, class 5)
+test('t9108-no-silent-values', find_program('t9108-no-silent-values.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module], suite: 'cli')
