@@ -26,6 +26,7 @@ typedef struct ring {
     int             video_done[PDR_MAX_VIDEO];  // frames encoded per file (nframe when unused)
     int             stop;        // a stage failed
     int             failed;      // enum pdr_stage of the first failure
+    int             code;        // its code (-errno or AVERROR: ENOMEM stays ENOMEM, ENOSPC ENOSPC)
     char            err[512];    // its message
 } ring;
 
@@ -46,20 +47,21 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static void fail_locked(ring* rg, int stage_id, const char* msg)
+static void fail_locked(ring* rg, int stage_id, int code, const char* msg)
 {
     if (!rg->stop) {
         rg->stop = 1;
         rg->failed = stage_id;
+        rg->code = code < 0 ? code : -EIO;
         snprintf(rg->err, sizeof rg->err, "%s", msg);
     }
     pthread_cond_broadcast(&rg->cv);
 }
 
-static void fail(ring* rg, int stage_id, const char* msg)
+static void fail(ring* rg, int stage_id, int code, const char* msg)
 {
     pthread_mutex_lock(&rg->mu);
-    fail_locked(rg, stage_id, msg);
+    fail_locked(rg, stage_id, code, msg);
     pthread_mutex_unlock(&rg->mu);
 }
 
@@ -99,7 +101,7 @@ static void* png_main(void* arg)
         sg->busy += now_s() - t;
         pthread_mutex_lock(&rg->mu);
         if (r < 0) {
-            fail_locked(rg, PDR_STAGE_PNG, msg);
+            fail_locked(rg, PDR_STAGE_PNG, r, msg);
         } else {
             rg->png_done = k + 1;
             pthread_cond_broadcast(&rg->cv);
@@ -130,7 +132,7 @@ static void* video_main(void* arg)
         sg->busy += now_s() - t;
         pthread_mutex_lock(&rg->mu);
         if (r < 0) {
-            fail_locked(rg, PDR_STAGE_VIDEO, msg);
+            fail_locked(rg, PDR_STAGE_VIDEO, r, msg);
         } else {
             rg->video_done[sg->index] = k + 1;
             pthread_cond_broadcast(&rg->cv);
@@ -244,7 +246,7 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
         vs.height = s->height;
         r = pdv_encoder_open(&vid->enc, vpath[i], &vs, msg, sizeof msg);
         if (r < 0) {
-            fail(&rg, PDR_STAGE_VIDEO, msg);
+            fail(&rg, PDR_STAGE_VIDEO, r, msg);
             goto done;
         }
         if (!st->codec[0]) {
@@ -252,14 +254,14 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
             snprintf(st->note, sizeof st->note, "%s", pdv_encoder_note(vid->enc));
         }
         if (pthread_create(&vid->thread, NULL, video_main, vid) != 0) {
-            fail(&rg, PDR_STAGE_VIDEO, "frames: cannot start the encoder thread");
+            fail(&rg, PDR_STAGE_VIDEO, -EAGAIN, "frames: cannot start the encoder thread");
             goto done;
         }
         vid->started = 1;
     }
     if (s->png_pattern) {
         if (pthread_create(&png.thread, NULL, png_main, &png) != 0) {
-            fail(&rg, PDR_STAGE_PNG, "frames: cannot start the PNG thread");
+            fail(&rg, PDR_STAGE_PNG, -EAGAIN, "frames: cannot start the PNG thread");
             goto done;
         }
         png.started = 1;
@@ -276,7 +278,7 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
         pdr_frame fr = { .title = NULL };
         r = source(user, k, &fr, msg, sizeof msg);
         if (r < 0) {
-            fail(&rg, PDR_STAGE_SOURCE, msg);
+            fail(&rg, PDR_STAGE_SOURCE, -EINVAL, msg);
             break;
         }
         uint8_t* px = rg.slot[k % rg.nslot];
@@ -291,7 +293,7 @@ int pdr_frames_run(const pdr_frames_settings* s, pdr_frame_fn source, void* user
         }
         st->overlay += now_s() - t2;
         if (r < 0) {
-            fail(&rg, PDR_STAGE_DRAW, msg);
+            fail(&rg, PDR_STAGE_DRAW, r, msg);
             break;
         }
         pthread_mutex_lock(&rg.mu);
@@ -313,7 +315,7 @@ done:
     if (rg.stop) {
         st->failed = rg.failed;
         if (err) snprintf(err, errlen, "%s", rg.err);
-        r = rg.failed == PDR_STAGE_SOURCE ? -EINVAL : -EIO;
+        r = rg.failed == PDR_STAGE_SOURCE ? -EINVAL : rg.code;
     } else {
         r = 0;
         if (s->progress) s->progress(s->progress_user, s->nframe, s->nframe);
@@ -326,7 +328,7 @@ fail_nomem:
 fail_draw:
     st->failed = PDR_STAGE_DRAW;
     if (err) snprintf(err, errlen, "%s", msg);
-    if (r >= 0) r = -EIO;
+    if (r >= 0) r = -ENOTSUP;  // a drawing failure, not an output error
 out:
     if (ov) pdr_overlay_destroy(ov);
     pdr_scene_destroy(sc);

@@ -76,9 +76,12 @@ static int make_target(pdr_gl* gl, int samples, GLuint* fbo, GLuint* rb)
     f->BindRenderbuffer(GL_RENDERBUFFER, *rb);
     f->RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8,
                                       gl->width, gl->height);
+    // The driver's memory running out is memory (ENOMEM), not an I/O error.
+    if (f->GetError() == GL_OUT_OF_MEMORY) return -ENOMEM;
     f->BindFramebuffer(GL_FRAMEBUFFER, *fbo);
     f->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *rb);
-    return f->CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE ? 0 : -EIO;
+    if (f->CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) return 0;
+    return f->GetError() == GL_OUT_OF_MEMORY ? -ENOMEM : -ENOTSUP;
 }
 
 int pdr_gl_create(pdr_gl** out, const pdr_gl_settings* s, char* err, size_t errlen)
@@ -122,8 +125,8 @@ int pdr_gl_create(pdr_gl** out, const pdr_gl_settings* s, char* err, size_t errl
     r = make_target(gl, 1, &gl->fbo_read, &gl->rb_read);
     if (r == 0 && gl->samples > 1) r = make_target(gl, gl->samples, &gl->fbo_draw, &gl->rb_draw);
     if (r < 0) {
-        if (err) snprintf(err, errlen, "GL: cannot make a %dx%d framebuffer with %d samples",
-                          gl->width, gl->height, gl->samples);
+        if (err) snprintf(err, errlen, "GL: cannot make a %dx%d framebuffer with %d samples%s",
+                          gl->width, gl->height, gl->samples, r == -ENOMEM ? ": out of memory" : "");
         goto fail;
     }
     if (gl->samples == 1) gl->fbo_draw = gl->fbo_read;

@@ -2,7 +2,12 @@
  * commands, one command context (cli.h) built here and handed to each.
  * `pendulum --version` and `pendulum compare` never reach this file: the
  * light launcher (launcher.c) runs them without loading the module. */
+#define _GNU_SOURCE  // pthread_setattr_default_np
 #include <errno.h>
+#include <glib.h>
+#include <malloc.h>
+#include <pthread.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,6 +39,55 @@ static void check_stdout(void)
 {
     pd_cli c = { .out = stdout, .err = stderr };
     if (pd_cli_check_stdout(&c)) _exit(PD_EXIT_OUTPUT);
+}
+
+/* GLib ends the process on what it cannot recover from (g_error): a thread
+ * that cannot be created, memory that cannot be had -- under an
+ * address-space limit, inside Pango or GIO.  That is a trap with a core, not
+ * an exit; this writer says what happened and exits as memory running out
+ * mid-run does (4), before GLib's abort.  Other levels go to GLib's writer. */
+static GLogWriterOutput on_glib_log(GLogLevelFlags level, const GLogField* fields, gsize n, gpointer user)
+{
+    if (level & G_LOG_LEVEL_ERROR) {
+        const char* msg = "";
+        for (gsize i = 0; i < n; i++)
+            if (strcmp(fields[i].key, "MESSAGE") == 0 && fields[i].length < 0) msg = fields[i].value;
+        fprintf(stderr, "pendulum: out of memory or threads (GLib: %s); lower -j or the sizes, or raise the "
+                "address-space limit\n", msg);
+        _exit(PD_EXIT_RENDER);
+    }
+    return g_log_writer_default(level, fields, n, user);
+}
+
+/* A library that gives up on memory aborts (LLVM in Mesa's llvmpipe:
+ * "LLVM ERROR: out of memory"; libstdc++'s bad_alloc): the words it printed
+ * stand, and the exit is memory running out mid-run (4), not a core. */
+static void on_abort(int sig)
+{
+    (void)sig;
+    static const char msg[] = "pendulum: a library aborted (the line above says why; under a memory limit "
+                              "that is memory running out): lower -j or the sizes, or raise the limit\n";
+    ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)w;
+    _exit(PD_EXIT_RENDER);
+}
+
+/* Under an address-space limit (ulimit -v) address space, not memory, is
+ * what runs out first: every thread reserves a stack of RLIMIT_STACK (8 MiB)
+ * and glibc a 64 MiB heap arena per thread that mallocs -- Mesa's llvmpipe,
+ * Pango, the encoder and the workers together reserved ~1 GB for a default
+ * run that touches 175 MB.  With a limit set: two arenas and 1 MiB stacks
+ * (none of the threads recurses deeply).  Without one nothing changes. */
+static void fit_address_space(void)
+{
+    struct rlimit rl;
+    if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return;
+    mallopt(M_ARENA_MAX, 2);
+    pthread_attr_t a;
+    if (pthread_attr_init(&a) == 0) {
+        if (pthread_attr_setstacksize(&a, 1 << 20) == 0) pthread_setattr_default_np(&a);
+        pthread_attr_destroy(&a);
+    }
 }
 
 static const char usage_main[] =
@@ -87,6 +141,13 @@ int pd_main(int argc, char** argv)
     // Past the file-size limit a write fails with EFBIG (an output error,
     // exit 5) instead of the signal killing the process mid-file.
     signal(SIGXFSZ, SIG_IGN);
+    g_log_set_writer_func(on_glib_log, NULL, NULL);
+    fit_address_space();
+    struct sigaction ab;
+    memset(&ab, 0, sizeof ab);
+    ab.sa_handler = on_abort;
+    ab.sa_flags = SA_RESETHAND;
+    sigaction(SIGABRT, &ab, NULL);
     atexit(check_stdout);
     // The launcher blocks these while it loads this module (launcher.c).
     sigset_t intr;

@@ -310,7 +310,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
-    if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
+    if (run_rc == PD_ERR_INPUT || (run_rc == PD_ERR_NOMEM && res->run.message[0]))
+        snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
     if (ps->errlog) {
         if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
@@ -359,7 +360,9 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         memset(&as, 0, sizeof as);
         char msg[1024] = "";
         t0 = now_s();
-        int r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
+        int r = pd_preflight_address_space(sc, msg, sizeof msg);
+        if (r == 0)
+            r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
                                        &as, msg, sizeof msg));
         res->timing[PD_T_ANIMATION] = now_s() - t0;
         pd_outdir_unstage(msg);

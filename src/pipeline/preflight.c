@@ -13,6 +13,7 @@
  * frame: the GL read-back, the overlay, the PNG rows and the encoder's
  * planes. */
 enum { FRAME_SLOTS = 4, FRAME_BUFFERS = 4 };
+#define PD_ANIM_ADDRESS_BASE (40.0 * 1024 * 1024)  // bytes of address space GL and the encoder reserve
 
 static double read_cgroup_limit(void)
 {
@@ -108,6 +109,33 @@ int pd_preflight_memory(const pd_scenario* sc, int figures, int animation, char*
              "%s, or raise [output] max_memory", t, what, tr, sc->solver.samples, 10 * sc->model.links + 5,
              sc->model.links, fr, fg, big);
     return PD_ERR_INPUT;
+}
+
+int pd_preflight_address_space(const pd_scenario* sc, char* err, size_t errlen)
+{
+    struct rlimit rl;
+    if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return 0;
+    FILE* f = fopen("/proc/self/statm", "r");
+    unsigned long pages = 0;
+    int got = f && fscanf(f, "%lu", &pages) == 1;
+    if (f) fclose(f);
+    long page = sysconf(_SC_PAGESIZE);
+    if (!got || page <= 0) return 0;
+    double used = (double)pages * (double)page, room = (double)rl.rlim_cur - used;
+    // The GL context (Mesa's llvmpipe: its threads, LLVM's compiler), the
+    // encoder and the frame ring: measured ~60 MB above a run without
+    // animation at 700 x 700, plus the ring itself.
+    double px = (double)sc->animation.width * sc->animation.height * 4;
+    double need = PD_ANIM_ADDRESS_BASE + FRAME_SLOTS * FRAME_BUFFERS * px * (sc->animation.msaa > 1 ? sc->animation.msaa : 1);
+    if (room >= need) return 0;
+    char r[32], n[32], l[32];
+    human(r, sizeof r, room > 0 ? room : 0);
+    human(n, sizeof n, need);
+    human(l, sizeof l, (double)rl.rlim_cur);
+    snprintf(err, errlen, "the address-space limit (%s, ulimit -v) leaves %s; the animation needs about %s"
+             " (GL, encoder, frame ring): raise the limit, lower [animation] width, height or msaa, or turn off"
+             " [output] frames and video", l, r, n);
+    return PD_ERR_NOMEM;
 }
 
 int pd_preflight_start(const pd_model* m, const pd_scenario* sc, const double* y0, const double* yp0,

@@ -35,6 +35,11 @@ typedef struct pd_preflight_need {
 double pd_preflight_auto_budget(double* from);
 void   pd_preflight_estimate(const pd_scenario* sc, int figures, int animation, pd_preflight_need* need);
 int    pd_preflight_memory(const pd_scenario* sc, int figures, int animation, char* err, size_t errlen);
+/* Under an address-space limit (RLIMIT_AS), whether what is left of it
+ * holds the animation (GL, encoder, frame ring): PD_ERR_NOMEM with the
+ * numbers in err before Mesa is entered (it does not survive its own
+ * allocations failing), 0 otherwise or without a limit. */
+int    pd_preflight_address_space(const pd_scenario* sc, char* err, size_t errlen);
 int    pd_preflight_start(const pd_model* m, const pd_scenario* sc, const double* y0, const double* yp0,
                           char* err, size_t errlen);
 

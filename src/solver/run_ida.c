@@ -158,7 +158,15 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     pd_dae_id(ctx.form, m, s->errtest_lam, s->errtest_nu, N_VGetArrayPointer(id));
 
     rc = PD_ERR_SOLVER;
-    if (IDAInit(mem, res_fn, s->t0, yy, yp) != IDA_SUCCESS) goto fail;
+    // IDAInit clones yy for its history arrays: under an address-space
+    // limit that is where memory runs out, and it is memory, not the solver.
+    int f = IDAInit(mem, res_fn, s->t0, yy, yp);
+    if (f != IDA_SUCCESS) {
+        rc = f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDAInit (%s%d)",
+                 f == IDA_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag " , f);
+        goto fail;
+    }
     IDASetErrHandlerFn(mem, err_fn, &ctx);
     IDASetUserData(mem, &ctx);
     if (ctx.form == PD_FORM_HA_INDEX1) {
@@ -179,10 +187,20 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     IDASetMaxNumSteps(mem, s->max_steps);
     if (s->nonlin_conv_coef > 0) IDASetNonlinConvCoef(mem, s->nonlin_conv_coef);
     IDASetStopTime(mem, s->tf);
-    if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
+    if ((f = IDASetLinearSolver(mem, LS, A)) != IDA_SUCCESS) {
+        rc = f == IDALS_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDASetLinearSolver (%s%d)",
+                 f == IDALS_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag ", f);
+        goto fail;
+    }
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
     N_VGetArrayPointer(yq)[0] = 0.0;
-    if (IDAQuadInit(mem, quad_fn, yq) != IDA_SUCCESS) goto fail;
+    if ((f = IDAQuadInit(mem, quad_fn, yq)) != IDA_SUCCESS) {
+        rc = f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDAQuadInit (%s%d)",
+                 f == IDA_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag " , f);
+        goto fail;
+    }
     IDASetQuadErrCon(mem, SUNTRUE);
     // The work is a sum of positive terms: relative control, with an
     // absolute floor in joules at the state's atol.
@@ -192,9 +210,13 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* rootsfound = NULL;
     char total_why[160];
     if (nroot > 0) {
-        IDARootInit(mem, nroot, root_fn);
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
-        if (!rootsfound) { rc = PD_ERR_NOMEM; goto fail; }
+        if (!rootsfound || (f = IDARootInit(mem, nroot, root_fn)) != IDA_SUCCESS) {
+            rc = !rootsfound || f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+            snprintf(rd->message, sizeof rd->message, "out of memory for IDA's %d root functions", nroot);
+            free(rootsfound);
+            goto fail;
+        }
     }
 
     double t = s->t0;

@@ -269,7 +269,13 @@ int pd_run_cvode(const pd_model* m, const pd_run_settings* s, const double* y0, 
             if (!LS) goto fail;
         }
         rc = PD_ERR_SOLVER;
-        if (CVodeInit(mem, rhs_fn, s->t0, z) != CV_SUCCESS) goto fail;
+        // CVodeInit clones z for its history: memory, not the solver, when it fails so.
+        if ((flag = CVodeInit(mem, rhs_fn, s->t0, z)) != CV_SUCCESS) {
+            rc = flag == CV_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+            snprintf(rd->message, sizeof rd->message, "%s in CVodeInit (%s%d)",
+                     flag == CV_MEM_FAIL ? "out of memory" : "CVODE setup failed", "flag ", flag);
+            goto fail;
+        }
         CVodeSetErrHandlerFn(mem, err_fn, &ctx);
         CVodeSetUserData(mem, &ctx);
         CVodeSStolerances(mem, s->rtol, s->atol);

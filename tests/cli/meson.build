@@ -23,3 +23,6 @@ test('t9107-font', find_program('t9107-font.sh'), protocol: 'tap', env: test_env
 # no silent values: masks, pixel budgets, manifest lines, hash libraries, angles (issue #23, class 5)
 test('t9108-no-silent-values', find_program('t9108-no-silent-values.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: [pendulum_exe, pendulum_module], suite: 'cli')
+# allocation failures under an address-space limit: an exit with the reason, never a crash (issue #23, class 3)
+test('t9109-address-space', find_program('t9109-address-space.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: [pendulum_exe, pendulum_module], suite: 'cli', is_parallel: false)
