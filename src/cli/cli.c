@@ -1,3 +1,4 @@
+#define _GNU_SOURCE  // fopencookie
 #include "cli/cli.h"
 
 #include <getopt.h>
@@ -99,6 +100,93 @@ int pd_cli_vtextf(FILE* o, const char* fmt, va_list ap)
     return n;
 }
 
+/* The escaping stream: what pd_cli_vtextf does, over any text a layer below
+ * prints through the command's streams (the pipeline's summary, the run
+ * directory it names).  Line structure stays (newline, carriage return for
+ * the progress line, tab); ESC and the other controls, DEL, C1 and invalid
+ * UTF-8 become \xHH.  A sequence cut by a write waits for the next one. */
+typedef struct esc_stream {
+    FILE*         to;
+    unsigned char carry[4];  // an incomplete UTF-8 sequence (nc bytes)
+    size_t        nc;
+} esc_stream;
+
+static void esc_put(esc_stream* e, const unsigned char* u, size_t n, int final)
+{
+    for (size_t i = 0; i < n;) {
+        unsigned c = u[i];
+        if (c >= 0x80) {
+            size_t want = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc0 ? 2 : 1;
+            if (!final && want > 1 && n - i < want) {
+                memcpy(e->carry, u + i, n - i);
+                e->nc = n - i;
+                return;
+            }
+        }
+        int len = c >= 0x80 ? utf8_printable(u + i, n - i)
+                            : (c >= 0x20 && c != 0x7f) || c == '\n' || c == '\r' || c == '\t';
+        if (len) {
+            fwrite(u + i, 1, (size_t)len, e->to);
+            i += (size_t)len;
+        } else {
+            fprintf(e->to, "\\x%02x", c);
+            i++;
+        }
+    }
+}
+
+static ssize_t esc_write(void* cookie, const char* buf, size_t size)
+{
+    esc_stream* e = cookie;
+    if (e->nc) {
+        // The carried bytes and what completes them, then the rest.
+        unsigned char head[8];
+        size_t take = size < 4 ? size : 4, n = e->nc;
+        memcpy(head, e->carry, n);
+        memcpy(head + n, buf, take);
+        e->nc = 0;
+        size_t lead = n;
+        unsigned c = head[0];
+        size_t want = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : 2;
+        size_t use = want > n ? want - n : 0;
+        if (use > take) use = take;
+        esc_put(e, head, lead + use, 1);
+        buf += use;
+        size -= use;
+        if (ferror(e->to)) return -1;
+        esc_put(e, (const unsigned char*)buf, size, 0);
+        return ferror(e->to) ? -1 : (ssize_t)(size + use);
+    }
+    esc_put(e, (const unsigned char*)buf, size, 0);
+    return ferror(e->to) ? -1 : (ssize_t)size;
+}
+
+static int esc_close(void* cookie)
+{
+    esc_stream* e = cookie;
+    if (e->nc) esc_put(e, e->carry, e->nc, 1);
+    fflush(e->to);
+    free(e);
+    return 0;
+}
+
+FILE* pd_cli_escaping(FILE* to)
+{
+    esc_stream* e = calloc(1, sizeof *e);
+    if (!e) return to;
+    e->to = to;
+    cookie_io_functions_t io = { .read = NULL, .write = esc_write, .seek = NULL, .close = esc_close };
+    FILE* f = fopencookie(e, "w", io);
+    if (!f) {
+        free(e);
+        return to;
+    }
+    // Unbuffered: every write lands in `to` at once, in order with what
+    // goes there directly, and its errors show on `to` (check_stdout).
+    setvbuf(f, NULL, _IONBF, 0);
+    return f;
+}
+
 int pd_cli_textf(FILE* o, const char* fmt, ...)
 {
     va_list ap;
@@ -118,19 +206,24 @@ static double now_s(void)
 int pd_cli_check_stdout(const pd_cli* c)
 {
     errno = 0;
-    int flush_failed = fflush(c->out) != 0;
+    // c->out may be the escaping stream over stdout (pd_cli_escaping): its
+    // bytes wait in stdout's buffer, and stdout's error is the one to report.
+    int flush_failed = fflush(c->out) != 0 || (c->out != stdout && fflush(stdout) != 0);
     int e = errno;
-    if (!flush_failed && !ferror(c->out)) return 0;
+    if (!flush_failed && !ferror(c->out) && !ferror(stdout)) return 0;
     // An earlier failed write leaves only the error flag, not its cause.
     fprintf(c->err, "pendulum%s%s: cannot write to standard output: %s\n", c->cmd ? " " : "",
             c->cmd ? c->cmd : "", flush_failed && e ? strerror(e) : "a write failed");
     clearerr(c->out);
+    clearerr(stdout);
     return PD_EXIT_OUTPUT;
 }
 
 int pd_cli_progress_on(const pd_cli* c)
 {
-    return !c->quiet && c->err && isatty(fileno(c->err));
+    // err is usually the escaping stream over stderr (no descriptor of its own).
+    int fd = c->err ? fileno(c->err) : -1;
+    return !c->quiet && c->err && isatty(fd >= 0 ? fd : STDERR_FILENO);
 }
 
 void pd_cli_progress(void* cli, const char* line, int final)

@@ -61,6 +61,12 @@ const char* pd_cli_font(pd_cli* c, char* err, size_t errlen);
  * left as they are.  (JSON, XML and HTML outputs escape by their own rules.)
  * Returns what vfprintf would, or -1. */
 int         pd_cli_textf(FILE* o, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+/* A stream writing into `to` with the same escapes for everything but line
+ * structure (newline, carriage return, tab pass): the command context's out
+ * and err, so what the layers below print (the run directory they name)
+ * cannot steer the terminal either.  Unbuffered; `to` itself if it cannot
+ * be made. */
+FILE*       pd_cli_escaping(FILE* to);
 int         pd_cli_vtextf(FILE* o, const char* fmt, va_list ap);
 
 /* The one progress printer, for pd_progress_fn: an updating line on the

@@ -171,13 +171,15 @@ int pd_main(int argc, char** argv)
         .cmd       = name,
         .font_file = font && font[0] ? font : PD_FONT_FILE,
         .cancel    = &g_interrupted,
-        .out       = stdout,
-        .err       = stderr,
+        .out       = pd_cli_escaping(stdout),
+        .err       = pd_cli_escaping(stderr),
     };
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
         if (strcmp(name, commands[i].name) != 0) continue;
         int rc = commands[i].fn(&cli, argc - 1, argv + 1);
         if (commands[i].draws) pdr_text_release_globals();
+        if (cli.out != stdout) fclose(cli.out);
+        if (cli.err != stderr) fclose(cli.err);
         return rc;
     }
     fprintf(stderr, "pendulum: unknown command '%s'\n\n%s", name, usage_main);

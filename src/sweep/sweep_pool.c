@@ -47,7 +47,7 @@ static void put(line* l, const char* fmt, ...)
     va_list ap;
     for (;;) {
         va_start(ap, fmt);
-        int k = vsnprintf(l->s + l->n, l->cap - l->n, fmt, ap);
+        int k = vsnprintf(l->s ? l->s + l->n : NULL, l->cap - l->n, fmt, ap);  // NULL + 0 is UB
         va_end(ap);
         if (k < 0) {
             l->oom = 1;

@@ -43,3 +43,18 @@ fuzz_video = executable('fuzz_video', 'fuzz_video.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: [avcodec_dep, avformat_dep, avutil_dep, swscale_dep])
+
+# What a sweep reads back (issue 23): the definition, journal rows, shard
+# metadata.  src/sweep compiled here with coverage; the pipeline below it
+# from the project's own libraries.
+fuzz_sweep_lib = static_library('pd_sweep_fuzz', files('../../src/sweep/sweep_def.c', '../../src/sweep/sweep_pool.c',
+                                                       '../../src/sweep/sweep_table.c'),
+  include_directories: layer_inc['src/sweep'], implicit_include_directories: false,
+  c_args: fuzz_lib_flags,
+  dependencies: [pd_pipeline_dep, inih_dep])
+fuzz_sweep = executable('fuzz_sweep', 'fuzz_sweep.c',
+  include_directories: layer_inc['src/sweep'], implicit_include_directories: false,
+  link_with: fuzz_sweep_lib,
+  c_args: fuzz_flags + ['-g'],
+  link_args: fuzz_flags,
+  dependencies: [pd_pipeline_dep, inih_dep, jsonc_dep])

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Builds the fuzzers with clang and runs each briefly from a copy of its seed
-# corpus: the scenario reader, the PNG loader and the video reader, SECONDS
+# corpus: the scenario reader, the PNG loader, the video reader and what a
+# sweep reads back (definition, journal rows, shard metadata), SECONDS
 # each — the first argument, else FUZZ_SECONDS, else 20 (CI passes 20: one
 # minute of fuzzing in all).  Non-zero exit if any finds anything.
 set -eu
@@ -10,7 +11,7 @@ secs=${1:-${FUZZ_SECONDS:-20}}
 if [ ! -f "$build/build.ninja" ]; then
     CC=clang meson setup "$build" "$root" -Dfuzz=true
 fi
-ninja -C "$build" tests/fuzz/fuzz_scenario tests/fuzz/fuzz_png tests/fuzz/fuzz_video
+ninja -C "$build" tests/fuzz/fuzz_scenario tests/fuzz/fuzz_png tests/fuzz/fuzz_video tests/fuzz/fuzz_sweep
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT INT TERM
 run() {  # name corpus max_len [extra args]
@@ -25,3 +26,4 @@ run() {  # name corpus max_len [extra args]
 run fuzz_scenario corpus 4096 -dict="$root/tests/fuzz/ini.dict"
 run fuzz_png corpus_png 65536
 run fuzz_video corpus_video 65536
+run fuzz_sweep corpus_sweep 8192

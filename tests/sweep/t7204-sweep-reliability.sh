@@ -115,6 +115,13 @@ ok $? "runs of ~40 MB under max_memory = 60M: -j 4 runs one at a time ($(head -1
 [ $rc = 2 ] && grep -q 'model.spring is varied by the sweep' "$T/err" && grep -q 'sweep.model.spring=SPEC' "$T/err" && [ ! -e "$T/dup" ]
 ok $? "--set of a swept key: exit 2, said so ($(head -c 160 "$T/err"))"
 
+# --- names printed escaped (class 1): a directory with ESC in its name ---------------
+esc=$(printf '%s/d\033[31mred' "$T")
+sweep_ini "$T/e.ini" 0.2 "model.spring = 0, 1"
+"$PD" sweep "$T/e.ini" -o "$esc" -j 1 > "$T/out" 2>&1; rc=$?
+[ $rc = 0 ] && [ -s "$esc/sweep.csv" ] && ! grep -q "$(printf '\033')" "$T/out" && grep -qF 'd\x1b[31mred/sweep.csv' "$T/out"
+ok $? "a directory named with ESC: used as given, printed as \\x1b ($(grep sweep.csv "$T/out" | head -c 120))"
+
 # --- digests of runs stopped at their first flip ------------------------------------
 sweep_ini "$T/flip.ini" 10 "initial.theta1 = 170, 160" "stop_at = first_flip"
 "$PD" sweep "$T/flip.ini" -o "$T/flip" -j 1 -q
