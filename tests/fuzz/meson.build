@@ -58,6 +58,7 @@ fuzz_sweep = executable('fuzz_sweep', 'fuzz_sweep.c',
   c_args: fuzz_flags + ['-g'],
   link_args: fuzz_flags,
   dependencies: [pd_pipeline_dep, inih_dep, jsonc_dep])
+
 # Environment fingerprints (compare_env.c: summary.json, environment.json) on
 # the compare core built above.
 fuzz_env = executable('fuzz_env', 'fuzz_env.c',
