@@ -8,6 +8,12 @@
 # for memory that ran out in IDA, Mesa, GLib/Pango or libx264.  TAP.
 . "$(dirname "$0")/../lib/test-lib.sh"
 
+# AddressSanitizer maps terabytes of shadow memory at start: no address-space
+# limit can apply to an instrumented build (the limit is what is tested).
+if ldd "$PD" "$(dirname "$PD")/pendulum-full.so" 2>/dev/null | grep -q 'libasan'; then
+  skip_all "an AddressSanitizer build cannot run under ulimit -v (its shadow memory is terabytes of address space)"
+fi
+
 (ulimit -v 1048576; exec "$PD" run -q -o "$T/gb") 2>"$T/err"; rc=$?
 [ $rc = 0 ] && [ -s "$T/gb/animation.mp4" ] && [ -s "$T/gb/report.pdf" ] && [ -s "$T/gb/trajectory.csv" ]
 ok $? "default run under a 1 GiB address-space limit: exit 0, every output ($(head -c 160 "$T/err"))"
