@@ -25,6 +25,15 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# issue 20: the peers' own answers, the peers run (TAP SKIP without them; CI=true fails instead)
+test('t8060-pixelmatch', python3, args: [files('t8060-pixelmatch.py'), compare_cli, meson.project_source_root() / 'tests/peers/pixelmatch'],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8061-png-readers', python3, args: [files('t8061-png-readers.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+test('t8062-ssim-ffmpeg', python3, args: [files('t8062-ssim-ffmpeg.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8063-regions', python3, args: [files('t8063-regions.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
 # The environment beside the goldens and accepting one change (issue 21)
 test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
