@@ -116,7 +116,7 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --only | -j | --jobs)
             return
             ;;
         --format)
@@ -132,6 +132,13 @@ _pendulum()
             ;;
         --png-trns)
             COMPREPLY=($(compgen -W 'apply matplotlib' -- "$cur"))
+            return
+            ;;
+        --abs | --rel | --key | --factor)
+            return
+            ;;
+        -o | --output)
+            _filedir
             return
             ;;
         --report | --generate)
@@ -157,10 +164,11 @@ _pendulum()
         esac
         if [[ $cur == -* ]]; then
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
-                --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
+                --manifest --no-manifest --strict --dpi --max-image-pixels --jobs --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
                 --verbose --help --color-threshold --color-metric --composite --png-trns
-                --min-ssim --max-region --only --format --env' -- "$cur"))
+                --min-ssim --max-region --only --format --env --abs --rel --key --interpolate
+                --calibrate --factor --output --flaky' -- "$cur"))
             return
         fi
         _filedir

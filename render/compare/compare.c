@@ -9,6 +9,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_data.h"
 #include "compare/compare_env.h"
 
 #include <ctype.h>
@@ -97,6 +98,7 @@ static pdc_kind file_kind(const char* path)
     if (png) return PDC_IMAGE;
     if (pdc_is_video_name(path)) return PDC_VIDEO;
     if (pdc_is_vector_name(path)) return PDC_VECTOR;
+    if (pdc_is_data_name(path)) return PDC_DATA;
     return PDC_IMAGE;
 }
 
@@ -111,6 +113,7 @@ static int name_kind(const char* name, pdc_kind* k)
     if (pdc_is_video_name(name)) *k = PDC_VIDEO;
     else if (pdc_is_png_name(name)) *k = PDC_IMAGE;
     else if (pdc_is_vector_name(name)) *k = PDC_VECTOR;
+    else if (pdc_is_data_name(name)) *k = PDC_DATA;
     else return 0;
     return 1;
 }
@@ -162,6 +165,8 @@ static int compare_name(pdc_ctx* c, pdc_result* res, const char* de, const char*
         }
     } else if (kind == PDC_VIDEO) {
         pdc_compare_video_pair(c, p, 0);
+    } else if (kind == PDC_DATA) {
+        pdc_compare_data_pair(c, p);
     } else {
         pdc_compare_png_pair(c, p, de != NULL, 1, 0);
     }
@@ -196,6 +201,27 @@ static int compare_dirs(pdc_ctx* c, pdc_result* res, const char* de, const char*
     if (r < 0) goto done;
     // In hash mode without EXPECTED, the library's names play its part.
     if (!de && c->lib && (r = pdc_hashlib_names(c->lib, &le)) < 0) goto done;
+    if (de && c->s->jobs > 1) {
+        // -j N: the PNG files on both sides, decoded ahead in this order.
+        for (int i = 0, j = 0; r == 0 && i < le.n && j < la.n;) {
+            int d = strcmp(le.v[i], la.v[j]);
+            if (d == 0 && pdc_is_png_name(le.v[i]) && !is_own_file(c, de, le.v[i])) {
+                char* pe = pdc_path_join(de, le.v[i]);
+                char* pa = pdc_path_join(da, la.v[j]);
+                r = pe && pa ? pdc_prefetch_add(&c->pre, pe, pa, c->s->max_image_pixels,
+                                                       c->s->png_trns == PDC_TRNS_MATPLOTLIB) : -ENOMEM;
+                free(pe);
+                free(pa);
+            }
+            i += d <= 0;
+            j += d >= 0;
+        }
+        if (r == 0) r = pdc_prefetch_start(c->pre, c->s->jobs);
+        if (r < 0) {
+            r = pdc_fatal(c, r, "out of memory");
+            goto done;
+        }
+    }
     int i = 0, j = 0;
     while (r == 0 && (i < le.n || j < la.n)) {
         int d = i >= le.n ? 1 : j >= la.n ? -1 : strcmp(le.v[i], la.v[j]);
@@ -222,6 +248,8 @@ static int compare_dirs(pdc_ctx* c, pdc_result* res, const char* de, const char*
     for (int k = 0; r == 0 && k < cut.n; k++)
         if (pdc_add_ignored(res, cut.v[k]) < 0) r = pdc_fatal(c, -ENOMEM, "out of memory");
 done:
+    pdc_prefetch_free(c->pre);
+    c->pre = NULL;
     pdc_strlist_free(&le);
     pdc_strlist_free(&la);
     pdc_strlist_free(&cut);
@@ -306,7 +334,8 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
         pdc_kind ka = file_kind(actual);
         pdc_kind ke = expected ? file_kind(expected) : ka;
         if (ke != ka) {
-            static const char* const what[] = { "an image", "a video", "an SVG/PDF file" };
+            static const char* const what[] = { "an image", "a video", "an SVG/PDF file",
+                                                "a data file (CSV, NPZ, JSON)" };
             snprintf(c->err, c->errlen, "%s is %s but %s is %s", expected, what[ke], actual, what[ka]);
             return -EINVAL;
         }
@@ -319,6 +348,7 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
         pdc_pair* p = pdc_result_add(res, name, expected, actual, ke);
         if (!p || pdc_pair_rules(c, p, name) < 0) return pdc_fatal(c, -ENOMEM, "out of memory");
         if (ke == PDC_VIDEO) pdc_compare_video_pair(c, p, 1);
+        else if (ke == PDC_DATA) pdc_compare_data_pair(c, p);
         else pdc_compare_png_pair(c, p, expected != NULL, 1, 1);
         pdc_count_pair(res, p);
         r = c->fatal;

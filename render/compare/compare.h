@@ -36,7 +36,8 @@
  *
  * Videos are decoded frame by frame; a video passes when every frame
  * passes; its metrics are those of the worst frame.  A different frame size,
- * frame count or frame rate fails.  Video, SVG and PDF decoding go through
+ * frame count or frame rate fails.  CSV, NPZ and JSON files are compared as
+ * numbers, column by column (compare_data.h).  Video, SVG and PDF decoding go through
  * compare_codecs.h (a loadable module in the light `pendulum` binary).
  *
  * Files written (diff, report, junit, hashes, baselines) go through afile.h.
@@ -74,6 +75,7 @@ typedef struct pdc_settings {
     double      max_video_pixels;  // decoded pixels per video, all frames
     int         report_frames;  // differing video frames written to the report (worst ones)
     int         threads;        // video decoder threads; 0 = libavcodec's choice
+    int         jobs;           // directories: PNG pairs decoded at once (-j); <= 1 one at a time
     int         verbose;        // 1: the decoders' own warnings too (else our messages only)
     const char* diff_path;      // single pair: write the diff image here (NULL: none)
     const char* report_dir;     // write index.html, report.json and images here (NULL: none)
@@ -92,6 +94,11 @@ typedef struct pdc_settings {
     int         png_trns;        // PDC_TRNS_APPLY (PNG spec, default) or PDC_TRNS_MATPLOTLIB (ignored)
     double      min_ssim;        // a pair fails when its SSIM is below this; < 0: no such rule
     long        max_region;      // largest 8-connected region of differing pixels allowed; < 0: none
+    // numbers (CSV, NPZ, JSON; compare_data.h), where no manifest data line applies
+    double      abs_tol;        // |actual - expected| allowed (default 0)
+    double      rel_tol;        // |actual - expected| / |expected| allowed (default 0)
+    const char* key;            // key column(s) pairing rows (NULL: t, else run, else the row index)
+    int         interpolate;    // 1: different sample grids are compared on the union of the times
     // accepting one change (compare_env.h)
     int         nonly;          // globs of --only (only)
     const char* const* only;    // update / generate copy only the pairs these match (not owned)
@@ -125,7 +132,7 @@ typedef struct pdc_metrics {
     int    region_box[4];    // x0, y0, x1, y1 (inclusive) of the largest region; -1 if none
 } pdc_metrics;
 
-typedef enum pdc_kind { PDC_IMAGE, PDC_VIDEO, PDC_VECTOR } pdc_kind;
+typedef enum pdc_kind { PDC_IMAGE, PDC_VIDEO, PDC_VECTOR, PDC_DATA } pdc_kind;  // DATA: CSV, NPZ, JSON (compare_data.h)
 
 typedef enum pdc_status {
     PDC_PASS,      // within the rules
@@ -189,6 +196,8 @@ typedef struct pdc_pair {
     // report images (nshot)
     int         nshot;
     pdc_shot*   shot;
+    // data files only (CSV, NPZ, JSON)
+    struct pdc_data_result* data;  // per-column verdicts (owned, NULL for images and on error)
 } pdc_pair;
 
 /* A component of the environment fingerprint that differs (compare_env.h). */

@@ -4,6 +4,7 @@
 #include "io/afile.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_data.h"
 #include "compare/compare_env.h"
 
 #include <ctype.h>
@@ -63,6 +64,8 @@ static void pair_free(pdc_pair* p)
         free(p->shot[i].diff);
     }
     free(p->shot);
+    pdc_data_result_free(p->data);
+    free(p->data);
 }
 
 void pdc_result_free(pdc_result* res)
@@ -197,20 +200,38 @@ int pdc_report_image(pdc_ctx* c, pdc_pair* p, int frame, const char* which,
     return 0;
 }
 
+typedef struct diff_rows {
+    const pdr_image* e;          // RGBA8
+    const pdr_image* a;
+    int              threshold;
+} diff_rows;
+
+static void diff_rows_fill(void* ctx, int y, uint8_t* rgba)
+{
+    const diff_rows* d = ctx;
+    pdc_diff_row(d->e->data + (size_t)y * (size_t)d->e->stride,
+                 d->a->data + (size_t)y * (size_t)d->a->stride, rgba, d->e->width, d->threshold);
+}
+
 int pdc_write_diff(pdc_ctx* c, const char* path, const pdr_image* e, const pdr_image* a)
 {
-    pdr_image d, e8, a8;
+    pdr_image e8, a8;
     int own_e = 0, own_a = 0;
     char msg[512];
     int r = pdc_image_to8(e, &e8, &own_e);
     if (r == 0) r = pdc_image_to8(a, &a8, &own_a);
-    if (r == 0) r = pdc_diff_image(&e8, &a8, c->eff.threshold, &d);
+    if (r == 0 && (e8.width != a8.width || e8.height != a8.height)) r = -EINVAL;
+    if (r < 0) {
+        if (own_e) pdr_image_free(&e8);
+        if (own_a) pdr_image_free(&a8);
+        return pdc_fatal(c, r, r == -EINVAL ? "diff image: sizes differ" : "out of memory");
+    }
+    // Made row by row into the run-length deflater (pdc_diff_image's
+    // pixels): no image-sized buffer for the diff or its compressed bytes.
+    diff_rows d = { &e8, &a8, c->eff.threshold };
+    r = pdr_png_write_rows(path, e8.width, e8.height, diff_rows_fill, &d, msg, sizeof msg);
     if (own_e) pdr_image_free(&e8);
     if (own_a) pdr_image_free(&a8);
-    if (r < 0) return pdc_fatal(c, r, "out of memory");
-    // Level 1 + Sub: a third of the default's time; a diff is not kept for long.
-    r = pdr_png_write(path, d.data, d.width, d.height, d.stride, 1, msg, sizeof msg);
-    pdr_image_free(&d);
     if (r < 0) return pdc_fatal(c, r, msg);
     return 0;
 }
@@ -228,6 +249,20 @@ int pdc_report_diff(pdc_ctx* c, pdc_pair* p, int frame, const pdr_image* e,
 
 const pdc_codecs* pdc_ctx_codecs(pdc_ctx* c, pdc_pair* p)
 {
+    if (p->kind == PDC_VECTOR && !c->codecs) {
+        // SVG and PDF need only librsvg and poppler: a tenth of the libraries.
+        if (!c->vcodecs) {
+            char msg[512] = "";
+            c->vcodecs = pdc_codecs_get_vector(msg, sizeof msg);
+            if (!c->vcodecs) {
+                p->status = PDC_ERROR;
+                pdc_pair_message(p, "%s: %s", p->name, msg);
+                return NULL;
+            }
+            c->vcodecs->log_quiet(!c->s->verbose);
+        }
+        return c->vcodecs;
+    }
     if (!c->codecs) {
         char msg[512] = "";
         c->codecs = pdc_codecs_get(msg, sizeof msg);

@@ -45,6 +45,11 @@ typedef struct pd_summary_input {
     int                    nenv;                 // the environment fingerprint's components
     const char* const*     env_key;              //   their names ("FreeType") (nenv)
     const char* const*     env_value;            //   and versions ("2.12.1") (nenv)
+    /* issue 19, phase space: written under "analysis" when asked for */
+    int                    nfrequency;           // dominant frequencies; -1 = no spectrum
+    const double*          frequency_hz;         // Hz, strongest first (nfrequency)
+    const double*          frequency_rel;        // power over its link's largest (nfrequency)
+    int                    section_points;       // Poincare crossings kept; -1 = no section
 } pd_summary_input;
 
 /* Writes the summary as JSON to fp.  0 or negative. */

@@ -1,6 +1,7 @@
 #include "pipeline/pipeline.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <unistd.h>
 #include <string.h>
@@ -9,6 +10,7 @@
 #include "io/afile.h"
 #include "pipeline/animate.h"
 #include "figures/figures.h"
+#include "analysis/analysis.h"
 #include "pd_config.h"
 #include "pipeline/environment.h"
 #include "pipeline/outdir.h"
@@ -24,6 +26,7 @@ void pd_pipeline_default_settings(pd_pipeline_settings* s)
     s->data = 1;
     s->figures = 1;
     s->animation = 1;
+    s->jobs = 1;
 }
 
 static double now_s(void)
@@ -46,6 +49,9 @@ typedef struct sink {
     double*         frame_q;     // (nframe * nq)
     int             nframe_got;
     const pd_run_data* rd;       // the run's dissipated work at the output being delivered
+    int             spec_stream; // stream index of the spectrum's samples, -1 = none
+    double*         spec_theta;  // rad, unwrapped, (nspec x nlink)
+    int             nspec_got;
 } sink;
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
@@ -53,10 +59,141 @@ static void on_output(void* user, int stream, int k, double t, const double* y, 
     sink* s = user;
     if (stream == 0) {
         pd_traj_append_w(s->traj, s->m, t, y, yp, s->rd->dissipated);
+    } else if (stream == s->spec_stream) {
+        // Each link's absolute angle, continued across +-pi from the sample
+        // before (64 samples a second: a link would need 32 turns a second
+        // to alias).
+        const int N = s->m->nlink;
+        double* row = s->spec_theta + (size_t)k * (size_t)N;
+        for (int i = 0; i < N; i++) {
+            double a = atan2(y[s->m->iq + 2 * i], -y[s->m->iq + 2 * i + 1]);
+            if (k > 0) {
+                double prev = row[i - N];
+                a += 2 * M_PI * round((prev - a) / (2 * M_PI));
+            }
+            row[i] = a;
+        }
+        s->nspec_got = k + 1;
     } else {
         memcpy(s->frame_q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
         s->nframe_got = k + 1;
     }
+}
+
+/* The ensemble animation's runs (issue 19): chain k = 1 .. K-1 starts with
+ * link 1 turned by k * spread (its velocity turned with it, so the rate and
+ * the velocity constraint stay as they were) and delivers its link vectors
+ * at the frame times; each job writes only its own chain. */
+typedef struct ensemble {
+    const pd_model*        m;
+    const pd_scenario*     sc;
+    const pd_run_settings* rs;       // the run's settings, without its section
+    const double*          t;        // frame times (nframe)
+    int                    nframe;
+    double**               q;        // (K) link vectors per chain (nframe * nq); q[0] the run's
+    int*                   got;      // frames each chain delivered (K)
+    int*                   rc;       // each chain's pd_start/pd_run code (K)
+} ensemble;
+
+typedef struct ens_sink { const pd_model* m; double* q; int* got; } ens_sink;
+
+static void on_ens_output(void* user, int stream, int k, double t, const double* y, const double* yp)
+{
+    (void)stream; (void)t; (void)yp;
+    ens_sink* s = user;
+    memcpy(s->q + (size_t)k * (size_t)s->m->nq, y + s->m->iq, sizeof(double) * (size_t)s->m->nq);
+    *s->got = k + 1;
+}
+
+/* Chain c's start: each [animation] ensemble_spread key moved by c times
+ * its value — theta_i by turning link i's vector and its rate together
+ * (the link's angular rate unchanged), omega_i by adding the rate times
+ * the link vector turned a quarter; both keep the constraints.  pos, vel
+ * (nq) hold the run's start and are changed in place. */
+static void perturb_start(const pd_scenario_animation* an, long c, double* pos, double* vel)
+{
+    for (int k = 0; k < an->nspread; k++) {
+        const pd_section_term* t = &an->spread[k];
+        double* p = pos + 2 * t->link;
+        double* v = vel + 2 * t->link;
+        double d = (double)c * t->value;
+        if (t->var == PD_VAR_THETA) {
+            double ca = cos(d), sa = sin(d), x = p[0], y = p[1], xd = v[0], yd = v[1];
+            p[0] = ca * x - sa * y;
+            p[1] = sa * x + ca * y;
+            v[0] = ca * xd - sa * yd;
+            v[1] = sa * xd + ca * yd;
+        } else {
+            v[0] -= d * p[1];
+            v[1] += d * p[0];
+        }
+    }
+}
+
+static void ensemble_job(void* user, long i)
+{
+    const ensemble* e = user;
+    const pd_model* m = e->m;
+    long c = i + 1;
+    double* pos = malloc(sizeof(double) * (size_t)m->nq);
+    double* vel = malloc(sizeof(double) * (size_t)m->nq);
+    double* y0 = malloc(sizeof(double) * (size_t)m->ny);
+    double* yp0 = malloc(sizeof(double) * (size_t)m->ny);
+    e->rc[c] = PD_ERR_NOMEM;
+    if (pos && vel && y0 && yp0) {
+        memcpy(pos, e->sc->initial.pos, sizeof(double) * (size_t)m->nq);
+        memcpy(vel, e->sc->initial.vel, sizeof(double) * (size_t)m->nq);
+        perturb_start(&e->sc->animation, c, pos, vel);
+        pd_start_report sr;
+        char err[256];
+        e->rc[c] = pd_start(m, pos, vel, y0, yp0, &sr, err, sizeof err);
+        if (e->rc[c] == 0) {
+            pd_run_stream st = { e->t, e->nframe };
+            ens_sink sk = { m, e->q[c], &e->got[c] };
+            pd_run_data rd;
+            e->rc[c] = pd_run(m, e->rs, y0, yp0, 1, &st, on_ens_output, &sk, &rd);
+            pd_run_data_free(&rd);
+        }
+    }
+    free(pos);
+    free(vel);
+    free(y0);
+    free(yp0);
+}
+
+/* The K - 1 further chains' frames (K = [animation] ensemble) into e->q,
+ * on the caller's pool; a chain that stopped early holds its last state
+ * (none at all: its start).  0, PD_ERR_NOMEM or PD_ERR_INTERRUPTED. */
+static int ensemble_runs(ensemble* e, const pd_pipeline_settings* ps, int K, FILE* errlog)
+{
+    int r = ps->parallel ? ps->parallel(ps->jobs, K - 1, ensemble_job, e) : 0;
+    if (!ps->parallel)
+        for (long i = 0; i < K - 1; i++) ensemble_job(e, i);
+    if (r < 0) return r;
+    if (cancelled(ps)) return PD_ERR_INTERRUPTED;
+    const int nq = e->m->nq;
+    int short_runs = 0;
+    for (int c = 1; c < K; c++) {
+        if (e->rc[c] == PD_ERR_NOMEM) return PD_ERR_NOMEM;
+        if (e->rc[c] == PD_ERR_INTERRUPTED) return PD_ERR_INTERRUPTED;
+        int g = e->got[c];
+        if (g < e->nframe) short_runs++;
+        if (g == 0) {  // not even its start: the perturbed start itself
+            double* vel = malloc(sizeof(double) * (size_t)nq);
+            if (!vel) return PD_ERR_NOMEM;
+            memcpy(e->q[c], e->sc->initial.pos, sizeof(double) * (size_t)nq);
+            memcpy(vel, e->sc->initial.vel, sizeof(double) * (size_t)nq);
+            perturb_start(&e->sc->animation, c, e->q[c], vel);
+            free(vel);
+            g = 1;
+        }
+        for (int k = g; k < e->nframe; k++)
+            memcpy(e->q[c] + (size_t)k * (size_t)nq, e->q[c] + (size_t)(g - 1) * (size_t)nq, sizeof(double) * (size_t)nq);
+    }
+    if (short_runs && errlog)
+        fprintf(errlog, "pendulum: animation: %d of the ensemble's %d chains stopped early and are held"
+                " where they stopped\n", short_runs, K);
+    return 0;
 }
 
 /* Writes <dir>/<name> through a temporary file; fn produces the content. */
@@ -89,6 +226,7 @@ static int npz_writer(const void* arg, FILE* fp)
     return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
 }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
+static int section_writer(const void* in, FILE* fp) { return pd_section_write_csv(in, fp); }
 
 /* switches.csv: one row per torque switch found by root finding, in time
  * order: joint (1-based), time (s), direction (the sign of h_z after it). */
@@ -169,13 +307,15 @@ static void on_progress(void* user, double t, long steps)
 
 /* The figures stage: both figures and report.pdf.  Returns the stage's code. */
 static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pipeline_result* res,
-                         const char* out, char* err, size_t errlen)
+                         const pd_section_points* pts, const pd_spectrum* spec, const char* out,
+                         char* err, size_t errlen)
 {
     pd_figures_input fi = { .traj = &res->traj, .friction = sc->model.friction, .njoint = res->model.njoint,
                             .nswitch = res->digest.nswitch,
                             .switch_t = (const double* const*)res->digest.switch_t,
                             .stopped_early = res->run.success ? NULL : res->run.reason };
-    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL, 0, NULL, NULL };
+    pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, 0, NULL, NULL, 0, NULL, NULL,
+                            -1, NULL, NULL, -1 };
     pd_report_page page;
     if (pd_report_page_build(&page, &si) < 0) {
         snprintf(err, errlen, "out of memory building the report page");
@@ -185,6 +325,10 @@ static int figures_stage(const pd_scenario* sc, const pd_pipeline_settings* ps, 
     fi.section = page.section;
     char msg[1024] = "";
     fi.font_file = res->font_used;
+    fi.analysis = sc->figures.analysis;
+    fi.surface = &sc->analysis.section;
+    fi.section_points = pts;
+    fi.spectrum = spec;
     int r = pd_figures_write(&fi, &sc->figures, sc->output.formats, out, msg, sizeof msg);
     pd_report_page_free(&page);
     pd_outdir_unstage(msg);
@@ -203,6 +347,14 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int rc = PD_ERR_NOMEM;
     double t_begin = now_s();
     double *y0 = NULL, *yp0 = NULL, *ts = NULL, *tf_frames = NULL, *frame_q = NULL;
+    double *ts_spec = NULL, *spec_theta = NULL;  // the spectrum's sample times and angles
+    double** ens_q = NULL;                       // the ensemble's chains' frames
+    int *ens_got = NULL, *ens_rc = NULL;
+    pd_section_points pts;                       // Poincare crossings
+    pd_spectrum spec;
+    int have_spec = 0;
+    memset(&pts, 0, sizeof pts);
+    memset(&spec, 0, sizeof spec);
     memset(res, 0, sizeof *res);
     for (int k = 0; k < PD_NTIMING; k++) res->timing[k] = -1;
     if (errlen) err[0] = 0;
@@ -248,6 +400,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
             if (sc->output.data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
             planned[np++] = "switches.csv";
             planned[np++] = "summary.json";
+            if (sc->figures.analysis & PD_AFIG_POINCARE) planned[np++] = "poincare.csv";
         }
         if (want_figs) planned[np++] = "figures/", planned[np++] = "report.pdf";
         if (want_anim && sc->output.frames) planned[np++] = "frames/";
@@ -270,7 +423,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (!ts || pd_traj_init(tr, m->nlink, sv->samples) < 0) goto fail;
     for (int k = 0; k < sv->samples; k++) ts[k] = sv->t0 + (sv->tf - sv->t0) * k / (sv->samples - 1);
     ts[sv->samples - 1] = sv->tf;
-    pd_run_stream streams[2] = { { ts, sv->samples }, { NULL, 0 } };
+    pd_run_stream streams[3] = { { ts, sv->samples }, { NULL, 0 }, { NULL, 0 } };
     int nstream = 1;
     if (want_anim) {
         int nframe = 0;
@@ -288,7 +441,22 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         streams[1] = (pd_run_stream){ tf_frames, nframe };
         nstream = 2;
     }
-    sink sk = { m, tr, frame_q, 0, &res->run };
+    // The dynamics figures' inputs (issue 19): the spectrum's uniform
+    // samples as one more stream, the section's crossings by root finding.
+    unsigned afig = want_figs || ps->data ? sc->figures.analysis : 0;
+    int nspec = 0;
+    if (afig & PD_AFIG_SPECTRUM) {
+        rc = PD_ERR_NOMEM;
+        nspec = pd_spectrum_nsamples(sv->t0, sv->tf);
+        ts_spec = malloc(sizeof(double) * (size_t)nspec);
+        spec_theta = malloc(sizeof(double) * (size_t)nspec * (size_t)m->nlink);
+        if (!ts_spec || !spec_theta) goto fail;
+        for (int k = 0; k < nspec; k++) ts_spec[k] = sv->t0 + (sv->tf - sv->t0) * k / (nspec - 1);
+        ts_spec[nspec - 1] = sv->tf;
+        streams[nstream] = (pd_run_stream){ ts_spec, nspec };
+        nstream++;
+    }
+    sink sk = { m, tr, frame_q, 0, &res->run, afig & PD_AFIG_SPECTRUM ? nstream - 1 : -1, spec_theta, 0 };
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sv->t0;
@@ -302,6 +470,13 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
     rs.max_total_steps = sv->max_total_steps;
+    pd_section_ctx sctx = { m, &sc->analysis.section, &pts };
+    if (afig & PD_AFIG_POINCARE) {
+        if ((rc = pd_section_points_init(&pts, m->nlink)) < 0) goto fail;
+        rs.section_g = pd_section_g;
+        rs.section_hit = pd_section_hit;
+        rs.section_user = &sctx;
+    }
     progress_line pl = { ps, sv->t0, sv->tf };
     if (ps->progress) {
         rs.progress = on_progress;
@@ -314,6 +489,21 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     if (run_rc == PD_ERR_INPUT || (run_rc == PD_ERR_NOMEM && res->run.message[0]))
         snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
+    if (pts.nomem) { rc = PD_ERR_NOMEM; goto fail; }
+    if ((afig & PD_AFIG_POINCARE) && pts.n == 0 && run_rc == 0) {
+        // Found only now, but before anything is written: bad input.
+        snprintf(err, errlen, "%s: [analysis] section = '%.200s': the run never crosses the surface (with its"
+                 " conditions) on [t0, tf] = [%.17g, %.17g]%s; nothing written", sc->source,
+                 sc->analysis.section_text, sv->t0, sv->tf,
+                 pts.rejected ? " (it reaches the surface, but the conditions turn every crossing down)" : "");
+        rc = PD_ERR_INPUT;
+        goto fail;
+    }
+    if ((afig & PD_AFIG_SPECTRUM) && sk.nspec_got >= 16) {
+        double dt = (sv->tf - sv->t0) / (nspec - 1);
+        if ((rc = pd_spectrum_compute(&spec, m->nlink, sk.nspec_got, dt, spec_theta)) < 0) goto fail;
+        have_spec = 1;
+    }
     if (ps->errlog) {
         if (run_rc == PD_ERR_SOLVER) fprintf(ps->errlog, "pendulum: solver failure: %s\n", res->run.message);
         if (run_rc == PD_ERR_INTERRUPTED) fprintf(ps->errlog, "pendulum: %s\n", res->run.message);
@@ -344,6 +534,10 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         }
         rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
         if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        if (afig & PD_AFIG_POINCARE) {
+            rc = write_output(out, "poincare.csv", section_writer, &pts, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
         res->timing[PD_T_OUTPUT] = now_s() - t0;
     }
     int stage_rc = 0;
@@ -352,7 +546,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     memset(&as, 0, sizeof as);
     if (want_figs && !stopped) {
         t0 = now_s();
-        stage_rc = output_code(figures_stage(sc, ps, res, out, err, errlen));
+        stage_rc = output_code(figures_stage(sc, ps, res, afig & PD_AFIG_POINCARE ? &pts : NULL,
+                                             have_spec ? &spec : NULL, out, err, errlen));
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
@@ -361,9 +556,35 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
                              .progress = ps->progress, .progress_user = ps->progress_user };
         char msg[1024] = "";
         t0 = now_s();
+        int K = sc->animation.ensemble;
         int r = pd_preflight_address_space(sc, msg, sizeof msg);
-        if (r == 0)
-            r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
+        if (r == 0 && K > 1) {
+            // Every chain from its own run's interpolant at the frame times.
+            rc = PD_ERR_NOMEM;
+            ens_q = calloc((size_t)K, sizeof(double*));
+            ens_got = calloc((size_t)K, sizeof(int));
+            ens_rc = calloc((size_t)K, sizeof(int));
+            if (!ens_q || !ens_got || !ens_rc) goto fail;
+            ens_q[0] = frame_q;
+            for (int c = 1; c < K; c++)
+                if (!(ens_q[c] = malloc(sizeof(double) * (size_t)sk.nframe_got * (size_t)m->nq))) goto fail;
+            pd_run_settings ers = rs;
+            ers.section_g = NULL;
+            ers.section_hit = NULL;
+            ers.progress = NULL;
+            ers.flips = ers.stop_at_flip = 0;
+            ers.tf = tf_frames[sk.nframe_got - 1];
+            if (ers.tf <= ers.t0) ers.tf = sv->tf;
+            ensemble e = { m, sc, &ers, tf_frames, sk.nframe_got, ens_q, ens_got, ens_rc };
+            r = ensemble_runs(&e, ps, K, ps->errlog);
+            if (r == PD_ERR_NOMEM) { rc = r; goto fail; }
+            ai.nchain = K;
+            ai.chain_q = (const double* const*)ens_q;
+            ai.spread = sc->animation.ensemble_spread;
+            ai.spread_text = pd_scenario_value(sc, "animation", "ensemble_spread");
+            if (r < 0) snprintf(msg, sizeof msg, "interrupted during the ensemble's runs");
+        }
+        if (r == 0) r = output_code(pd_animate(&ai, &sc->animation, sc->output.frames, sc->output.video, out, !ps->progress,
                                        &as, msg, sizeof msg));
         res->timing[PD_T_ANIMATION] = now_s() - t0;
         pd_outdir_unstage(msg);
@@ -380,7 +601,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     res->timing[PD_T_TOTAL] = now_s() - t_begin;
     if (ps->data) {
         pd_summary_input si = { sc, &res->start, &res->run, &res->digest, { 0 }, cancelled(ps),
-                                NULL, NULL, 0, NULL, NULL };
+                                NULL, NULL, 0, NULL, NULL, have_spec ? spec.npeak : -1, spec.peak_hz,
+                                spec.peak_rel, afig & PD_AFIG_POINCARE ? pts.n : -1 };
         memcpy(si.timing, res->timing, sizeof si.timing);
         if (res->font_fallback) {
             si.font_requested = ps->font_file;
@@ -429,6 +651,15 @@ done:
     free(ts);
     free(tf_frames);
     free(frame_q);
+    free(ts_spec);
+    free(spec_theta);
+    if (ens_q)
+        for (int c = 1; c < sc->animation.ensemble; c++) free(ens_q[c]);
+    free(ens_q);
+    free(ens_got);
+    free(ens_rc);
+    pd_section_points_free(&pts);
+    pd_spectrum_free(&spec);
     res->rc = rc;
     return rc;
 }

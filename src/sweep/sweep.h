@@ -146,6 +146,13 @@ int  pd_sweep_pool_run(const pd_sweep_def* d, const unsigned char* done, int sha
 /* The start of run i's row: its index and its values, as the row has them
  * (*out malloc'd, *len bytes). */
 int  pd_sweep_row_prefix(const pd_sweep_def* d, long i, char** out, size_t* len);
+/* The pool's workers without a sweep: job(user, i) for i = 0 .. n-1 on up to
+ * `jobs` threads taking the next i from one shared counter (the calling
+ * thread alone when no thread can be started); returns when all are done,
+ * 0 or PD_ERR_NOMEM.  The ensemble animation's runs use it through
+ * pd_pipeline_settings.parallel.  What a job writes is its own: the result
+ * never depends on which thread ran it. */
+int  pd_sweep_parallel(int jobs, long n, void (*job)(void* user, long i), void* user);
 /* The header line of sweep.csv, with its '\n'. */
 int  pd_sweep_csv_header(const pd_sweep_def* d, char** out);
 
