@@ -525,7 +525,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
-    if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
+    if (run_rc == PD_ERR_INPUT || (run_rc == PD_ERR_NOMEM && res->run.message[0]))
+        snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
     if (pts.nomem) { rc = PD_ERR_NOMEM; goto fail; }
     if ((afig & PD_AFIG_POINCARE) && pts.n == 0 && run_rc == 0) {
@@ -610,8 +611,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         char msg[1024] = "";
         t0 = now_s();
         int K = sc->animation.ensemble;
-        int r = 0;
-        if (K > 1) {
+        int r = pd_preflight_address_space(sc, msg, sizeof msg);
+        if (r == 0 && K > 1) {
             // Every chain from its own run's interpolant at the frame times.
             rc = PD_ERR_NOMEM;
             ens_q = calloc((size_t)K, sizeof(double*));
