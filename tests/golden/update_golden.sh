@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 # Only the files the golden directory holds: a subset of the run's outputs.
 mkdir -p "$tmp/subset"
 # (figures and frames, and the run's numbers: trajectory.csv, summary.json)
-(cd "$golden" && find . -name '*.png' -o -name '*.csv' -o -name '*.json') | while read -r f; do
+(cd "$golden" && find . \( -name '*.png' -o -name '*.csv' -o -name '*.json' \) ! -name environment.json) | while read -r f; do
   mkdir -p "$tmp/subset/$(dirname "$f")"
   cp "$tmp/out/$f" "$tmp/subset/$f"
 done
