@@ -153,6 +153,13 @@ int  pd_sweep_row_prefix(const pd_sweep_def* d, long i, char** out, size_t* len)
  * pd_pipeline_settings.parallel.  What a job writes is its own: the result
  * never depends on which thread ran it. */
 int  pd_sweep_parallel(int jobs, long n, void (*job)(void* user, long i), void* user);
+/* Fields of a row (and of sweep.csv's header, pd_sweep_csv_header): run,
+ * the keys, 9 digest fields, flip<i>_t and theta<i>_end per link, ftle and
+ * lyapunov_max.  The one count the writer and the row check share. */
+static inline int pd_sweep_row_fields(const pd_sweep_def* d)
+{
+    return 1 + d->nkey + 9 + 2 * d->max_links + 2;
+}
 /* The header line of sweep.csv, with its '\n'. */
 int  pd_sweep_csv_header(const pd_sweep_def* d, char** out);
 

@@ -103,7 +103,7 @@ int pd_sweep_row_check(const pd_sweep_def* d, const char* row, size_t len, int s
         return PD_ERR_INPUT;
     }
     // The fields, the CSV way (a message may be quoted).
-    int want = 1 + d->nkey + 9 + 2 * d->max_links, nf = 0, quoted = 0, bad = 0;
+    int want = pd_sweep_row_fields(d), nf = 0, quoted = 0, bad = 0;
     const char* f = row;
     for (const char* p = row;; p++) {
         if (p < end && *p == '"') quoted = !quoted;
