@@ -56,6 +56,72 @@ static int vector_open(const char* path, pdc_vector** out, int* npage, char* err
     return 0;
 }
 
+/* An absolute SVG length in px (CSS's 96 to the inch); -1 for em, ex, percent. */
+static double svg_abs_px(const RsvgLength* l)
+{
+    switch (l->unit) {
+    case RSVG_UNIT_PX: return l->length;
+    case RSVG_UNIT_IN: return l->length * 96;
+    case RSVG_UNIT_CM: return l->length * 96 / 2.54;
+    case RSVG_UNIT_MM: return l->length * 96 / 25.4;
+    case RSVG_UNIT_PT: return l->length * 96 / 72;
+    case RSVG_UNIT_PC: return l->length * 96 / 6;
+    default:           return -1;
+    }
+}
+
+/* The document's size in px, as rsvg-convert takes it (librsvg's legacy
+ * document size): width and height when both are absolute; with a percent
+ * width or height (every file of the W3C SVG 1.1 suite has width="100%")
+ * the viewBox gives the size -- both percent: the viewBox's size, whatever
+ * the percentages; one percent: the other length and the viewBox's aspect
+ * ratio; percent and no viewBox: the extents of what is drawn. */
+static int svg_size(pdc_vector* v, double* w, double* h, char* err, size_t errlen)
+{
+    if (rsvg_handle_get_intrinsic_size_in_pixels(v->svg, w, h)) return 0;
+    gboolean has_w = FALSE, has_h = FALSE, has_vb = FALSE;
+    RsvgLength lw = { 100, RSVG_UNIT_PERCENT }, lh = { 100, RSVG_UNIT_PERCENT };
+    RsvgRectangle vb = { 0, 0, 0, 0 };
+    rsvg_handle_get_intrinsic_dimensions(v->svg, &has_w, &lw, &has_h, &lh, &has_vb, &vb);
+    int pw = !has_w || lw.unit == RSVG_UNIT_PERCENT, ph = !has_h || lh.unit == RSVG_UNIT_PERCENT;
+    if (has_vb) {
+        if (vb.width == 0 || vb.height == 0) {
+            *w = *h = 0;
+            return 0;
+        }
+        double aw = svg_abs_px(&lw), ah = svg_abs_px(&lh);
+        if (pw && ph) {
+            *w = vb.width;
+            *h = vb.height;
+            return 0;
+        }
+        if (ph && aw >= 0) {
+            *w = aw;
+            *h = aw * vb.height / vb.width;
+            return 0;
+        }
+        if (pw && ah >= 0) {
+            *w = ah * vb.width / vb.height;
+            *h = ah;
+            return 0;
+        }
+        snprintf(err, errlen, "%s: SVG width or height in em/ex beside a percentage: size unknown",
+                 v->path);
+        return -EINVAL;
+    }
+    RsvgRectangle unit = { 0, 0, 1, 1 }, ink, logical;
+    GError* ge = NULL;
+    if (!rsvg_handle_get_geometry_for_layer(v->svg, NULL, &unit, &ink, &logical, &ge)) {
+        snprintf(err, errlen, "%s: SVG without an absolute size or a viewBox, and its extents "
+                 "cannot be measured: %s", v->path, ge ? ge->message : "unknown error");
+        if (ge) g_error_free(ge);
+        return -EINVAL;
+    }
+    *w = ink.width;
+    *h = ink.height;
+    return 0;
+}
+
 /* Cairo's premultiplied native-endian ARGB32 to straight RGBA8, in place. */
 static void argb_to_rgba(uint8_t* px, int w, int h, int stride)
 {
@@ -81,10 +147,8 @@ static int vector_page(pdc_vector* v, int page, double dpi, long max_pixels, pdr
     double unit = 96;
     PopplerPage* pg = NULL;
     if (v->svg) {
-        if (!rsvg_handle_get_intrinsic_size_in_pixels(v->svg, &wpt, &hpt)) {
-            snprintf(err, errlen, "%s: SVG has no width and height in absolute units", v->path);
-            return -EINVAL;
-        }
+        int r = svg_size(v, &wpt, &hpt, err, errlen);
+        if (r < 0) return r;
     } else {
         pg = poppler_document_get_page(v->pdf, page);
         if (!pg) {
@@ -94,7 +158,11 @@ static int vector_page(pdc_vector* v, int page, double dpi, long max_pixels, pdr
         poppler_page_get_size(pg, &wpt, &hpt);
         unit = 72;
     }
-    double wd = ceil(wpt * dpi / unit - 1e-9), hd = ceil(hpt * dpi / unit - 1e-9);
+    // A part pixel is kept, as rsvg-convert does (ceil), and drawn at the
+    // requested dpi: the document is scaled by k, never stretched to the
+    // rounded size.  At k = 1 the size is the document's exactly.
+    double k = dpi / unit;
+    double wd = k == 1 ? ceil(wpt) : ceil(wpt * k - 1e-9), hd = k == 1 ? ceil(hpt) : ceil(hpt * k - 1e-9);
     int r = 0;
     if (!(wd >= 1 && hd >= 1 && wd <= 32767 && hd <= 32767 && wd * hd <= (double)max_pixels)) {
         snprintf(err, errlen, "%s: page %d at %g dpi is %.0fx%.0f pixels, outside 1..32767 a side "
@@ -114,7 +182,8 @@ static int vector_page(pdc_vector* v, int page, double dpi, long max_pixels, pdr
     }
     GError* ge = NULL;
     if (v->svg) {
-        RsvgRectangle vp = { 0, 0, w, h };
+        RsvgRectangle vp = { 0, 0, wpt, hpt };
+        cairo_scale(cr, k, k);
         if (!rsvg_handle_render_document(v->svg, cr, &vp, &ge)) {
             snprintf(err, errlen, "%s: SVG rendering failed: %s", v->path, ge ? ge->message : "?");
             if (ge) g_error_free(ge);
@@ -124,7 +193,7 @@ static int vector_page(pdc_vector* v, int page, double dpi, long max_pixels, pdr
         // A PDF page is paper: white under the drawing, as a viewer shows it.
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_paint(cr);
-        cairo_scale(cr, dpi / 72, dpi / 72);
+        cairo_scale(cr, k, k);
         poppler_page_render(pg, cr);
     }
     cairo_destroy(cr);

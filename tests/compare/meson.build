@@ -25,3 +25,6 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# SVG rasterization against rsvg-convert on the W3C SVG 1.1 suite and sizes in percent (issue 20).
+test('t8080-svg-rsvg', executable('t8080-svg-rsvg', 't8080-svg-rsvg.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
