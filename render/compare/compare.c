@@ -58,7 +58,7 @@ static int ends_with_ci(const char* s, const char* suffix)
 
 int pdc_is_video_name(const char* name)
 {
-    static const char* const ext[] = { ".mp4", ".mkv", ".webm", ".avi", ".mov" };
+    static const char* const ext[] = { ".mp4", ".mkv", ".webm", ".avi", ".mov", ".gif", ".apng" };
     for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++)
         if (ends_with_ci(name, ext[i])) return 1;
     return 0;
@@ -87,7 +87,7 @@ static pdc_kind file_kind(const char* path)
         png = fread(b, 1, 8, f) == 8 && memcmp(b, sig, 8) == 0;
         fclose(f);
     }
-    if (png) return PDC_IMAGE;
+    if (png) return pdc_is_apng_file(path) ? PDC_VIDEO : PDC_IMAGE;
     if (pdc_is_video_name(path)) return PDC_VIDEO;
     if (pdc_is_vector_name(path)) return PDC_VECTOR;
     return PDC_IMAGE;
@@ -124,6 +124,9 @@ static int compare_name(pdc_ctx* c, pdc_result* res, const char* de, const char*
         return pdc_fatal(c, -ENOMEM, "out of memory");
     }
     int r = 0;
+    // An animated PNG on either side: both are compared frame by frame.
+    if (kind == PDC_IMAGE && de && d == 0 && (pdc_is_apng_file(pe) || pdc_is_apng_file(pa)))
+        kind = PDC_VIDEO;
     if (kind == PDC_VECTOR && d == 0) {
         r = pdc_compare_vector_files(c, res, name, pe, pa, 0);
         goto done;
@@ -298,6 +301,12 @@ static int run_compare(pdc_ctx* c, const char* expected, const char* actual, pdc
     } else {
         pdc_kind ka = file_kind(actual);
         pdc_kind ke = expected ? file_kind(expected) : ka;
+        // An APNG beside a still PNG: both frame by frame (the still is one frame);
+        // against a hash library an APNG is its first frame, as before.
+        if (expected && ke != ka && (ke == PDC_IMAGE || ka == PDC_IMAGE)
+            && pdc_is_apng_file(ke == PDC_VIDEO ? expected : actual))
+            ke = ka = PDC_VIDEO;
+        if (!expected && ka == PDC_VIDEO && pdc_is_apng_file(actual)) ke = ka = PDC_IMAGE;
         if (ke != ka) {
             static const char* const what[] = { "an image", "a video", "an SVG/PDF file" };
             snprintf(c->err, c->errlen, "%s is %s but %s is %s", expected, what[ke], actual, what[ka]);

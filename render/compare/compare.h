@@ -34,9 +34,13 @@
  * decoding.  Images and video frames over `max_image_pixels`, and videos
  * over `max_video_pixels` decoded in all, are unreadable (exit 2).
  *
- * Videos are decoded frame by frame; a video passes when every frame
+ * Videos (MP4, WebM, MKV, AVI, MOV, GIF, APNG: .apng or a PNG with an acTL
+ * chunk) are decoded frame by frame; a video passes when every frame
  * passes; its metrics are those of the worst frame.  A different frame size,
- * frame count or frame rate fails.  Video, SVG and PDF decoding go through
+ * frame count or frame rate fails.  When frames differ or the counts do, the
+ * frames are aligned (compare_align.h): a dropped, duplicated, inserted or
+ * offset frame is named in the message and the aligned frames are compared
+ * (a second decoding); lengths that no few such edits explain are one line.  Video, SVG and PDF decoding go through
  * compare_codecs.h (a loadable module in the light `pendulum` binary).
  *
  * Files written (diff, report, junit, hashes, baselines) go through afile.h.
@@ -124,7 +128,8 @@ typedef struct pdc_shot {
 
 /* A video frame that failed the rules. */
 typedef struct pdc_frame {
-    int         index;       // 0-based
+    int         index;       // 0-based, EXPECTED's
+    int         index_a;     // ACTUAL's frame paired with it (index unless realigned)
     pdc_metrics m;
 } pdc_frame;
 
@@ -159,6 +164,9 @@ typedef struct pdc_pair {
     double      rms_all;         // RMS over all compared frames
     int         nfail_frame;     // frames that failed the rules
     pdc_frame*  fail_frame;      // those frames, in order (nfail_frame)
+    char*       alignment;       // frames realigned: what happened, in words (owned; NULL in step)
+    int         nevent;          // the alignment's events (compare_align.h)
+    struct pdc_event* event;     // (nevent, owned)
     // report images (nshot)
     int         nshot;
     pdc_shot*   shot;
@@ -215,8 +223,10 @@ int  pdc_write_junit(const pdc_result* res, const pdc_settings* s, const char* p
 void pdc_result_free(pdc_result* res);
 
 const char* pdc_status_name(pdc_status st);   // "pass", "differ", "missing", "new", "error"
-/* 1 if the name ends in .mp4, .mkv, .webm, .avi, .mov (any case). */
+/* 1 if the name ends in .mp4, .mkv, .webm, .avi, .mov, .gif, .apng (any case). */
 int  pdc_is_video_name(const char* name);
+/* 1 if path is a PNG file with an acTL chunk before its image data (an APNG). */
+int  pdc_is_apng_file(const char* path);
 int  pdc_is_png_name(const char* name);
 /* 1 if the name ends in .svg or .pdf (any case). */
 int  pdc_is_vector_name(const char* name);

@@ -1,6 +1,7 @@
 /* The comparison result as JSON (json-c) and as a self-contained HTML page
  * whose images are relative links into the report directory. */
 #include "compare/compare.h"
+#include "compare/compare_align.h"
 #include "io/afile.h"
 
 #include <errno.h>
@@ -104,12 +105,33 @@ static json_object* pair_json(const pdc_pair* p)
             const pdc_frame* f = &p->fail_frame[i];
             json_object* fo = json_object_new_object();
             json_object_object_add(fo, "index", json_object_new_int(f->index));
+            json_object_object_add(fo, "index_actual", json_object_new_int(f->index_a));
             json_object_object_add(fo, "rms", jnum(f->m.rms));
             json_object_object_add(fo, "max_diff", json_object_new_int(f->m.max_diff));
             json_object_object_add(fo, "diff_pixels", json_object_new_int64(f->m.diff_pixels));
             json_object_array_add(ff, fo);
         }
         json_object_object_add(v, "failed_frames", ff);
+        // Frames realigned: the edits found (compare_align.h), null when in step.
+        json_object* al = NULL;
+        if (p->nevent > 0) {
+            static const char* const kind[] = { "lead_drop", "lead_extra", "drop", "duplicate",
+                                                "insert", "tail_drop", "tail_extra" };
+            al = json_object_new_object();
+            json_object* evs = json_object_new_array();
+            for (int i = 0; i < p->nevent; i++) {
+                const pdc_event* ev = &p->event[i];
+                json_object* eo = json_object_new_object();
+                json_object_object_add(eo, "kind", json_object_new_string(kind[ev->kind]));
+                json_object_object_add(eo, "expected", json_object_new_int(ev->e));
+                json_object_object_add(eo, "actual", json_object_new_int(ev->a));
+                json_object_object_add(eo, "count", json_object_new_int(ev->count));
+                json_object_array_add(evs, eo);
+            }
+            json_object_object_add(al, "events", evs);
+            json_object_object_add(al, "sentence", jstr_or_null(p->alignment));
+        }
+        json_object_object_add(v, "alignment", al);
         json_object_object_add(o, "video", v);
     }
     json_object* shots = json_object_new_array();
@@ -280,6 +302,11 @@ static void html_metrics(FILE* f, const pdc_pair* p)
                 p->frames_e, p->frames_a, p->frames_compared, p->frames_changed, p->nfail_frame);
         fprintf(f, "<tr><th>frame rate</th><td>expected %.6g fps, actual %.6g fps</td></tr>\n",
                 p->fps_e, p->fps_a);
+        if (p->alignment) {
+            fputs("<tr><th>alignment</th><td>", f);
+            html_text(f, p->alignment);
+            fputs("</td></tr>\n", f);
+        }
         if (p->worst_frame >= 0)
             fprintf(f, "<tr><th>worst frame</th><td>%d (its metrics below); RMS over all frames "
                        "%.4f</td></tr>\n", p->worst_frame, p->rms_all);

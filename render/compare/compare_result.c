@@ -52,6 +52,8 @@ static void pair_free(pdc_pair* p)
     free(p->actual);
     free(p->reason);
     free(p->fail_frame);
+    free(p->alignment);
+    free(p->event);
     for (int i = 0; i < p->nshot; i++) {
         free(p->shot[i].expected);
         free(p->shot[i].actual);

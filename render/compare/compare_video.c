@@ -2,8 +2,16 @@
  * table (compare_codecs.h).  Frames with byte-identical planes are equal
  * without conversion; the others are measured as images.  The report keeps
  * the worst failing frames (highest RMS), at most report_frames of them.
- * Frame size and the decoded pixels in all are bounded by the settings. */
+ * Frame size and the decoded pixels in all are bounded by the settings.
+ *
+ * The first pass compares frame k with frame k and signs every frame
+ * (compare_align.h).  When that pass finds a difference or the counts
+ * differ, the signatures are aligned; if the alignment is a few edits
+ * (a drop, a duplicate, an insert, an offset) the pass's results are
+ * dropped and a second pass decodes both again and compares the aligned
+ * pairs, each pass bounded by max_video_pixels on its own. */
 #include "compare/compare.h"
+#include "compare/compare_align.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
 
@@ -14,12 +22,13 @@
 #include <string.h>
 #include <unistd.h>
 
-static int push_fail_frame(pdc_pair* p, int index, const pdc_metrics* m)
+static int push_fail_frame(pdc_pair* p, int index, int index_a, const pdc_metrics* m)
 {
     pdc_frame* v = realloc(p->fail_frame, sizeof *v * (size_t)(p->nfail_frame + 1));
     if (!v) return -ENOMEM;
     p->fail_frame = v;
     v[p->nfail_frame].index = index;
+    v[p->nfail_frame].index_a = index_a;
     v[p->nfail_frame].m = *m;
     p->nfail_frame++;
     return 0;
@@ -78,42 +87,310 @@ static int cmp_shot_frame(const void* a, const void* b)
     return ((const pdc_shot*)a)->frame - ((const pdc_shot*)b)->frame;
 }
 
-static int drain(const pdc_codecs* cd, pdv_reader* rd)
-{
-    int r;
-    while ((r = cd->video_next(rd)) > 0) {}
-    return r;
-}
-
 static int too_big(const pdc_settings* s, int w, int h)
 {
     return (double)w * (double)h > (double)s->max_image_pixels;
 }
 
-void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
+/* Signatures of one side's frames; collecting stops past PDC_ALIGN_MAX_FRAMES. */
+typedef struct sig_list {
+    pdc_sig* v;      // (n)
+    int      n;
+    int      cap;
+    int      over;   // more frames than are aligned: none kept
+} sig_list;
+
+static int sig_push(sig_list* l, const pdc_sig* s)
 {
+    if (l->over) return 0;
+    if (l->n >= PDC_ALIGN_MAX_FRAMES) {
+        l->over = 1;
+        return 0;
+    }
+    if (l->n == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 64;
+        pdc_sig* v = realloc(l->v, sizeof *v * (size_t)cap);
+        if (!v) return -ENOMEM;
+        l->v = v;
+        l->cap = cap;
+    }
+    l->v[l->n++] = *s;
+    return 0;
+}
+
+/* The signature of the reader's current frame (converting it to RGBA). */
+static int sign_frame(const pdc_codecs* cd, pdv_reader* rd, pdc_sig* sg)
+{
+    pdr_image img;
+    int r = frame_image(cd, rd, &img);
+    if (r < 0) return r;
+    pdc_frame_sig(img.data, img.stride, img.width, img.height, sg);
+    return 0;
+}
+
+/* One pass over the frames of both readers. */
+typedef struct vpass {
+    pdc_ctx*          c;
+    pdc_pair*         p;
+    const pdc_codecs* cd;
+    pdv_reader*       re;
+    pdv_reader*       ra;
+    int               single;
+    double            sse_all, n_all, decoded;  // channel units; decoded pixels
+    int               diff_written;
+    int               size_mismatch;
+    int               npair;                    // pairs looked at (the first gets the diff file)
+    sig_list*         se;                       // signatures to collect (NULL: none)
+    sig_list*         sa;
+} vpass;
+
+/* Counts a decoded frame against the budgets; 0, or -1 with the pair an error. */
+static int budget(vpass* v, int k, const pdv_planes* pl)
+{
+    const pdc_settings* s = &v->c->eff;
+    v->decoded += (double)pl->width * pl->height;
+    if (too_big(s, pl->width, pl->height) || v->decoded > s->max_video_pixels) {
+        v->p->status = PDC_ERROR;
+        pdc_pair_message(v->p, "frame %d: more pixels than the limits (%ld a frame, %.4g in all "
+                         "for a pair of videos)", k, s->max_image_pixels, s->max_video_pixels);
+        return -1;
+    }
+    return 0;
+}
+
+/* Measures EXPECTED's current frame k against ACTUAL's current frame ka:
+ * 0 go on, 1 stop (sizes differ), -1 stop (error or fatal, the pair says). */
+static int measure_current(vpass* v, int k, int ka)
+{
+    pdc_ctx* c = v->c;
+    pdc_pair* p = v->p;
+    const pdc_codecs* cd = v->cd;
     const pdc_settings* s = &c->eff;
-    const pdc_codecs* cd = pdc_ctx_codecs(c, p);
-    if (!cd) return;
+    pdv_planes pe, pa;
+    cd->video_planes(v->re, &pe);
+    cd->video_planes(v->ra, &pa);
+    p->frames_compared++;
+    int first = v->npair++ == 0;
+    int identical = cd->planes_equal(&pe, &pa);
+    if (v->se) {
+        pdc_sig ge, ga;
+        if (sign_frame(cd, v->re, &ge) < 0) return 1;
+        if (!identical && sign_frame(cd, v->ra, &ga) < 0) return 1;
+        if (sig_push(v->se, &ge) < 0 || sig_push(v->sa, identical ? &ge : &ga) < 0) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            return -1;
+        }
+    }
+    // Identical planes give identical RGBA: only changed frames (and the
+    // first, when a diff file is asked for) are converted.
+    int want_diff = v->single && c->s->diff_path && !v->diff_written;
+    if (identical && !(want_diff && first)) {
+        v->n_all += (double)pe.width * pe.height * 3;
+        return 0;
+    }
+    pdr_image fe, fa;
+    if (frame_image(cd, v->re, &fe) < 0 || frame_image(cd, v->ra, &fa) < 0) return 1;
+    pdc_metrics m;
+    const pdr_image* mask = c->mask.data ? &c->mask : NULL;
+    int mr = pdc_measure(&fe, &fa, s, mask, &m);
+    if (mr == -EDOM) {
+        p->status = PDC_ERROR;
+        pdc_pair_message(p, "--mask %s is %dx%d, the frames %dx%d", c->s->mask_path,
+                         c->mask.width, c->mask.height, fe.width, fe.height);
+        return -1;
+    }
+    if (mr == -ENOMEM) {
+        pdc_fatal(c, -ENOMEM, "out of memory");
+        return -1;
+    }
+    char at[48] = "";
+    if (ka != k) snprintf(at, sizeof at, " (ACTUAL's %d)", ka);
+    if (mr < 0) {
+        v->size_mismatch = 1;
+        pdc_pair_message(p, "frame %d%s: size differs: expected %dx%d, actual %dx%d",
+                         k, at, fe.width, fe.height, fa.width, fa.height);
+        return 1;
+    }
+    v->sse_all += m.sse;
+    v->n_all += (double)m.width * m.height * m.channels;
+    if (m.sse > 0 || m.max_diff > 0) p->frames_changed++;
+    if (!p->has_metrics || m.rms > p->m.rms) {
+        p->m = m;
+        p->has_metrics = 1;
+        p->worst_frame = k;
+    }
+    char why[256];
+    int pass = pdc_metrics_pass(&m, s, why, sizeof why);
+    if (!pass) {
+        if (push_fail_frame(p, k, ka, &m) < 0) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            return -1;
+        }
+        if (p->nfail_frame == 1) pdc_pair_message(p, "frame %d%s: %s", k, at, why);
+    }
+    if (want_diff && (!pass || first)) {
+        if (pdc_write_diff(c, c->s->diff_path, &fe, &fa) < 0) return -1;
+        v->diff_written = !pass;
+    }
+    pdc_shot* sh = !pass && c->s->report_dir ? worst_slot(c, p, k, m.rms) : NULL;
+    if (!pass && c->s->report_dir && p->nshot < c->s->report_frames && !sh) {
+        pdc_fatal(c, -ENOMEM, "out of memory");
+        return -1;
+    }
+    if (sh && (pdc_report_image(c, p, k, "expected", NULL, &fe, &sh->expected) < 0
+               || pdc_report_image(c, p, k, "actual", NULL, &fa, &sh->actual) < 0
+               || pdc_report_diff(c, p, k, &fe, &fa, &sh->diff) < 0))
+        return -1;
+    return 0;
+}
+
+/* The rest of one reader after the other ended, from its current frame
+ * (counted already): signed, counted, bounded. */
+static int drain(vpass* v, pdv_reader* rd, sig_list* sl, int* nframes)
+{
+    for (int cur = 1;; cur = 0) {
+        if (!cur) {
+            int r = v->cd->video_next(rd);
+            if (r <= 0) return 0;
+            (*nframes)++;
+        }
+        pdv_planes pl;
+        v->cd->video_planes(rd, &pl);
+        if (budget(v, *nframes - 1, &pl) < 0) return -1;
+        if (sl) {
+            pdc_sig g;
+            if (sign_frame(v->cd, rd, &g) < 0) return 0;  // the reader's sticky status says why
+            if (sig_push(sl, &g) < 0) {
+                pdc_fatal(v->c, -ENOMEM, "out of memory");
+                return -1;
+            }
+        }
+    }
+}
+
+/* Frame k with frame k, counting the frames of both; -1 when the pair is decided. */
+static int lockstep_pass(vpass* v)
+{
+    pdc_pair* p = v->p;
+    const pdc_codecs* cd = v->cd;
+    int re_next = 0, ra_next = 0;
+    for (;;) {
+        re_next = cd->video_next(v->re);
+        ra_next = cd->video_next(v->ra);
+        if (re_next < 0 || ra_next < 0) return 0;
+        if (re_next > 0) p->frames_e++;
+        if (ra_next > 0) p->frames_a++;
+        if (re_next == 0 || ra_next == 0) break;
+        int k = p->frames_compared;
+        pdv_planes pe, pa;
+        cd->video_planes(v->re, &pe);
+        cd->video_planes(v->ra, &pa);
+        if (budget(v, k, &pe) < 0 || budget(v, k, &pa) < 0) return -1;
+        int r = measure_current(v, k, k);
+        if (r < 0) return -1;
+        if (r > 0) return 0;
+    }
+    // Count what is left of the longer one, so the message gives both counts.
+    if (re_next > 0 && ra_next == 0) return drain(v, v->re, v->se, &p->frames_e);
+    if (ra_next > 0 && re_next == 0) return drain(v, v->ra, v->sa, &p->frames_a);
+    return 0;
+}
+
+/* Advances rd until its current frame is `index`; 0, or -1 at an early end or error. */
+static int seek_frame(vpass* v, pdv_reader* rd, int index)
+{
+    while (v->cd->video_index(rd) < index) {
+        if (v->cd->video_next(rd) <= 0) return -1;
+        pdv_planes pl;
+        v->cd->video_planes(rd, &pl);
+        if (budget(v, v->cd->video_index(rd), &pl) < 0) return -2;
+    }
+    return 0;
+}
+
+/* The aligned pairs of al, EXPECTED's index naming each. */
+static int aligned_pass(vpass* v, const pdc_alignment* al)
+{
+    for (int q = 0; q < al->npair; q++) {
+        int r = seek_frame(v, v->re, al->pe[q]);
+        if (r == 0) r = seek_frame(v, v->ra, al->pa[q]);
+        if (r == -2) return -1;
+        if (r < 0) {
+            // The files changed under us or decode differently the second time.
+            if (!v->cd->video_status(v->re) && !v->cd->video_status(v->ra)) {
+                v->p->status = PDC_ERROR;
+                pdc_pair_message(v->p, "the second decoding ended before frame %d", al->pe[q]);
+                return -1;
+            }
+            return 0;
+        }
+        r = measure_current(v, al->pe[q], al->pa[q]);
+        if (r < 0) return -1;
+        if (r > 0) return 0;
+    }
+    return 0;
+}
+
+/* Forgets the first pass's frame results, report images included. */
+static void reset_frames(pdc_ctx* c, pdc_pair* p)
+{
+    for (int i = 0; i < p->nshot; i++) unlink_shot(c, &p->shot[i]);
+    free(p->shot);
+    p->shot = NULL;
+    p->nshot = 0;
+    free(p->fail_frame);
+    p->fail_frame = NULL;
+    p->nfail_frame = 0;
+    p->has_metrics = 0;
+    p->frames_compared = 0;
+    p->frames_changed = 0;
+    p->worst_frame = -1;
+    p->message[0] = 0;
+    int w = p->m.width, h = p->m.height;
+    memset(&p->m, 0, sizeof p->m);
+    p->m.width = w;
+    p->m.height = h;
+}
+
+static int open_pair(pdc_ctx* c, pdc_pair* p, const pdc_codecs* cd, pdv_reader** re, pdv_reader** ra)
+{
     pdv_reader_settings rs;
     memset(&rs, 0, sizeof rs);
-    rs.threads = s->threads;
-    rs.max_pixels = s->max_image_pixels;
-    pdv_reader* re = NULL;
-    pdv_reader* ra = NULL;
+    rs.threads = c->eff.threads;
+    rs.max_pixels = c->eff.max_image_pixels;
     char msg[512];
-    if (cd->video_open(&re, p->expected, &rs, msg, sizeof msg) < 0
-        || cd->video_open(&ra, p->actual, &rs, msg, sizeof msg) < 0) {
+    if (cd->video_open(re, p->expected, &rs, msg, sizeof msg) < 0
+        || cd->video_open(ra, p->actual, &rs, msg, sizeof msg) < 0) {
         p->status = PDC_ERROR;
         pdc_pair_message(p, "%s", msg);
-        goto done;
+        return -1;
     }
+    return 0;
+}
+
+/* "20 frames (1.333 s)" */
+static void length_words(char* buf, size_t len, int n, const pdv_read_info* in)
+{
+    if (in->fps > 0) snprintf(buf, len, "%d frames (%.4g s)", n, n / in->fps);
+    else snprintf(buf, len, "%d frames", n);
+}
+
+void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
+{
+    const pdc_codecs* cd = pdc_ctx_codecs(c, p);
+    if (!cd) return;
+    pdv_reader* re = NULL;
+    pdv_reader* ra = NULL;
+    sig_list se = { 0 }, sa = { 0 };
+    pdc_alignment al = { 0 };
+    if (open_pair(c, p, cd, &re, &ra) < 0) goto done;
     const pdv_read_info* ie = cd->video_info(re);
     const pdv_read_info* ia = cd->video_info(ra);
     p->fps_e = ie->fps;
     p->fps_a = ia->fps;
     p->m.width = ie->width;
     p->m.height = ie->height;
+    p->worst_frame = -1;
     if (ie->width != ia->width || ie->height != ia->height) {
         p->status = PDC_DIFFER;
         pdc_pair_message(p, "frame size differs: expected %dx%d, actual %dx%d",
@@ -121,112 +398,84 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
         goto done;
     }
     int rate_differs = (long long)ie->fps_num * ia->fps_den != (long long)ia->fps_num * ie->fps_den;
-    double sse_all = 0, n_all = 0, decoded = 0;
-    int diff_written = 0;
-    int size_mismatch = 0;
-    int re_next = 0, ra_next = 0;
-    for (;;) {
-        re_next = cd->video_next(re);
-        ra_next = cd->video_next(ra);
-        if (re_next < 0 || ra_next < 0) break;
-        if (re_next > 0) p->frames_e++;
-        if (ra_next > 0) p->frames_a++;
-        if (re_next == 0 || ra_next == 0) break;
-        int k = p->frames_compared++;
-        pdv_planes pe, pa;
-        cd->video_planes(re, &pe);
-        cd->video_planes(ra, &pa);
-        decoded += (double)pe.width * pe.height + (double)pa.width * pa.height;
-        if (too_big(s, pe.width, pe.height) || too_big(s, pa.width, pa.height)
-            || decoded > s->max_video_pixels) {
-            p->status = PDC_ERROR;
-            pdc_pair_message(p, "frame %d: more pixels than the limits (%ld a frame, %.4g in all "
-                             "for a pair of videos)", k, s->max_image_pixels, s->max_video_pixels);
-            goto done;
-        }
-        int identical = cd->planes_equal(&pe, &pa);
-        // Identical planes give identical RGBA: only changed frames (and the
-        // first, when a diff file is asked for) are converted.
-        int want_diff = single && c->s->diff_path && !diff_written;
-        if (identical && !(want_diff && k == 0)) {
-            n_all += (double)ie->width * ie->height * 3;
-            continue;
-        }
-        pdr_image fe, fa;
-        if (frame_image(cd, re, &fe) < 0 || frame_image(cd, ra, &fa) < 0) break;
-        pdc_metrics m;
-        const pdr_image* mask = c->mask.data ? &c->mask : NULL;
-        int mr = pdc_measure(&fe, &fa, s, mask, &m);
-        if (mr == -EDOM) {
-            p->status = PDC_ERROR;
-            pdc_pair_message(p, "--mask %s is %dx%d, the frames %dx%d", c->s->mask_path,
-                             c->mask.width, c->mask.height, fe.width, fe.height);
-            goto done;
-        }
-        if (mr == -ENOMEM) {
-            pdc_fatal(c, -ENOMEM, "out of memory");
-            goto done;
-        }
-        if (mr < 0) {
-            size_mismatch = 1;
-            pdc_pair_message(p, "frame %d: size differs: expected %dx%d, actual %dx%d",
-                             k, fe.width, fe.height, fa.width, fa.height);
-            break;
-        }
-        sse_all += m.sse;
-        n_all += (double)m.width * m.height * m.channels;
-        if (m.sse > 0 || m.max_diff > 0) p->frames_changed++;
-        if (!p->has_metrics || m.rms > p->m.rms) {
-            p->m = m;
-            p->has_metrics = 1;
-            p->worst_frame = k;
-        }
-        char why[256];
-        int pass = pdc_metrics_pass(&m, s, why, sizeof why);
-        if (!pass) {
-            if (push_fail_frame(p, k, &m) < 0) {
-                pdc_fatal(c, -ENOMEM, "out of memory");
-                goto done;
-            }
-            if (p->nfail_frame == 1) pdc_pair_message(p, "frame %d: %s", k, why);
-        }
-        if (want_diff && (!pass || k == 0)) {
-            if (pdc_write_diff(c, c->s->diff_path, &fe, &fa) < 0) goto done;
-            diff_written = !pass;
-        }
-        pdc_shot* sh = !pass && c->s->report_dir ? worst_slot(c, p, k, m.rms) : NULL;
-        if (!pass && c->s->report_dir && p->nshot < c->s->report_frames && !sh) {
-            pdc_fatal(c, -ENOMEM, "out of memory");
-            goto done;
-        }
-        if (sh && (pdc_report_image(c, p, k, "expected", NULL, &fe, &sh->expected) < 0
-                   || pdc_report_image(c, p, k, "actual", NULL, &fa, &sh->actual) < 0
-                   || pdc_report_diff(c, p, k, &fe, &fa, &sh->diff) < 0))
-            goto done;
-    }
-    if (p->nshot > 1) qsort(p->shot, (size_t)p->nshot, sizeof *p->shot, cmp_shot_frame);
-    // Count what is left of the longer one, so the message gives both counts.
-    if (re_next > 0 && ra_next == 0) {
-        re_next = drain(cd, re);
-        p->frames_e = cd->video_index(re) + 1;
-    } else if (ra_next > 0 && re_next == 0) {
-        ra_next = drain(cd, ra);
-        p->frames_a = cd->video_index(ra) + 1;
-    }
+    // Frames at another rate do not pair one to one: no signatures then.
+    vpass v = { .c = c, .p = p, .cd = cd, .re = re, .ra = ra, .single = single,
+                .se = rate_differs ? NULL : &se, .sa = rate_differs ? NULL : &sa };
+    if (lockstep_pass(&v) < 0) goto done;
     // Decoding and conversion errors are sticky in the readers.
     if (cd->video_status(re) < 0 || cd->video_status(ra) < 0) {
         p->status = PDC_ERROR;
         pdc_pair_message(p, "%s", cd->video_status(re) < 0 ? cd->video_error(re) : cd->video_error(ra));
         goto done;
     }
-    p->rms_all = n_all > 0 ? sqrt(sse_all / n_all) : 0;
+    char events[400] = "";
+    int unexplained = 0;   // lengths differ and no few edits say why
+    if (!rate_differs && !v.size_mismatch && (p->frames_e != p->frames_a || p->nfail_frame > 0)) {
+        int r = se.over || sa.over || se.n != p->frames_e || sa.n != p->frames_a
+                    ? -E2BIG : pdc_align(se.v, se.n, sa.v, sa.n, &al);
+        if (r == -ENOMEM) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            goto done;
+        }
+        if (r == 0 && al.nevent > PDC_ALIGN_MAX_EVENTS) r = -E2BIG;
+        if (r < 0) {
+            unexplained = p->frames_e != p->frames_a;
+        } else if (al.nevent > 0) {
+            pdc_align_sentence(&al, 3, events, sizeof events);
+            p->alignment = strdup(events);
+            p->event = malloc(sizeof *p->event * (size_t)al.nevent);
+            if (!p->alignment || !p->event) {
+                pdc_fatal(c, -ENOMEM, "out of memory");
+                goto done;
+            }
+            memcpy(p->event, al.event, sizeof *p->event * (size_t)al.nevent);
+            p->nevent = al.nevent;
+        }
+        int in_step = 1;   // frame k with frame k: the first pass compared just these
+        for (int q = 0; q < al.npair && in_step; q++) in_step = al.pe[q] == al.pa[q];
+        if (r == 0 && al.nevent > 0 && !in_step) {
+            // Second pass: both decoded again, the aligned pairs compared.
+            reset_frames(c, p);
+            cd->video_close(re);
+            cd->video_close(ra);
+            re = ra = NULL;
+            if (open_pair(c, p, cd, &re, &ra) < 0) goto done;
+            vpass v2 = { .c = c, .p = p, .cd = cd, .re = re, .ra = ra, .single = single };
+            if (aligned_pass(&v2, &al) < 0) goto done;
+            if (cd->video_status(re) < 0 || cd->video_status(ra) < 0) {
+                p->status = PDC_ERROR;
+                pdc_pair_message(p, "%s", cd->video_status(re) < 0 ? cd->video_error(re)
+                                                                   : cd->video_error(ra));
+                goto done;
+            }
+            v = v2;
+        }
+    }
+    p->rms_all = v.n_all > 0 ? sqrt(v.sse_all / v.n_all) : 0;
     if (!p->has_metrics) {
         pdc_metrics_empty(&p->m, ie->width, ie->height);
         p->has_metrics = p->frames_compared > 0;
     }
     char why[1024] = "";
-    if (size_mismatch) {
+    if (v.size_mismatch) {
         snprintf(why, sizeof why, "%s", p->message);
+    } else if (unexplained) {
+        char le[64], la[64];
+        length_words(le, sizeof le, p->frames_e, ie);
+        length_words(la, sizeof la, p->frames_a, ia);
+        snprintf(why, sizeof why, "length differs: expected %s, actual %s", le, la);
+    } else if (events[0]) {
+        const char* head = p->frames_e != p->frames_a ? "frame count differs" : "frames out of step";
+        char cnt[64] = "";
+        if (p->frames_e != p->frames_a)
+            snprintf(cnt, sizeof cnt, ": expected %d, actual %d", p->frames_e, p->frames_a);
+        if (p->nfail_frame)
+            snprintf(why, sizeof why, "%s%s: %s; %d of %d aligned frames differ; worst frame %d "
+                     "(RMS %.4f); first %s", head, cnt, events, p->nfail_frame, p->frames_compared,
+                     p->worst_frame, p->m.rms, p->message);
+        else
+            snprintf(why, sizeof why, "%s%s: %s; the %d aligned frames pass", head, cnt, events,
+                     p->frames_compared);
     } else if (p->frames_e != p->frames_a) {
         snprintf(why, sizeof why, "frame count differs: expected %d, actual %d%s%s",
                  p->frames_e, p->frames_a, p->nfail_frame ? "; " : "",
@@ -244,6 +493,35 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
     pdc_pair_message(p, "%s", why);
     p->status = why[0] ? PDC_DIFFER : PDC_PASS;
 done:
+    if (p->nshot > 1) qsort(p->shot, (size_t)p->nshot, sizeof *p->shot, cmp_shot_frame);
+    pdc_alignment_free(&al);
+    free(se.v);
+    free(sa.v);
     if (re) cd->video_close(re);
     if (ra) cd->video_close(ra);
+}
+
+int pdc_is_apng_file(const char* path)
+{
+    static const unsigned char sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+    FILE* f = fopen(path, "rb");
+    if (!f) return 0;
+    unsigned char b[8];
+    int apng = 0;
+    if (fread(b, 1, 8, f) == 8 && memcmp(b, sig, 8) == 0) {
+        // acTL must come before the first IDAT; a few chunks are enough to know.
+        for (int k = 0; k < 64 && fread(b, 1, 8, f) == 8; k++) {
+            unsigned long len = (unsigned long)b[0] << 24 | (unsigned long)b[1] << 16
+                                | (unsigned long)b[2] << 8 | b[3];
+            if (memcmp(b + 4, "acTL", 4) == 0) {
+                apng = 1;
+                break;
+            }
+            if (memcmp(b + 4, "IDAT", 4) == 0 || len > 0x7fffffffUL
+                || fseek(f, (long)len + 4, SEEK_CUR) != 0)
+                break;
+        }
+    }
+    fclose(f);
+    return apng;
 }

@@ -5,7 +5,7 @@
 nettle_dep = dependency('nettle')
 pdr_compare_ext = [jsonc_dep, nettle_dep, thread_dep]
 pdr_compare_src = files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c',
-  'compare_walk.c', 'compare_manifest.c', 'compare_video.c', 'compare_hash.c', 'compare_report.c',
+  'compare_walk.c', 'compare_manifest.c', 'compare_video.c', 'compare_align.c', 'compare_hash.c', 'compare_report.c',
   'compare_junit.c', 'compare_paths.c')   # also tests/fuzz's
 pdr_compare_lib = static_library('pdr_compare', pdr_compare_src,
   include_directories: layer_inc['render/compare'], implicit_include_directories: false,
