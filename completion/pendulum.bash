@@ -116,7 +116,7 @@ _pendulum()
         ;;
     compare)
         case $prev in
-        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels)
+        --tolerance | --max-pixels | --threshold | --report-frames | --dpi | --max-image-pixels | --max-video-pixels)
             return
             ;;
         --report | --generate)
@@ -142,7 +142,7 @@ _pendulum()
         esac
         if [[ $cur == -* ]]; then
             COMPREPLY=($(compgen -W '--tolerance --max-pixels --threshold --ignore-aa --mask
-                --manifest --no-manifest --strict --dpi --max-image-pixels --update --generate
+                --manifest --no-manifest --strict --dpi --max-image-pixels --max-video-pixels --update --generate
                 --hashes --write-hashes --diff --report --report-frames --junit --json
                 --verbose --help' -- "$cur"))
             return

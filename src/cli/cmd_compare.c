@@ -36,6 +36,8 @@ static const char usage_text[] =
     "  --strict            new files (only in ACTUAL) fail too\n"
     "  --dpi D             rasterize SVG and PDF at D dots per inch (default 96)\n"
     "  --max-image-pixels N  refuse images, pages and frames over N pixels (default 67108864)\n"
+    "  --max-video-pixels N  refuse a pair of videos (GIF, APNG too) past N decoded pixels\n"
+    "                      in all, each pass (default 4294967296)\n"
     "Baselines and hashes:\n"
     "  --update            copy new and failing ACTUAL files into EXPECTED (and say which)\n"
     "  --generate DIR      copy every compared ACTUAL file into DIR (a fresh baseline set)\n"
@@ -74,6 +76,7 @@ enum {
     OPT_IGNORE_AA,
     OPT_DPI,
     OPT_MAX_IMAGE_PIXELS,
+    OPT_MAX_VIDEO_PIXELS,
     OPT_UPDATE,
     OPT_GENERATE,
     OPT_HASHES,
@@ -165,6 +168,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "ignore-aa",     no_argument,       NULL, OPT_IGNORE_AA },
         { "dpi",           required_argument, NULL, OPT_DPI },
         { "max-image-pixels", required_argument, NULL, OPT_MAX_IMAGE_PIXELS },
+        { "max-video-pixels", required_argument, NULL, OPT_MAX_VIDEO_PIXELS },
         { "update",        no_argument,       NULL, OPT_UPDATE },
         { "generate",      required_argument, NULL, OPT_GENERATE },
         { "hashes",        required_argument, NULL, OPT_HASHES },
@@ -243,6 +247,13 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             if (parse_long(optarg, 1, 1L << 30, &n) < 0)
                 return usage_error("--max-image-pixels '%s': expected an integer from 1 to 1073741824", optarg);
             s.max_image_pixels = n;
+            break;
+        }
+        case OPT_MAX_VIDEO_PIXELS: {
+            long n;
+            if (parse_long(optarg, 1, 1L << 40, &n) < 0)
+                return usage_error("--max-video-pixels '%s': expected an integer from 1 to 1099511627776", optarg);
+            s.max_video_pixels = (double)n;
             break;
         }
         case OPT_UPDATE:
