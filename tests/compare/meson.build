@@ -1,7 +1,7 @@
 # --- compare (render/compare, `pendulum compare`) -------------------------------------
 # compare_cli is `pendulum compare` on its own, until src/cli/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
-foreach t : ['t8001-compare', 't8002-features', 't8003-video-pairs']
+foreach t : ['t8001-compare', 't8002-features', 't8003-video-pairs', 't8083-align']
   test(t, executable(t, t + '.c', dependencies: [pd_dep, test_lib_dep]),
        protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
 endforeach
