@@ -22,50 +22,58 @@ static uint64_t mix(uint64_t h, uint64_t v)
     return h ^ (h >> 29);
 }
 
-void pdc_frame_sig(const uint8_t* rgba, int stride, int width, int height, pdc_sig* s)
+uint64_t pdc_hash_bytes(uint64_t h, const uint8_t* p, size_t n)
 {
-    uint64_t h = mix(0x243F6A8885A308D3ull, ((uint64_t)(uint32_t)width << 32) | (uint32_t)height);
-    uint64_t sum[PDC_THUMB][PDC_THUMB][4];
-    uint64_t cnt[PDC_THUMB][PDC_THUMB];
-    memset(sum, 0, sizeof sum);
-    memset(cnt, 0, sizeof cnt);
-    size_t rowbytes = (size_t)width * 4;
-    for (int y = 0; y < height; y++) {
-        const uint8_t* row = rgba + (size_t)y * (size_t)stride;
-        size_t k = 0;
-        for (; k + 8 <= rowbytes; k += 8) {
+    // Four independent lanes: the multiplies do not wait on one another.
+    uint64_t l[4] = { h, h ^ 0x243F6A8885A308D3ull, h ^ 0x13198A2E03707344ull, h ^ 0xA4093822299F31D0ull };
+    size_t k = 0;
+    for (; k + 32 <= n; k += 32) {
+        for (int q = 0; q < 4; q++) {
             uint64_t v;
-            memcpy(&v, row + k, 8);
-            h = mix(h, v);
-        }
-        for (; k < rowbytes; k++) h = mix(h, row[k]);
-        int cy = (int)((long long)y * PDC_THUMB / height);
-        // Pixel x is in cell cx when cx*w <= 8x < (cx+1)*w.
-        for (int cx = 0; cx < PDC_THUMB; cx++) {
-            int x0 = (int)(((long long)cx * width + PDC_THUMB - 1) / PDC_THUMB);
-            int x1 = (int)(((long long)(cx + 1) * width + PDC_THUMB - 1) / PDC_THUMB);
-            uint64_t r = 0, g = 0, b = 0, a = 0;
-            for (int x = x0; x < x1; x++) {
-                const uint8_t* p = row + 4 * (size_t)x;
-                r += p[0];
-                g += p[1];
-                b += p[2];
-                a += p[3];
-            }
-            sum[cy][cx][0] += r;
-            sum[cy][cx][1] += g;
-            sum[cy][cx][2] += b;
-            sum[cy][cx][3] += a;
-            cnt[cy][cx] += (uint64_t)(x1 - x0);
+            memcpy(&v, p + k + 8 * (size_t)q, 8);
+            l[q] = (l[q] ^ v) * 0x9E3779B97F4A7C15ull;
         }
     }
-    s->hash = h;
+    uint64_t r = mix(mix(mix(mix(0, l[0]), l[1]), l[2]), l[3]);
+    for (; k < n; k++) r = mix(r, p[k]);
+    return mix(r, n);
+}
+
+void pdc_frame_thumb(const uint8_t* rgba, int stride, int width, int height, uint8_t* thumb)
+{
+    uint32_t sum[PDC_THUMB][PDC_THUMB][4];
+    uint32_t cnt[PDC_THUMB][PDC_THUMB];
+    memset(sum, 0, sizeof sum);
+    memset(cnt, 0, sizeof cnt);
+    // A sample every `step` rows and columns (about 128 a side): the means
+    // of 8 x 8 cells do not need every pixel, and a frame costs ~16k reads.
+    int side = width < height ? width : height;
+    int step = side / 128 > 1 ? side / 128 : 1;
+    for (int y = 0; y < height; y += step) {
+        const uint8_t* row = rgba + (size_t)y * (size_t)stride;
+        int cy = (int)((long long)y * PDC_THUMB / height);
+        for (int x = 0; x < width; x += step) {
+            int cx = (int)((long long)x * PDC_THUMB / width);
+            const uint8_t* px = row + 4 * (size_t)x;
+            for (int c = 0; c < 4; c++) sum[cy][cx][c] += px[c];
+            cnt[cy][cx]++;
+        }
+    }
     for (int cy = 0; cy < PDC_THUMB; cy++)
         for (int cx = 0; cx < PDC_THUMB; cx++)
             for (int c = 0; c < 4; c++) {
-                uint64_t n = cnt[cy][cx];
-                s->thumb[(cy * PDC_THUMB + cx) * 4 + c] = (uint8_t)(n ? (sum[cy][cx][c] + n / 2) / n : 0);
+                uint32_t n = cnt[cy][cx];
+                thumb[(cy * PDC_THUMB + cx) * 4 + c] = (uint8_t)(n ? (sum[cy][cx][c] + n / 2) / n : 0);
             }
+}
+
+void pdc_frame_sig(const uint8_t* rgba, int stride, int width, int height, pdc_sig* s)
+{
+    uint64_t h = mix(0x243F6A8885A308D3ull, ((uint64_t)(uint32_t)width << 32) | (uint32_t)height);
+    for (int y = 0; y < height; y++)
+        h = pdc_hash_bytes(h, rgba + (size_t)y * (size_t)stride, (size_t)width * 4);
+    s->hash = h;
+    pdc_frame_thumb(rgba, stride, width, height, s->thumb);
 }
 
 static int same_frame(const pdc_sig* a, const pdc_sig* b)

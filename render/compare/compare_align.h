@@ -1,8 +1,9 @@
 /* compare_align — which frame of ACTUAL belongs to which frame of EXPECTED.
  *
- * Each decoded frame gets a signature: a 64-bit hash of its RGBA pixels
- * (equal hashes: the frames are taken as identical) and an 8 x 8 RGBA
- * thumbnail of area means (how alike two different frames are).  The two
+ * Each decoded frame gets a signature: a 64-bit hash of its pixels (of
+ * the decoded planes where they are byte-comparable, else of RGBA; equal
+ * hashes: the frames are taken as identical) and an 8 x 8 RGBA thumbnail of
+ * cell means (how alike two different frames are).  The two
  * sequences are aligned by a banded edit distance: a pair of identical
  * frames costs 0, a pair of different frames 1 + min(d / 8, 1) (d the mean
  * absolute thumbnail difference, 0..255), a frame on one side only 1.5 -- so
@@ -69,8 +70,13 @@ typedef struct pdc_alignment {
     int        nexact;   // identical pairs
 } pdc_alignment;
 
-/* The signature of an RGBA8 frame. */
+/* The signature of an RGBA8 frame: the hash of its rows and its thumbnail. */
 void pdc_frame_sig(const uint8_t* rgba, int stride, int width, int height, pdc_sig* s);
+/* The thumbnail alone (PDC_THUMB^2 * 4 bytes), from about 128 samples a side. */
+void pdc_frame_thumb(const uint8_t* rgba, int stride, int width, int height, uint8_t* thumb);
+/* h extended by n bytes at p (not cryptographic: equal hashes only pair frames,
+ * the pixels are compared afterwards). */
+uint64_t pdc_hash_bytes(uint64_t h, const uint8_t* p, size_t n);
 /* Aligns se (ne) with sa (na); -ENOMEM, or -E2BIG when the lengths differ by
  * more than the band can hold or a side has more than PDC_ALIGN_MAX_FRAMES. */
 int  pdc_align(const pdc_sig* se, int ne, const pdc_sig* sa, int na, pdc_alignment* al);

@@ -118,13 +118,28 @@ static int sig_push(sig_list* l, const pdc_sig* s)
     return 0;
 }
 
-/* The signature of the reader's current frame (converting it to RGBA). */
+/* The signature of the reader's current frame: the hash of its planes
+ * (format, size and colour tags too) when they are byte-comparable -- 2.7
+ * times fewer bytes than RGBA for yuv420p -- else of its RGBA; the
+ * thumbnail from RGBA. */
 static int sign_frame(const pdc_codecs* cd, pdv_reader* rd, pdc_sig* sg)
 {
     pdr_image img;
     int r = frame_image(cd, rd, &img);
     if (r < 0) return r;
-    pdc_frame_sig(img.data, img.stride, img.width, img.height, sg);
+    pdv_planes pl;
+    cd->video_planes(rd, &pl);
+    if (pl.nplane == 0) {
+        pdc_frame_sig(img.data, img.stride, img.width, img.height, sg);
+        return 0;
+    }
+    int32_t tag[5] = { pl.format, pl.width, pl.height, pl.colorspace, pl.color_range };
+    uint64_t h = pdc_hash_bytes(0x5EEDull, (const uint8_t*)tag, sizeof tag);
+    for (int i = 0; i < pl.nplane; i++)
+        for (int y = 0; y < pl.rows[i]; y++)
+            h = pdc_hash_bytes(h, pl.data[i] + (ptrdiff_t)y * pl.linesize[i], (size_t)pl.rowbytes[i]);
+    sg->hash = h;
+    pdc_frame_thumb(img.data, img.stride, img.width, img.height, sg->thumb);
     return 0;
 }
 

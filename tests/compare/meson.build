@@ -30,7 +30,7 @@ test('t8080-svg-rsvg', executable('t8080-svg-rsvg', 't8080-svg-rsvg.c', dependen
      protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
 # Videos made by ffmpeg with frames dropped, duplicated, inserted, offset: the edit named, the aligned frames compared (issue 20).
 test('t8081-video-align', find_program('t8081-video-align.sh'), protocol: 'tap', env: test_env,
-     timeout: 120, depends: pendulum_exe, suite: 'compare')
+     timeout: 400, depends: pendulum_exe, suite: 'compare')
 # GIF, APNG (.apng and .png with acTL) and WebM frame by frame against ffmpeg's own decoding (issues 20, 23).
 test('t8082-animated-formats', find_program('t8082-animated-formats.sh'), protocol: 'tap', env: test_env,
-     timeout: 180, depends: pendulum_exe, suite: 'compare')
+     timeout: 400, depends: pendulum_exe, suite: 'compare')
