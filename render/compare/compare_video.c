@@ -399,8 +399,10 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
     sig_list se = { 0 }, sa = { 0 };
     pdc_alignment al = { 0 };
     if (open_pair(c, p, cd, &re, &ra) < 0) goto done;
-    const pdv_read_info* ie = cd->video_info(re);
-    const pdv_read_info* ia = cd->video_info(ra);
+    // Copies: the second pass reopens the readers, which own theirs.
+    const pdv_read_info info_e = *cd->video_info(re), info_a = *cd->video_info(ra);
+    const pdv_read_info* ie = &info_e;
+    const pdv_read_info* ia = &info_a;
     p->fps_e = ie->fps;
     p->fps_a = ia->fps;
     p->m.width = ie->width;

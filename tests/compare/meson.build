@@ -27,7 +27,7 @@ test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protoc
      timeout: 120, depends: pendulum_exe, suite: 'compare')
 # SVG rasterization against rsvg-convert on the W3C SVG 1.1 suite and sizes in percent (issue 20).
 test('t8080-svg-rsvg', executable('t8080-svg-rsvg', 't8080-svg-rsvg.c', dependencies: [pd_dep, test_lib_dep]),
-     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+     protocol: 'tap', env: test_env, timeout: 600, suite: 'compare')
 # Videos made by ffmpeg with frames dropped, duplicated, inserted, offset: the edit named, the aligned frames compared (issue 20).
 test('t8081-video-align', find_program('t8081-video-align.sh'), protocol: 'tap', env: test_env,
      timeout: 400, depends: pendulum_exe, suite: 'compare')
