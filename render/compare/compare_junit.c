@@ -7,6 +7,7 @@
  * characters replaced. */
 #include "compare/compare.h"
 #include "io/afile.h"
+#include "compare/compare_data_report.h"
 #include "compare/compare_env.h"
 
 #include <errno.h>
@@ -40,12 +41,21 @@ static void xml_text(FILE* f, const char* s)
 static void metrics_line(char* b, size_t n, const pdc_pair* p)
 {
     b[0] = 0;
+    if (p->data) {
+        pdc_data_junit_line(p->data, b, n);
+        return;
+    }
     if (!p->has_metrics) return;
     int k = snprintf(b, n, "rms %.6f, max channel difference %d, %ld differing pixels (%.4g%%)",
                      p->m.rms, p->m.max_diff, p->m.diff_pixels, p->m.diff_fraction * 100);
     if (p->kind == PDC_VIDEO && k > 0 && (size_t)k < n)
-        snprintf(b + k, n - (size_t)k, ", worst frame %d of %d, %d failing", p->worst_frame,
-                 p->frames_compared, p->nfail_frame);
+        k += snprintf(b + k, n - (size_t)k, ", worst frame %d of %d, %d failing", p->worst_frame,
+                      p->frames_compared, p->nfail_frame);
+    double ssim = p->kind == PDC_VIDEO && p->ssim_min_frame >= 0 ? p->ssim_min : p->m.ssim;
+    if (k > 0 && (size_t)k < n)
+        k += snprintf(b + k, n - (size_t)k, ", ssim %.6f", ssim);
+    if (p->m.regions && k > 0 && (size_t)k < n)
+        snprintf(b + k, n - (size_t)k, ", %d regions, largest %ld px", p->m.regions, p->m.region_area);
 }
 
 static const char* first_diff(const pdc_pair* p)
@@ -63,7 +73,7 @@ static int fails(const pdc_result* res, const pdc_pair* p)
 
 static void testcase(FILE* f, const pdc_result* res, const pdc_settings* s, const pdc_pair* p)
 {
-    char met[256];
+    char met[2048];
     metrics_line(met, sizeof met, p);
     fputs("    <testcase classname=\"pendulum.compare\" name=\"", f);
     xml_text(f, p->name);

@@ -14,9 +14,11 @@
 #include "compare/compare_align.h"
 #include "compare/compare_metrics.h"
 #include "compare/compare_priv.h"
+#include "compare/compare_peers.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,6 +87,68 @@ static pdc_shot* worst_slot(pdc_ctx* c, pdc_pair* p, int k, double rms)
 static int cmp_shot_frame(const void* a, const void* b)
 {
     return ((const pdc_shot*)a)->frame - ((const pdc_shot*)b)->frame;
+}
+
+/* The SSIM and PSNR of compared pair n (EXPECTED's frame k) into the pair's
+ * per-frame lists; the lowest SSIM is named by EXPECTED's frame. */
+static int push_quality(pdc_pair* p, int n, int k, double ssim, double psnr)
+{
+    if (n >= p->nq) {
+        double* a = realloc(p->q_ssim, sizeof *a * (size_t)(n + 1));
+        if (!a) return -ENOMEM;
+        p->q_ssim = a;
+        double* b = realloc(p->q_psnr, sizeof *b * (size_t)(n + 1));
+        if (!b) return -ENOMEM;
+        p->q_psnr = b;
+        p->nq = n + 1;
+    }
+    p->q_ssim[n] = ssim;
+    p->q_psnr[n] = psnr;
+    if (p->ssim_min_frame < 0 || ssim < p->ssim_min || (isnan(ssim) && !isnan(p->ssim_min))) {
+        p->ssim_min = ssim;
+        p->ssim_min_frame = k;
+    }
+    return 0;
+}
+
+/* ffmpeg's ssim and psnr filters on the decoded planes, as they see an
+ * 8-bit Y'CbCr video: SSIM of the Y plane, PSNR of the MSE over all planes
+ * weighted by their sizes (its psnr_avg).  -1 when the frames are not
+ * such planes (then the RGBA frames' luma and RGB PSNR stand). */
+static int plane_quality(const pdv_planes* e, const pdv_planes* a, const char* fmt_e,
+                         const char* fmt_a, double* ssim, double* psnr)
+{
+    if (strncmp(fmt_e, "yuv", 3) != 0 || strcmp(fmt_e, fmt_a) != 0 || e->nplane < 3
+        || e->nplane != a->nplane || e->format != a->format || e->width != a->width
+        || e->height != a->height || e->rowbytes[0] != e->width || e->rows[0] != e->height)
+        return -1;
+    for (int i = 0; i < e->nplane; i++)
+        if (e->rowbytes[i] != a->rowbytes[i] || e->rows[i] != a->rows[i]) return -1;
+    double sse = 0, n = 0;
+    int r0 = e->rows[0], r1 = -1;
+    for (int i = 0; i < e->nplane; i++) {
+        for (int y = 0; y < e->rows[i]; y++) {
+            const uint8_t* pe = e->data[i] + (ptrdiff_t)y * e->linesize[i];
+            const uint8_t* pa = a->data[i] + (ptrdiff_t)y * a->linesize[i];
+            if (memcmp(pe, pa, (size_t)e->rowbytes[i]) == 0) continue;
+            uint64_t row = 0;
+            for (int x = 0; x < e->rowbytes[i]; x++) {
+                int d = pe[x] - pa[x];
+                row += (uint64_t)(d * d);
+            }
+            sse += (double)row;
+            if (i == 0) {
+                if (r1 < 0) r0 = y;
+                r1 = y;
+            }
+        }
+        n += (double)e->rowbytes[i] * e->rows[i];
+    }
+    double mse = sse / n;
+    *psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
+    *ssim = pdc_ssim_plane(e->data[0], e->linesize[0], a->data[0], a->linesize[0], e->width,
+                           e->height, r0, r1);
+    return 0;
 }
 
 static int too_big(const pdc_settings* s, int w, int h)
@@ -157,6 +221,8 @@ typedef struct vpass {
     int               npair;                    // pairs looked at (the first gets the diff file)
     sig_list*         se;                       // signatures to collect (NULL: none)
     sig_list*         sa;
+    const char*       fmt_e;                    // decoded pixel formats (pdv_read_info.pix_fmt)
+    const char*       fmt_a;
 } vpass;
 
 /* Counts a decoded frame against the budgets; 0, or -1 with the pair an error. */
@@ -184,7 +250,7 @@ static int measure_current(vpass* v, int k, int ka)
     pdv_planes pe, pa;
     cd->video_planes(v->re, &pe);
     cd->video_planes(v->ra, &pa);
-    p->frames_compared++;
+    int n = p->frames_compared++;   // this pair's place in the SSIM / PSNR lists
     int first = v->npair++ == 0;
     int identical = cd->planes_equal(&pe, &pa);
     if (v->se) {
@@ -201,6 +267,10 @@ static int measure_current(vpass* v, int k, int ka)
     int want_diff = v->single && c->s->diff_path && !v->diff_written;
     if (identical && !(want_diff && first)) {
         v->n_all += (double)pe.width * pe.height * 3;
+        if (push_quality(p, n, k, 1, INFINITY) < 0) {
+            pdc_fatal(c, -ENOMEM, "out of memory");
+            return -1;
+        }
         return 0;
     }
     pdr_image fe, fa;
@@ -225,6 +295,15 @@ static int measure_current(vpass* v, int k, int ka)
         pdc_pair_message(p, "frame %d%s: size differs: expected %dx%d, actual %dx%d",
                          k, at, fe.width, fe.height, fa.width, fa.height);
         return 1;
+    }
+    double q_ssim, q_psnr;
+    if (plane_quality(&pe, &pa, v->fmt_e, v->fmt_a, &q_ssim, &q_psnr) == 0) {
+        m.ssim = q_ssim;
+        m.psnr = q_psnr;
+    }
+    if (push_quality(p, n, k, m.ssim, m.psnr) < 0) {
+        pdc_fatal(c, -ENOMEM, "out of memory");
+        return -1;
     }
     v->sse_all += m.sse;
     v->n_all += (double)m.width * m.height * m.channels;
@@ -346,7 +425,7 @@ static int aligned_pass(vpass* v, const pdc_alignment* al)
     return 0;
 }
 
-/* Forgets the first pass's frame results, report images included. */
+/* Forgets the first pass's frame results, report images and SSIM / PSNR lists included. */
 static void reset_frames(pdc_ctx* c, pdc_pair* p)
 {
     for (int i = 0; i < p->nshot; i++) unlink_shot(c, &p->shot[i]);
@@ -360,6 +439,12 @@ static void reset_frames(pdc_ctx* c, pdc_pair* p)
     p->frames_compared = 0;
     p->frames_changed = 0;
     p->worst_frame = -1;
+    free(p->q_ssim);
+    free(p->q_psnr);
+    p->q_ssim = p->q_psnr = NULL;
+    p->nq = 0;
+    p->ssim_min = 1;
+    p->ssim_min_frame = -1;
     p->message[0] = 0;
     int w = p->m.width, h = p->m.height;
     memset(&p->m, 0, sizeof p->m);
@@ -417,7 +502,8 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
     int rate_differs = (long long)ie->fps_num * ia->fps_den != (long long)ia->fps_num * ie->fps_den;
     // Frames at another rate do not pair one to one: no signatures then.
     vpass v = { .c = c, .p = p, .cd = cd, .re = re, .ra = ra, .single = single,
-                .se = rate_differs ? NULL : &se, .sa = rate_differs ? NULL : &sa };
+                .se = rate_differs ? NULL : &se, .sa = rate_differs ? NULL : &sa,
+                .fmt_e = ie->pix_fmt, .fmt_a = ia->pix_fmt };
     if (lockstep_pass(&v) < 0) goto done;
     // Decoding and conversion errors are sticky in the readers.
     if (cd->video_status(re) < 0 || cd->video_status(ra) < 0) {
@@ -457,7 +543,8 @@ void pdc_compare_video_pair(pdc_ctx* c, pdc_pair* p, int single)
             cd->video_close(ra);
             re = ra = NULL;
             if (open_pair(c, p, cd, &re, &ra) < 0) goto done;
-            vpass v2 = { .c = c, .p = p, .cd = cd, .re = re, .ra = ra, .single = single };
+            vpass v2 = { .c = c, .p = p, .cd = cd, .re = re, .ra = ra, .single = single,
+                          .fmt_e = ie->pix_fmt, .fmt_a = ia->pix_fmt };
             if (aligned_pass(&v2, &al) < 0) goto done;
             if (cd->video_status(re) < 0 || cd->video_status(ra) < 0) {
                 p->status = PDC_ERROR;

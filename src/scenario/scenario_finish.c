@@ -139,7 +139,7 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     }
     int rc = 0;
     double *mass = NULL, *length = NULL, *pos = NULL, *vel = NULL;
-    char *preset = NULL, *dir = NULL;
+    char *preset = NULL, *dir = NULL, *section_text = NULL;
     long links, samples, max_steps, max_total_steps, fps, width, height, crf, msaa, fig_w, fig_h, torque_h;
     double gravity, friction, spring, t0, tf, rtol, atol, trail, dpi;
     unsigned formats, anim_formats;
@@ -354,9 +354,43 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     static const char* const data_choice[] = { "csv", "npz", "both", NULL };
     TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
+    /* [figures] analysis, [analysis] section (issue 19) */
+    unsigned analysis_figs = 0;
+    pd_section section;
+    {
+        char why[256];
+        if (pd_scenario_parse_analysis_figs(st->keys[KEY_FIG_ANALYSIS].value, &analysis_figs, why, sizeof why) < 0)
+            NEED(0, KEY_FIG_ANALYSIS, "%s", why);
+        if (pd_scenario_parse_section(st->keys[KEY_SECTION].value, (int)links, &section, why, sizeof why) < 0)
+            NEED(0, later(st, KEY_SECTION, KEY_LINKS) == KEY_LINKS && strstr(why, "does not exist")
+                        ? KEY_LINKS : KEY_SECTION, "%s", why);
+    }
+
+    long ensemble = 1;
+    double ensemble_spread = 0;
+    int nspread = 0;
+    pd_section_term spread[PD_MAX_SPREAD];
+    TRY(get_int(st, KEY_ENSEMBLE, &ensemble, err, errlen));
+    NEED(ensemble >= 1 && ensemble <= PD_MAX_ENSEMBLE, KEY_ENSEMBLE,
+         "must be between 1 (the run alone) and %d chains", PD_MAX_ENSEMBLE);
+    NEED(ensemble == 1 || !(want_frames || want_video) || (double)ensemble * nframes <= PD_MAX_ENSEMBLE_FRAMES,
+         KEY_ENSEMBLE, "%ld chains x %.0f frames exceeds the limit of %d chain frames: fewer chains,"
+         " a lower fps or a shorter animation", ensemble, nframes, PD_MAX_ENSEMBLE_FRAMES);
+    {
+        char why[256];
+        if (pd_scenario_parse_spread(st->keys[KEY_ENSEMBLE_SPREAD].value, (int)links, &ensemble_spread, &nspread,
+                                     spread, why, sizeof why) < 0)
+            NEED(0, KEY_ENSEMBLE_SPREAD, "%s", why);
+        for (int k = 0; k < nspread; k++)
+            NEED(fabs(spread[k].value) * (double)(ensemble - 1) <= 1e6, later(st, KEY_ENSEMBLE, KEY_ENSEMBLE_SPREAD),
+                 "(ensemble - 1) x %.3g = %.3g: at most 1e6", spread[k].value,
+                 fabs(spread[k].value) * (double)(ensemble - 1));
+    }
+
     preset = strdup(st->keys[KEY_PRESET].value);
     dir = strdup(st->keys[KEY_DIR].value);
-    if (!preset || !dir) goto nomem;
+    section_text = strdup(st->keys[KEY_SECTION].value);
+    if (!preset || !dir || !section_text) goto nomem;
 
     pd_scn_free_fields(s);
     s->model.links = (int)links;
@@ -399,6 +433,13 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->animation.t_end = t_end;
     s->animation.trail_all = trail_all;
     s->output.data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
+    s->figures.analysis = analysis_figs;
+    s->analysis.section = section;
+    s->analysis.section_text = section_text;
+    s->animation.ensemble = (int)ensemble;
+    s->animation.ensemble_spread = ensemble_spread;
+    s->animation.nspread = nspread;
+    memcpy(s->animation.spread, spread, sizeof(pd_section_term) * (size_t)nspread);
     return 0;
 
 nomem:
@@ -411,6 +452,7 @@ fail:
     free(vel);
     free(preset);
     free(dir);
+    free(section_text);
     return rc;
 }
 

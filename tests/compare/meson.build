@@ -25,6 +25,20 @@ test('t8009-safe-outputs', find_program('t8009-safe-outputs.sh'), protocol: 'tap
 # --generate writes baselines elsewhere: the verdict stands (issue 23)
 test('t8010-generate-verdict', find_program('t8010-generate-verdict.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
+# issue 20: the peers' own answers, the peers run (TAP SKIP without them; CI=true fails instead)
+test('t8060-pixelmatch', python3, args: [files('t8060-pixelmatch.py'), compare_cli, meson.project_source_root() / 'tests/peers/pixelmatch'],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8061-png-readers', python3, args: [files('t8061-png-readers.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+test('t8062-ssim-ffmpeg', python3, args: [files('t8062-ssim-ffmpeg.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 300, suite: 'compare')
+test('t8063-regions', python3, args: [files('t8063-regions.py'), compare_cli],
+     protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
+# Numbers: CSV, NPZ and JSON compared value by value, rules, grids, reports (issue 21)
+foreach t : ['t8020-data', 't8021-numdiff', 't8022-calibrate', 't8023-hostile-data']
+  test(t, find_program(t + '.sh'), protocol: 'tap', env: test_env, timeout: 180, depends: pendulum_exe,
+       suite: 'compare')
+endforeach
 # The environment beside the goldens and accepting one change (issue 21)
 test('t8040-env-reports', find_program('t8040-env-reports.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: pendulum_exe, suite: 'compare')
@@ -43,3 +57,9 @@ test('t8081-video-align', find_program('t8081-video-align.sh'), protocol: 'tap',
 # GIF, APNG (.apng and .png with acTL) and WebM frame by frame against ffmpeg's own decoding (issues 20, 23).
 test('t8082-animated-formats', find_program('t8082-animated-formats.sh'), protocol: 'tap', env: test_env,
      timeout: 400, depends: pendulum_exe, suite: 'compare')
+# SVG / PDF pairs load pendulum-vector.so, not the full module (issue 20)
+test('t8011-vector-module', find_program('t8011-vector-module.sh'), protocol: 'tap', env: test_env,
+     timeout: 120, depends: [pendulum_exe, pendulum_module, pendulum_vector_module], suite: 'compare')
+# -j N: a directory's pairs decoded on N threads, output byte-identical to -j 1 (issue 20)
+test('t8100-jobs', find_program('t8100-jobs.sh'), protocol: 'tap', env: test_env,
+     timeout: 300, depends: pendulum_exe, suite: 'compare')
