@@ -5,7 +5,8 @@
 # and the aligned frames are compared (they pass: lossless x264, the same
 # frames); a changed frame after a drop still fails, named by EXPECTED's index
 # and ACTUAL's; a lossy pair with a drop is still aligned; another frame rate
-# or a doubled length is one line.  Without ffmpeg: SKIP (fails under CI=true).
+# or a doubled length is one line; the aligned pairs' SSIM and PSNR are
+# ffmpeg's on the aligned streams.  Without ffmpeg: SKIP (fails under CI=true).
 . "$(dirname "$0")/../lib/test-lib.sh"
 if ! command -v ffmpeg >/dev/null 2>&1; then
   [ "${CI:-}" = true ] && { echo "1..1"; echo "not ok 1 - ffmpeg is needed under CI=true"; exit 1; }
@@ -92,6 +93,34 @@ cmpv lossy; case $msg in *"out of step"*|*drops*|*inserts*|*duplicates*) r=1;; *
 ok $r "a lossy copy in step is not realigned: '$msg'"
 "$PD" compare "$T/e.mp4" "$T/lossydrop.mp4" --tolerance 8 >/dev/null 2>&1; rc=$?
 [ $rc = 1 ]; ok $? "a lossy drop within the RMS tolerance still fails: the drop is a difference (exit $rc)"
+# Every aligned pair has its SSIM and PSNR (the first pass's dropped): ffmpeg's
+# ssim and psnr filters on EXPECTED without frame 10 against the lossy drop.
+cmpv lossydrop
+for f in ssim psnr; do
+  ffmpeg -v error -i "$T/e.mp4" -i "$T/lossydrop.mp4" -lavfi \
+    "[0:v]select='not(eq(n\,10))',setpts=N/FRAME_RATE/TB[e];[e][1:v]$f,metadata=print:file=$T/ff$f.txt" \
+    -f null - 2>"$T/ff$f.err"
+done
+cat "$T/ffssim.txt" "$T/ffpsnr.txt" >"$T/ffq.txt"
+python3 - "$T/lossydrop.json" "$T/ffq.txt" <<'EOF'
+import json, re, sys
+v = json.load(open(sys.argv[1]))["pairs"][0]["video"]
+txt = open(sys.argv[2]).read()
+fs = [float(x) for x in re.findall(r"lavfi\.ssim\.Y=(\S+)", txt)]
+fp = [float(x) for x in re.findall(r"lavfi\.psnr\.psnr_avg=(\S+)", txt)]
+qs, qp = v["frames_ssim"], v["frames_psnr"]
+low = qs.index(min(qs))
+good = (len(fs) == 29 and len(fp) == 29 and len(qs) == 29 and len(qp) == 29
+        and v["frames_compared"] == 29
+        and all(abs(a - b) <= 1e-4 for a, b in zip(qs, fs))
+        and all(a is not None and abs(a - b) <= 1e-3 for a, b in zip(qp, fp))
+        and v["ssim_min"] == qs[low] and v["ssim_min_frame"] == low + (low >= 10))
+print("# ours", [round(x, 4) for x in qs[8:13]], "ffmpeg", [round(x, 4) for x in fs[8:13]],
+      "psnr", [round(x, 3) for x in qp[8:13]], [round(x, 3) for x in fp[8:13]],
+      "min", v["ssim_min"], "at", v["ssim_min_frame"])
+sys.exit(0 if good else 1)
+EOF
+ok $? "the aligned pairs' SSIM and PSNR are ffmpeg's on the aligned frames (29 each; the lowest named by EXPECTED's index)"
 # The report shows the aligned frames under EXPECTED's index.
 "$PD" compare "$T/e.mp4" "$T/chg.mp4" --report "$T/rep" >/dev/null 2>&1
 grep -q "drops frame 10" "$T/rep/index.html" && ls "$T/rep/img" | grep -q -- '-f00012-diff.png'
