@@ -40,7 +40,31 @@ int pd_digest_make(pd_digest* d, const pd_model* m, const pd_traj* tr, const pd_
         emin = fmin(emin, e);
         emax = fmax(emax, e);
     }
-    d->energy_deviation = tr->nrow ? emax - emin : 0.0;
+    // A run that stopped between samples (at a flip, or where IDA gave up)
+    // is measured up to where it stopped: its end state counts too, else a
+    // run stopped at its first flip would read "no deviation" from one sample.
+    int nmeas = tr->nrow;
+    if (rd->y_end && (tr->nrow == 0 || rd->t > tr->col[tr->c_t][tr->nrow - 1])) {
+        pd_traj end;
+        double* zero = calloc((size_t)m->ny, sizeof(double));
+        if (!zero || pd_traj_init(&end, m->nlink, 1) < 0) {
+            free(zero);
+            goto fail;
+        }
+        if (pd_traj_append(&end, m, rd->t, rd->y_end, zero) == 0) {
+            for (int i = 0; i < m->nc; i++)
+                d->max_abs_constraint[i] = fmax(d->max_abs_constraint[i], fabs(end.col[end.c_constraint + i][0]));
+            double e = end.col[end.c_energy + 3][0];
+            emin = fmin(emin, e);
+            emax = fmax(emax, e);
+            nmeas++;
+        }
+        pd_traj_free(&end);
+        free(zero);
+    }
+    // One state measured is no deviation measured: unknown (NaN), not 0.
+    d->energy_deviation = nmeas >= 2 ? emax - emin : NAN;
+    for (int i = 0; nmeas == 0 && i < m->nc; i++) d->max_abs_constraint[i] = NAN;
     // Friction should remove energy: what stays constant is E + W_diss.
     d->friction = m->friction > 0;
     double bmin = INFINITY, bmax = -INFINITY;
@@ -81,10 +105,13 @@ fail:
     return PD_ERR_NOMEM;
 }
 
+/* A number, or null for one not measured (JSON has no NaN). */
+static json_object* jnum_or_null(double v) { return isfinite(v) ? json_object_new_double(v) : NULL; }
+
 static json_object* darray(const double* v, int n)
 {
     json_object* a = json_object_new_array();
-    for (int i = 0; i < n; i++) json_object_array_add(a, json_object_new_double(v[i]));
+    for (int i = 0; i < n; i++) json_object_array_add(a, jnum_or_null(v[i]));
     return a;
 }
 
@@ -118,11 +145,11 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
     json_object_object_add(o, "stats", st);
 
     json_object_object_add(o, "max_abs_constraint", darray(d->max_abs_constraint, d->nc));
-    json_object_object_add(o, "energy_deviation", json_object_new_double(d->energy_deviation));
+    json_object_object_add(o, "energy_deviation", jnum_or_null(d->energy_deviation));
     json_object* eb = json_object_new_object();
     json_object_object_add(eb, "friction", json_object_new_boolean(d->friction));
     json_object_object_add(eb, "dissipated_J", json_object_new_double(d->dissipated));
-    json_object_object_add(eb, "total_energy_deviation_J", json_object_new_double(d->energy_deviation));
+    json_object_object_add(eb, "total_energy_deviation_J", jnum_or_null(d->energy_deviation));
     // E + W_diss: with friction the conserved quantity; NaN would not be JSON.
     if (isfinite(d->balance_error))
         json_object_object_add(eb, "balance_error_J", json_object_new_double(d->balance_error));
@@ -172,6 +199,24 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
             json_object_object_add(an, "poincare_points", json_object_new_int(in->section_points));
         json_object_object_add(o, "analysis", an);
     }
+    // The tangent dynamics (issue 19): only when asked, so other runs'
+    // summaries stay as they were.
+    if (in->scenario->tangent.lyapunov) {
+        json_object* an = NULL;
+        if (!json_object_object_get_ex(o, "analysis", &an)) {
+            an = json_object_new_object();
+            json_object_object_add(o, "analysis", an);
+        }
+        json_object_object_add(an, "lyapunov_max", isfinite(rd->lyap_max) ? json_object_new_double(rd->lyap_max) : NULL);
+        json_object_object_add(an, "ftle", isfinite(rd->ftle) ? json_object_new_double(rd->ftle) : NULL);
+        json_object_object_add(an, "lyapunov_interval_s", json_object_new_double(rd->t - in->scenario->solver.t0));
+        json_object_object_add(an, "lyapunov_renormalisations", json_object_new_int(rd->nrenorm));
+        json_object_object_add(an, "lyapunov_metric", json_object_new_string(
+            "Euclidean in the minimal coordinates (theta_i [rad], omega_i [rad/s]) of the constraint"
+            " manifold; lyapunov_max: Benettin's renormalised tangent vector v0 = (1,...,1)/sqrt(2N);"
+            " ftle: ln of the largest singular value of the state-transition matrix over [t0, t_end],"
+            " divided by t_end - t0"));
+    }
     // Units of everything above and of the data files' columns.
     static const char* const units[][2] = {
         { "t", "s" }, { "t_end", "s" }, { "x_i, y_i", "m (link i's end relative to the end of link i-1)" },
@@ -180,7 +225,8 @@ int pd_summary_write(const pd_summary_input* in, FILE* fp)
         { "omega_i", "deg/s" }, { "lam_i, nu_i", "integrated multipliers (see README)" },
         { "constraint_i", "m^2" }, { "kinetic, potential, spring, total, dissipated", "J" },
         { "max_abs_constraint", "m^2" }, { "energy_deviation", "J" }, { "torque_switch_times", "s" },
-        { "timings_s", "s" },
+        { "timings_s", "s" }, { "analysis.lyapunov_max, analysis.ftle", "1/s" },
+        { "d<state>/d<param>", "state unit per parameter unit (rad, rad/s, kg, m, m/s^2, N s/m, N m/rad)" },
     };
     json_object* un = json_object_new_object();
     for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)

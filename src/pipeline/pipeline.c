@@ -18,6 +18,7 @@
 #include "pd_error.h"
 #include "pipeline/preflight.h"
 #include "figures/report_page.h"
+#include "figures/figure_tangent.h"
 #include "plot/text.h"
 
 void pd_pipeline_default_settings(pd_pipeline_settings* s)
@@ -52,7 +53,15 @@ typedef struct sink {
     int             spec_stream; // stream index of the spectrum's samples, -1 = none
     double*         spec_theta;  // rad, unwrapped, (nspec x nlink)
     int             nspec_got;
+    pd_sens_table*  sens;        // sensitivities at the samples (NULL if none)
 } sink;
+
+static void on_sens(void* user, int k, double t, const double* s)
+{
+    (void)k;
+    sink* sk = user;
+    pd_sens_table_append(sk->sens, sk->m, t, s);
+}
 
 static void on_output(void* user, int stream, int k, double t, const double* y, const double* yp)
 {
@@ -220,11 +229,30 @@ static int write_output(const char* dir, const char* name, int (*fn)(const void*
 }
 
 static int csv_writer(const void* tr, FILE* fp) { return pd_traj_write_csv(tr, fp); }
+/* trajectory.npz: the trajectory's columns, then the sensitivities' (their
+ * t is the trajectory's). */
+typedef struct npz_arg {
+    const pd_traj*       tr;
+    const pd_sens_table* sens;
+} npz_arg;
 static int npz_writer(const void* arg, FILE* fp)
 {
-    const pd_traj* tr = arg;
-    return pd_npz_write(fp, tr->ncol, (const char* const*)tr->name, (const double* const*)tr->col, tr->nrow);
+    const npz_arg* a = arg;
+    const pd_traj* tr = a->tr;
+    int ns = a->sens->ncol > 1 ? a->sens->ncol - 1 : 0, n = tr->ncol + ns;
+    const char** name = malloc(sizeof(char*) * (size_t)n);
+    const double** col = malloc(sizeof(double*) * (size_t)n);
+    int r = -ENOMEM;
+    if (name && col) {
+        for (int c = 0; c < tr->ncol; c++) name[c] = tr->name[c], col[c] = tr->col[c];
+        for (int c = 0; c < ns; c++) name[tr->ncol + c] = a->sens->name[1 + c], col[tr->ncol + c] = a->sens->col[1 + c];
+        r = pd_npz_write(fp, n, name, col, tr->nrow);
+    }
+    free(name);
+    free(col);
+    return r;
 }
+static int sens_writer(const void* st, FILE* fp) { return pd_sens_table_write_csv(st, fp); }
 static int summary_writer(const void* in, FILE* fp) { return pd_summary_write(in, fp); }
 static int section_writer(const void* in, FILE* fp) { return pd_section_write_csv(in, fp); }
 
@@ -277,6 +305,7 @@ void pd_pipeline_result_free(pd_pipeline_result* res)
     pd_digest_free(&res->digest);
     pd_run_data_free(&res->run);
     pd_traj_free(&res->traj);
+    pd_sens_table_free(&res->sens);
     pd_model_free(&res->model);
     free(res->y_end);
     memset(res, 0, sizeof *res);
@@ -398,6 +427,7 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         if (ps->data) {
             if (sc->output.data_files & PD_DATA_CSV) planned[np++] = "trajectory.csv";
             if (sc->output.data_files & PD_DATA_NPZ) planned[np++] = "trajectory.npz";
+            if (sc->tangent.nsens > 0) planned[np++] = "sensitivity.csv";
             planned[np++] = "switches.csv";
             planned[np++] = "summary.json";
             if (sc->figures.analysis & PD_AFIG_POINCARE) planned[np++] = "poincare.csv";
@@ -456,7 +486,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         streams[nstream] = (pd_run_stream){ ts_spec, nspec };
         nstream++;
     }
-    sink sk = { m, tr, frame_q, 0, &res->run, afig & PD_AFIG_SPECTRUM ? nstream - 1 : -1, spec_theta, 0 };
+    sink sk = { m, tr, frame_q, 0, &res->run, afig & PD_AFIG_SPECTRUM ? nstream - 1 : -1, spec_theta, 0, NULL };
+    if (sc->tangent.nsens > 0) {
+        if (pd_sens_table_init(&res->sens, m, sc->tangent.nsens, sc->tangent.sens, sv->samples) < 0) goto fail;
+        sk.sens = &res->sens;
+    }
     pd_run_settings rs;
     pd_run_default_settings(&rs);
     rs.t0 = sv->t0;
@@ -470,6 +504,11 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     rs.flips = ps->flips;
     rs.stop_at_flip = ps->stop_at_flip;
     rs.max_total_steps = sv->max_total_steps;
+    rs.nsens = sc->tangent.nsens;
+    rs.sens = sc->tangent.sens;
+    rs.sens_out = on_sens;
+    rs.sens_user = &sk;
+    rs.lyapunov = sc->tangent.lyapunov;
     pd_section_ctx sctx = { m, &sc->analysis.section, &pts };
     if (afig & PD_AFIG_POINCARE) {
         if ((rc = pd_section_points_init(&pts, m->nlink)) < 0) goto fail;
@@ -486,7 +525,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
     int run_rc = pd_run(m, &rs, y0, yp0, nstream, streams, on_output, &sk, &res->run);
     res->timing[PD_T_INTEGRATION] = now_s() - t0;
     if (ps->progress) ps->progress(ps->progress_user, NULL, 1);
-    if (run_rc == PD_ERR_INPUT) snprintf(err, errlen, "%s", res->run.message);
+    if (run_rc == PD_ERR_INPUT || (run_rc == PD_ERR_NOMEM && res->run.message[0]))
+        snprintf(err, errlen, "%s", res->run.message);
     if (run_rc == PD_ERR_NOMEM || run_rc == PD_ERR_INPUT) { rc = run_rc; goto fail; }
     if (pts.nomem) { rc = PD_ERR_NOMEM; goto fail; }
     if ((afig & PD_AFIG_POINCARE) && pts.n == 0 && run_rc == 0) {
@@ -528,7 +568,12 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
         if (sc->output.data_files & PD_DATA_NPZ) {
-            rc = write_output(out, "trajectory.npz", npz_writer, tr, err, errlen);
+            npz_arg na = { tr, &res->sens };
+            rc = write_output(out, "trajectory.npz", npz_writer, &na, err, errlen);
+            if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
+        }
+        if (sc->tangent.nsens > 0) {
+            rc = write_output(out, "sensitivity.csv", sens_writer, &res->sens, err, errlen);
             if (rc < 0) { rc = PD_ERR_OUTPUT; goto fail; }
         }
         rc = write_output(out, "switches.csv", switches_writer, &res->run, err, errlen);
@@ -547,6 +592,16 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         t0 = now_s();
         stage_rc = output_code(figures_stage(sc, ps, res, afig & PD_AFIG_POINCARE ? &pts : NULL,
                                              have_spec ? &spec : NULL, out, err, errlen));
+        if (stage_rc == 0 && (sc->tangent.nsens > 0 || sc->tangent.lyapunov)) {
+            char msg[1024] = "";
+            pd_tangent_figures_input ti = { &res->sens, &res->run, sc->tangent.lyapunov, res->font_used };
+            stage_rc = output_code(pd_tangent_figures_write(&ti, &sc->figures, sc->output.formats, out, msg, sizeof msg));
+            pd_outdir_unstage(msg);
+            if (stage_rc < 0) {
+                snprintf(err, errlen, "figures: %s", msg);
+                if (ps->errlog) fprintf(ps->errlog, "pendulum: figures: %s\n", msg);
+            }
+        }
         res->timing[PD_T_FIGURES] = now_s() - t0;
     }
     if (want_anim && sk.nframe_got > 0 && !stopped && !cancelled(ps)) {
@@ -556,8 +611,8 @@ int pd_pipeline_run(const pd_scenario* sc, const pd_pipeline_settings* ps, pd_pi
         char msg[1024] = "";
         t0 = now_s();
         int K = sc->animation.ensemble;
-        int r = 0;
-        if (K > 1) {
+        int r = pd_preflight_address_space(sc, msg, sizeof msg);
+        if (r == 0 && K > 1) {
             // Every chain from its own run's interpolant at the frame times.
             rc = PD_ERR_NOMEM;
             ens_q = calloc((size_t)K, sizeof(double*));

@@ -50,6 +50,25 @@ static const char* origin_of(const state* st, int k)
     return st->keys[k].origin ? st->keys[k].origin : ORIGIN_DEFAULT;
 }
 
+#define PD_MAX_ANGLE_DEG 1e6  // |theta| allowed: 1e6 degrees keeps ~1e-10 degrees of precision
+
+/* The layer a value came from: 0 the embedded default, 1 a file, 2 --set. */
+static int layer_of(const state* st, int k)
+{
+    const char* o = origin_of(st, k);
+    if (strncmp(o, ORIGIN_EMBEDDED, strlen(ORIGIN_EMBEDDED)) == 0 || strcmp(o, ORIGIN_DEFAULT) == 0) return 0;
+    return strncmp(o, "--set ", 6) == 0 ? 2 : 1;
+}
+
+/* A link placed by angle keeps its xd/yd only when they come from the
+ * angle's layer or a later one; a rate of the position it replaced falls away. */
+static int keep_rate(const state* st, int kb, int kt)
+{
+    for (int c = 2; c < 4; c++)
+        if (st->keys[kb + c].value && layer_of(st, kb + c) >= layer_of(st, kt)) return 1;
+    return 0;
+}
+
 #define NEED(cond, k, ...)                                              \
     do {                                                                \
         if (!(cond)) {                                                  \
@@ -194,8 +213,21 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     for (long i = 0; i < links; i++) {
         int kb = KEY_INITIAL + INIT_KINDS * (int)i;
         int kt = kb + INIT_THETA, kw = kb + INIT_OMEGA;
+        // A later layer (file over embedded default, --set over file)
+        // replaces the link's other form; both forms in one layer are an error.
+        int use_t = st->keys[kt].value != NULL, use_w = st->keys[kw].value != NULL;
         for (int c = 0; c < 4; c++) {
             int ka = c < 2 ? kt : kw;
+            if (st->keys[ka].value && st->keys[kb + c].value) {
+                int la = layer_of(st, ka), lc = layer_of(st, kb + c);
+                if (la > lc) continue;  // the angle (rate) replaces x/y (xd/yd): computed below
+                if (lc > la) {
+                    if (c < 2) use_t = 0;
+                    else use_w = 0;
+                    continue;
+                }
+            }
+            if ((c < 2 ? !use_t : !use_w) && st->keys[ka].value) continue;
             NEED(!(st->keys[ka].value && st->keys[kb + c].value), later(st, ka, kb + c),
                  "cannot be combined with %s of the same link (%s): give the link by angle or by"
                  " coordinates",
@@ -204,15 +236,18 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
         }
         double* q = pos + 2 * i;
         double* v = vel + 2 * i;
-        if (st->keys[kt].value) {
+        if (use_t) {
             double th;
             TRY(get_real(st, kt, &th, err, errlen));
+            // sin(1e16 degrees) is noise: the angle has no digits left below a turn.
+            NEED(fabs(th) <= PD_MAX_ANGLE_DEG, kt, "must be from -1e6 to 1e6 degrees (an angle this large has no"
+                 " precision left below a turn: reduce it modulo 360)");
             q[0] = length[i] * sin(th * M_PI / 180);
             q[1] = -length[i] * cos(th * M_PI / 180);
-            if (!st->keys[kw].value && !st->keys[kb + 2].value && !st->keys[kb + 3].value)
+            if (!use_w && !keep_rate(st, kb, kt))
                 v[0] = v[1] = 0;
         }
-        if (st->keys[kw].value) {
+        if (use_w) {
             double w;
             TRY(get_real(st, kw, &w, err, errlen));
             w *= M_PI / 180;
@@ -354,6 +389,27 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     static const char* const data_choice[] = { "csv", "npz", "both", NULL };
     TRY(get_choice(st, KEY_DATA, data_choice, &data_files, err, errlen));
 
+    /* [analysis] sensitivities, lyapunov */
+    int lyapunov = 0;
+    TRY(get_bool(st, KEY_LYAPUNOV, &lyapunov, err, errlen));
+    pd_sens_param sens[PD_SENS_MAX(PD_MAX_LINKS)];
+    char swhy[256];
+    int nsens = pd_sens_parse(st->keys[KEY_SENSITIVITIES].value, (int)links, sens, swhy, sizeof swhy);
+    NEED(nsens >= 0, KEY_SENSITIVITIES, "%s", swhy);
+    if ((nsens > 0 && pd_formulation_is_ode(formulation))
+        || (lyapunov && formulation == PD_FORM_ODE_PROJECTION)) {
+        int k = nsens > 0 ? KEY_SENSITIVITIES : KEY_LYAPUNOV;
+        const char* why = nsens > 0
+            ? "forward sensitivities are integrated by IDAS; use formulation = ha-index1, ggl or index1"
+            : "the projected ODE has no tangent dynamics here; use formulation = ha-index1, ggl, "
+              "index1 or minimal";
+        if (later(st, KEY_FORMULATION, k) == k)
+            NEED(0, k, "is not available with formulation = %s (%s): %s", st->keys[KEY_FORMULATION].value,
+                 origin_of(st, KEY_FORMULATION), why);
+        NEED(0, KEY_FORMULATION, "cannot give [analysis] %s (%s): %s", nsens > 0 ? "sensitivities" : "lyapunov",
+             origin_of(st, k), why);
+    }
+
     /* [figures] analysis, [analysis] section (issue 19) */
     unsigned analysis_figs = 0;
     pd_section section;
@@ -432,6 +488,9 @@ int pd_scenario_finish(pd_scenario* s, char* err, size_t errlen)
     s->animation.t_start = t_start;
     s->animation.t_end = t_end;
     s->animation.trail_all = trail_all;
+    s->tangent.nsens = nsens;
+    memcpy(s->tangent.sens, sens, sizeof(pd_sens_param) * (size_t)nsens);
+    s->tangent.lyapunov = lyapunov;
     s->output.data_files = data_files == 0 ? PD_DATA_CSV : data_files == 1 ? PD_DATA_NPZ : PD_DATA_CSV | PD_DATA_NPZ;
     s->figures.analysis = analysis_figs;
     s->analysis.section = section;

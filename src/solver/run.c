@@ -5,12 +5,14 @@
  */
 #include "solver/run.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <sundials/sundials_version.h>
 
 #include "model/formulation.h"
+#include "pd_error.h"
 #include "solver/run_ida.h"
 #include "solver/run_ode.h"
 
@@ -45,6 +47,7 @@ void pd_run_data_free(pd_run_data* rd)
 {
     free(rd->event);
     free(rd->y_end);
+    free(rd->lyap_hist);
     memset(rd, 0, sizeof(*rd));
 }
 
@@ -52,7 +55,17 @@ int pd_run(const pd_model* m, const pd_run_settings* s, const double* y0, const 
            int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
            pd_run_data* rd)
 {
-    if (pd_formulation_is_ode(s->formulation))
+    if (pd_formulation_is_ode(s->formulation)) {
+        // The ODE family: Lyapunov exponents in minimal coordinates only
+        // (run_ode.c's variational equations); sensitivities are IDAS's.
+        if (s->nsens > 0 || (s->lyapunov && s->formulation != PD_FORM_MINIMAL)) {
+            memset(rd, 0, sizeof *rd);
+            snprintf(rd->message, sizeof rd->message, "%s need an IDA formulation (ha-index1, ggl, "
+                     "index1)%s, not %s", s->nsens > 0 ? "sensitivities" : "Lyapunov exponents",
+                     s->nsens > 0 ? "" : " or minimal", pd_formulation_names[s->formulation]);
+            return PD_ERR_INPUT;
+        }
         return pd_run_cvode(m, s, y0, yp0, nstream, streams, fn, user, rd);
+    }
     return pd_run_ida(m, s, y0, yp0, nstream, streams, fn, user, rd);
 }

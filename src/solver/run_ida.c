@@ -26,6 +26,7 @@
 #include "model/model_dae.h"
 #include "pd_error.h"
 #include "solver/run_events.h"
+#include "solver/tangent.h"
 
 /* Steps per IDASolve call at most: between calls the driver looks at the
  * cancel flag, the step bounds and reports progress. */
@@ -45,6 +46,15 @@ typedef struct run_ctx {
     int             nbase;    // root functions before the section's
     double*         work;     // model_dae scratch (ny)
     double*         yo;       // an output state in ha-index1's layout (2 ny)
+    /* Sensitivities: the settings' parameters, then (lyapunov) the 2N
+     * tangent vectors theta_i, omega_i that get renormalised. */
+    int             nsv;      // all sensitivity vectors
+    int             nuser;    // the settings' (first nuser of sp)
+    pd_sens_param*  sp;       // (nsv)
+    double*         fy;       // dF/dy (ny * ny)
+    double*         fyp;      // dF/dy' (ny * ny)
+    double*         dfdp;     // (ny)
+    double**        vp;       // the tangent vectors' and their derivatives' arrays (2 * 2N)
 } run_ctx;
 
 static int res_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* user)
@@ -63,6 +73,39 @@ static int quad_fn(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rq, void* u
     (void)t; (void)yp;
     const run_ctx* c = user;
     N_VGetArrayPointer(rq)[0] = pd_friction_power(c->m, N_VGetArrayPointer(yy) + c->m->iu);
+    return 0;
+}
+
+/* The sensitivity residuals F_y s_i + F_y' s_i' + F_p_i from the analytic
+ * iteration matrix: F is linear in y', so two evaluations (cj = 1, 2) give
+ * F_y' and F_y exactly (up to rounding); F_p is analytic (model_sens.h). */
+static int sens_res_fn(int Ns, sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, N_Vector* yS,
+                       N_Vector* ypS, N_Vector* rS, void* user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)t; (void)rr; (void)t1; (void)t2; (void)t3;
+    run_ctx* c = user;
+    const int ny = c->m->ny;
+    const double* y = N_VGetArrayPointer(yy);
+    const double* ypv = N_VGetArrayPointer(yp);
+    pd_dae_jacobian(c->form, c->m, y, ypv, 1.0, c->fy, c->work);
+    pd_dae_jacobian(c->form, c->m, y, ypv, 2.0, c->fyp, c->work);
+    for (size_t k = 0; k < (size_t)ny * (size_t)ny; k++) {
+        c->fyp[k] -= c->fy[k];
+        c->fy[k] -= c->fyp[k];
+    }
+    for (int i = 0; i < Ns; i++) {
+        const double* si = N_VGetArrayPointer(yS[i]);
+        const double* spi = N_VGetArrayPointer(ypS[i]);
+        double* r = N_VGetArrayPointer(rS[i]);
+        pd_sens_dfdp(c->form, c->m, &c->sp[i], y, ypv, r, c->dfdp);
+        for (int col = 0; col < ny; col++) {
+            const double* a = c->fy + (size_t)col * (size_t)ny;
+            const double* b = c->fyp + (size_t)col * (size_t)ny;
+            double x = si[col], xp = spi[col];
+            if (x == 0.0 && xp == 0.0) continue;
+            for (int row = 0; row < ny; row++) r[row] += a[row] * x + b[row] * xp;
+        }
+    }
     return 0;
 }
 
@@ -118,6 +161,118 @@ static const char* flag_reason(int flag)
     }
 }
 
+/* One convergence record of the Lyapunov exponents at t (state y in
+ * ha-index1's layout; the tangent vectors are the last 2N of yS). */
+static int lyap_record(run_ctx* c, pd_tangent* tg, double t, const double* y, N_Vector* yS)
+{
+    pd_run_data* rd = c->rd;
+    double** S = c->vp;
+    for (int j = 0; j < tg->k; j++) S[j] = N_VGetArrayPointer(yS[c->nuser + j]);
+    double ly, ft;
+    pd_tangent_measure(tg, c->m, y, (const double* const*)S, t, &ly, &ft);
+    if (t > tg->t0) {
+        rd->lyap_max = ly;
+        rd->ftle = ft;
+    }
+    if (rd->nlyap == rd->cap_lyap) {
+        int cap = rd->cap_lyap ? 2 * rd->cap_lyap : 256;
+        double* h = realloc(rd->lyap_hist, sizeof(double) * 3 * (size_t)cap);
+        if (!h) return PD_ERR_NOMEM;
+        rd->lyap_hist = h;
+        rd->cap_lyap = cap;
+    }
+    double* h = rd->lyap_hist + 3 * (size_t)rd->nlyap++;
+    h[0] = t;
+    h[1] = ly;
+    h[2] = ft;
+    return 0;
+}
+
+/* Benettin's renormalisation: when the tangent vectors have grown past
+ * PD_TANGENT_RENORM, IDAS restarts from the state with the vectors
+ * orthonormalised (IDAReInit, IDASensReInit; the quadrature carried over),
+ * the factors kept in tg.  Only from a state at one of IDAS's own steps
+ * (its interpolant at the step's end tn is the step's solution): a restart
+ * from an interpolated one (a root, an output) can be too far off the
+ * constraints for the first step.  When IDAS is past *tp, the restart
+ * happens at tn if no output is due before (tnext >= tn; *tp, yy, yp become
+ * tn's), else at a later look. */
+static int renorm_check(run_ctx* c, void* mem, pd_tangent* tg, const pd_run_settings* s, double* tp,
+                        double tnext, N_Vector yy, N_Vector yp, N_Vector yq, N_Vector* yS, N_Vector* ypS)
+{
+    const pd_model* m = c->m;
+    double ts, t = *tp;
+    if (IDAGetSens(mem, &ts, yS) != IDA_SUCCESS || IDAGetSensDky(mem, ts, 1, ypS) != IDA_SUCCESS)
+        return PD_OK;  // nothing to renormalise yet
+    const double* yv = N_VGetArrayPointer(yy);
+    if (c->form != PD_FORM_HA_INDEX1) {
+        pd_dae_output(c->form, m, yv, N_VGetArrayPointer(yp), c->yo, c->yo + m->ny);
+        yv = c->yo;
+    }
+    double** S = c->vp;
+    double** Sp = c->vp + tg->k;
+    for (int j = 0; j < tg->k; j++) {
+        S[j] = N_VGetArrayPointer(yS[c->nuser + j]);
+        Sp[j] = N_VGetArrayPointer(ypS[c->nuser + j]);
+    }
+    double lim = s->lyap_renorm > 0 ? s->lyap_renorm : PD_TANGENT_RENORM;
+    if (pd_tangent_norm(tg, m, yv, (const double* const*)S) < lim) return PD_OK;
+    double tn = t;
+    IDAGetCurrentTime(mem, &tn);
+    if (tn > t) {
+        if (tnext < tn) return PD_OK;
+        if (IDAGetDky(mem, tn, 0, yy) != IDA_SUCCESS || IDAGetDky(mem, tn, 1, yp) != IDA_SUCCESS
+            || IDAGetSensDky(mem, tn, 0, yS) != IDA_SUCCESS || IDAGetSensDky(mem, tn, 1, ypS) != IDA_SUCCESS)
+            return PD_OK;
+        t = *tp = tn;
+        yv = N_VGetArrayPointer(yy);
+        if (c->form != PD_FORM_HA_INDEX1) {
+            pd_dae_output(c->form, m, yv, N_VGetArrayPointer(yp), c->yo, c->yo + m->ny);
+            yv = c->yo;
+        }
+    }
+    pd_tangent_renorm(tg, m, yv, S, Sp, m->ny);
+    // Gram-Schmidt of vectors that all grew along one direction cancels
+    // most of their digits: put each back on the tangent space of the
+    // constraints (r . dr = 0, r . du + u . dr = 0 per link) that the
+    // initial-value tangents satisfy exactly.
+    for (int j = 0; j < tg->k; j++)
+        for (int i = 0; i < m->nlink; i++) {
+            const double* r = yv + m->iq + 2 * i;
+            const double* w = yv + m->iu + 2 * i;
+            double* dr = S[j] + m->iq + 2 * i;
+            double* du = S[j] + m->iu + 2 * i;
+            double rho = r[0] * r[0] + r[1] * r[1];
+            double a = (r[0] * dr[0] + r[1] * dr[1]) / rho;
+            dr[0] -= a * r[0];
+            dr[1] -= a * r[1];
+            double b = (r[0] * du[0] + r[1] * du[1] + w[0] * dr[0] + w[1] * dr[1]) / rho;
+            du[0] -= b * r[0];
+            du[1] -= b * r[1];
+        }
+    // ha-index1: the vectors' derivatives afresh from the linearised
+    // equations at the state, not the interpolant's (consistent, as at t0).
+    // (ha-index1's lam and nu enter F only through their derivatives: their
+    // sensitivities' values restart at 0, as at t0, so that they cannot
+    // grow without bound out of the error test.)
+    if (c->form == PD_FORM_HA_INDEX1)
+        for (int j = 0; j < tg->k; j++)
+            for (int i = 0; i < m->nc; i++) S[j][m->ilam + i] = S[j][m->inu + i] = 0.0;
+    if (c->form == PD_FORM_HA_INDEX1)
+        for (int j = 0; j < tg->k; j++)
+            if (pd_sens_derivative(m, &c->sp[c->nuser + j], yv, N_VGetArrayPointer(yp), S[j], Sp[j]) < 0)
+                return PD_ERR_NOMEM;
+    c->rd->nrenorm = tg->nrenorm;
+    IDAGetQuadDky(mem, t, 0, yq);
+    if (IDAReInit(mem, t, yy, yp) != IDA_SUCCESS || IDASensReInit(mem, IDA_STAGGERED, yS, ypS) != IDA_SUCCESS
+        || IDAQuadReInit(mem, yq) != IDA_SUCCESS || IDASetStopTime(mem, s->tf) != IDA_SUCCESS) {
+        snprintf(c->rd->message, sizeof c->rd->message, "IDAS could not restart at t = %.17g after "
+                 "renormalising the tangent vectors", t);
+        return PD_ERR_SOLVER;
+    }
+    return PD_OK;
+}
+
 int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, const double* yp0,
                int nstream, const pd_run_stream* streams, pd_run_output_fn fn, void* user,
                pd_run_data* rd)
@@ -132,7 +287,7 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     int* next = NULL;
     memset(rd, 0, sizeof(*rd));
     run_ctx ctx = { m, rd, m->spring != 0.0 && m->njoint > 0, s->flips || s->stop_at_flip,
-                    s->formulation, s, 0, NULL, NULL };
+                    s->formulation, s, 0, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, NULL };
     rd->t = s->t0;
 
     next = calloc((size_t)(nstream > 0 ? nstream : 1), sizeof(int));
@@ -163,7 +318,15 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     pd_dae_id(ctx.form, m, s->errtest_lam, s->errtest_nu, N_VGetArrayPointer(id));
 
     rc = PD_ERR_SOLVER;
-    if (IDAInit(mem, res_fn, s->t0, yy, yp) != IDA_SUCCESS) goto fail;
+    // IDAInit clones yy for its history arrays: under an address-space
+    // limit that is where memory runs out, and it is memory, not the solver.
+    int f = IDAInit(mem, res_fn, s->t0, yy, yp);
+    if (f != IDA_SUCCESS) {
+        rc = f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDAInit (%s%d)",
+                 f == IDA_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag " , f);
+        goto fail;
+    }
     IDASetErrHandlerFn(mem, err_fn, &ctx);
     IDASetUserData(mem, &ctx);
     if (ctx.form == PD_FORM_HA_INDEX1) {
@@ -184,23 +347,86 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
     IDASetMaxNumSteps(mem, s->max_steps);
     if (s->nonlin_conv_coef > 0) IDASetNonlinConvCoef(mem, s->nonlin_conv_coef);
     IDASetStopTime(mem, s->tf);
-    if (IDASetLinearSolver(mem, LS, A) != IDA_SUCCESS) goto fail;
+    if ((f = IDASetLinearSolver(mem, LS, A)) != IDA_SUCCESS) {
+        rc = f == IDALS_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDASetLinearSolver (%s%d)",
+                 f == IDALS_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag ", f);
+        goto fail;
+    }
     if (s->analytic_jac) IDASetJacFn(mem, jac_fn);
     N_VGetArrayPointer(yq)[0] = 0.0;
-    if (IDAQuadInit(mem, quad_fn, yq) != IDA_SUCCESS) goto fail;
+    if ((f = IDAQuadInit(mem, quad_fn, yq)) != IDA_SUCCESS) {
+        rc = f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+        snprintf(rd->message, sizeof rd->message, "%s in IDAQuadInit (%s%d)",
+                 f == IDA_MEM_FAIL ? "out of memory" : "IDA setup failed", "flag " , f);
+        goto fail;
+    }
     IDASetQuadErrCon(mem, SUNTRUE);
     // The work is a sum of positive terms: relative control, with an
     // absolute floor in joules at the state's atol.
     IDAQuadSStolerances(mem, s->rtol, s->atol);
+    N_Vector *yS = NULL, *ypS = NULL;
+    double *pbar = NULL, *sout = NULL, *s0 = NULL;
+    pd_tangent tg;
+    memset(&tg, 0, sizeof tg);
+    rd->lyap_max = rd->ftle = NAN;
+    ctx.nuser = s->nsens > 0 ? s->nsens : 0;
+    ctx.nsv = ctx.nuser + (s->lyapunov ? 2 * m->nlink : 0);
+    if (ctx.nsv > 0) {
+        rc = PD_ERR_NOMEM;
+        ctx.sp = malloc(sizeof(pd_sens_param) * (size_t)ctx.nsv);
+        ctx.fy = malloc(sizeof(double) * (size_t)ny * (size_t)ny);
+        ctx.fyp = malloc(sizeof(double) * (size_t)ny * (size_t)ny);
+        ctx.dfdp = malloc(sizeof(double) * (size_t)ny);
+        ctx.vp = malloc(sizeof(double*) * 4 * (size_t)m->nlink);
+        pbar = malloc(sizeof(double) * (size_t)ctx.nsv);
+        sout = malloc(sizeof(double) * (size_t)(ctx.nuser > 0 ? ctx.nuser : 1) * (size_t)ny);
+        s0 = malloc(sizeof(double) * 4 * (size_t)ny);
+        yS = N_VCloneVectorArray(ctx.nsv, yy);
+        ypS = N_VCloneVectorArray(ctx.nsv, yy);
+        if (!ctx.sp || !ctx.fy || !ctx.fyp || !ctx.dfdp || !ctx.vp || !pbar || !sout || !s0 || !yS || !ypS) goto sfail;
+        if (s->lyapunov && pd_tangent_init(&tg, m, s->t0) < 0) goto sfail;
+        for (int i = 0; i < ctx.nuser; i++) ctx.sp[i] = s->sens[i];
+        for (int i = 0; i < ctx.nsv - ctx.nuser; i++)
+            ctx.sp[ctx.nuser + i] = (pd_sens_param){ i < m->nlink ? PD_SENS_THETA : PD_SENS_OMEGA, i % m->nlink };
+        for (int i = 0; i < ctx.nsv; i++) {
+            const pd_sens_param* p = &ctx.sp[i];
+            if (pd_sens_initial(m, p, y0, yp0, s0, s0 + ny) < 0) {
+                rc = PD_ERR_SOLVER;
+                snprintf(rd->message, sizeof rd->message, "the initial sensitivities' acceleration-level "
+                         "system is singular: check [model] length and mass");
+                goto sfail;
+            }
+            pd_dae_initial(ctx.form, m, s0, s0 + ny, N_VGetArrayPointer(yS[i]), N_VGetArrayPointer(ypS[i]));
+            // The parameter's own scale: the error test weighs p * ds/dp
+            // like the state (IDASensEEtolerances).
+            double v = 1.0;
+            if (p->kind == PD_SENS_MASS) v = m->mass[p->link];
+            else if (p->kind == PD_SENS_LENGTH) v = m->length[p->link];
+            else if (p->kind == PD_SENS_GRAVITY) v = m->gravity;
+            else if (p->kind == PD_SENS_FRICTION) v = m->friction;
+            else if (p->kind == PD_SENS_SPRING) v = m->spring;
+            pbar[i] = v != 0.0 ? fabs(v) : 1.0;
+        }
+        rc = PD_ERR_SOLVER;
+        if (IDASensInit(mem, ctx.nsv, IDA_STAGGERED, sens_res_fn, yS, ypS) != IDA_SUCCESS
+            || IDASetSensParams(mem, NULL, pbar, NULL) != IDA_SUCCESS
+            || IDASensEEtolerances(mem) != IDA_SUCCESS || IDASetSensErrCon(mem, SUNTRUE) != IDA_SUCCESS)
+            goto sfail;
+    }
     int njroot = m->njoint * (ctx.has_spring ? 2 : 1);
     ctx.nbase = pd_run_nroots(m, ctx.has_spring, ctx.flips);
     int nroot = ctx.nbase + (s->section_g != NULL);
     int* rootsfound = NULL;
     char total_why[160];
     if (nroot > 0) {
-        IDARootInit(mem, nroot, root_fn);
         rootsfound = malloc(sizeof(int) * (size_t)nroot);
-        if (!rootsfound) { rc = PD_ERR_NOMEM; goto fail; }
+        if (!rootsfound || (f = IDARootInit(mem, nroot, root_fn)) != IDA_SUCCESS) {
+            rc = !rootsfound || f == IDA_MEM_FAIL ? PD_ERR_NOMEM : PD_ERR_SOLVER;
+            snprintf(rd->message, sizeof rd->message, "out of memory for IDA's %d root functions", nroot);
+            free(rootsfound);
+            goto sfail;
+        }
     }
 
     double t = s->t0;
@@ -234,6 +460,8 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     why = total_why;
                 } else if (nst - nst_interval < s->max_steps) {
                     if (s->progress) s->progress(s->progress_user, t, nst);
+                    if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, &t, tout, yy, yp, yq, yS, ypS)) < 0)
+                        goto done;
                     continue;  // a chunk ended, not the interval's allowance
                 }
             }
@@ -272,6 +500,9 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
                     IDAGetNumSteps(mem, &nst);
                     s->progress(s->progress_user, t, nst);
                 }
+                // Roots may come more often than chunks end: look here too.
+                if (s->lyapunov && (rc = renorm_check(&ctx, mem, &tg, s, &t, tout, yy, yp, yq, yS, ypS)) < 0)
+                    goto done;
                 continue;  // resume towards the same tout
             }
             if (flag < 0) {
@@ -311,11 +542,26 @@ int pd_run_ida(const pd_model* m, const pd_run_settings* s, const double* y0, co
             yv = ctx.yo;
             ypv = ctx.yo + ny;
         }
+        int out0 = nstream > 0 && next[0] < streams[0].n && streams[0].t[next[0]] <= tout;
+        if (ctx.nsv > 0 && out0) {
+            double ts;
+            if (tout > s->t0 && IDAGetSens(mem, &ts, yS) != IDA_SUCCESS) {
+                rc = PD_ERR_SOLVER;
+                snprintf(rd->message, sizeof rd->message, "IDAGetSens failed at t = %.17g", t);
+                break;
+            }
+            for (int i = 0; i < ctx.nuser; i++)
+                memcpy(sout + (size_t)i * (size_t)ny, N_VGetArrayPointer(yS[i]), sizeof(double) * (size_t)ny);
+            if (s->lyapunov && (rc = lyap_record(&ctx, &tg, t, yv, yS)) < 0) goto done;
+        }
         for (int k = 0; k < nstream; k++)
             while (next[k] < streams[k].n && streams[k].t[next[k]] <= tout) {
                 fn(user, k, next[k], streams[k].t[next[k]], yv, ypv);
+                if (k == 0 && ctx.nuser > 0 && s->sens_out) s->sens_out(s->sens_user, next[k], streams[k].t[next[k]], sout);
                 next[k]++;
             }
+        if (s->lyapunov && tout > s->t0 && (rc = renorm_check(&ctx, mem, &tg, s, &t, pd_run_next_time(s, nstream, streams, next), yy, yp, yq, yS, ypS)) < 0)
+            goto done;
         rd->t = t;
         IDAGetNumSteps(mem, &nst_interval);
         if (s->progress) s->progress(s->progress_user, t, nst_interval);
@@ -347,6 +593,18 @@ done:
         IDAGetNumNonlinSolvConvFails(mem, &v); rd->stats.nonlinear_convergence_failures = v;
     }
     free(rootsfound);
+sfail:
+    if (yS) N_VDestroyVectorArray(yS, ctx.nsv);
+    if (ypS) N_VDestroyVectorArray(ypS, ctx.nsv);
+    pd_tangent_free(&tg);
+    free(pbar);
+    free(sout);
+    free(s0);
+    free(ctx.sp);
+    free(ctx.fy);
+    free(ctx.fyp);
+    free(ctx.dfdp);
+    free(ctx.vp);
 fail:
     if (rc == PD_ERR_SOLVER && !rd->message[0])
         snprintf(rd->message, sizeof rd->message, "IDA setup failed");
