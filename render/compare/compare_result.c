@@ -56,6 +56,8 @@ static void pair_free(pdc_pair* p)
     free(p->actual);
     free(p->reason);
     free(p->fail_frame);
+    free(p->alignment);
+    free(p->event);
     free(p->q_ssim);
     free(p->q_psnr);
     for (int i = 0; i < p->nshot; i++) {

@@ -5,7 +5,7 @@
 nettle_dep = dependency('nettle')
 pdr_compare_ext = [jsonc_dep, nettle_dep, thread_dep, deflate_dep, m_dep]  # libdeflate: deflated NPZ members
 pdr_compare_src = files('compare.c', 'compare_result.c', 'compare_image.c', 'compare_metrics.c',
-  'compare_walk.c', 'compare_manifest.c', 'compare_video.c', 'compare_hash.c', 'compare_report.c',
+  'compare_walk.c', 'compare_manifest.c', 'compare_video.c', 'compare_align.c', 'compare_hash.c', 'compare_report.c',
   'compare_junit.c', 'compare_paths.c', 'compare_env.c', 'compare_peers.c')   # also tests/fuzz's
 # Numbers (CSV, NPZ, JSON): the readers, the engine, the manifest's data lines.
 pdr_compare_data_src = files('compare_table.c', 'compare_csv.c', 'compare_json.c', 'compare_npz.c',

@@ -26,9 +26,12 @@ static const char usage_text[] =
     "       pendulum compare --env A B\n"
     "Compares two PNG images, SVG or PDF files (rasterized; each PDF page a pair), two\n"
     "videos (frame by frame), two CSV, NPZ or JSON files (as numbers) or two\n"
-    "directories (every .png, .svg, .pdf, .mp4, .mkv, .webm, .avi, .mov, .csv, .npz,\n"
-    ".json file, paired by relative path).  In directories a file missing in ACTUAL\n"
-    "fails; a file only in ACTUAL is new and fails only with --strict.\n"
+    "directories (every .png, .svg, .pdf, .mp4, .mkv, .webm, .avi, .mov, .gif, .apng,\n"
+    ".csv, .npz, .json file, paired by relative path).  In directories a file missing\n"
+    "in ACTUAL fails; a file only in ACTUAL is new and fails only with --strict.\n"
+    "A PNG with an acTL chunk (APNG) is a video.  Video frames that differ or do not\n"
+    "count alike are aligned: a dropped, duplicated, inserted or offset frame is named,\n"
+    "then the aligned frames are compared.\n"
     "Rules:\n"
     "  --tolerance RMS     largest RMS allowed, in 0..255 channel units (default 0: exact)\n"
     "  --max-pixels N|P%   allow at most N pixels (or P percent of them) to differ; given\n"
@@ -62,6 +65,8 @@ static const char usage_text[] =
     "  --strict            new files (only in ACTUAL) fail too\n"
     "  --dpi D             rasterize SVG and PDF at D dots per inch (default 96)\n"
     "  --max-image-pixels N  refuse images, pages and frames over N pixels (default 67108864)\n"
+    "  --max-video-pixels N  refuse a pair of videos (GIF, APNG too) past N decoded pixels\n"
+    "                      in all, each pass (default 4294967296)\n"
     "Numbers (CSV with a header, NPZ, JSON; per column or JSON key path):\n"
     "  --abs A, --rel R    a value passes when |actual - expected| <= A or <= R*|expected|\n"
     "                      (default 0, 0); integers and text exact unless a rule names them;\n"
@@ -125,6 +130,7 @@ enum {
     OPT_IGNORE_AA,
     OPT_DPI,
     OPT_MAX_IMAGE_PIXELS,
+    OPT_MAX_VIDEO_PIXELS,
     OPT_UPDATE,
     OPT_GENERATE,
     OPT_HASHES,
@@ -326,6 +332,7 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
         { "ignore-aa",     no_argument,       NULL, OPT_IGNORE_AA },
         { "dpi",           required_argument, NULL, OPT_DPI },
         { "max-image-pixels", required_argument, NULL, OPT_MAX_IMAGE_PIXELS },
+        { "max-video-pixels", required_argument, NULL, OPT_MAX_VIDEO_PIXELS },
         { "update",        no_argument,       NULL, OPT_UPDATE },
         { "generate",      required_argument, NULL, OPT_GENERATE },
         { "hashes",        required_argument, NULL, OPT_HASHES },
@@ -448,6 +455,13 @@ int pd_cmd_compare(pd_cli* cli, int argc, char** argv)
             if (parse_long(optarg, 1, 1L << 30, &n) < 0)
                 return usage_error("--max-image-pixels '%s': expected an integer from 1 to 1073741824", optarg);
             s.max_image_pixels = n;
+            break;
+        }
+        case OPT_MAX_VIDEO_PIXELS: {
+            long n;
+            if (parse_long(optarg, 1, 1L << 40, &n) < 0)
+                return usage_error("--max-video-pixels '%s': expected an integer from 1 to 1099511627776", optarg);
+            s.max_video_pixels = (double)n;
             break;
         }
         case OPT_UPDATE:

@@ -1,7 +1,7 @@
 # --- compare (render/compare, `pendulum compare`) -------------------------------------
 # compare_cli is `pendulum compare` on its own, until src/cli/main.c dispatches to it.
 compare_cli = executable('compare_cli', 'compare_cli.c', dependencies: pd_dep)
-foreach t : ['t8001-compare', 't8002-features', 't8003-video-pairs']
+foreach t : ['t8001-compare', 't8002-features', 't8003-video-pairs', 't8083-align']
   test(t, executable(t, t + '.c', dependencies: [pd_dep, test_lib_dep]),
        protocol: 'tap', env: test_env, timeout: 120, suite: 'compare')
 endforeach
@@ -48,6 +48,15 @@ test('t8042-github', find_program('t8042-github.sh'), protocol: 'tap', env: test
      timeout: 120, depends: pendulum_exe, suite: 'compare')
 test('t8043-env-unit', executable('t8043-env-unit', 't8043-env-unit.c', dependencies: [pd_dep, test_lib_dep]),
      protocol: 'tap', env: test_env, timeout: 60, suite: 'compare')
+# SVG rasterization against rsvg-convert on the W3C SVG 1.1 suite and sizes in percent (issue 20).
+test('t8080-svg-rsvg', executable('t8080-svg-rsvg', 't8080-svg-rsvg.c', dependencies: [pd_dep, test_lib_dep]),
+     protocol: 'tap', env: test_env, timeout: 600, suite: 'compare')
+# Videos made by ffmpeg with frames dropped, duplicated, inserted, offset: the edit named, the aligned frames compared (issue 20).
+test('t8081-video-align', find_program('t8081-video-align.sh'), protocol: 'tap', env: test_env,
+     timeout: 400, depends: pendulum_exe, suite: 'compare')
+# GIF, APNG (.apng and .png with acTL) and WebM frame by frame against ffmpeg's own decoding (issues 20, 23).
+test('t8082-animated-formats', find_program('t8082-animated-formats.sh'), protocol: 'tap', env: test_env,
+     timeout: 400, depends: pendulum_exe, suite: 'compare')
 # SVG / PDF pairs load pendulum-vector.so, not the full module (issue 20)
 test('t8011-vector-module', find_program('t8011-vector-module.sh'), protocol: 'tap', env: test_env,
      timeout: 120, depends: [pendulum_exe, pendulum_module, pendulum_vector_module], suite: 'compare')
