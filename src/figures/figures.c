@@ -183,7 +183,7 @@ static int build_torque(fig_ctx* c, pdp_figure** out)
     int r = pdp_figure_create(&f, c->text, &fs);
     if (r < 0) return r;
     static const double tv[3] = { -1, 0, 1 };
-    static const char* const tl[3] = { "\xe2\x88\x92" "1", "0", "+1" };
+    static const char* const tl[3] = { ("\xe2\x88\x92" "1"), "0", "+1" };  // U+2212 minus, then the digit
     pdp_style sw;
     pdp_style_default(&sw);
     sw.color = pdp_cycle_color(3);  // red, over the blue steps

@@ -7,7 +7,9 @@ endif
 fuzz_flags = ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=all']
 fuzz_lib_flags = ['-fsanitize=fuzzer-no-link,address,undefined', '-fno-sanitize-recover=all', '-g']
 
-fuzz_scenario_lib = static_library('pd_scenario_fuzz', pd_scenario_sources, seed_ini_c,
+# (the scenario layer names the model's parameters: src/model is pure, so it
+# is compiled here too)
+fuzz_scenario_lib = static_library('pd_scenario_fuzz', pd_scenario_sources + pd_model_sources, seed_ini_c,
   include_directories: layer_inc['src/scenario'], implicit_include_directories: false,
   c_args: fuzz_lib_flags,
   dependencies: [inih_dep, jsonc_dep, m_dep])
