@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/dense_lu.h"
 #include "model/formulation.h"
 
 static const char* const kind_names[] = { "theta", "omega", "mass", "length", "gravity", "friction",
@@ -219,40 +220,6 @@ void pd_sens_dfdp(int form, const pd_model* m, const pd_sens_param* p, const dou
     else if (form == PD_FORM_INDEX3) dF[m->ilam + gi] = gl;
 }
 
-/* Gaussian elimination with partial pivoting, A column-major n x n
- * (overwritten), b -> x.  The saddle-point matrix is small (3N). */
-static int solve(double* A, double* b, int n)
-{
-    for (int k = 0; k < n; k++) {
-        int piv = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(A[k * n + i]) > fabs(A[k * n + piv])) piv = i;
-        if (A[k * n + piv] == 0.0) return -1;
-        if (piv != k) {
-            for (int j = 0; j < n; j++) {
-                double t = A[j * n + k];
-                A[j * n + k] = A[j * n + piv];
-                A[j * n + piv] = t;
-            }
-            double t = b[k];
-            b[k] = b[piv];
-            b[piv] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            double f = A[k * n + i] / A[k * n + k];
-            if (f == 0.0) continue;
-            for (int j = k + 1; j < n; j++) A[j * n + i] -= f * A[j * n + k];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < n; j++) s -= A[j * n + k] * b[j];
-        b[k] = s / A[k * n + k];
-    }
-    return 0;
-}
-
 int pd_sens_derivative(const pd_model* m, const pd_sens_param* p, const double* y0, const double* yp0,
                        const double* s, double* sp)
 {
@@ -295,7 +262,7 @@ int pd_sens_derivative(const pd_model* m, const pd_sens_param* p, const double* 
         const double* wd = yp0 + m->iu + 2 * i;
         b[nq + i] = -2.0 * (sr[0] * wd[0] + sr[1] * wd[1] + 2.0 * (w[0] * su[0] + w[1] * su[1]));
     }
-    if (solve(A, b, na) < 0) goto fail;
+    if (pd_dense_solve(A, b, na) < 0) goto fail;
     memcpy(sp + m->iu, b, sizeof(double) * (size_t)nq);
     memcpy(sp + m->ilam, b + nq, sizeof(double) * (size_t)nc);
     rc = 0;

@@ -5,41 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/dense_lu.h"
 #include "pd_error.h"
-
-/* Dense LU with partial pivoting, A column-major n x n, overwritten; b -> x.
- * The saddle-point matrix is small (3N) and well conditioned for l > 0. */
-static int solve_dense(double* A, double* b, int n)
-{
-    for (int k = 0; k < n; k++) {
-        int p = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(A[k * n + i]) > fabs(A[k * n + p])) p = i;
-        if (A[k * n + p] == 0.0) return -1;
-        if (p != k) {
-            for (int j = 0; j < n; j++) {
-                double t = A[j * n + k];
-                A[j * n + k] = A[j * n + p];
-                A[j * n + p] = t;
-            }
-            double t = b[k];
-            b[k] = b[p];
-            b[p] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            double f = A[k * n + i] / A[k * n + k];
-            if (f == 0.0) continue;
-            for (int j = k + 1; j < n; j++) A[j * n + i] -= f * A[j * n + k];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < n; j++) s -= A[j * n + k] * b[j];
-        b[k] = s / A[k * n + k];
-    }
-    return 0;
-}
 
 static double max_abs(const double* v, int n)
 {
@@ -119,7 +86,7 @@ int pd_start(const pd_model* m, const double* pos, const double* vel, double* y,
         for (int k = 0; k < nq; k++) s += J0E(m->ilam + r, m->iq + k) * yp[m->iq + k];
         b[nq + r] = -s;
     }
-    if (solve_dense(A, b, na) != 0) {
+    if (pd_dense_solve(A, b, na) != 0) {
         snprintf(err, errlen, "initial state: the acceleration-level system is singular");
         rc = PD_ERR_INPUT;
         goto fail;
