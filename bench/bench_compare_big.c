@@ -26,28 +26,6 @@
 
 enum { REPS = 5, W = 4000, H = 3000 };
 
-/* Runs argv with stdout and stderr on /dev/null; wall and CPU seconds, exit code. */
-static int run_once(char* const* argv, double* wall, double* cpu)
-{
-    double t0 = bench_now();
-    pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int st;
-    struct rusage ru;
-    if (wait4(pid, &st, 0, &ru) < 0) return -1;
-    *wall = bench_now() - t0;
-    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
-           + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 static double median(double* v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, bench_cmp_double);
@@ -59,7 +37,7 @@ static int run_median(char* const* argv, double* wall, double* cpu)
 {
     double w[REPS], c[REPS];
     int code = 0;
-    for (int i = 0; i < REPS; i++) code = run_once(argv, &w[i], &c[i]);
+    for (int i = 0; i < REPS; i++) code = bench_run_child(argv, &w[i], &c[i]);
     *wall = median(w, REPS);
     *cpu = median(c, REPS);
     return code;

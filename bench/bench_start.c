@@ -21,33 +21,11 @@
 
 enum { REPS = 21 };
 
-/* Runs argv with stdout and stderr on /dev/null; wall and CPU seconds. */
-static int run_once(char* const* argv, double* wall, double* cpu)
-{
-    double t0 = bench_now();
-    pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int st;
-    struct rusage ru;
-    if (wait4(pid, &st, 0, &ru) < 0) return -1;
-    *wall = bench_now() - t0;
-    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec
-           + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 static void row(const char* what, char* const* argv)
 {
     double w[REPS], c[REPS];
     int code = 0;
-    for (int i = 0; i < REPS; i++) code = run_once(argv, &w[i], &c[i]);
+    for (int i = 0; i < REPS; i++) code = bench_run_child(argv, &w[i], &c[i]);
     qsort(w, REPS, sizeof *w, bench_cmp_double);
     qsort(c, REPS, sizeof *c, bench_cmp_double);
     printf("| %-46s | %8.2f ms | %8.2f ms | %8.2f ms | exit %d\n", what, w[REPS / 2] * 1e3,
